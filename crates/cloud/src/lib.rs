@@ -1,0 +1,113 @@
+//! Reading labelled point clouds and space adjacency matrices.
+//!
+//! Every reader streams its file in chunks into a [`PointCloud`], a columnar store (`x`, `y`, `z`
+//! as `f64`, a [`Class`] and an interned space label per point), so that a later reader or a
+//! downsampling store can be added without reshaping the pipeline. Formats:
+//!
+//! - [`text`]: whitespace-, comma- or tab-separated `x y z label` files with an optional header;
+//! - [`ply`]: ASCII and binary (little and big endian) PLY with named class and space properties;
+//! - [`adjacency`]: the thesis's adjacency matrix as CSV (Table 3.3) or JSON pairs.
+//!
+//! ```
+//! use spacewise_cloud::{text, ClassMap, PointCloud, Role};
+//! let data = "x y z class\n1.0 2.0 0.0 1\n1.5 2.0 2.7 0\n";
+//! let mut cloud = PointCloud::default();
+//! text::read_str(data, "inline.txt", &text::TextOptions::new(Role::Semantic), &ClassMap::thesis(), &mut cloud).unwrap();
+//! assert_eq!(cloud.len(), 2);
+//! assert_eq!(cloud.class[0], spacewise_cloud::Class::Floor);
+//! ```
+
+pub mod adjacency;
+pub mod class;
+pub mod error;
+pub mod ply;
+pub mod points;
+pub mod text;
+
+pub use adjacency::Adjacency;
+pub use class::{Class, ClassMap};
+pub use error::CloudError;
+pub use points::{Labels, PointCloud, NO_SPACE};
+
+use std::path::Path;
+
+/// What a file carries: semantic classes, space labels, or both.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Role {
+    /// A semantic cloud: `x y z class` (thesis Table 3.1).
+    Semantic,
+    /// A space-wise cloud: `x y z space` (thesis Table 3.2).
+    Spaces,
+    /// One cloud with both: `x y z class space`.
+    Combined,
+}
+
+/// Options shared by all readers.
+#[derive(Debug, Clone)]
+pub struct ReadOptions {
+    pub role: Role,
+    /// Column layout for text files, e.g. `x,y,z,r,g,b,class` (see [`text::parse_columns`]).
+    pub columns: Option<String>,
+    /// Name of the class property/column, when it is not one of the usual names.
+    pub class_field: Option<String>,
+    /// Name of the space property/column, when it is not one of the usual names.
+    pub space_field: Option<String>,
+}
+
+impl ReadOptions {
+    pub fn new(role: Role) -> Self {
+        ReadOptions {
+            role,
+            columns: None,
+            class_field: None,
+            space_field: None,
+        }
+    }
+}
+
+/// Reads a cloud file, choosing the format by magic bytes and extension.
+pub fn read_path(
+    path: &Path,
+    opts: &ReadOptions,
+    classes: &ClassMap,
+    cloud: &mut PointCloud,
+) -> Result<(), CloudError> {
+    if !path.exists() {
+        return Err(CloudError::Open {
+            path: path.to_path_buf(),
+            source: std::io::Error::new(std::io::ErrorKind::NotFound, "no such file"),
+        });
+    }
+    if path.is_dir() {
+        return Err(CloudError::Format {
+            path: path.to_path_buf(),
+            message: "is a folder; pass a point cloud file (.txt, .xyz, .csv, .ply)".into(),
+        });
+    }
+    if ply::is_ply(path)? {
+        ply::read_path(path, opts, classes, cloud)
+    } else {
+        let ext = path
+            .extension()
+            .map(|e| e.to_string_lossy().to_lowercase())
+            .unwrap_or_default();
+        match ext.as_str() {
+            "las" | "laz" | "e57" | "pcd" => Err(CloudError::Format {
+                path: path.to_path_buf(),
+                message: format!(".{ext} is not read yet; convert to PLY or text (x y z label)"),
+            }),
+            _ => {
+                let mut t = text::TextOptions::new(opts.role);
+                if let Some(c) = &opts.columns {
+                    t.columns = Some(text::parse_columns(c).map_err(|m| CloudError::Format {
+                        path: path.to_path_buf(),
+                        message: m,
+                    })?);
+                }
+                t.class_field = opts.class_field.clone();
+                t.space_field = opts.space_field.clone();
+                text::read_path(path, &t, classes, cloud)
+            }
+        }
+    }
+}

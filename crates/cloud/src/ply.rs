@@ -1,0 +1,504 @@
+//! PLY clouds, ASCII and binary (little and big endian), read in chunks; and a binary writer.
+//!
+//! The class comes from a named vertex property (default: the first of `class`, `label`,
+//! `classification`, `semantic`, `scalar_class`, `scalar_label`), the space from another
+//! (`space`, `room`, `space_id`, `room_id`, `scalar_space`); a negative space means "no space".
+
+use crate::{ClassMap, CloudError, PointCloud, Role, ReadOptions, NO_SPACE};
+use rayon::prelude::*;
+use spacewise_model::Label;
+use std::io::{BufRead, BufReader, Read, Write};
+use std::path::Path;
+
+const CLASS_NAMES: &[&str] = &[
+    "class",
+    "label",
+    "classification",
+    "semantic",
+    "scalar_class",
+    "scalar_label",
+];
+const SPACE_NAMES: &[&str] = &["space", "room", "space_id", "room_id", "scalar_space"];
+
+/// Whether the file starts with the PLY magic line.
+pub fn is_ply(path: &Path) -> Result<bool, CloudError> {
+    let mut f = std::fs::File::open(path).map_err(|e| CloudError::Open {
+        path: path.to_path_buf(),
+        source: e,
+    })?;
+    let mut magic = [0u8; 4];
+    let n = f.read(&mut magic).map_err(|e| CloudError::Io {
+        path: path.to_path_buf(),
+        source: e,
+    })?;
+    Ok(n >= 3 && &magic[..3] == b"ply" && (n == 3 || magic[3] == b'\n' || magic[3] == b'\r'))
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Encoding {
+    Ascii,
+    Little,
+    Big,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Scalar {
+    I8,
+    U8,
+    I16,
+    U16,
+    I32,
+    U32,
+    F32,
+    F64,
+}
+
+impl Scalar {
+    fn parse(s: &str) -> Option<Scalar> {
+        Some(match s {
+            "char" | "int8" => Scalar::I8,
+            "uchar" | "uint8" => Scalar::U8,
+            "short" | "int16" => Scalar::I16,
+            "ushort" | "uint16" => Scalar::U16,
+            "int" | "int32" => Scalar::I32,
+            "uint" | "uint32" => Scalar::U32,
+            "float" | "float32" => Scalar::F32,
+            "double" | "float64" => Scalar::F64,
+            _ => return None,
+        })
+    }
+
+    fn size(self) -> usize {
+        match self {
+            Scalar::I8 | Scalar::U8 => 1,
+            Scalar::I16 | Scalar::U16 => 2,
+            Scalar::I32 | Scalar::U32 | Scalar::F32 => 4,
+            Scalar::F64 => 8,
+        }
+    }
+
+    fn decode(self, b: &[u8], enc: Encoding) -> f64 {
+        macro_rules! get {
+            ($t:ty, $n:expr) => {{
+                let mut a = [0u8; $n];
+                a.copy_from_slice(&b[..$n]);
+                if enc == Encoding::Big {
+                    <$t>::from_be_bytes(a) as f64
+                } else {
+                    <$t>::from_le_bytes(a) as f64
+                }
+            }};
+        }
+        match self {
+            Scalar::I8 => b[0] as i8 as f64,
+            Scalar::U8 => b[0] as f64,
+            Scalar::I16 => get!(i16, 2),
+            Scalar::U16 => get!(u16, 2),
+            Scalar::I32 => get!(i32, 4),
+            Scalar::U32 => get!(u32, 4),
+            Scalar::F32 => get!(f32, 4),
+            Scalar::F64 => get!(f64, 8),
+        }
+    }
+}
+
+struct Header {
+    encoding: Encoding,
+    vertices: usize,
+    props: Vec<(String, Scalar)>,
+    /// Bytes of fixed-size elements before the vertex element (binary only).
+    skip_bytes: usize,
+    /// Lines of elements before the vertex element (ASCII only).
+    skip_lines: usize,
+}
+
+fn read_header<R: BufRead>(r: &mut R, path: &Path) -> Result<(Header, usize), CloudError> {
+    let fmt = |m: String| CloudError::Format {
+        path: path.to_path_buf(),
+        message: m,
+    };
+    let mut line = String::new();
+    let mut encoding = None;
+    let mut elements: Vec<(String, usize, Vec<(String, Option<Scalar>)>)> = Vec::new();
+    let mut lines = 0;
+    loop {
+        line.clear();
+        let n = r.read_line(&mut line).map_err(|e| CloudError::Io {
+            path: path.to_path_buf(),
+            source: e,
+        })?;
+        lines += 1;
+        if n == 0 {
+            return Err(fmt("the PLY header has no end_header line".into()));
+        }
+        if lines > 10_000 {
+            return Err(fmt("the PLY header is longer than 10 000 lines".into()));
+        }
+        let toks: Vec<&str> = line.split_whitespace().collect();
+        match toks.as_slice() {
+            ["ply"] | [] => {}
+            ["comment", ..] | ["obj_info", ..] => {}
+            ["format", f, _] => {
+                encoding = Some(match *f {
+                    "ascii" => Encoding::Ascii,
+                    "binary_little_endian" => Encoding::Little,
+                    "binary_big_endian" => Encoding::Big,
+                    other => return Err(fmt(format!("unknown PLY format {other:?}"))),
+                })
+            }
+            ["element", name, count] => {
+                let c: usize = count
+                    .parse()
+                    .map_err(|_| fmt(format!("element count {count:?} is not a number")))?;
+                elements.push((name.to_string(), c, Vec::new()));
+            }
+            ["property", "list", ..] => {
+                let e = elements
+                    .last_mut()
+                    .ok_or_else(|| fmt("a property before any element".into()))?;
+                e.2.push((toks.last().unwrap().to_string(), None));
+            }
+            ["property", ty, name] => {
+                let e = elements
+                    .last_mut()
+                    .ok_or_else(|| fmt("a property before any element".into()))?;
+                let s = Scalar::parse(ty)
+                    .ok_or_else(|| fmt(format!("unknown property type {ty:?} of {name}")))?;
+                e.2.push((name.to_string(), Some(s)));
+            }
+            ["end_header"] => break,
+            _ => return Err(fmt(format!("unexpected header line {:?}", line.trim()))),
+        }
+    }
+    let encoding = encoding.ok_or_else(|| fmt("the PLY header has no format line".into()))?;
+    let mut skip_bytes = 0;
+    let mut skip_lines = 0;
+    for (name, count, props) in elements {
+        if name == "vertex" {
+            let mut out = Vec::new();
+            for (n, s) in props {
+                let s = s.ok_or_else(|| fmt(format!("vertex list property {n:?} is not supported")))?;
+                out.push((n, s));
+            }
+            return Ok((
+                Header {
+                    encoding,
+                    vertices: count,
+                    props: out,
+                    skip_bytes,
+                    skip_lines,
+                },
+                lines,
+            ));
+        }
+        if props.iter().any(|p| p.1.is_none()) && encoding != Encoding::Ascii {
+            return Err(fmt(format!(
+                "element {name:?} with list properties comes before the vertices"
+            )));
+        }
+        skip_bytes += count * props.iter().map(|p| p.1.map_or(0, Scalar::size)).sum::<usize>();
+        skip_lines += count;
+    }
+    Err(fmt("the PLY file has no vertex element".into()))
+}
+
+fn find(props: &[(String, Scalar)], wanted: Option<&str>, defaults: &[&str]) -> Option<usize> {
+    match wanted {
+        Some(w) => props.iter().position(|p| p.0.eq_ignore_ascii_case(w)),
+        None => defaults
+            .iter()
+            .find_map(|d| props.iter().position(|p| p.0.eq_ignore_ascii_case(d))),
+    }
+}
+
+/// Reads a PLY file into `cloud`.
+pub fn read_path(
+    path: &Path,
+    opts: &ReadOptions,
+    classes: &ClassMap,
+    cloud: &mut PointCloud,
+) -> Result<(), CloudError> {
+    let f = std::fs::File::open(path).map_err(|e| CloudError::Open {
+        path: path.to_path_buf(),
+        source: e,
+    })?;
+    let mut r = BufReader::with_capacity(1 << 20, f);
+    let (h, header_lines) = read_header(&mut r, path)?;
+    let names = || h.props.iter().map(|p| p.0.as_str()).collect::<Vec<_>>().join(", ");
+    let pos = |n: &str| {
+        h.props.iter().position(|p| p.0 == n).ok_or_else(|| CloudError::MissingField {
+            path: path.to_path_buf(),
+            what: "coordinate",
+            wanted: n.into(),
+            available: names(),
+        })
+    };
+    let ix = [pos("x")?, pos("y")?, pos("z")?];
+    let class = find(&h.props, opts.class_field.as_deref(), CLASS_NAMES);
+    let space = find(&h.props, opts.space_field.as_deref(), SPACE_NAMES);
+    if matches!(opts.role, Role::Semantic | Role::Combined) && class.is_none() {
+        return Err(CloudError::MissingField {
+            path: path.to_path_buf(),
+            what: "class",
+            wanted: opts.class_field.clone().unwrap_or_else(|| CLASS_NAMES.join("/")),
+            available: names(),
+        });
+    }
+    if matches!(opts.role, Role::Spaces | Role::Combined) && space.is_none() {
+        return Err(CloudError::MissingField {
+            path: path.to_path_buf(),
+            what: "space",
+            wanted: opts.space_field.clone().unwrap_or_else(|| SPACE_NAMES.join("/")),
+            available: names(),
+        });
+    }
+    let fields = Fields { ix, class, space };
+    match h.encoding {
+        Encoding::Ascii => read_ascii(r, path, &h, header_lines, &fields, classes, cloud),
+        enc => read_binary(r, path, &h, enc, &fields, classes, cloud),
+    }
+}
+
+struct Fields {
+    ix: [usize; 3],
+    class: Option<usize>,
+    space: Option<usize>,
+}
+
+fn push_record(
+    vals: &[f64],
+    f: &Fields,
+    classes: &ClassMap,
+    cloud: &mut PointCloud,
+) -> Result<(), String> {
+    let p = [vals[f.ix[0]], vals[f.ix[1]], vals[f.ix[2]]];
+    if p.iter().any(|v| !v.is_finite()) {
+        return Err(format!("coordinates {p:?} are not finite"));
+    }
+    let class = match f.class {
+        Some(i) => {
+            let code = vals[i] as i64;
+            if !classes.knows(code) {
+                cloud.note_unknown(&code.to_string());
+            }
+            classes.class_of_code(code)
+        }
+        None => crate::Class::Other,
+    };
+    let space = match f.space {
+        Some(i) if vals[i] >= 0.0 && vals[i].is_finite() => {
+            cloud.labels.intern(Label::Int(vals[i] as i64))
+        }
+        _ => NO_SPACE,
+    };
+    cloud.push(p, class, space);
+    Ok(())
+}
+
+fn read_binary<R: Read>(
+    mut r: R,
+    path: &Path,
+    h: &Header,
+    enc: Encoding,
+    f: &Fields,
+    classes: &ClassMap,
+    cloud: &mut PointCloud,
+) -> Result<(), CloudError> {
+    let io = |e| CloudError::Io {
+        path: path.to_path_buf(),
+        source: e,
+    };
+    let mut skip = vec![0u8; h.skip_bytes.min(1 << 20)];
+    let mut left = h.skip_bytes;
+    while left > 0 {
+        let n = left.min(skip.len());
+        r.read_exact(&mut skip[..n]).map_err(io)?;
+        left -= n;
+    }
+    let offsets: Vec<usize> = h
+        .props
+        .iter()
+        .scan(0, |o, p| {
+            let at = *o;
+            *o += p.1.size();
+            Some(at)
+        })
+        .collect();
+    let rec = h.props.iter().map(|p| p.1.size()).sum::<usize>();
+    if rec == 0 {
+        return Ok(());
+    }
+    const CHUNK: usize = 1 << 16;
+    let mut buf = vec![0u8; CHUNK * rec];
+    let mut done = 0;
+    cloud.x.reserve(h.vertices.min(1 << 28));
+    while done < h.vertices {
+        let n = (h.vertices - done).min(CHUNK);
+        let bytes = &mut buf[..n * rec];
+        let mut got = 0;
+        while got < bytes.len() {
+            let k = r.read(&mut bytes[got..]).map_err(io)?;
+            if k == 0 {
+                return Err(CloudError::Parse {
+                    path: path.to_path_buf(),
+                    line: done + got / rec + 1,
+                    message: format!(
+                        "the file ends after {} of {} vertices",
+                        done + got / rec,
+                        h.vertices
+                    ),
+                });
+            }
+            got += k;
+        }
+        let decoded: Vec<f64> = bytes
+            .par_chunks(rec)
+            .flat_map_iter(|b| {
+                h.props
+                    .iter()
+                    .zip(&offsets)
+                    .map(move |(p, o)| p.1.decode(&b[*o..], enc))
+            })
+            .collect();
+        for (k, vals) in decoded.chunks(h.props.len()).enumerate() {
+            push_record(vals, f, classes, cloud).map_err(|m| CloudError::Parse {
+                path: path.to_path_buf(),
+                line: done + k + 1,
+                message: format!("vertex {}: {m}", done + k + 1),
+            })?;
+        }
+        done += n;
+    }
+    Ok(())
+}
+
+fn read_ascii<R: BufRead>(
+    r: R,
+    path: &Path,
+    h: &Header,
+    header_lines: usize,
+    f: &Fields,
+    classes: &ClassMap,
+    cloud: &mut PointCloud,
+) -> Result<(), CloudError> {
+    let mut lines = r.lines();
+    let mut line_no = header_lines;
+    for _ in 0..h.skip_lines {
+        lines.next();
+        line_no += 1;
+    }
+    let mut vals = vec![0.0; h.props.len()];
+    for k in 0..h.vertices {
+        line_no += 1;
+        let err = |m: String| CloudError::Parse {
+            path: path.to_path_buf(),
+            line: line_no,
+            message: m,
+        };
+        let line = match lines.next() {
+            Some(l) => l.map_err(|e| CloudError::Io {
+                path: path.to_path_buf(),
+                source: e,
+            })?,
+            None => return Err(err(format!("the file ends after {k} of {} vertices", h.vertices))),
+        };
+        let mut toks = line.split_whitespace();
+        for (i, v) in vals.iter_mut().enumerate() {
+            let t = toks
+                .next()
+                .ok_or_else(|| err(format!("expected {} values, found {i}", h.props.len())))?;
+            *v = t
+                .parse()
+                .map_err(|_| err(format!("{} value {t:?} is not a number", h.props[i].0)))?;
+        }
+        push_record(&vals, f, classes, cloud).map_err(err)?;
+    }
+    Ok(())
+}
+
+/// Writes `cloud` as binary little-endian PLY with `x y z` (double), `class` and `space` (int;
+/// -1 for none, and the class as its code in `classes`). Space labels must be integers.
+pub fn write<W: Write>(mut w: W, cloud: &PointCloud, classes: &ClassMap) -> std::io::Result<()> {
+    write!(
+        w,
+        "ply\nformat binary_little_endian 1.0\ncomment written by spacewise\nelement vertex {}\nproperty double x\nproperty double y\nproperty double z\nproperty int class\nproperty int space\nend_header\n",
+        cloud.len()
+    )?;
+    let mut buf = Vec::with_capacity(32 * 4096);
+    for i in 0..cloud.len() {
+        buf.extend_from_slice(&cloud.x[i].to_le_bytes());
+        buf.extend_from_slice(&cloud.y[i].to_le_bytes());
+        buf.extend_from_slice(&cloud.z[i].to_le_bytes());
+        let code = classes.code_of(cloud.class[i]).unwrap_or(-1) as i32;
+        buf.extend_from_slice(&code.to_le_bytes());
+        let s = match cloud.space[i] {
+            NO_SPACE => -1,
+            s => match cloud.labels.get(s) {
+                Label::Int(v) => *v as i32,
+                Label::Text(_) => -1,
+            },
+        };
+        buf.extend_from_slice(&s.to_le_bytes());
+        if buf.len() >= 32 * 4096 {
+            w.write_all(&buf)?;
+            buf.clear();
+        }
+    }
+    w.write_all(&buf)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Class;
+
+    fn tmp(name: &str, bytes: &[u8]) -> std::path::PathBuf {
+        let p = std::env::temp_dir().join(format!("spacewise-ply-{}-{name}", std::process::id()));
+        std::fs::write(&p, bytes).unwrap();
+        p
+    }
+
+    #[test]
+    fn binary_round_trip() {
+        let mut c = PointCloud::default();
+        let s = c.labels.intern(Label::Int(9));
+        c.push([700_000.125, 5_300_000.5, 1.0], Class::Wall, NO_SPACE);
+        c.push([1.0, 2.0, 0.0], Class::Floor, s);
+        let mut bytes = Vec::new();
+        write(&mut bytes, &c, &ClassMap::thesis()).unwrap();
+        let p = tmp("rt.ply", &bytes);
+        assert!(is_ply(&p).unwrap());
+        let mut back = PointCloud::default();
+        read_path(&p, &ReadOptions::new(Role::Combined), &ClassMap::thesis(), &mut back).unwrap();
+        assert_eq!(back.x, c.x);
+        assert_eq!(back.class, c.class);
+        assert_eq!(back.space[0], NO_SPACE);
+        assert_eq!(back.labels.get(back.space[1]), &Label::Int(9));
+        // Truncated: an error naming the vertex, not a panic.
+        let p = tmp("cut.ply", &bytes[..bytes.len() - 5]);
+        let e = read_path(&p, &ReadOptions::new(Role::Combined), &ClassMap::thesis(), &mut PointCloud::default()).unwrap_err();
+        assert!(e.to_string().contains("ends after 1 of 2 vertices"), "{e}");
+    }
+
+    #[test]
+    fn ascii_and_big_endian_with_other_names() {
+        let a = b"ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nproperty uchar label\nproperty int room_id\nend_header\n0 0 0 3 -1\n1 1 0 1 4\n";
+        let p = tmp("a.ply", a);
+        let mut c = PointCloud::default();
+        read_path(&p, &ReadOptions::new(Role::Combined), &ClassMap::thesis(), &mut c).unwrap();
+        assert_eq!(c.class, vec![Class::Wall, Class::Floor]);
+        assert_eq!(c.labels.get(c.space[1]), &Label::Int(4));
+
+        let mut b = b"ply\nformat binary_big_endian 1.0\nelement vertex 1\nproperty double x\nproperty double y\nproperty double z\nproperty short classification\nend_header\n".to_vec();
+        for v in [1.5f64, 2.5, 3.5] {
+            b.extend_from_slice(&v.to_be_bytes());
+        }
+        b.extend_from_slice(&3i16.to_be_bytes());
+        let p = tmp("b.ply", &b);
+        let mut c = PointCloud::default();
+        read_path(&p, &ReadOptions::new(Role::Semantic), &ClassMap::thesis(), &mut c).unwrap();
+        assert_eq!((c.x[0], c.z[0], c.class[0]), (1.5, 3.5, Class::Wall));
+        let e = read_path(&p, &ReadOptions::new(Role::Combined), &ClassMap::thesis(), &mut PointCloud::default()).unwrap_err();
+        assert!(matches!(e, CloudError::MissingField { what: "space", .. }));
+    }
+}

@@ -1,0 +1,134 @@
+//! Columnar point storage: coordinates, class and interned space label per point.
+
+use crate::Class;
+use spacewise_model::Label;
+use std::collections::{BTreeMap, HashMap};
+
+/// Marks a point that belongs to no space.
+pub const NO_SPACE: u32 = u32::MAX;
+
+/// The distinct space labels of a cloud, interned to `u32` indices.
+#[derive(Debug, Clone, Default)]
+pub struct Labels {
+    list: Vec<Label>,
+    index: HashMap<Label, u32>,
+}
+
+impl Labels {
+    /// The index of a label, adding it if new.
+    pub fn intern(&mut self, label: Label) -> u32 {
+        if let Some(i) = self.index.get(&label) {
+            return *i;
+        }
+        let i = self.list.len() as u32;
+        self.index.insert(label.clone(), i);
+        self.list.push(label);
+        i
+    }
+
+    pub fn get(&self, i: u32) -> &Label {
+        &self.list[i as usize]
+    }
+
+    pub fn find(&self, label: &Label) -> Option<u32> {
+        self.index.get(label).copied()
+    }
+
+    pub fn len(&self) -> usize {
+        self.list.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.list.is_empty()
+    }
+
+    pub fn iter(&self) -> impl Iterator<Item = &Label> {
+        self.list.iter()
+    }
+}
+
+/// A point cloud in columns. Coordinates are `f64` as read (georeferenced values keep full precision).
+#[derive(Debug, Clone, Default)]
+pub struct PointCloud {
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub z: Vec<f64>,
+    pub class: Vec<Class>,
+    /// Index into [`PointCloud::labels`], or [`NO_SPACE`].
+    pub space: Vec<u32>,
+    pub labels: Labels,
+    /// Class codes found in the input that the class map does not know, with their counts.
+    pub unknown_codes: BTreeMap<String, usize>,
+}
+
+impl PointCloud {
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// Appends one point.
+    pub fn push(&mut self, p: [f64; 3], class: Class, space: u32) {
+        self.x.push(p[0]);
+        self.y.push(p[1]);
+        self.z.push(p[2]);
+        self.class.push(class);
+        self.space.push(space);
+    }
+
+    /// Number of points per class.
+    pub fn class_histogram(&self) -> BTreeMap<Class, usize> {
+        let mut h = BTreeMap::new();
+        for c in &self.class {
+            *h.entry(*c).or_insert(0) += 1;
+        }
+        h
+    }
+
+    /// Number of points per space label index.
+    pub fn space_histogram(&self) -> BTreeMap<u32, usize> {
+        let mut h = BTreeMap::new();
+        for s in &self.space {
+            if *s != NO_SPACE {
+                *h.entry(*s).or_insert(0) += 1;
+            }
+        }
+        h
+    }
+
+    /// `[min, max]` of x, y and z, or `None` for an empty cloud.
+    pub fn bounds(&self) -> Option<[[f64; 3]; 2]> {
+        if self.is_empty() {
+            return None;
+        }
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        for i in 0..self.len() {
+            let p = [self.x[i], self.y[i], self.z[i]];
+            for k in 0..3 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        Some([lo, hi])
+    }
+
+    /// Parses a space token: empty, `-1`, `nan` or `none` mean no space.
+    pub fn space_of_token(&mut self, token: &str) -> u32 {
+        let t = token.trim();
+        if t.is_empty() || t == "-1" || t.eq_ignore_ascii_case("nan") || t.eq_ignore_ascii_case("none") {
+            return NO_SPACE;
+        }
+        match Label::parse(t) {
+            Label::Int(v) if v < 0 => NO_SPACE,
+            l => self.labels.intern(l),
+        }
+    }
+
+    pub(crate) fn note_unknown(&mut self, code: &str) {
+        *self.unknown_codes.entry(code.to_string()).or_insert(0) += 1;
+    }
+}

@@ -1,0 +1,486 @@
+//! Text clouds: `x y z label` lines separated by spaces, tabs, commas or semicolons.
+//!
+//! A header line is optional; when present its names pick the columns (`x`, `y`, `z`, a class
+//! column such as `class`/`label`/`classification`/`segmentation index`, a space column such as
+//! `space`/`room`/`space_id`). Without one, the role decides: `x y z class` for a semantic cloud,
+//! `x y z space` for a space-wise cloud and `x y z class space` for a combined one. Lines starting
+//! with `#`, `//` or `%` are comments. Lines are parsed in parallel, a batch at a time.
+
+use crate::{class::Class, ClassMap, CloudError, PointCloud, Role, NO_SPACE};
+use rayon::prelude::*;
+use spacewise_model::Label;
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+
+/// One column of a text layout.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Column {
+    X,
+    Y,
+    Z,
+    Class,
+    Space,
+    /// Any other column (colour, intensity, ...), ignored.
+    Skip,
+}
+
+/// Options of the text reader.
+#[derive(Debug, Clone)]
+pub struct TextOptions {
+    pub role: Role,
+    /// An explicit layout; overrides the header.
+    pub columns: Option<Vec<Column>>,
+    pub class_field: Option<String>,
+    pub space_field: Option<String>,
+}
+
+impl TextOptions {
+    pub fn new(role: Role) -> Self {
+        TextOptions {
+            role,
+            columns: None,
+            class_field: None,
+            space_field: None,
+        }
+    }
+}
+
+const CLASS_NAMES: &[&str] = &[
+    "class",
+    "label",
+    "classification",
+    "semantic",
+    "semantic_index",
+    "segmentation_index",
+    "class_id",
+    "scalar_class",
+    "scalar_label",
+];
+const SPACE_NAMES: &[&str] = &[
+    "space",
+    "room",
+    "space_id",
+    "room_id",
+    "space_index",
+    "room_index",
+    "scalar_space",
+];
+
+/// Parses a layout such as `x,y,z,r,g,b,class`: `x`, `y`, `z`, `class` (or `label`), `space`
+/// (or `room`); any other name is a column to skip.
+///
+/// ```
+/// use spacewise_cloud::text::{parse_columns, Column};
+/// assert_eq!(parse_columns("x,y,z,r,g,b,class").unwrap()[6], Column::Class);
+/// ```
+pub fn parse_columns(spec: &str) -> Result<Vec<Column>, String> {
+    let cols: Vec<Column> = spec
+        .split(|c: char| c == ',' || c.is_whitespace())
+        .filter(|s| !s.is_empty())
+        .map(|n| column_of_name(n, None, None))
+        .collect();
+    check_layout(&cols).map(|_| cols)
+}
+
+fn normalise(name: &str) -> String {
+    name.trim()
+        .trim_start_matches("//")
+        .trim()
+        .to_ascii_lowercase()
+        .replace([' ', '-'], "_")
+}
+
+fn column_of_name(name: &str, class_field: Option<&str>, space_field: Option<&str>) -> Column {
+    let n = normalise(name);
+    if let Some(f) = class_field {
+        if n == normalise(f) {
+            return Column::Class;
+        }
+    }
+    if let Some(f) = space_field {
+        if n == normalise(f) {
+            return Column::Space;
+        }
+    }
+    match n.as_str() {
+        "x" => Column::X,
+        "y" => Column::Y,
+        "z" => Column::Z,
+        _ if class_field.is_none() && CLASS_NAMES.contains(&n.as_str()) => Column::Class,
+        _ if space_field.is_none() && SPACE_NAMES.contains(&n.as_str()) => Column::Space,
+        _ => Column::Skip,
+    }
+}
+
+fn check_layout(cols: &[Column]) -> Result<(), String> {
+    for (c, name) in [(Column::X, "x"), (Column::Y, "y"), (Column::Z, "z")] {
+        if !cols.contains(&c) {
+            return Err(format!("the column layout has no {name} column"));
+        }
+    }
+    Ok(())
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Delim {
+    Whitespace,
+    Comma,
+    Semicolon,
+}
+
+fn split<'a>(line: &'a str, d: Delim) -> Vec<&'a str> {
+    match d {
+        Delim::Whitespace => line.split_whitespace().collect(),
+        Delim::Comma => line.split(',').map(str::trim).collect(),
+        Delim::Semicolon => line.split(';').map(str::trim).collect(),
+    }
+}
+
+fn is_comment(line: &str) -> bool {
+    let t = line.trim_start();
+    t.is_empty() || t.starts_with('#') || t.starts_with("//") || t.starts_with('%')
+}
+
+/// Reads a text cloud file into `cloud`.
+pub fn read_path(
+    path: &Path,
+    opts: &TextOptions,
+    classes: &ClassMap,
+    cloud: &mut PointCloud,
+) -> Result<(), CloudError> {
+    let file = std::fs::File::open(path).map_err(|e| CloudError::Open {
+        path: path.to_path_buf(),
+        source: e,
+    })?;
+    read(BufReader::with_capacity(1 << 20, file), path, opts, classes, cloud)
+}
+
+/// Reads text held in memory; `name` stands for the file in messages.
+pub fn read_str(
+    text: &str,
+    name: &str,
+    opts: &TextOptions,
+    classes: &ClassMap,
+    cloud: &mut PointCloud,
+) -> Result<(), CloudError> {
+    read(text.as_bytes(), Path::new(name), opts, classes, cloud)
+}
+
+enum SpaceTok {
+    None,
+    Int(i64),
+    Text(String),
+}
+
+struct Row {
+    p: [f64; 3],
+    class: Class,
+    unknown_code: bool,
+    space: SpaceTok,
+}
+
+struct Layout {
+    cols: Vec<Column>,
+    delim: Delim,
+    ix: [usize; 3],
+    class: Option<usize>,
+    space: Option<usize>,
+    width: usize,
+}
+
+/// Reads any buffered text source.
+pub fn read<R: BufRead>(
+    mut reader: R,
+    path: &Path,
+    opts: &TextOptions,
+    classes: &ClassMap,
+    cloud: &mut PointCloud,
+) -> Result<(), CloudError> {
+    const BATCH: usize = 1 << 16;
+    let io_err = |e| CloudError::Io {
+        path: path.to_path_buf(),
+        source: e,
+    };
+    let mut layout: Option<Layout> = None;
+    let mut batch: Vec<(usize, String)> = Vec::with_capacity(BATCH);
+    let mut line_no = 0usize;
+    let mut buf = String::new();
+    loop {
+        buf.clear();
+        let n = reader.read_line(&mut buf).map_err(io_err)?;
+        if n == 0 {
+            break;
+        }
+        line_no += 1;
+        if is_comment(&buf) {
+            continue;
+        }
+        if layout.is_none() {
+            let (l, header) = detect_layout(&buf, line_no, path, opts)?;
+            layout = Some(l);
+            if header {
+                continue;
+            }
+        }
+        batch.push((line_no, buf.trim_end().to_string()));
+        if batch.len() == BATCH {
+            flush(&mut batch, layout.as_ref().unwrap(), path, classes, cloud)?;
+        }
+    }
+    if let Some(l) = &layout {
+        flush(&mut batch, l, path, classes, cloud)?;
+    }
+    Ok(())
+}
+
+fn detect_layout(
+    line: &str,
+    line_no: usize,
+    path: &Path,
+    opts: &TextOptions,
+) -> Result<(Layout, bool), CloudError> {
+    let delim = if line.contains(',') {
+        Delim::Comma
+    } else if line.contains(';') {
+        Delim::Semicolon
+    } else {
+        Delim::Whitespace
+    };
+    let first = split(line, delim);
+    let is_header = first
+        .first()
+        .map(|t| t.parse::<f64>().is_err())
+        .unwrap_or(false);
+    let fmt_err = |message: String| CloudError::Format {
+        path: path.to_path_buf(),
+        message,
+    };
+    let cols: Vec<Column> = if let Some(c) = &opts.columns {
+        c.clone()
+    } else if is_header {
+        // Tab-separated headers may hold names with spaces ("Segmentation Index").
+        let names: Vec<&str> = if delim == Delim::Whitespace && line.contains('\t') {
+            line.split('\t').map(str::trim).filter(|s| !s.is_empty()).collect()
+        } else {
+            first.clone()
+        };
+        let cols: Vec<Column> = names
+            .iter()
+            .map(|n| column_of_name(n, opts.class_field.as_deref(), opts.space_field.as_deref()))
+            .collect();
+        let wanted_class = matches!(opts.role, Role::Semantic | Role::Combined);
+        let wanted_space = matches!(opts.role, Role::Spaces | Role::Combined);
+        let available = names.join(", ");
+        if wanted_class && !cols.contains(&Column::Class) {
+            return Err(CloudError::MissingField {
+                path: path.to_path_buf(),
+                what: "class",
+                wanted: opts.class_field.clone().unwrap_or_else(|| CLASS_NAMES.join("/")),
+                available,
+            });
+        }
+        if wanted_space && !cols.contains(&Column::Space) {
+            return Err(CloudError::MissingField {
+                path: path.to_path_buf(),
+                what: "space",
+                wanted: opts.space_field.clone().unwrap_or_else(|| SPACE_NAMES.join("/")),
+                available,
+            });
+        }
+        check_layout(&cols).map_err(|m| fmt_err(format!("header on line {line_no}: {m}")))?;
+        cols
+    } else {
+        let n = first.len();
+        use Column::*;
+        match (opts.role, n) {
+            (_, 0..=3) => {
+                return Err(CloudError::Parse {
+                    path: path.to_path_buf(),
+                    line: line_no,
+                    message: format!("expected x y z and a label, found {n} columns"),
+                })
+            }
+            (Role::Semantic, _) => vec![X, Y, Z, Class],
+            (Role::Spaces, _) => vec![X, Y, Z, Space],
+            (Role::Combined, 4) => {
+                return Err(fmt_err(
+                    "4 columns but a combined cloud needs x y z class space: pass --columns x,y,z,class,space (or another layout), or use --semantic and --spaces".into(),
+                ))
+            }
+            (Role::Combined, _) => vec![X, Y, Z, Class, Space],
+        }
+    };
+    let pos = |c: Column| cols.iter().position(|k| *k == c);
+    let ix = [pos(Column::X).unwrap(), pos(Column::Y).unwrap(), pos(Column::Z).unwrap()];
+    let class = pos(Column::Class);
+    let space = pos(Column::Space);
+    if matches!(opts.role, Role::Semantic | Role::Combined) && class.is_none() {
+        return Err(fmt_err("the column layout has no class column".into()));
+    }
+    if matches!(opts.role, Role::Spaces | Role::Combined) && space.is_none() {
+        return Err(fmt_err("the column layout has no space column".into()));
+    }
+    let width = ix.iter().copied().chain(class).chain(space).max().unwrap() + 1;
+    Ok((
+        Layout {
+            cols,
+            delim,
+            ix,
+            class,
+            space,
+            width,
+        },
+        is_header,
+    ))
+}
+
+fn parse_row(
+    line: &str,
+    line_no: usize,
+    l: &Layout,
+    path: &PathBuf,
+    classes: &ClassMap,
+) -> Result<Row, CloudError> {
+    let err = |message: String| CloudError::Parse {
+        path: path.clone(),
+        line: line_no,
+        message,
+    };
+    let toks = split(line, l.delim);
+    if toks.len() < l.width {
+        return Err(err(format!(
+            "expected at least {} columns ({:?}), found {}",
+            l.width,
+            &l.cols[..l.width.min(l.cols.len())],
+            toks.len()
+        )));
+    }
+    let mut p = [0.0; 3];
+    for (k, name) in ["x", "y", "z"].iter().enumerate() {
+        let t = toks[l.ix[k]];
+        let v: f64 = t
+            .parse()
+            .map_err(|_| err(format!("{name} coordinate {t:?} is not a number")))?;
+        if !v.is_finite() {
+            return Err(err(format!("{name} coordinate {t:?} is not finite")));
+        }
+        p[k] = v;
+    }
+    let (class, unknown_code) = match l.class {
+        None => (Class::Other, false),
+        Some(i) => {
+            let t = toks[i];
+            let c = classes.class_of_token(t).ok_or_else(|| {
+                err(format!("class {t:?} is neither an integer code nor a class name"))
+            })?;
+            let unknown = c == Class::Other
+                && t.parse::<f64>().map(|v| !classes.knows(v as i64)).unwrap_or(false);
+            (c, unknown)
+        }
+    };
+    let space = match l.space {
+        None => SpaceTok::None,
+        Some(i) => {
+            let t = toks[i].trim();
+            if t.is_empty() || t.eq_ignore_ascii_case("nan") || t.eq_ignore_ascii_case("none") {
+                SpaceTok::None
+            } else {
+                match Label::parse(t) {
+                    Label::Int(v) if v < 0 => SpaceTok::None,
+                    Label::Int(v) => SpaceTok::Int(v),
+                    Label::Text(s) => SpaceTok::Text(s),
+                }
+            }
+        }
+    };
+    Ok(Row {
+        p,
+        class,
+        unknown_code,
+        space,
+    })
+}
+
+fn flush(
+    batch: &mut Vec<(usize, String)>,
+    l: &Layout,
+    path: &Path,
+    classes: &ClassMap,
+    cloud: &mut PointCloud,
+) -> Result<(), CloudError> {
+    let path = path.to_path_buf();
+    let rows: Vec<Result<Row, CloudError>> = batch
+        .par_iter()
+        .map(|(n, line)| parse_row(line, *n, l, &path, classes))
+        .collect();
+    cloud.x.reserve(rows.len());
+    for (row, (_, line)) in rows.into_iter().zip(batch.iter()) {
+        let row = row?;
+        if row.unknown_code {
+            let tok = split(line, l.delim)[l.class.unwrap()].to_string();
+            cloud.note_unknown(&tok);
+        }
+        let space = match row.space {
+            SpaceTok::None => NO_SPACE,
+            SpaceTok::Int(v) => cloud.labels.intern(Label::Int(v)),
+            SpaceTok::Text(s) => cloud.labels.intern(Label::Text(s)),
+        };
+        cloud.push(row.p, row.class, space);
+    }
+    batch.clear();
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn read(text: &str, role: Role) -> Result<PointCloud, CloudError> {
+        let mut c = PointCloud::default();
+        read_str(text, "t.txt", &TextOptions::new(role), &ClassMap::thesis(), &mut c)?;
+        Ok(c)
+    }
+
+    #[test]
+    fn thesis_table_3_1_with_tab_header_and_names() {
+        let t = "X\tY\tZ\tSegmentation Index\tClass\n19.57049942\t5.06750011\t2.73000002\t0\tceiling\n13.51636947\t3.98419843\t2.83166155\t3\twalls\n";
+        let c = read(t, Role::Semantic).unwrap();
+        assert_eq!(c.len(), 2);
+        assert_eq!(c.class, vec![Class::Ceiling, Class::Wall]);
+        assert!((c.x[0] - 19.57049942).abs() < 1e-12);
+    }
+
+    #[test]
+    fn spaces_and_combined_without_header() {
+        let c = read("1 2 0 4\n3,4,0,-1\n", Role::Spaces);
+        assert!(c.is_err(), "mixed delimiters are a parse error");
+        let c = read("1 2 0 4\n3 4 0 -1\n5 6 0 Room_2\n", Role::Spaces).unwrap();
+        assert_eq!(c.space[1], NO_SPACE);
+        assert_eq!(c.labels.len(), 2);
+        let c = read("1,2,0,1,7\n", Role::Combined).unwrap();
+        assert_eq!(c.class[0], Class::Floor);
+        assert_eq!(c.labels.get(c.space[0]), &Label::Int(7));
+    }
+
+    #[test]
+    fn errors_name_the_line() {
+        let e = read("x y z class\n1 2 3 3\n1 2 nan 3\n", Role::Semantic).unwrap_err();
+        assert_eq!(e.to_string(), "t.txt:3: z coordinate \"nan\" is not finite");
+        let e = read("1 2 3 3\n1 2\n", Role::Semantic).unwrap_err();
+        assert!(e.to_string().starts_with("t.txt:2: expected at least 4 columns"), "{e}");
+        let e = read("x y z r g b\n1 2 3 0 0 0\n", Role::Semantic).unwrap_err();
+        assert!(matches!(e, CloudError::MissingField { what: "class", .. }), "{e}");
+        let e = read("1 2 3 banana\n", Role::Semantic).unwrap_err();
+        assert!(e.to_string().contains("banana"));
+    }
+
+    #[test]
+    fn explicit_columns_and_unknown_codes() {
+        let mut c = PointCloud::default();
+        let mut o = TextOptions::new(Role::Semantic);
+        o.columns = Some(parse_columns("x,y,z,r,g,b,class").unwrap());
+        read_str("1,2,3,9,9,9,3\n1,2,3,9,9,9,42\n", "c.csv", &o, &ClassMap::thesis(), &mut c).unwrap();
+        assert_eq!(c.class, vec![Class::Wall, Class::Other]);
+        assert_eq!(c.unknown_codes.get("42"), Some(&1));
+    }
+}

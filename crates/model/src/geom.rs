@@ -1,0 +1,126 @@
+//! Plane geometry on `[f64; 2]` points: areas, orientation, rotations and frames.
+
+/// Signed area (shoelace); positive for counter-clockwise polygons.
+///
+/// ```
+/// assert_eq!(spacewise_model::geom::area(&[[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0]]), 2.0);
+/// ```
+pub fn area(poly: &[[f64; 2]]) -> f64 {
+    let n = poly.len();
+    if n < 3 {
+        return 0.0;
+    }
+    let mut s = 0.0;
+    for i in 0..n {
+        let a = poly[i];
+        let b = poly[(i + 1) % n];
+        s += a[0] * b[1] - b[0] * a[1];
+    }
+    s / 2.0
+}
+
+/// The polygon made counter-clockwise.
+pub fn ccw(mut poly: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
+    if area(&poly) < 0.0 {
+        poly.reverse();
+    }
+    poly
+}
+
+/// Perimeter of a closed polygon.
+pub fn perimeter(poly: &[[f64; 2]]) -> f64 {
+    let n = poly.len();
+    (0..n).map(|i| dist(poly[i], poly[(i + 1) % n])).sum()
+}
+
+/// Euclidean distance.
+pub fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - b[0]).hypot(a[1] - b[1])
+}
+
+/// Whether `p` lies inside the polygon (even-odd rule; boundary points may go either way).
+pub fn contains(poly: &[[f64; 2]], p: [f64; 2]) -> bool {
+    let n = poly.len();
+    let mut inside = false;
+    let mut j = n.wrapping_sub(1);
+    for i in 0..n {
+        let (a, b) = (poly[i], poly[j]);
+        if (a[1] > p[1]) != (b[1] > p[1]) {
+            let x = a[0] + (p[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
+            if p[0] < x {
+                inside = !inside;
+            }
+        }
+        j = i;
+    }
+    inside
+}
+
+/// A rigid plane frame: local = R(-angle) · (world - origin); world = origin + R(angle) · local.
+///
+/// The pipeline works in a frame whose axes follow the building's dominant wall directions and
+/// whose origin sits near the data, so georeferenced coordinates (x ≈ 700 000) keep full precision.
+///
+/// ```
+/// use spacewise_model::geom::Frame;
+/// let f = Frame { origin: [700_000.0, 5_300_000.0], angle: 0.3 };
+/// let w = [700_012.345, 5_300_006.789];
+/// let back = f.to_world(f.to_local(w));
+/// assert!((back[0] - w[0]).abs() < 1e-9 && (back[1] - w[1]).abs() < 1e-9);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Frame {
+    pub origin: [f64; 2],
+    /// Rotation of the local x axis from the world x axis, radians, counter-clockwise.
+    pub angle: f64,
+}
+
+impl Frame {
+    pub fn identity() -> Frame {
+        Frame {
+            origin: [0.0, 0.0],
+            angle: 0.0,
+        }
+    }
+
+    pub fn to_local(&self, p: [f64; 2]) -> [f64; 2] {
+        let (s, c) = self.angle.sin_cos();
+        let dx = p[0] - self.origin[0];
+        let dy = p[1] - self.origin[1];
+        [c * dx + s * dy, -s * dx + c * dy]
+    }
+
+    pub fn to_world(&self, p: [f64; 2]) -> [f64; 2] {
+        let (s, c) = self.angle.sin_cos();
+        [
+            self.origin[0] + c * p[0] - s * p[1],
+            self.origin[1] + s * p[0] + c * p[1],
+        ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn orientation_and_containment() {
+        let cw = vec![[0.0, 0.0], [0.0, 1.0], [1.0, 1.0], [1.0, 0.0]];
+        assert!(area(&cw) < 0.0);
+        let c = ccw(cw);
+        assert!(area(&c) > 0.0);
+        assert!(contains(&c, [0.5, 0.5]));
+        assert!(!contains(&c, [1.5, 0.5]));
+        assert_eq!(perimeter(&c), 4.0);
+    }
+
+    #[test]
+    fn frame_rotates_about_origin() {
+        let f = Frame {
+            origin: [10.0, 0.0],
+            angle: std::f64::consts::FRAC_PI_2,
+        };
+        let l = f.to_local([10.0, 2.0]);
+        assert!((l[0] - 2.0).abs() < 1e-12 && l[1].abs() < 1e-12);
+    }
+}

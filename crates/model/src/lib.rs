@@ -1,0 +1,299 @@
+//! The spacewise parameter model: spaces, walls and their adjacency, in world coordinates.
+//!
+//! This crate is the `model.json` contract (schema `spacewise.model/1`) shared by the pipeline,
+//! the writers, the simulator's reference output and the evaluator. It also holds the small plane
+//! geometry those types are made of ([`geom`]).
+//!
+//! ```
+//! use spacewise_model::{Model, Space, Label};
+//! let mut m = Model::default();
+//! m.spaces.push(Space::new("S1", Label::Int(9), vec![[0.0, 0.0], [4.0, 0.0], [4.0, 3.0], [0.0, 3.0]], 0.0, 2.7));
+//! assert_eq!(m.spaces[0].area, 12.0);
+//! let json = m.to_json();
+//! assert_eq!(Model::from_json(&json).unwrap(), m);
+//! ```
+
+pub mod geom;
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// The schema tag written into every `model.json`.
+pub const SCHEMA: &str = "spacewise.model/1";
+
+/// A space label as the input gave it: a number (`9`) or a name (`"Room 1"`).
+#[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Label {
+    Int(i64),
+    Text(String),
+}
+
+impl Label {
+    /// Parses a token: integers become [`Label::Int`], anything else [`Label::Text`].
+    pub fn parse(token: &str) -> Label {
+        let t = token.trim();
+        match t.parse::<i64>() {
+            Ok(v) => Label::Int(v),
+            Err(_) => match t.parse::<f64>() {
+                Ok(v) if v.fract() == 0.0 && v.abs() < 9e15 => Label::Int(v as i64),
+                _ => Label::Text(t.to_string()),
+            },
+        }
+    }
+
+    /// The trailing integer of a label (`"Room 12"` → 12), used to match matrix names to cloud codes.
+    pub fn trailing_number(&self) -> Option<i64> {
+        match self {
+            Label::Int(v) => Some(*v),
+            Label::Text(s) => {
+                let digits: String = s
+                    .chars()
+                    .rev()
+                    .take_while(|c| c.is_ascii_digit())
+                    .collect::<Vec<_>>()
+                    .into_iter()
+                    .rev()
+                    .collect();
+                digits.parse().ok()
+            }
+        }
+    }
+}
+
+impl fmt::Display for Label {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Label::Int(v) => write!(f, "{v}"),
+            Label::Text(s) => f.write_str(s),
+        }
+    }
+}
+
+/// A room: its floor polygon (inner faces of its walls, counter-clockwise), elevation and height.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Space {
+    pub id: String,
+    pub source_label: Label,
+    pub polygon: Vec<[f64; 2]>,
+    pub floor_elevation: f64,
+    pub height: f64,
+    pub area: f64,
+    /// Share of the space's labelled points that fall inside the placed space (thesis 3.2.3).
+    #[serde(default = "one")]
+    pub reliability: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+impl Space {
+    /// A space with its area computed and its polygon made counter-clockwise.
+    pub fn new(
+        id: &str,
+        label: Label,
+        polygon: Vec<[f64; 2]>,
+        floor_elevation: f64,
+        height: f64,
+    ) -> Space {
+        let polygon = geom::ccw(polygon);
+        Space {
+            id: id.to_string(),
+            source_label: label,
+            area: geom::area(&polygon).abs(),
+            polygon,
+            floor_elevation,
+            height,
+            reliability: 1.0,
+        }
+    }
+}
+
+/// Whether a wall separates two spaces or bounds the building.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum WallKind {
+    Interior,
+    Exterior,
+}
+
+/// How a wall value was obtained.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Source {
+    /// Measured from points.
+    Measured,
+    /// Taken from the configuration because the points could not tell.
+    Assumed,
+}
+
+/// What the points said about a wall; written to `model.json` and to the IFC property set.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Evidence {
+    pub thickness_source: Source,
+    pub height_source: Source,
+    /// Wall points used for the thickness.
+    pub points: usize,
+    /// Spread (standard deviation, m) of the face points about their fitted planes.
+    pub residual: f64,
+}
+
+/// A straight wall: its axis (centre line, ending where it meets the axis of the wall it joins).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Wall {
+    pub id: String,
+    pub axis: [[f64; 2]; 2],
+    pub thickness: f64,
+    pub height: f64,
+    pub base_elevation: f64,
+    pub kind: WallKind,
+    pub spaces: Vec<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub evidence: Option<Evidence>,
+}
+
+impl Wall {
+    /// Length of the axis.
+    pub fn length(&self) -> f64 {
+        geom::dist(self.axis[0], self.axis[1])
+    }
+}
+
+/// A door or window in a wall, by its position along the wall axis.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Opening {
+    pub id: String,
+    pub wall: String,
+    #[serde(rename = "type")]
+    pub kind: OpeningKind,
+    /// Distance of the opening's centre from the wall axis's start point.
+    pub offset: f64,
+    pub width: f64,
+    pub height: f64,
+    /// Height of the opening's bottom above the wall base.
+    pub sill: f64,
+}
+
+/// Door or window.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum OpeningKind {
+    Door,
+    Window,
+}
+
+/// The whole parameter model of one storey.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Model {
+    pub schema: String,
+    pub units: String,
+    pub spaces: Vec<Space>,
+    pub walls: Vec<Wall>,
+    pub adjacency: Vec<[Label; 2]>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub openings: Vec<Opening>,
+}
+
+impl Default for Model {
+    fn default() -> Self {
+        Model {
+            schema: SCHEMA.to_string(),
+            units: "m".to_string(),
+            spaces: Vec::new(),
+            walls: Vec::new(),
+            adjacency: Vec::new(),
+            openings: Vec::new(),
+        }
+    }
+}
+
+/// Why a `model.json` could not be read.
+#[derive(Debug, thiserror::Error)]
+pub enum ModelError {
+    #[error("not a spacewise model: {0}")]
+    Json(#[from] serde_json::Error),
+    #[error("unsupported model schema {found:?}: expected {SCHEMA:?}")]
+    Schema { found: String },
+    #[error("units {0:?} are not supported: only metres (\"m\")")]
+    Units(String),
+}
+
+impl Model {
+    /// Pretty JSON in the `spacewise.model/1` contract, with coordinates rounded to 0.1 mm.
+    pub fn to_json(&self) -> String {
+        let mut v = serde_json::to_value(self).expect("model serialises");
+        round_numbers(&mut v);
+        let mut s = serde_json::to_string_pretty(&v).expect("value serialises");
+        s.push('\n');
+        s
+    }
+
+    /// Reads a model and checks its schema and units.
+    pub fn from_json(text: &str) -> Result<Model, ModelError> {
+        let m: Model = serde_json::from_str(text)?;
+        if m.schema != SCHEMA {
+            return Err(ModelError::Schema { found: m.schema });
+        }
+        if m.units != "m" {
+            return Err(ModelError::Units(m.units));
+        }
+        Ok(m)
+    }
+
+    /// The space with this id.
+    pub fn space(&self, id: &str) -> Option<&Space> {
+        self.spaces.iter().find(|s| s.id == id)
+    }
+}
+
+/// Rounds every float in a JSON value to 1e-4 so that output is stable and readable.
+fn round_numbers(v: &mut serde_json::Value) {
+    match v {
+        serde_json::Value::Number(n) => {
+            if n.is_f64() {
+                if let Some(f) = n.as_f64() {
+                    let r = (f * 1e4).round() / 1e4;
+                    let r = if r == 0.0 { 0.0 } else { r };
+                    if let Some(num) = serde_json::Number::from_f64(r) {
+                        *n = num;
+                    }
+                }
+            }
+        }
+        serde_json::Value::Array(a) => a.iter_mut().for_each(round_numbers),
+        serde_json::Value::Object(o) => o.values_mut().for_each(round_numbers),
+        _ => {}
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn labels_parse_as_numbers_or_names() {
+        assert_eq!(Label::parse("9"), Label::Int(9));
+        assert_eq!(Label::parse("9.0"), Label::Int(9));
+        assert_eq!(Label::parse("Room 1"), Label::Text("Room 1".into()));
+        assert_eq!(Label::parse("Room 12").trailing_number(), Some(12));
+        assert_eq!(Label::parse("hall").trailing_number(), None);
+    }
+
+    #[test]
+    fn json_round_trips_and_checks_schema() {
+        let mut m = Model::default();
+        m.spaces.push(Space::new(
+            "S1",
+            Label::Text("Room 1".into()),
+            vec![[0.0, 0.0], [0.0, 3.0], [4.0, 3.0], [4.0, 0.0]],
+            0.0,
+            2.7,
+        ));
+        assert!(geom::area(&m.spaces[0].polygon) > 0.0, "made counter-clockwise");
+        let back = Model::from_json(&m.to_json()).unwrap();
+        assert_eq!(back, m);
+        let bad = m.to_json().replace(SCHEMA, "other/1");
+        assert!(matches!(Model::from_json(&bad), Err(ModelError::Schema { .. })));
+    }
+}
