@@ -1,0 +1,418 @@
+//! Every threshold of the method, in one struct, with the thesis's Table 4.2 as a preset.
+//!
+//! Read from TOML (`spacewise reconstruct --config FILE`), overridden by CLI flags or
+//! `--set section.key=value`. Unknown keys are errors so that a typo never goes unnoticed.
+
+use serde::{Deserialize, Serialize};
+
+/// All parameters of the pipeline.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Config {
+    pub orientation: Orientation,
+    pub characteristics: Characteristics,
+    pub placement: Placement,
+    pub adjust: Adjust,
+    pub merge: Merge,
+    pub refine: Refine,
+    pub walls: Walls,
+}
+
+/// Estimating the building's dominant wall direction.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Orientation {
+    /// Estimate the direction from the wall points; when false, use `angle_deg`.
+    pub auto: bool,
+    /// Fixed rotation of the building's axes from the input's x axis, degrees counter-clockwise.
+    pub angle_deg: f64,
+}
+
+/// Room initial characteristics (thesis 3.1.4).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Characteristics {
+    /// A space with fewer labelled points is skipped with a warning.
+    pub min_points: usize,
+    /// Cell size (m) of the grid used to drop labels leaked into other rooms; 0 disables it.
+    pub leak_cell: f64,
+    /// A space keeps a cell when it holds at least this share of the cell's strongest space.
+    pub leak_majority: f64,
+    /// Share of points ignored at each end of the x and y ranges (robust extents); 0 = min/max.
+    pub extent_trim: f64,
+}
+
+/// Iterative placement of adjacent rooms (thesis 3.2.2) and the reliability check (3.2.3).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Placement {
+    /// Coarse step along the placed room's perimeter (m); thesis: 0.3048 (1 ft).
+    pub d1: f64,
+    /// Fine step around the best coarse position (m); thesis: 0.0762 (0.25 ft).
+    pub d2: f64,
+    /// Largest gap (m) tried between a placed room and its neighbour (the wall between them);
+    /// the thesis places rooms touching (0).
+    pub max_gap: f64,
+    /// Allowable reliability ratio: share of a space's points that must fall inside its box,
+    /// else the box falls back to the space's bottom-left corner; thesis: 0.95.
+    pub reliability: f64,
+}
+
+/// How spaces' boundaries are adjusted (thesis 3.2.4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum AdjustMode {
+    /// The thesis: the joint edge of two adjacent rooms moves to the middle of the gap between them.
+    Midpoint,
+    /// Each room edge moves to the inner face of its wall, measured from the points; walls then
+    /// lie between the faces.
+    Snap,
+}
+
+/// Boundary adjustment (thesis 3.2.4).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Adjust {
+    pub mode: AdjustMode,
+    /// How far (m) an edge may move when snapped to its wall face.
+    pub snap_range: f64,
+    /// Width (m) of the window beyond the floor's edge searched for the wall face.
+    pub face_window: f64,
+}
+
+/// Merging common walls (thesis 3.3.1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Merge {
+    /// Common edge tolerance width (m): parallel edges of two rooms closer than this share a
+    /// wall; thesis: 0.5.
+    pub edge_tolerance: f64,
+    /// Shortest shared stretch (m) that makes a common wall.
+    pub min_overlap: f64,
+    /// Collinear wall pieces whose faces differ by less than this (m) become one wall.
+    pub collinear_tolerance: f64,
+    /// ... when the gap between them is at most this (m).
+    pub max_join_gap: f64,
+    /// A wall end within this distance (m) of a perpendicular wall's face is joined to that
+    /// wall's axis, as Revit and IFC join walls.
+    pub join_tolerance: f64,
+}
+
+/// Refining the boundaries of spaces (thesis 3.3.2).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Refine {
+    /// Initial cell size (m) of the grid a room is divided into; thesis: 2.0. 0 disables refinement.
+    pub cell: f64,
+    /// A cell holding fewer points than this share of the room's median cell is removed
+    /// (when it connects to the room's outline).
+    pub min_share: f64,
+}
+
+/// How a value is rounded: to the nearest step, clamped to `[min, max]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Walls {
+    /// Measure each interior wall's thickness as the gap between its two faces (true), or as
+    /// twice the mean distance of its wall points to the axis, as the thesis does (false).
+    pub thickness_from_faces: bool,
+    pub interior_min: f64,
+    pub interior_max: f64,
+    pub thickness_step: f64,
+    /// Thickness of walls bounding one room only (m) when it cannot be measured; thesis: 0.30.
+    pub exterior_thickness: f64,
+    /// Measure exterior thickness from the wall points in window and door reveals.
+    pub measure_exterior: bool,
+    /// Heights from the rooms' floor and ceiling points (true) or from the wall points' z range
+    /// in the wall's box, as the thesis does (false).
+    pub height_from_rooms: bool,
+    pub height_min: f64,
+    pub height_step: f64,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Config {
+            orientation: Orientation {
+                auto: true,
+                angle_deg: 0.0,
+            },
+            characteristics: Characteristics {
+                min_points: 50,
+                leak_cell: 0.25,
+                leak_majority: 0.5,
+                extent_trim: 0.001,
+            },
+            placement: Placement {
+                d1: 0.3048,
+                d2: 0.0762,
+                max_gap: 0.6,
+                reliability: 0.95,
+            },
+            adjust: Adjust {
+                mode: AdjustMode::Snap,
+                snap_range: 0.35,
+                face_window: 0.04,
+            },
+            merge: Merge {
+                edge_tolerance: 0.5,
+                min_overlap: 0.2,
+                collinear_tolerance: 0.05,
+                max_join_gap: 0.6,
+                join_tolerance: 0.15,
+            },
+            refine: Refine {
+                cell: 1.0,
+                min_share: 0.1,
+            },
+            walls: Walls {
+                thickness_from_faces: true,
+                interior_min: 0.0,
+                interior_max: 1.0,
+                thickness_step: 0.01,
+                exterior_thickness: 0.30,
+                measure_exterior: true,
+                height_from_rooms: true,
+                height_min: 0.0,
+                height_step: 0.01,
+            },
+        }
+    }
+}
+
+macro_rules! impl_default_from_config {
+    ($($t:ident => $f:ident),*) => {$(
+        impl Default for $t {
+            fn default() -> Self {
+                Config::default().$f
+            }
+        }
+    )*};
+}
+impl_default_from_config!(Orientation => orientation, Characteristics => characteristics,
+    Placement => placement, Adjust => adjust, Merge => merge, Refine => refine, Walls => walls);
+
+/// Named parameter sets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Preset {
+    /// Measures instead of clamping; robust to leaks and stray points.
+    Default,
+    /// The thesis's Table 4.2 and its choices in Chapter 3, exactly.
+    Thesis,
+}
+
+impl std::str::FromStr for Preset {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "default" => Ok(Preset::Default),
+            "thesis" => Ok(Preset::Thesis),
+            _ => Err(format!("unknown preset {s:?}: use default or thesis")),
+        }
+    }
+}
+
+impl Config {
+    pub fn preset(p: Preset) -> Config {
+        match p {
+            Preset::Default => Config::default(),
+            Preset::Thesis => Config::thesis(),
+        }
+    }
+
+    /// Table 4.2: d1 0.3048 m, d2 0.0762 m, reliability 95 %, common-edge tolerance 0.5 m,
+    /// refinement cell 2 m, interior thickness 0.30–0.60 m in 0.05 m steps, exterior 0.30 m,
+    /// height at least 3.0 m in 0.1 m steps; boxes placed touching, joint edges to the middle.
+    pub fn thesis() -> Config {
+        let d = Config::default();
+        Config {
+            orientation: Orientation {
+                auto: false,
+                angle_deg: 0.0,
+            },
+            characteristics: Characteristics {
+                min_points: 1,
+                leak_cell: 0.0,
+                leak_majority: 0.5,
+                extent_trim: 0.0,
+            },
+            placement: Placement {
+                max_gap: 0.0,
+                ..d.placement
+            },
+            adjust: Adjust {
+                mode: AdjustMode::Midpoint,
+                ..d.adjust
+            },
+            merge: Merge {
+                edge_tolerance: 0.5,
+                ..d.merge
+            },
+            refine: Refine {
+                cell: 2.0,
+                min_share: 0.1,
+            },
+            walls: Walls {
+                thickness_from_faces: false,
+                interior_min: 0.30,
+                interior_max: 0.60,
+                thickness_step: 0.05,
+                exterior_thickness: 0.30,
+                measure_exterior: false,
+                height_from_rooms: false,
+                height_min: 3.0,
+                height_step: 0.1,
+            },
+        }
+    }
+
+    /// Parses TOML; keys left out keep their default values.
+    pub fn from_toml(text: &str) -> Result<Config, String> {
+        let c: Config = toml::from_str(text).map_err(|e| e.to_string())?;
+        c.validate()?;
+        Ok(c)
+    }
+
+    pub fn to_toml(&self) -> String {
+        toml::to_string_pretty(self).expect("config serialises")
+    }
+
+    /// Sets one key, `section.key=value`, as TOML would.
+    ///
+    /// ```
+    /// let mut c = spacewise_pipeline::Config::default();
+    /// c.set("placement.d1=0.5").unwrap();
+    /// assert_eq!(c.placement.d1, 0.5);
+    /// assert!(c.set("placement.dd1=0.5").is_err());
+    /// ```
+    pub fn set(&mut self, assignment: &str) -> Result<(), String> {
+        let (key, value) = assignment
+            .split_once('=')
+            .ok_or_else(|| format!("--set {assignment:?}: expected section.key=value"))?;
+        let (section, field) = key
+            .trim()
+            .split_once('.')
+            .ok_or_else(|| format!("--set {assignment:?}: the key must be section.key"))?;
+        let mut doc: toml::Table = toml::from_str(&self.to_toml()).expect("own toml parses");
+        let sec = doc
+            .get_mut(section)
+            .and_then(|s| s.as_table_mut())
+            .ok_or_else(|| format!("--set: no section {section:?} (sections: orientation, characteristics, placement, adjust, merge, refine, walls)"))?;
+        let old = sec
+            .get(field)
+            .ok_or_else(|| format!("--set: section {section} has no key {field:?}"))?
+            .clone();
+        let v = value.trim();
+        let parsed: toml::Value = match old {
+            toml::Value::String(_) => toml::Value::String(v.trim_matches('"').to_string()),
+            toml::Value::Float(_) => toml::Value::Float(
+                v.parse()
+                    .map_err(|_| format!("--set {key}: {v:?} is not a number"))?,
+            ),
+            _ => toml::from_str::<toml::Table>(&format!("v = {v}"))
+                .map_err(|_| format!("--set {key}: {v:?} is not a valid value"))?
+                .remove("v")
+                .unwrap(),
+        };
+        sec.insert(field.to_string(), parsed);
+        let c: Config = toml::Value::Table(doc)
+            .try_into()
+            .map_err(|e: toml::de::Error| format!("--set {key}: {e}"))?;
+        c.validate()?;
+        *self = c;
+        Ok(())
+    }
+
+    /// Checks ranges; the message names the key.
+    pub fn validate(&self) -> Result<(), String> {
+        let pos = |v: f64, k: &str| {
+            if v > 0.0 && v.is_finite() {
+                Ok(())
+            } else {
+                Err(format!("{k} must be a positive number, not {v}"))
+            }
+        };
+        let nonneg = |v: f64, k: &str| {
+            if v >= 0.0 && v.is_finite() {
+                Ok(())
+            } else {
+                Err(format!("{k} must be zero or more, not {v}"))
+            }
+        };
+        pos(self.placement.d1, "placement.d1")?;
+        pos(self.placement.d2, "placement.d2")?;
+        if self.placement.d2 > self.placement.d1 {
+            return Err("placement.d2 must not exceed placement.d1".into());
+        }
+        nonneg(self.placement.max_gap, "placement.max_gap")?;
+        if !(0.0..=1.0).contains(&self.placement.reliability) {
+            return Err("placement.reliability is a share between 0 and 1".into());
+        }
+        nonneg(self.characteristics.leak_cell, "characteristics.leak_cell")?;
+        if !(0.0..0.5).contains(&self.characteristics.extent_trim) {
+            return Err("characteristics.extent_trim must be in [0, 0.5)".into());
+        }
+        pos(self.adjust.snap_range, "adjust.snap_range")?;
+        pos(self.adjust.face_window, "adjust.face_window")?;
+        pos(self.merge.edge_tolerance, "merge.edge_tolerance")?;
+        nonneg(self.merge.min_overlap, "merge.min_overlap")?;
+        nonneg(self.refine.cell, "refine.cell")?;
+        pos(self.walls.thickness_step, "walls.thickness_step")?;
+        pos(self.walls.height_step, "walls.height_step")?;
+        pos(self.walls.exterior_thickness, "walls.exterior_thickness")?;
+        if self.walls.interior_min > self.walls.interior_max {
+            return Err("walls.interior_min exceeds walls.interior_max".into());
+        }
+        Ok(())
+    }
+}
+
+/// Rounds to the nearest multiple of `step`, then clamps.
+pub fn quantise(v: f64, step: f64, min: f64, max: f64) -> f64 {
+    let r = (v / step).round() * step;
+    let r = (r * 1e6).round() / 1e6;
+    r.clamp(min, max.max(min))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn thesis_preset_is_table_4_2() {
+        let t = Config::thesis();
+        assert_eq!(t.placement.d1, 0.3048);
+        assert_eq!(t.placement.d2, 0.0762);
+        assert_eq!(t.placement.reliability, 0.95);
+        assert_eq!(t.merge.edge_tolerance, 0.5);
+        assert_eq!(t.refine.cell, 2.0);
+        assert_eq!((t.walls.interior_min, t.walls.interior_max, t.walls.thickness_step), (0.30, 0.60, 0.05));
+        assert_eq!(t.walls.exterior_thickness, 0.30);
+        assert_eq!((t.walls.height_min, t.walls.height_step), (3.0, 0.1));
+    }
+
+    #[test]
+    fn toml_round_trip_and_errors() {
+        let c = Config::thesis();
+        assert_eq!(Config::from_toml(&c.to_toml()).unwrap(), c);
+        let partial = Config::from_toml("[placement]\nd1 = 0.5\n").unwrap();
+        assert_eq!(partial.placement.d1, 0.5);
+        assert_eq!(partial.placement.d2, 0.0762);
+        assert!(Config::from_toml("[placement]\nd3 = 1\n").is_err());
+        assert!(Config::from_toml("[placement]\nd1 = -1.0\n").is_err());
+        let mut c = Config::default();
+        c.set("adjust.mode=midpoint").unwrap();
+        assert_eq!(c.adjust.mode, AdjustMode::Midpoint);
+        c.set("refine.cell=2").unwrap();
+        assert_eq!(c.refine.cell, 2.0);
+        assert!(c.set("adjust.mode=sideways").is_err());
+    }
+
+    #[test]
+    fn quantise_rounds_and_clamps() {
+        assert_eq!(quantise(0.37, 0.05, 0.30, 0.60), 0.35);
+        assert_eq!(quantise(0.12, 0.05, 0.30, 0.60), 0.30);
+        assert_eq!(quantise(2.71, 0.1, 3.0, f64::INFINITY), 3.0);
+        assert_eq!(quantise(0.1234, 0.01, 0.0, 1.0), 0.12);
+    }
+}

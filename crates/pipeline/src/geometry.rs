@@ -1,0 +1,330 @@
+//! Axis-aligned geometry of the building frame: boxes, rectilinear polygons and a point grid.
+//!
+//! After the orientation stage every wall is parallel to an axis, so rooms are rectilinear
+//! polygons stored as their edges' coordinates ([`RectPoly`]), and moving one edge is changing
+//! one number.
+
+/// An axis-aligned box.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rect {
+    pub x0: f64,
+    pub y0: f64,
+    pub x1: f64,
+    pub y1: f64,
+}
+
+impl Rect {
+    pub fn w(&self) -> f64 {
+        self.x1 - self.x0
+    }
+    pub fn h(&self) -> f64 {
+        self.y1 - self.y0
+    }
+    pub fn area(&self) -> f64 {
+        self.w().max(0.0) * self.h().max(0.0)
+    }
+    pub fn at(x0: f64, y0: f64, w: f64, h: f64) -> Rect {
+        Rect {
+            x0,
+            y0,
+            x1: x0 + w,
+            y1: y0 + h,
+        }
+    }
+    /// Area shared with another box.
+    pub fn overlap(&self, o: &Rect) -> f64 {
+        let w = self.x1.min(o.x1) - self.x0.max(o.x0);
+        let h = self.y1.min(o.y1) - self.y0.max(o.y0);
+        if w > 0.0 && h > 0.0 {
+            w * h
+        } else {
+            0.0
+        }
+    }
+    pub fn contains(&self, p: [f64; 2]) -> bool {
+        p[0] >= self.x0 && p[0] <= self.x1 && p[1] >= self.y0 && p[1] <= self.y1
+    }
+}
+
+/// A rectilinear polygon, counter-clockwise, as alternating edge coordinates.
+///
+/// Edge `k` is horizontal (`y = c[k]`) when `k` is even and `first_horizontal`, vertical
+/// (`x = c[k]`) otherwise; vertex `k` is where edge `k-1` meets edge `k`.
+///
+/// ```
+/// use spacewise_pipeline::geometry::{Rect, RectPoly};
+/// let p = RectPoly::from_rect(&Rect { x0: 0.0, y0: 0.0, x1: 4.0, y1: 3.0 });
+/// assert_eq!(p.vertices(), vec![[0.0, 0.0], [4.0, 0.0], [4.0, 3.0], [0.0, 3.0]]);
+/// assert_eq!(p.area(), 12.0);
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct RectPoly {
+    pub first_horizontal: bool,
+    pub c: Vec<f64>,
+}
+
+/// One edge of a [`RectPoly`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Edge {
+    pub horizontal: bool,
+    /// The fixed coordinate (y for horizontal edges).
+    pub c: f64,
+    /// The range along the edge, `a0 < a1`.
+    pub a0: f64,
+    pub a1: f64,
+    /// +1 when the room lies on the low side (outward normal points to +x or +y).
+    pub outward: f64,
+}
+
+impl RectPoly {
+    pub fn from_rect(r: &Rect) -> RectPoly {
+        RectPoly {
+            first_horizontal: true,
+            c: vec![r.y0, r.x1, r.y1, r.x0],
+        }
+    }
+
+    pub fn is_horizontal(&self, k: usize) -> bool {
+        (k % 2 == 0) == self.first_horizontal
+    }
+
+    pub fn vertices(&self) -> Vec<[f64; 2]> {
+        let n = self.c.len();
+        (0..n)
+            .map(|k| {
+                let prev = self.c[(k + n - 1) % n];
+                if self.is_horizontal(k) {
+                    [prev, self.c[k]]
+                } else {
+                    [self.c[k], prev]
+                }
+            })
+            .collect()
+    }
+
+    pub fn area(&self) -> f64 {
+        spacewise_model::geom::area(&self.vertices())
+    }
+
+    pub fn bbox(&self) -> Rect {
+        let v = self.vertices();
+        let mut r = Rect {
+            x0: f64::INFINITY,
+            y0: f64::INFINITY,
+            x1: f64::NEG_INFINITY,
+            y1: f64::NEG_INFINITY,
+        };
+        for p in v {
+            r.x0 = r.x0.min(p[0]);
+            r.y0 = r.y0.min(p[1]);
+            r.x1 = r.x1.max(p[0]);
+            r.y1 = r.y1.max(p[1]);
+        }
+        r
+    }
+
+    pub fn edge(&self, k: usize) -> Edge {
+        let v = self.vertices();
+        let n = v.len();
+        let (a, b) = (v[k], v[(k + 1) % n]);
+        let horizontal = self.is_horizontal(k);
+        if horizontal {
+            // Counter-clockwise: moving +x along the bottom edge, the room is above (outward -y).
+            Edge {
+                horizontal,
+                c: self.c[k],
+                a0: a[0].min(b[0]),
+                a1: a[0].max(b[0]),
+                outward: if b[0] > a[0] { -1.0 } else { 1.0 },
+            }
+        } else {
+            Edge {
+                horizontal,
+                c: self.c[k],
+                a0: a[1].min(b[1]),
+                a1: a[1].max(b[1]),
+                outward: if b[1] > a[1] { 1.0 } else { -1.0 },
+            }
+        }
+    }
+
+    pub fn edges(&self) -> Vec<Edge> {
+        (0..self.c.len()).map(|k| self.edge(k)).collect()
+    }
+
+    pub fn contains(&self, p: [f64; 2]) -> bool {
+        spacewise_model::geom::contains(&self.vertices(), p)
+    }
+
+    /// Removes zero-length edges and merges collinear neighbours; keeps the polygon valid.
+    pub fn simplify(&mut self) {
+        loop {
+            let n = self.c.len();
+            if n <= 4 {
+                return;
+            }
+            // An edge k of zero length means c[k-1] == c[k+1]: drop edges k and k+1.
+            let v = self.vertices();
+            let mut hit = None;
+            for k in 0..n {
+                let (a, b) = (v[k], v[(k + 1) % n]);
+                if (a[0] - b[0]).abs() + (a[1] - b[1]).abs() < 1e-9 {
+                    hit = Some(k);
+                    break;
+                }
+            }
+            match hit {
+                None => return,
+                Some(k) => {
+                    // Edges k-1 and k+1 are now one line: drop edge k and edge k+1.
+                    let j = (k + 1) % n;
+                    if j == 0 {
+                        self.c.remove(k);
+                        self.c.remove(0);
+                        self.first_horizontal = !self.first_horizontal;
+                    } else {
+                        self.c.remove(j);
+                        self.c.remove(k);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// A uniform grid over points for fast box queries.
+#[derive(Debug, Clone)]
+pub struct Grid {
+    cell: f64,
+    x0: f64,
+    y0: f64,
+    nx: usize,
+    ny: usize,
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl Grid {
+    /// Indexes `pts` in cells of `cell` metres.
+    pub fn new(pts: &[[f64; 2]], cell: f64) -> Grid {
+        let (mut x0, mut y0, mut x1, mut y1) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
+        for p in pts {
+            x0 = x0.min(p[0]);
+            y0 = y0.min(p[1]);
+            x1 = x1.max(p[0]);
+            y1 = y1.max(p[1]);
+        }
+        if pts.is_empty() {
+            (x0, y0, x1, y1) = (0.0, 0.0, 0.0, 0.0);
+        }
+        let nx = (((x1 - x0) / cell) as usize + 1).min(1 << 14);
+        let ny = (((y1 - y0) / cell) as usize + 1).min(1 << 14);
+        let cell_of = |p: &[f64; 2]| -> usize {
+            let i = (((p[0] - x0) / cell) as usize).min(nx - 1);
+            let j = (((p[1] - y0) / cell) as usize).min(ny - 1);
+            j * nx + i
+        };
+        let mut count = vec![0u32; nx * ny + 1];
+        for p in pts {
+            count[cell_of(p) + 1] += 1;
+        }
+        for k in 1..count.len() {
+            count[k] += count[k - 1];
+        }
+        let mut fill = count.clone();
+        let mut items = vec![0u32; pts.len()];
+        for (i, p) in pts.iter().enumerate() {
+            let c = cell_of(p);
+            items[fill[c] as usize] = i as u32;
+            fill[c] += 1;
+        }
+        Grid {
+            cell,
+            x0,
+            y0,
+            nx,
+            ny,
+            start: count,
+            items,
+        }
+    }
+
+    /// Calls `f` with the index of every point in cells touching the box (a superset of it).
+    pub fn for_each_in(&self, r: &Rect, mut f: impl FnMut(usize)) {
+        if self.items.is_empty() {
+            return;
+        }
+        let ci = |v: f64, o: f64, n: usize| -> Option<usize> {
+            let k = ((v - o) / self.cell).floor();
+            if k < 0.0 {
+                Some(0)
+            } else if k as usize >= n {
+                Some(n - 1)
+            } else {
+                Some(k as usize)
+            }
+        };
+        if r.x1 < self.x0 || r.y1 < self.y0 {
+            return;
+        }
+        let (i0, i1) = (ci(r.x0, self.x0, self.nx).unwrap(), ci(r.x1, self.x0, self.nx).unwrap());
+        let (j0, j1) = (ci(r.y0, self.y0, self.ny).unwrap(), ci(r.y1, self.y0, self.ny).unwrap());
+        for j in j0..=j1 {
+            let row = j * self.nx;
+            let (s, e) = (self.start[row + i0] as usize, self.start[row + i1 + 1] as usize);
+            for &it in &self.items[s..e] {
+                f(it as usize);
+            }
+        }
+    }
+}
+
+/// The `q`-quantile (0..1) of `v` (reorders `v`); `None` when empty.
+pub fn quantile(v: &mut [f64], q: f64) -> Option<f64> {
+    if v.is_empty() {
+        return None;
+    }
+    let k = ((v.len() - 1) as f64 * q.clamp(0.0, 1.0)).round() as usize;
+    let (_, x, _) = v.select_nth_unstable_by(k, |a, b| a.total_cmp(b));
+    Some(*x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn edges_of_a_box_point_outward() {
+        let p = RectPoly::from_rect(&Rect { x0: 0.0, y0: 0.0, x1: 4.0, y1: 3.0 });
+        let e = p.edges();
+        assert_eq!((e[0].horizontal, e[0].c, e[0].outward), (true, 0.0, -1.0));
+        assert_eq!((e[1].horizontal, e[1].c, e[1].outward), (false, 4.0, 1.0));
+        assert_eq!((e[2].horizontal, e[2].c, e[2].outward), (true, 3.0, 1.0));
+        assert_eq!((e[3].horizontal, e[3].c, e[3].outward), (false, 0.0, -1.0));
+        assert_eq!((e[2].a0, e[2].a1), (0.0, 4.0));
+    }
+
+    #[test]
+    fn grid_finds_points_in_a_box() {
+        let pts: Vec<[f64; 2]> = (0..100).map(|i| [i as f64 * 0.1, (i % 7) as f64]).collect();
+        let g = Grid::new(&pts, 0.5);
+        let r = Rect { x0: 2.0, y0: 0.0, x1: 3.0, y1: 6.0 };
+        let mut found = Vec::new();
+        g.for_each_in(&r, |i| {
+            if r.contains(pts[i]) {
+                found.push(i)
+            }
+        });
+        found.sort();
+        let expect: Vec<usize> = (0..100).filter(|i| r.contains(pts[*i])).collect();
+        assert_eq!(found, expect);
+    }
+
+    #[test]
+    fn quantiles() {
+        let mut v = vec![5.0, 1.0, 3.0, 2.0, 4.0];
+        assert_eq!(quantile(&mut v, 0.5), Some(3.0));
+        assert_eq!(quantile(&mut v, 1.0), Some(5.0));
+        assert_eq!(quantile(&mut [], 0.5), None);
+    }
+}

@@ -1,0 +1,86 @@
+//! Stage "adjust" (thesis 3.2.4): connecting the spaces' boundaries.
+//!
+//! `midpoint` (the thesis): where two adjacent rooms face each other across a gap narrower than
+//! the common-edge tolerance, both edges move to the middle of the gap. `snap` (default): every
+//! edge moves to the inner face of its wall as measured by [`super::face::find_face`], so rooms
+//! are net spaces and the walls lie in the gaps between them.
+
+use super::face::{find_face, Face, RoomPoints};
+use crate::config::Config;
+use crate::geometry::{Rect, RectPoly};
+use crate::scene::ClassPoints;
+
+/// Moves facing edges of adjacent rooms to the middle of the gap between them.
+pub fn midpoint(rects: &mut [Rect], neighbours: &[Vec<usize>], tolerance: f64) {
+    for a in 0..rects.len() {
+        for &b in &neighbours[a] {
+            if b <= a {
+                continue;
+            }
+            let (p, q) = (rects[a], rects[b]);
+            let over_x = p.x1.min(q.x1) - p.x0.max(q.x0);
+            let over_y = p.y1.min(q.y1) - p.y0.max(q.y0);
+            if over_y > 0.0 {
+                if (0.0..=tolerance).contains(&(q.x0 - p.x1)) {
+                    let m = (q.x0 + p.x1) / 2.0;
+                    rects[a].x1 = m;
+                    rects[b].x0 = m;
+                } else if (0.0..=tolerance).contains(&(p.x0 - q.x1)) {
+                    let m = (p.x0 + q.x1) / 2.0;
+                    rects[a].x0 = m;
+                    rects[b].x1 = m;
+                }
+            }
+            if over_x > 0.0 {
+                if (0.0..=tolerance).contains(&(q.y0 - p.y1)) {
+                    let m = (q.y0 + p.y1) / 2.0;
+                    rects[a].y1 = m;
+                    rects[b].y0 = m;
+                } else if (0.0..=tolerance).contains(&(p.y0 - q.y1)) {
+                    let m = (p.y0 + q.y1) / 2.0;
+                    rects[a].y0 = m;
+                    rects[b].y1 = m;
+                }
+            }
+        }
+    }
+}
+
+/// Snaps the chosen edges of `poly` to their wall faces: a pass with `range`, then a fine pass.
+/// Returns the faces found, by edge.
+pub fn snap(
+    poly: &mut RectPoly,
+    edges: &[usize],
+    room: &RoomPoints,
+    walls: &ClassPoints,
+    range: f64,
+    cfg: &Config,
+) -> Vec<Option<Face>> {
+    let mut faces = vec![None; poly.c.len()];
+    for r in [range, 0.1f64.min(range)] {
+        for &k in edges {
+            if let Some(f) = find_face(&poly.edge(k), room, walls, r, cfg.adjust.face_window) {
+                poly.c[k] = f.coord;
+                faces[k] = Some(f);
+            }
+        }
+    }
+    faces
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn joint_edges_meet_in_the_middle() {
+        let mut r = vec![
+            Rect { x0: 0.0, y0: 0.0, x1: 4.0, y1: 3.0 },
+            Rect { x0: 4.3, y0: 0.0, x1: 8.0, y1: 3.0 },
+            Rect { x0: 0.0, y0: 3.2, x1: 4.0, y1: 6.0 },
+        ];
+        midpoint(&mut r, &[vec![1, 2], vec![0], vec![0]], 0.5);
+        assert_eq!((r[0].x1, r[1].x0), (4.15, 4.15));
+        assert!((r[0].y1 - 3.1).abs() < 1e-12 && (r[2].y0 - 3.1).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,194 @@
+//! Stage "characteristics" (thesis 3.1.4): each room's extents, bottom-left corner and number of
+//! adjacent spaces (Table 3.4).
+//!
+//! # Algorithm
+//! Before measuring, labels that leaked into other rooms (scanners see through doors) are
+//! dropped: on a grid of `leak_cell` metres a space keeps only the cells where it holds at least
+//! `leak_majority` of the strongest space's count, and of those only the connected groups that
+//! carry at least a quarter of its largest group's points. Extents are the `extent_trim` and
+//! `1 - extent_trim` quantiles of x and y, so a few stray points cannot stretch a room.
+
+use crate::config::Characteristics as Params;
+use crate::geometry::{quantile, Rect};
+use std::collections::{HashMap, HashSet, VecDeque};
+
+/// One row of Table 3.4.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RoomStats {
+    /// The cleaned points of the space (leaks removed).
+    pub points: Vec<[f64; 2]>,
+    /// Points before cleaning.
+    pub total: usize,
+    pub extent: Rect,
+    pub neighbours: Vec<usize>,
+}
+
+/// Drops the labelled points that leaked into other rooms; returns the kept points per room.
+pub fn remove_leaks(rooms: &[Vec<[f64; 2]>], p: &Params) -> Vec<Vec<[f64; 2]>> {
+    if p.leak_cell <= 0.0 || rooms.len() < 2 {
+        return rooms.to_vec();
+    }
+    let cell = |q: &[f64; 2]| ((q[0] / p.leak_cell).floor() as i64, (q[1] / p.leak_cell).floor() as i64);
+    let mut counts: HashMap<(i64, i64, usize), u32> = HashMap::new();
+    let mut best: HashMap<(i64, i64), u32> = HashMap::new();
+    for (r, pts) in rooms.iter().enumerate() {
+        for q in pts {
+            let (i, j) = cell(q);
+            *counts.entry((i, j, r)).or_insert(0) += 1;
+        }
+    }
+    for (&(i, j, _), &c) in &counts {
+        let b = best.entry((i, j)).or_insert(0);
+        *b = (*b).max(c);
+    }
+    rooms
+        .iter()
+        .enumerate()
+        .map(|(r, pts)| {
+            let kept: HashMap<(i64, i64), u32> = counts
+                .iter()
+                .filter(|(&(i, j, rr), &c)| rr == r && c as f64 >= p.leak_majority * best[&(i, j)] as f64)
+                .map(|(&(i, j, _), &c)| ((i, j), c))
+                .collect();
+            // Connected groups (8-neighbourhood) of kept cells, weighed by their points.
+            let mut seen: HashSet<(i64, i64)> = HashSet::new();
+            let mut groups: Vec<(u64, Vec<(i64, i64)>)> = Vec::new();
+            let mut keys: Vec<(i64, i64)> = kept.keys().copied().collect();
+            keys.sort_unstable();
+            for start in keys {
+                if !seen.insert(start) {
+                    continue;
+                }
+                let mut q = VecDeque::from([start]);
+                let mut cells = Vec::new();
+                let mut weight = 0u64;
+                while let Some(c) = q.pop_front() {
+                    weight += kept[&c] as u64;
+                    cells.push(c);
+                    for di in -1..=1 {
+                        for dj in -1..=1 {
+                            let n = (c.0 + di, c.1 + dj);
+                            if kept.contains_key(&n) && seen.insert(n) {
+                                q.push_back(n);
+                            }
+                        }
+                    }
+                }
+                groups.push((weight, cells));
+            }
+            let top = groups.iter().map(|g| g.0).max().unwrap_or(0);
+            let keep: HashSet<(i64, i64)> = groups
+                .into_iter()
+                .filter(|g| g.0 * 4 >= top)
+                .flat_map(|g| g.1)
+                .collect();
+            pts.iter().copied().filter(|q| keep.contains(&cell(q))).collect()
+        })
+        .collect()
+}
+
+/// Robust extents of a point set.
+pub fn extents(pts: &[[f64; 2]], trim: f64) -> Rect {
+    let mut xs: Vec<f64> = pts.iter().map(|p| p[0]).collect();
+    let mut ys: Vec<f64> = pts.iter().map(|p| p[1]).collect();
+    Rect {
+        x0: quantile(&mut xs, trim).unwrap_or(0.0),
+        x1: quantile(&mut xs, 1.0 - trim).unwrap_or(0.0),
+        y0: quantile(&mut ys, trim).unwrap_or(0.0),
+        y1: quantile(&mut ys, 1.0 - trim).unwrap_or(0.0),
+    }
+}
+
+/// Table 3.4 for every room; `adjacency` holds index pairs into `rooms`.
+pub fn characteristics(
+    rooms: &[Vec<[f64; 2]>],
+    adjacency: &[(usize, usize)],
+    p: &Params,
+) -> Vec<RoomStats> {
+    let cleaned = remove_leaks(rooms, p);
+    cleaned
+        .into_iter()
+        .enumerate()
+        .map(|(r, pts)| {
+            let mut neighbours: Vec<usize> = adjacency
+                .iter()
+                .filter_map(|&(a, b)| {
+                    if a == r {
+                        Some(b)
+                    } else if b == r {
+                        Some(a)
+                    } else {
+                        None
+                    }
+                })
+                .collect();
+            neighbours.sort_unstable();
+            neighbours.dedup();
+            RoomStats {
+                extent: extents(&pts, p.extent_trim),
+                total: rooms[r].len(),
+                points: pts,
+                neighbours,
+            }
+        })
+        .collect()
+}
+
+/// Adjacency from the rooms' extents: boxes closer than `tolerance` that share at least
+/// `min_overlap` metres of a side.
+pub fn derive_adjacency(stats: &[RoomStats], tolerance: f64, min_overlap: f64) -> Vec<(usize, usize)> {
+    let mut out = Vec::new();
+    for a in 0..stats.len() {
+        for b in (a + 1)..stats.len() {
+            let (p, q) = (&stats[a].extent, &stats[b].extent);
+            let gap_x = (q.x0 - p.x1).max(p.x0 - q.x1);
+            let gap_y = (q.y0 - p.y1).max(p.y0 - q.y1);
+            let over_x = p.x1.min(q.x1) - p.x0.max(q.x0);
+            let over_y = p.y1.min(q.y1) - p.y0.max(q.y0);
+            let side_by_side = gap_x <= tolerance && over_y >= min_overlap;
+            let above = gap_y <= tolerance && over_x >= min_overlap;
+            if side_by_side || above {
+                out.push((a, b));
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn fill(r: Rect, step: f64) -> Vec<[f64; 2]> {
+        let mut v = Vec::new();
+        let mut x = r.x0;
+        while x <= r.x1 {
+            let mut y = r.y0;
+            while y <= r.y1 {
+                v.push([x, y]);
+                y += step;
+            }
+            x += step;
+        }
+        v
+    }
+
+    #[test]
+    fn leaked_points_do_not_stretch_a_room() {
+        let a = Rect { x0: 0.0, y0: 0.0, x1: 4.0, y1: 3.0 };
+        let b = Rect { x0: 4.3, y0: 0.0, x1: 8.0, y1: 3.0 };
+        let mut ra = fill(a, 0.05);
+        // Room A's scanner saw 1.5 m into room B through a door.
+        ra.extend(fill(Rect { x0: 4.3, y0: 1.0, x1: 5.8, y1: 2.0 }, 0.1));
+        let rb = fill(b, 0.05);
+        let p = Params { min_points: 1, leak_cell: 0.25, leak_majority: 0.5, extent_trim: 0.0 };
+        let s = characteristics(&[ra.clone(), rb], &[(0, 1)], &p);
+        assert!((s[0].extent.x1 - 4.0).abs() < 0.06, "{:?}", s[0].extent);
+        assert_eq!(s[0].neighbours, vec![1]);
+        assert_eq!(s[0].total, ra.len());
+        let p0 = Params { leak_cell: 0.0, ..p };
+        let s = characteristics(&[ra, fill(b, 0.05)], &[], &p0);
+        assert!(s[0].extent.x1 > 5.6, "without cleaning the leak stretches the room");
+        assert_eq!(derive_adjacency(&s, 0.5, 0.2), vec![(0, 1)]);
+    }
+}

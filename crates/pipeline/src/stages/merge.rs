@@ -1,0 +1,214 @@
+//! Stage "merge" (thesis 3.3.1, Appendix A.1): merging common walls.
+//!
+//! # Algorithm
+//! Every room edge is a candidate wall face. Two parallel edges of different rooms that face
+//! each other across a gap no wider than the common-edge tolerance, over a shared stretch of at
+//! least `min_overlap`, bound one interior wall on that stretch; pairs are taken closest first,
+//! so an edge that faces several rooms is split among them. What is left of an edge bounds one
+//! room only: an exterior wall. Collinear pieces with the same faces (within
+//! `collinear_tolerance`) and gaps up to `max_join_gap` (a perpendicular wall's thickness) are
+//! merged into one wall, as a corridor wall that runs past several offices is one wall.
+
+use crate::config::Merge as Params;
+use crate::geometry::{Edge, RectPoly};
+use spacewise_model::WallKind;
+
+/// A wall before its parameters: which faces bound it and where it runs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WallFaces {
+    pub horizontal: bool,
+    pub kind: WallKind,
+    /// Interior: the faces on the low and high side. Exterior: both are the one face.
+    pub lo: f64,
+    pub hi: f64,
+    /// Exterior: +1 when the wall lies on the high side of its face, -1 on the low side.
+    pub outward: f64,
+    pub a0: f64,
+    pub a1: f64,
+    /// Room indices, sorted.
+    pub rooms: Vec<usize>,
+}
+
+impl WallFaces {
+    pub fn len(&self) -> f64 {
+        self.a1 - self.a0
+    }
+}
+
+/// `iv` minus the covered intervals.
+fn subtract(iv: (f64, f64), covered: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let mut parts = vec![iv];
+    for &(c0, c1) in covered {
+        let mut next = Vec::new();
+        for (a, b) in parts {
+            if c1 <= a || c0 >= b {
+                next.push((a, b));
+            } else {
+                if c0 > a {
+                    next.push((a, c0));
+                }
+                if c1 < b {
+                    next.push((c1, b));
+                }
+            }
+        }
+        parts = next;
+    }
+    parts
+}
+
+/// Pairs the room edges into interior and exterior wall pieces, then merges collinear pieces.
+pub fn merge_walls(polys: &[RectPoly], p: &Params) -> Vec<WallFaces> {
+    merge_walls_with_adjacency(polys, p).0
+}
+
+/// [`merge_walls`], also returning the pairs of rooms found to share a wall.
+pub fn merge_walls_with_adjacency(
+    polys: &[RectPoly],
+    p: &Params,
+) -> (Vec<WallFaces>, std::collections::BTreeSet<(usize, usize)>) {
+    let mut adjacency = std::collections::BTreeSet::new();
+    let edges: Vec<(usize, Edge)> = polys
+        .iter()
+        .enumerate()
+        .flat_map(|(r, poly)| poly.edges().into_iter().map(move |e| (r, e)))
+        .filter(|(_, e)| e.a1 - e.a0 > 1e-6)
+        .collect();
+    let mut pairs = Vec::new();
+    for (i, (ra, a)) in edges.iter().enumerate() {
+        if a.outward < 0.0 {
+            continue;
+        }
+        for (j, (rb, b)) in edges.iter().enumerate() {
+            if rb == ra || b.outward > 0.0 || b.horizontal != a.horizontal {
+                continue;
+            }
+            let gap = b.c - a.c;
+            let (o0, o1) = (a.a0.max(b.a0), a.a1.min(b.a1));
+            if gap >= -0.1 && gap <= p.edge_tolerance && o1 - o0 >= p.min_overlap {
+                pairs.push((gap.abs(), i, j, o0, o1));
+            }
+        }
+    }
+    pairs.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
+    let mut covered: Vec<Vec<(f64, f64)>> = vec![Vec::new(); edges.len()];
+    let mut pieces = Vec::new();
+    for (_, i, j, o0, o1) in pairs {
+        let free_i = subtract((o0, o1), &covered[i]);
+        for (s0, s1) in free_i {
+            for (t0, t1) in subtract((s0, s1), &covered[j]) {
+                if t1 - t0 < p.min_overlap {
+                    continue;
+                }
+                let (ra, a) = edges[i];
+                let (rb, b) = edges[j];
+                let mut rooms = vec![ra, rb];
+                rooms.sort_unstable();
+                adjacency.insert((rooms[0], rooms[1]));
+                pieces.push(WallFaces {
+                    horizontal: a.horizontal,
+                    kind: WallKind::Interior,
+                    lo: a.c,
+                    hi: b.c,
+                    outward: 0.0,
+                    a0: t0,
+                    a1: t1,
+                    rooms,
+                });
+                covered[i].push((t0, t1));
+                covered[j].push((t0, t1));
+            }
+        }
+    }
+    for (k, (r, e)) in edges.iter().enumerate() {
+        for (s0, s1) in subtract((e.a0, e.a1), &covered[k]) {
+            // Shorter leftovers are where a perpendicular wall meets the edge.
+            if s1 - s0 < p.min_overlap {
+                continue;
+            }
+            pieces.push(WallFaces {
+                horizontal: e.horizontal,
+                kind: WallKind::Exterior,
+                lo: e.c,
+                hi: e.c,
+                outward: e.outward,
+                a0: s0,
+                a1: s1,
+                rooms: vec![*r],
+            });
+        }
+    }
+    (merge_collinear(pieces, p), adjacency)
+}
+
+fn merge_collinear(mut pieces: Vec<WallFaces>, p: &Params) -> Vec<WallFaces> {
+    pieces.sort_by(|x, y| {
+        (x.horizontal, x.kind == WallKind::Exterior, x.outward as i32)
+            .cmp(&(y.horizontal, y.kind == WallKind::Exterior, y.outward as i32))
+            .then(x.a0.total_cmp(&y.a0))
+            .then(x.lo.total_cmp(&y.lo))
+    });
+    let mut out: Vec<WallFaces> = Vec::new();
+    for w in pieces {
+        let hit = out.iter_mut().rev().find(|o| {
+            o.horizontal == w.horizontal
+                && o.kind == w.kind
+                && o.outward == w.outward
+                && (o.lo - w.lo).abs() <= p.collinear_tolerance
+                && (o.hi - w.hi).abs() <= p.collinear_tolerance
+                && w.a0 - o.a1 <= p.max_join_gap
+                && w.a1 > o.a0
+        });
+        match hit {
+            Some(o) => {
+                let (lo_len, w_len) = (o.len(), w.len());
+                let t = lo_len + w_len;
+                o.lo = (o.lo * lo_len + w.lo * w_len) / t;
+                o.hi = (o.hi * lo_len + w.hi * w_len) / t;
+                o.a0 = o.a0.min(w.a0);
+                o.a1 = o.a1.max(w.a1);
+                o.rooms.extend(w.rooms);
+                o.rooms.sort_unstable();
+                o.rooms.dedup();
+            }
+            None => out.push(w),
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Rect;
+
+    fn rp(x0: f64, y0: f64, x1: f64, y1: f64) -> RectPoly {
+        RectPoly::from_rect(&Rect { x0, y0, x1, y1 })
+    }
+
+    #[test]
+    fn two_offices_on_a_corridor() {
+        // Offices A and B (0.1 m wall between them), a corridor above behind a 0.2 m wall.
+        let polys = vec![rp(0.0, 0.0, 4.0, 3.0), rp(4.1, 0.0, 8.0, 3.0), rp(0.0, 3.2, 8.0, 5.0)];
+        let w = merge_walls(&polys, &crate::Config::default().merge);
+        let interior: Vec<&WallFaces> = w.iter().filter(|w| w.kind == WallKind::Interior).collect();
+        assert_eq!(interior.len(), 2, "{w:#?}");
+        let corridor = interior.iter().find(|w| w.horizontal).unwrap();
+        let near = |a: f64, b: f64| (a - b).abs() < 1e-9;
+        assert!(near(corridor.lo, 3.0) && near(corridor.hi, 3.2) && near(corridor.a0, 0.0) && near(corridor.a1, 8.0), "{corridor:?}");
+        assert_eq!(corridor.rooms, vec![0, 1, 2]);
+        let ab = interior.iter().find(|w| !w.horizontal).unwrap();
+        assert!(near(ab.lo, 4.0) && near(ab.hi, 4.1), "{ab:?}");
+        // Exterior: bottom (one wall past both offices), top, left (two faces: offices and
+        // corridor, collinear), right likewise.
+        let ext: Vec<&WallFaces> = w.iter().filter(|w| w.kind == WallKind::Exterior).collect();
+        assert_eq!(ext.len(), 4, "{ext:#?}");
+        let bottom = ext.iter().find(|w| w.horizontal && w.outward < 0.0).unwrap();
+        assert_eq!((bottom.a0, bottom.a1), (0.0, 8.0));
+    }
+
+    #[test]
+    fn subtract_intervals() {
+        assert_eq!(subtract((0.0, 10.0), &[(2.0, 3.0), (5.0, 12.0)]), vec![(0.0, 2.0), (3.0, 5.0)]);
+    }
+}

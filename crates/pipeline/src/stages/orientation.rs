@@ -1,0 +1,179 @@
+//! Stage "orientation": the building's dominant wall direction.
+//!
+//! # Algorithm
+//! Wall points projected on a candidate axis pile up in narrow histogram bins when the axis is
+//! perpendicular to the walls. The score of an angle θ is the sum of squared bin counts of the
+//! points' coordinates along θ and θ + 90°; it is searched over [0°, 90°) at 1°, then refined
+//! at 0.1° and 0.01° with narrower bins. Last, the points near each strong histogram peak (a
+//! wall face) are fitted with a line by total least squares, and the count-weighted mean of
+//! those lines' deviations corrects the angle below the bins' resolution. Works for any
+//! rotation; the answer is modulo 90°.
+
+/// The rotation (radians, in (-45°, 45°]) that brings the walls parallel to the axes.
+///
+/// ```
+/// use spacewise_pipeline::stages::orientation::dominant_angle;
+/// let a = 20f64.to_radians();
+/// let (s, c) = a.sin_cos();
+/// // Two perpendicular walls, 10 m each, rotated by 20°.
+/// let pts: Vec<[f64; 2]> = (0..1000)
+///     .flat_map(|i| {
+///         let t = i as f64 * 0.01;
+///         [[c * t, s * t], [-s * t, c * t]]
+///     })
+///     .collect();
+/// assert!((dominant_angle(&pts) - a).abs() < 0.005f64.to_radians());
+/// ```
+pub fn dominant_angle(pts: &[[f64; 2]]) -> f64 {
+    if pts.len() < 2 {
+        return 0.0;
+    }
+    let stride = (pts.len() / 150_000).max(1);
+    let sample: Vec<[f64; 2]> = pts.iter().step_by(stride).copied().collect();
+    let mut best = 0.0;
+    let mut best_score = f64::NEG_INFINITY;
+    for k in 0..90 {
+        let a = (k as f64).to_radians();
+        let s = score(&sample, a, 0.1);
+        if s > best_score {
+            best_score = s;
+            best = a;
+        }
+    }
+    for (span, step, bin) in [(1.5, 0.1, 0.05), (0.15, 0.01, 0.02)] {
+        let centre = best;
+        best_score = f64::NEG_INFINITY;
+        let n = (span / step) as i64;
+        for k in -n..=n {
+            let a = centre + (k as f64 * step).to_radians();
+            let s = score(&sample, a, bin);
+            if s > best_score {
+                best_score = s;
+                best = a;
+            }
+        }
+    }
+    best += line_fit_correction(&sample, best);
+    let q = std::f64::consts::FRAC_PI_2;
+    let mut a = best.rem_euclid(q);
+    if a > q / 2.0 {
+        a -= q;
+    }
+    a
+}
+
+/// Mean deviation (radians) of the wall faces from the axes of the frame rotated by `a`.
+fn line_fit_correction(pts: &[[f64; 2]], a: f64) -> f64 {
+    let (s, c) = a.sin_cos();
+    let bin = 0.02;
+    let mut sum = 0.0;
+    let mut weight = 0.0;
+    for axis in 0..2 {
+        // (across, along) in the rotated frame; for axis 1 the roles swap.
+        let rot: Vec<[f64; 2]> = pts
+            .iter()
+            .map(|p| {
+                let u = c * p[0] + s * p[1];
+                let v = -s * p[0] + c * p[1];
+                if axis == 0 {
+                    [v, u]
+                } else {
+                    [u, v]
+                }
+            })
+            .collect();
+        let lo = rot.iter().map(|p| p[0]).fold(f64::INFINITY, f64::min);
+        let hi = rot.iter().map(|p| p[0]).fold(f64::NEG_INFINITY, f64::max);
+        let n = ((hi - lo) / bin) as usize + 2;
+        let mut h = vec![0usize; n];
+        for p in &rot {
+            h[((p[0] - lo) / bin) as usize] += 1;
+        }
+        let strong = (pts.len() / 200).max(20);
+        for k in 0..n {
+            if h[k] < strong || (k > 0 && h[k - 1] > h[k]) || (k + 1 < n && h[k + 1] > h[k]) {
+                continue;
+            }
+            let centre = lo + (k as f64 + 0.5) * bin;
+            let near: Vec<&[f64; 2]> = rot.iter().filter(|p| (p[0] - centre).abs() <= 0.03).collect();
+            let m = near.len() as f64;
+            let (ma, mb) = near.iter().fold((0.0, 0.0), |acc, p| (acc.0 + p[0] / m, acc.1 + p[1] / m));
+            let (mut sab, mut sbb) = (0.0, 0.0);
+            let mut bmin = f64::INFINITY;
+            let mut bmax = f64::NEG_INFINITY;
+            for p in &near {
+                sab += (p[0] - ma) * (p[1] - mb);
+                sbb += (p[1] - mb) * (p[1] - mb);
+                bmin = bmin.min(p[1]);
+                bmax = bmax.max(p[1]);
+            }
+            if bmax - bmin < 1.0 || sbb <= 0.0 {
+                continue;
+            }
+            // Slope of across on along: the face's deviation from the axis.
+            let dev = (sab / sbb).atan();
+            if dev.abs() > 0.3f64.to_radians() {
+                continue;
+            }
+            // Axis 0 holds faces along the frame's x axis: a positive slope means the walls
+            // are rotated further counter-clockwise. Axis 1 faces (along y) swap the sign.
+            let signed = if axis == 0 { dev } else { -dev };
+            let w = m * (bmax - bmin);
+            sum += signed * w;
+            weight += w;
+        }
+    }
+    if weight > 0.0 {
+        sum / weight
+    } else {
+        0.0
+    }
+}
+
+fn score(pts: &[[f64; 2]], a: f64, bin: f64) -> f64 {
+    let (s, c) = a.sin_cos();
+    let mut total = 0.0;
+    for axis in 0..2 {
+        let proj: Vec<f64> = pts
+            .iter()
+            .map(|p| {
+                if axis == 0 {
+                    c * p[0] + s * p[1]
+                } else {
+                    -s * p[0] + c * p[1]
+                }
+            })
+            .collect();
+        let lo = proj.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = proj.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let n = ((hi - lo) / bin) as usize + 2;
+        let mut h = vec![0u32; n];
+        for v in proj {
+            h[((v - lo) / bin) as usize] += 1;
+        }
+        total += h.iter().map(|&c| (c as f64) * (c as f64)).sum::<f64>();
+    }
+    total
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn recovers_rotations_of_a_room() {
+        for deg in [0.0f64, 7.5, 33.0, -12.0, 44.0] {
+            let a = deg.to_radians();
+            let (s, c) = a.sin_cos();
+            let mut pts = Vec::new();
+            for i in 0..800 {
+                let t = i as f64 * 0.01;
+                for p in [[t, 0.0], [t, 5.0], [0.0, t * 0.6], [8.0, t * 0.6]] {
+                    pts.push([c * p[0] - s * p[1], s * p[0] + c * p[1]]);
+                }
+            }
+            let got = dominant_angle(&pts).to_degrees();
+            assert!((got - deg).abs() < 0.005, "{deg}: {got}");
+        }
+    }
+}

@@ -1,0 +1,283 @@
+//! Stage "wall parameters" (thesis 3.3.3): thickness, height and the axis of every wall.
+//!
+//! # Algorithm
+//! - Interior thickness: the gap between the wall's two faces (default), or, as the thesis
+//!   does, twice the mean distance of the wall points in the wall's box to its centre line,
+//!   rounded to `thickness_step` and clamped to `[interior_min, interior_max]`.
+//! - Exterior thickness: a scan from inside sees one face only, but window and door reveals
+//!   show the wall's depth: wall points behind the face spread evenly over `[0, t]`, so
+//!   `t = 0.03 + (q90 - 0.03) / 0.9` of their depths. Without reveals, `exterior_thickness`.
+//! - Height: from the rooms' floor and ceiling elevations (default: a wall spans from the lowest
+//!   floor to the highest ceiling of its rooms, so a room's walls agree), or, as the thesis does,
+//!   the z range of the wall points in the wall's box, rounded up in `height_step` steps with
+//!   `height_min` as a floor.
+//! - Axis: midway between the faces, or half a thickness behind an exterior face; each end then
+//!   moves to the axis of the perpendicular wall it meets (within `join_tolerance` of that wall's
+//!   face), as Revit and IFC join walls, so a wall's length is its axis length.
+
+use super::merge::WallFaces;
+use crate::config::{quantise, Config};
+use crate::geometry::{quantile, Rect};
+use crate::scene::ClassPoints;
+use spacewise_model::{Evidence, Source, WallKind};
+
+/// A room's vertical extent.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Elevation {
+    pub floor: f64,
+    pub ceiling: f64,
+}
+
+/// A wall with its parameters, in the building frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrameWall {
+    pub horizontal: bool,
+    /// The axis's fixed coordinate.
+    pub c: f64,
+    pub a0: f64,
+    pub a1: f64,
+    pub thickness: f64,
+    pub height: f64,
+    pub base: f64,
+    pub kind: WallKind,
+    pub rooms: Vec<usize>,
+    pub evidence: Evidence,
+}
+
+fn band(horizontal: bool, a0: f64, a1: f64, c0: f64, c1: f64) -> Rect {
+    let (lo, hi) = (c0.min(c1), c0.max(c1));
+    if horizontal {
+        Rect { x0: a0, x1: a1, y0: lo, y1: hi }
+    } else {
+        Rect { x0: lo, x1: hi, y0: a0, y1: a1 }
+    }
+}
+
+/// Wall points in a box, as (distance across from `c`, z).
+fn across(walls: &ClassPoints, horizontal: bool, a0: f64, a1: f64, c: f64, half: f64) -> Vec<(f64, f64)> {
+    let b = band(horizontal, a0, a1, c - half, c + half);
+    let mut out = Vec::new();
+    walls.grid.for_each_in(&b, |i| {
+        let p = walls.xy[i];
+        if b.contains(p) {
+            let d = if horizontal { p[1] - c } else { p[0] - c };
+            out.push((d, walls.z[i]));
+        }
+    });
+    out
+}
+
+fn trimmed(a0: f64, a1: f64) -> (f64, f64) {
+    let m = 0.1f64.min(0.2 * (a1 - a0));
+    (a0 + m, a1 - m)
+}
+
+/// Thesis 3.3.3: twice the mean distance of the box's wall points to the centre line.
+fn thesis_thickness(walls: &ClassPoints, w: &WallFaces, c: f64, half: f64) -> Option<(f64, usize)> {
+    let (a0, a1) = trimmed(w.a0, w.a1);
+    let pts = across(walls, w.horizontal, a0, a1, c, half);
+    if pts.len() < 10 {
+        return None;
+    }
+    let mean = pts.iter().map(|p| p.0.abs()).sum::<f64>() / pts.len() as f64;
+    Some((2.0 * mean, pts.len()))
+}
+
+/// Depth of the reveals behind an exterior face.
+fn reveal_depth(walls: &ClassPoints, w: &WallFaces, max: f64) -> Option<(f64, usize)> {
+    let (a0, a1) = trimmed(w.a0, w.a1);
+    let face = w.lo;
+    let pts = across(walls, w.horizontal, a0, a1, face + w.outward * max / 2.0, max / 2.0);
+    let mut d: Vec<f64> = pts
+        .iter()
+        .map(|p| (p.0 + w.outward * max / 2.0) * w.outward)
+        .filter(|&s| s > 0.03 && s <= max)
+        .collect();
+    if d.len() < 30 {
+        return None;
+    }
+    let q = quantile(&mut d, 0.9)?;
+    Some((0.03 + (q - 0.03) / 0.9, d.len()))
+}
+
+/// Parameters of every wall.
+pub fn wall_parameters(
+    faces: &[WallFaces],
+    elevations: &[Elevation],
+    walls: &ClassPoints,
+    cfg: &Config,
+) -> Vec<FrameWall> {
+    let wc = &cfg.walls;
+    let mut out: Vec<FrameWall> = faces
+        .iter()
+        .map(|w| {
+            let (thickness, tsrc, npts, residual, c) = match w.kind {
+                WallKind::Interior => {
+                    let mid = (w.lo + w.hi) / 2.0;
+                    let gap = w.hi - w.lo;
+                    let measured = if wc.thickness_from_faces && gap >= 0.02 {
+                        Some((gap, 0))
+                    } else {
+                        thesis_thickness(walls, w, mid, cfg.merge.edge_tolerance / 2.0)
+                    };
+                    let (t, src, n) = match measured {
+                        Some((t, n)) => (t, Source::Measured, n),
+                        None => (wc.exterior_thickness, Source::Assumed, 0),
+                    };
+                    let t = quantise(t, wc.thickness_step, wc.interior_min, wc.interior_max);
+                    let fit = across(walls, w.horizontal, trimmed(w.a0, w.a1).0, trimmed(w.a0, w.a1).1, mid, gap / 2.0 + 0.02);
+                    let residual = face_residual(&fit, gap / 2.0);
+                    (t, src, n.max(fit.len()), residual, mid)
+                }
+                WallKind::Exterior => {
+                    let measured = if wc.measure_exterior {
+                        reveal_depth(walls, w, wc.interior_max.max(0.6))
+                    } else {
+                        None
+                    };
+                    let (t, src, n) = match measured {
+                        Some((t, n)) => (quantise(t, wc.thickness_step, 0.02, f64::INFINITY), Source::Measured, n),
+                        None => (wc.exterior_thickness, Source::Assumed, 0),
+                    };
+                    (t, src, n, 0.0, w.lo + w.outward * t / 2.0)
+                }
+            };
+            let (base, height, hsrc) = height_of(w, c, thickness, elevations, walls, cfg);
+            FrameWall {
+                horizontal: w.horizontal,
+                c,
+                a0: w.a0,
+                a1: w.a1,
+                thickness,
+                height,
+                base,
+                kind: w.kind,
+                rooms: w.rooms.clone(),
+                evidence: Evidence {
+                    thickness_source: tsrc,
+                    height_source: hsrc,
+                    points: npts,
+                    residual,
+                },
+            }
+        })
+        .collect();
+    join_ends(&mut out, cfg.merge.join_tolerance);
+    out.retain(|w| w.a1 - w.a0 > 0.05);
+    out
+}
+
+fn face_residual(pts: &[(f64, f64)], half: f64) -> f64 {
+    if pts.is_empty() {
+        return 0.0;
+    }
+    let s: f64 = pts.iter().map(|p| (p.0.abs() - half).powi(2)).sum();
+    (s / pts.len() as f64).sqrt()
+}
+
+fn height_of(
+    w: &WallFaces,
+    c: f64,
+    t: f64,
+    el: &[Elevation],
+    walls: &ClassPoints,
+    cfg: &Config,
+) -> (f64, f64, Source) {
+    let wc = &cfg.walls;
+    let base = w.rooms.iter().map(|&r| el[r].floor).fold(f64::INFINITY, f64::min);
+    if wc.height_from_rooms {
+        let top = w.rooms.iter().map(|&r| el[r].ceiling).fold(f64::NEG_INFINITY, f64::max);
+        let h = quantise(top - base, wc.height_step, wc.height_min, f64::INFINITY);
+        return (base, h, Source::Measured);
+    }
+    let (a0, a1) = trimmed(w.a0, w.a1);
+    let pts = across(walls, w.horizontal, a0, a1, c, (t / 2.0).max(cfg.merge.edge_tolerance / 2.0));
+    if pts.len() < 10 {
+        let top = w.rooms.iter().map(|&r| el[r].ceiling).fold(f64::NEG_INFINITY, f64::max);
+        return (base, quantise(top - base, wc.height_step, wc.height_min, f64::INFINITY), Source::Assumed);
+    }
+    let lo = pts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+    let hi = pts.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
+    let h = (((hi - lo) / wc.height_step).ceil() * wc.height_step).max(wc.height_min);
+    (lo, (h * 1e6).round() / 1e6, Source::Measured)
+}
+
+/// Moves each wall end to the axis of the perpendicular wall whose face it meets.
+fn join_ends(walls: &mut [FrameWall], tol: f64) {
+    let snapshot: Vec<FrameWall> = walls.to_vec();
+    for w in walls.iter_mut() {
+        for end in 0..2 {
+            let (a, dir) = if end == 0 { (w.a0, -1.0) } else { (w.a1, 1.0) };
+            let mut best: Option<(f64, f64)> = None;
+            for v in &snapshot {
+                if v.horizontal == w.horizontal {
+                    continue;
+                }
+                let near = v.c - dir * v.thickness / 2.0;
+                let miss = (near - a).abs();
+                let reach = w.thickness / 2.0 + tol;
+                let covers = w.c >= v.a0 - reach && w.c <= v.a1 + reach;
+                if miss <= tol && covers && best.map_or(true, |b| miss < b.0) {
+                    best = Some((miss, v.c));
+                }
+            }
+            if let Some((_, c)) = best {
+                if end == 0 {
+                    w.a0 = c;
+                } else {
+                    w.a1 = c;
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Grid;
+
+    fn empty() -> ClassPoints {
+        ClassPoints { xy: vec![], z: vec![], grid: Grid::new(&[], 0.5) }
+    }
+
+    #[test]
+    fn walls_join_axis_to_axis() {
+        // One room 4 x 3 with exterior walls of 0.3 (assumed) on all sides.
+        let poly = crate::geometry::RectPoly::from_rect(&Rect { x0: 0.0, y0: 0.0, x1: 4.0, y1: 3.0 });
+        let faces = super::super::merge::merge_walls(&[poly], &crate::Config::default().merge);
+        let el = [Elevation { floor: 0.0, ceiling: 2.7 }];
+        let w = wall_parameters(&faces, &el, &empty(), &crate::Config::default());
+        assert_eq!(w.len(), 4);
+        for wall in &w {
+            assert_eq!(wall.thickness, 0.3);
+            assert_eq!(wall.height, 2.7);
+            assert_eq!(wall.evidence.thickness_source, Source::Assumed);
+            let len = wall.a1 - wall.a0;
+            let expect = if wall.horizontal { 4.3 } else { 3.3 };
+            assert!((len - expect).abs() < 1e-9, "{wall:?}");
+        }
+    }
+
+    #[test]
+    fn thesis_rules_round_and_clamp() {
+        let mut cfg = crate::Config::thesis();
+        cfg.walls.height_from_rooms = false;
+        // Wall points on two faces 0.2 apart around x = 4: thesis thickness 0.2 -> clamped 0.30.
+        let mut xy = Vec::new();
+        let mut z = Vec::new();
+        for j in 0..300 {
+            for x in [3.9, 4.1] {
+                xy.push([x, j as f64 * 0.01]);
+                z.push((j % 28) as f64 * 0.1);
+            }
+        }
+        let grid = Grid::new(&xy, 0.5);
+        let walls = ClassPoints { xy, z, grid };
+        let faces = vec![WallFaces { horizontal: false, kind: WallKind::Interior, lo: 4.0, hi: 4.0, outward: 0.0, a0: 0.0, a1: 3.0, rooms: vec![0, 1] }];
+        let el = [Elevation { floor: 0.0, ceiling: 2.7 }; 2];
+        let w = wall_parameters(&faces, &el, &walls, &cfg);
+        assert_eq!(w[0].thickness, 0.30);
+        assert_eq!(w[0].height, 3.0, "2.7 m of points, 3.0 m minimum");
+    }
+}
