@@ -4,6 +4,8 @@
 //! polygons stored as their edges' coordinates ([`RectPoly`]), and moving one edge is changing
 //! one number.
 
+use std::collections::{BTreeMap, VecDeque};
+
 /// An axis-aligned box.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rect {
@@ -287,6 +289,116 @@ pub fn quantile(v: &mut [f64], q: f64) -> Option<f64> {
     let k = ((v.len() - 1) as f64 * q.clamp(0.0, 1.0)).round() as usize;
     let (_, x, _) = v.select_nth_unstable_by(k, |a, b| a.total_cmp(b));
     Some(*x)
+}
+
+/// The largest 4-connected group of `true` cells of an `nx` × `ny` grid (row-major).
+pub fn largest_component(keep: &[bool], nx: usize, ny: usize) -> Option<Vec<bool>> {
+    let mut label = vec![usize::MAX; nx * ny];
+    let mut best: Option<(usize, usize)> = None;
+    let mut sizes = Vec::new();
+    for s in 0..nx * ny {
+        if !keep[s] || label[s] != usize::MAX {
+            continue;
+        }
+        let id = sizes.len();
+        let mut q = VecDeque::from([s]);
+        label[s] = id;
+        let mut n = 0;
+        while let Some(k) = q.pop_front() {
+            n += 1;
+            let (i, j) = (k % nx, k / nx);
+            let mut nb = Vec::with_capacity(4);
+            if i > 0 {
+                nb.push(k - 1);
+            }
+            if i + 1 < nx {
+                nb.push(k + 1);
+            }
+            if j > 0 {
+                nb.push(k - nx);
+            }
+            if j + 1 < ny {
+                nb.push(k + nx);
+            }
+            for m in nb {
+                if keep[m] && label[m] == usize::MAX {
+                    label[m] = id;
+                    q.push_back(m);
+                }
+            }
+        }
+        sizes.push(n);
+        if best.map_or(true, |b| n > b.1) {
+            best = Some((id, n));
+        }
+    }
+    let (id, _) = best?;
+    Some(label.iter().map(|&l| l == id).collect())
+}
+
+/// Traces the counter-clockwise outline of a 4-connected set of cells of a grid whose column
+/// and row boundaries are `xs` (`nx + 1` values) and `ys` (`ny + 1`).
+pub fn outline_cells(keep: &[bool], nx: usize, ny: usize, xs: &[f64], ys: &[f64]) -> Option<RectPoly> {
+    let at = |i: isize, j: isize| -> bool {
+        i >= 0 && j >= 0 && (i as usize) < nx && (j as usize) < ny && keep[j as usize * nx + i as usize]
+    };
+    // Directed boundary edges between grid vertices, interior on the left.
+    let mut out: BTreeMap<(usize, usize), Vec<(usize, usize)>> = BTreeMap::new();
+    for j in 0..ny as isize {
+        for i in 0..nx as isize {
+            if !at(i, j) {
+                continue;
+            }
+            let (u, v) = (i as usize, j as usize);
+            if !at(i, j - 1) {
+                out.entry((u, v)).or_default().push((u + 1, v));
+            }
+            if !at(i + 1, j) {
+                out.entry((u + 1, v)).or_default().push((u + 1, v + 1));
+            }
+            if !at(i, j + 1) {
+                out.entry((u + 1, v + 1)).or_default().push((u, v + 1));
+            }
+            if !at(i - 1, j) {
+                out.entry((u, v + 1)).or_default().push((u, v));
+            }
+        }
+    }
+    let start = *out.keys().min_by_key(|k| (k.1, k.0))?;
+    let mut path = vec![start];
+    let mut cur = start;
+    loop {
+        let next = {
+            let list = out.get_mut(&cur)?;
+            if list.is_empty() {
+                return None;
+            }
+            list.remove(0)
+        };
+        if next == start {
+            break;
+        }
+        path.push(next);
+        cur = next;
+        if path.len() > 4 * (nx + 1) * (ny + 1) {
+            return None;
+        }
+    }
+    // Compress straight runs into alternating horizontal / vertical edges.
+    let n = path.len();
+    let mut c = Vec::new();
+    for k in 0..n {
+        let (a, b) = (path[k], path[(k + 1) % n]);
+        let horizontal = a.1 == b.1;
+        let coord = if horizontal { ys[a.1] } else { xs[a.0] };
+        if c.is_empty() || horizontal != (c.len() % 2 == 1) {
+            c.push(coord);
+        }
+    }
+    if c.len() % 2 == 1 {
+        return None;
+    }
+    Some(RectPoly { first_horizontal: true, c })
 }
 
 #[cfg(test)]

@@ -1,1 +1,328 @@
-//! placeholder
+//! `spacewise synth`: labelled laser scans of generated buildings, with their reference model.
+//!
+//! A seed gives a floor plan ([`layout`]), furniture and scanner stations, and a simulated scan
+//! ([`scan`]): rays cast from each station, first hits with range noise, weak grazing returns
+//! dropped, space labels from the station that saw each point (so they leak through doors),
+//! semantic labels with a tunable share of mislabels, and a few outliers. The storey is then
+//! rotated and moved (georeferenced if asked). The reference model follows the `model.json`
+//! contract, so `spacewise eval` can score a reconstruction against it.
+//!
+//! ```
+//! use spacewise_synth::{generate, SynthOptions};
+//! let b = generate(&SynthOptions { seed: 3, points: 20_000, ..SynthOptions::default() });
+//! assert!(b.cloud.len() > 10_000);
+//! assert!(b.reference.walls.len() >= 4);
+//! ```
+
+pub mod layout;
+pub mod rng;
+pub mod scan;
+
+use layout::Layout;
+use rayon::prelude::*;
+use rng::Rng;
+use scan::Surface;
+use spacewise_cloud::{Adjacency, Class, PointCloud, NO_SPACE};
+use spacewise_model::geom::Frame;
+use spacewise_model::{Label, Model, Opening, OpeningKind, Space, Wall, WallKind};
+
+/// Floor plan families.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LayoutKind {
+    /// Chosen by the seed.
+    Auto,
+    /// Offices along a corridor (the corridor may turn into an office row).
+    Offices,
+    /// A recursively split plan, with L-shaped rooms.
+    Split,
+}
+
+/// Which points carry the space label.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LabelsOn {
+    Floor,
+    Ceiling,
+    Both,
+}
+
+/// Everything that shapes a generated building.
+#[derive(Debug, Clone)]
+pub struct SynthOptions {
+    pub seed: u64,
+    pub layout: LayoutKind,
+    /// Rooms wanted (split plans).
+    pub rooms: usize,
+    /// Scale of the building's footprint.
+    pub size: f64,
+    /// Points wanted, about.
+    pub points: usize,
+    /// Range noise, standard deviation at 20 m (m).
+    pub noise: f64,
+    /// Share of outliers.
+    pub outliers: f64,
+    /// Share of wall points labelled clutter; cabinets against walls are labelled wall ten times
+    /// as often.
+    pub mislabel: f64,
+    pub clutter: bool,
+    pub l_shapes: bool,
+    /// Share of rooms with a lower (false) ceiling.
+    pub false_ceilings: f64,
+    pub stations_per_room: usize,
+    pub labels_on: LabelsOn,
+    /// Rotation of the storey (degrees, counter-clockwise) and its offset (m).
+    pub rotation_deg: f64,
+    pub offset: [f64; 3],
+}
+
+impl Default for SynthOptions {
+    fn default() -> Self {
+        SynthOptions {
+            seed: 1,
+            layout: LayoutKind::Auto,
+            rooms: 8,
+            size: 1.0,
+            points: 400_000,
+            noise: 0.004,
+            outliers: 0.001,
+            mislabel: 0.02,
+            clutter: true,
+            l_shapes: true,
+            false_ceilings: 0.15,
+            stations_per_room: 2,
+            labels_on: LabelsOn::Floor,
+            rotation_deg: 0.0,
+            offset: [0.0, 0.0, 0.0],
+        }
+    }
+}
+
+/// How hard a building is, from thesis data set 1 (easy) to data set 3 (hard).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Difficulty {
+    Easy,
+    Medium,
+    Hard,
+}
+
+impl std::str::FromStr for Difficulty {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "easy" => Ok(Difficulty::Easy),
+            "medium" => Ok(Difficulty::Medium),
+            "hard" => Ok(Difficulty::Hard),
+            _ => Err(format!("unknown difficulty {s:?}: use easy, medium or hard")),
+        }
+    }
+}
+
+impl SynthOptions {
+    /// Options for a difficulty level; the seed also picks rotation and offset for hard ones.
+    pub fn for_difficulty(seed: u64, d: Difficulty) -> SynthOptions {
+        let mut r = Rng::new(seed ^ 0xA5A5);
+        let base = SynthOptions { seed, ..SynthOptions::default() };
+        match d {
+            Difficulty::Easy => SynthOptions { noise: 0.002, outliers: 0.0, mislabel: 0.0, false_ceilings: 0.0, l_shapes: false, ..base },
+            Difficulty::Medium => SynthOptions { rotation_deg: r.range(-40.0, 40.0), ..base },
+            Difficulty::Hard => SynthOptions {
+                noise: 0.008,
+                outliers: 0.004,
+                mislabel: 0.05,
+                false_ceilings: 0.3,
+                stations_per_room: 1,
+                labels_on: if r.chance(0.5) { LabelsOn::Ceiling } else { LabelsOn::Floor },
+                rotation_deg: r.range(-45.0, 45.0),
+                offset: [690_000.0 + r.range(0.0, 5000.0), 5_330_000.0 + r.range(0.0, 5000.0), 500.0 + r.range(0.0, 20.0)],
+                ..base
+            },
+        }
+    }
+}
+
+/// A generated building.
+#[derive(Debug, Clone)]
+pub struct Building {
+    /// The combined cloud in world coordinates: class per point, space label on the floor or
+    /// ceiling points.
+    pub cloud: PointCloud,
+    pub reference: Model,
+    pub adjacency: Adjacency,
+}
+
+/// Generates the building of `opts` (deterministic per seed and options).
+pub fn generate(opts: &SynthOptions) -> Building {
+    let mut rng = Rng::new(opts.seed);
+    let layout = Layout::generate(opts, &mut rng);
+    let (stations, furniture) = scan::furnish(&layout, opts, &mut rng);
+    let mut solids = scan::wall_solids(&layout);
+    solids.extend(furniture);
+    let base = rng.fork(1);
+    let hits: Vec<Vec<scan::Hit>> = stations
+        .par_iter()
+        .enumerate()
+        .map(|(k, st)| scan::scan_station(&layout, &solids, st, opts, base.fork(k as u64 + 1)))
+        .collect();
+    let frame = Frame { origin: [opts.offset[0], opts.offset[1]], angle: opts.rotation_deg.to_radians() };
+    let z0 = opts.offset[2];
+    let labels: Vec<Label> = (0..layout.rooms.len()).map(|k| Label::Int(k as i64 + 1)).collect();
+
+    let mut cloud = PointCloud::default();
+    let ids: Vec<u32> = labels.iter().map(|l| cloud.labels.intern(l.clone())).collect();
+    let mut lr = rng.fork(2);
+    let bbox = layout.outline;
+    let top = layout.rooms.iter().map(|r| r.height).fold(0.0, f64::max);
+    for h in hits.iter().flatten() {
+        let class = match h.surface {
+            Surface::Wall if lr.chance(opts.mislabel) => Class::Clutter,
+            Surface::Wall => Class::Wall,
+            Surface::Floor => Class::Floor,
+            Surface::Ceiling => Class::Ceiling,
+            Surface::Furniture { near_wall } if near_wall && lr.chance((opts.mislabel * 10.0).min(0.5)) => Class::Wall,
+            Surface::Furniture { .. } => Class::Clutter,
+        };
+        let labelled = match opts.labels_on {
+            LabelsOn::Floor => h.surface == Surface::Floor,
+            LabelsOn::Ceiling => h.surface == Surface::Ceiling,
+            LabelsOn::Both => matches!(h.surface, Surface::Floor | Surface::Ceiling),
+        };
+        let mut p = h.p;
+        let space = if labelled { ids[h.room] } else { NO_SPACE };
+        if labelled && lr.chance(opts.outliers * 0.5) {
+            // A stray labelled point anywhere in the building.
+            p[0] = lr.range(bbox.x0, bbox.x1);
+            p[1] = lr.range(bbox.y0, bbox.y1);
+        }
+        if lr.chance(opts.outliers) {
+            let q = [lr.range(bbox.x0 - 1.0, bbox.x1 + 1.0), lr.range(bbox.y0 - 1.0, bbox.y1 + 1.0), lr.range(-0.3, top + 0.5)];
+            let c = if lr.chance(0.5) { Class::Wall } else { Class::Clutter };
+            push_world(&mut cloud, &frame, z0, q, c, NO_SPACE);
+            continue;
+        }
+        push_world(&mut cloud, &frame, z0, p, class, space);
+    }
+    let (reference, adjacency) = reference_model(&layout, &labels, &frame, z0);
+    Building { cloud, reference, adjacency }
+}
+
+fn push_world(cloud: &mut PointCloud, f: &Frame, z0: f64, p: [f64; 3], class: Class, space: u32) {
+    let w = f.to_world([p[0], p[1]]);
+    cloud.push([w[0], w[1], p[2] + z0], class, space);
+}
+
+/// The reference model and adjacency of a layout.
+pub fn reference_model(l: &Layout, labels: &[Label], f: &Frame, z0: f64) -> (Model, Adjacency) {
+    let sid = |r: usize| format!("S{}", r + 1);
+    let spaces: Vec<Space> = (0..l.rooms.len())
+        .map(|r| {
+            let poly = l.room_polygon(r).into_iter().map(|p| f.to_world(p)).collect();
+            Space::new(&sid(r), labels[r].clone(), poly, z0, l.rooms[r].height)
+        })
+        .collect();
+    let walls: Vec<Wall> = l
+        .walls
+        .iter()
+        .enumerate()
+        .map(|(k, w)| {
+            let (p0, p1) = if w.horizontal { ([w.a0, w.c], [w.a1, w.c]) } else { ([w.c, w.a0], [w.c, w.a1]) };
+            Wall {
+                id: format!("W{}", k + 1),
+                axis: [f.to_world(p0), f.to_world(p1)],
+                thickness: w.t,
+                height: l.wall_height(w),
+                base_elevation: z0,
+                kind: if w.exterior { WallKind::Exterior } else { WallKind::Interior },
+                spaces: l.rooms_of_wall(w).into_iter().map(sid).collect(),
+                evidence: None,
+            }
+        })
+        .collect();
+    let openings: Vec<Opening> = l
+        .openings
+        .iter()
+        .enumerate()
+        .map(|(k, o)| {
+            let w = &l.walls[o.wall];
+            Opening {
+                id: format!("O{}", k + 1),
+                wall: format!("W{}", o.wall + 1),
+                kind: if o.door { OpeningKind::Door } else { OpeningKind::Window },
+                offset: o.centre - w.a0,
+                width: o.width,
+                height: o.z1 - o.z0,
+                sill: o.z0,
+            }
+        })
+        .collect();
+    let mut adjacency = Adjacency { labels: labels.to_vec(), ..Adjacency::default() };
+    for a in 0..l.leaves.len() {
+        for b in (a + 1)..l.leaves.len() {
+            if let Some((_, _, s0, s1)) = layout::shared(&l.leaves[a], &l.leaves[b]) {
+                let (ra, rb) = (l.room_of_leaf(a), l.room_of_leaf(b));
+                if ra != rb && s1 - s0 >= 0.5 {
+                    adjacency.pairs.insert((ra.min(rb), ra.max(rb)));
+                }
+            }
+        }
+    }
+    let model = Model {
+        spaces,
+        walls,
+        adjacency: adjacency.label_pairs(),
+        openings,
+        ..Model::default()
+    };
+    (model, adjacency)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn deterministic_per_seed() {
+        let o = SynthOptions { seed: 5, points: 30_000, ..SynthOptions::default() };
+        let a = generate(&o);
+        let b = generate(&o);
+        assert_eq!(a.cloud.x, b.cloud.x);
+        assert_eq!(a.reference, b.reference);
+    }
+
+    #[test]
+    fn labels_lie_in_their_rooms_and_walls_bound_them() {
+        let o = SynthOptions { seed: 9, points: 60_000, outliers: 0.0, ..SynthOptions::default() };
+        let b = generate(&o);
+        let m = &b.reference;
+        // Most of a label's floor points lie in its own room (the rest leaked through doors).
+        for s in &m.spaces {
+            let idx = b.cloud.labels.find(&s.source_label).unwrap();
+            let pts: Vec<usize> = (0..b.cloud.len()).filter(|&i| b.cloud.space[i] == idx).collect();
+            let inside = pts.iter().filter(|&&i| spacewise_model::geom::contains(&s.polygon, [b.cloud.x[i], b.cloud.y[i]])).count();
+            assert!(inside as f64 > 0.8 * pts.len() as f64, "{}: {inside} of {}", s.id, pts.len());
+        }
+        // Every polygon edge of every space lies on the face of a wall that names the space.
+        for s in &m.spaces {
+            let n = s.polygon.len();
+            for k in 0..n {
+                let (a, c) = (s.polygon[k], s.polygon[(k + 1) % n]);
+                let mid = [(a[0] + c[0]) / 2.0, (a[1] + c[1]) / 2.0];
+                let on_face = m.walls.iter().filter(|w| w.spaces.contains(&s.id)).any(|w| {
+                    let (p, q) = (w.axis[0], w.axis[1]);
+                    let len = spacewise_model::geom::dist(p, q);
+                    let u = [(q[0] - p[0]) / len, (q[1] - p[1]) / len];
+                    let along = (mid[0] - p[0]) * u[0] + (mid[1] - p[1]) * u[1];
+                    let across = ((mid[0] - p[0]) * -u[1] + (mid[1] - p[1]) * u[0]).abs();
+                    along > -0.3 && along < len + 0.3 && (across - w.thickness / 2.0).abs() < 1e-6
+                });
+                assert!(on_face, "{} edge {k} bounds no wall", s.id);
+            }
+        }
+    }
+
+    #[test]
+    fn rotation_and_offset_apply_to_points_and_reference() {
+        let o = SynthOptions { seed: 2, points: 20_000, rotation_deg: 30.0, offset: [691_000.0, 5_334_000.0, 400.0], ..SynthOptions::default() };
+        let b = generate(&o);
+        assert!(b.cloud.x.iter().all(|x| (x - 691_000.0).abs() < 100.0));
+        assert!(b.reference.walls.iter().all(|w| w.base_elevation == 400.0));
+    }
+}

@@ -1,0 +1,260 @@
+//! Scanning like a terrestrial laser scanner.
+//!
+//! Each scanner position casts rays in directions spread evenly over the sphere (so density
+//! falls off with range squared and with the cosine of the incidence angle), keeps the first hit
+//! against wall boxes (with their door and window holes), furniture boxes, the floor and the
+//! rooms' ceilings, adds range noise along the ray, and drops weak grazing returns. A point's
+//! space label is the room of the scanner that saw it, so labels leak through doors as in real
+//! data sets.
+
+use crate::layout::Layout;
+use crate::rng::Rng;
+use crate::SynthOptions;
+use spacewise_pipeline::geometry::Rect;
+
+/// What a ray hit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Surface {
+    Wall,
+    Floor,
+    Ceiling,
+    /// Furniture; `near_wall` for cabinets standing against a wall.
+    Furniture { near_wall: bool },
+}
+
+/// A solid box.
+#[derive(Debug, Clone, Copy)]
+pub struct Solid {
+    pub min: [f64; 3],
+    pub max: [f64; 3],
+    pub surface: Surface,
+}
+
+/// One simulated return.
+#[derive(Debug, Clone, Copy)]
+pub struct Hit {
+    pub p: [f64; 3],
+    pub surface: Surface,
+    /// Room of the scanner.
+    pub room: usize,
+}
+
+/// A scanner station.
+#[derive(Debug, Clone, Copy)]
+pub struct Station {
+    pub p: [f64; 3],
+    pub room: usize,
+    pub rays: usize,
+}
+
+/// Wall boxes with openings cut out.
+pub fn wall_solids(l: &Layout) -> Vec<Solid> {
+    let mut out = Vec::new();
+    for (wi, w) in l.walls.iter().enumerate() {
+        let b = l.wall_box(w);
+        let h = l.wall_height(w);
+        let (lo, hi) = if w.horizontal { (b.x0, b.x1) } else { (b.y0, b.y1) };
+        let mut ops: Vec<_> = l.openings.iter().filter(|o| o.wall == wi).collect();
+        ops.sort_by(|a, b| a.centre.total_cmp(&b.centre));
+        let mut solid = |a0: f64, a1: f64, z0: f64, z1: f64| {
+            if a1 - a0 < 1e-6 || z1 - z0 < 1e-6 {
+                return;
+            }
+            let (min, max) = if w.horizontal {
+                ([a0, b.y0, z0], [a1, b.y1, z1])
+            } else {
+                ([b.x0, a0, z0], [b.x1, a1, z1])
+            };
+            out.push(Solid { min, max, surface: Surface::Wall });
+        };
+        let mut at = lo;
+        for o in ops {
+            let (o0, o1) = (o.centre - o.width / 2.0, o.centre + o.width / 2.0);
+            solid(at, o0, 0.0, h);
+            solid(o0, o1, 0.0, o.z0);
+            solid(o0, o1, o.z1, h);
+            at = o1;
+        }
+        solid(at, hi, 0.0, h);
+    }
+    out
+}
+
+/// The free rectangle of each leaf (leaf minus half the walls on its sides).
+fn leaf_inner(l: &Layout, k: usize) -> Rect {
+    let r = l.leaves[k];
+    let half = |horizontal: bool, c: f64, a0: f64, a1: f64| {
+        l.walls
+            .iter()
+            .filter(|w| w.horizontal == horizontal && (w.c - c).abs() < 1e-9 && w.a0 < a1 && w.a1 > a0)
+            .map(|w| w.t / 2.0)
+            .fold(0.0, f64::max)
+    };
+    Rect {
+        x0: r.x0 + half(false, r.x0, r.y0, r.y1),
+        x1: r.x1 - half(false, r.x1, r.y0, r.y1),
+        y0: r.y0 + half(true, r.y0, r.x0, r.x1),
+        y1: r.y1 - half(true, r.y1, r.x0, r.x1),
+    }
+}
+
+/// Scanner stations and furniture for every room.
+pub fn furnish(l: &Layout, opts: &SynthOptions, rng: &mut Rng) -> (Vec<Station>, Vec<Solid>) {
+    let mut stations = Vec::new();
+    let mut furniture = Vec::new();
+    let total_area: f64 = l.leaves.iter().map(|r| r.area()).sum();
+    for (ri, room) in l.rooms.iter().enumerate() {
+        for (li, &k) in room.leaves.iter().enumerate() {
+            let inner = leaf_inner(l, k);
+            let per = if li == 0 || inner.area() > 6.0 { 1 } else { 0 };
+            let extra = if inner.area() > 35.0 && opts.stations_per_room > 1 { 1 } else { 0 };
+            let mut mine = Vec::new();
+            for s in 0..(per + extra) {
+                let mx = (inner.w() / 2.0 - 0.8).max(0.0) * 0.6;
+                let my = (inner.h() / 2.0 - 0.8).max(0.0) * 0.6;
+                let cx = if extra == 1 {
+                    inner.x0 + inner.w() * (0.3 + 0.4 * s as f64)
+                } else {
+                    (inner.x0 + inner.x1) / 2.0 + rng.range(-mx, mx)
+                };
+                let cy = (inner.y0 + inner.y1) / 2.0 + rng.range(-my, my);
+                let p = [cx, cy, rng.range(1.3, 1.7)];
+                mine.push(p);
+                let rays = (opts.points as f64 * inner.area() / total_area / (per + extra) as f64 / 0.8) as usize;
+                stations.push(Station { p, room: ri, rays: rays.max(2000) });
+            }
+            if !opts.clutter || room.corridor {
+                continue;
+            }
+            let n = ((inner.area() / 8.0).ceil() as usize).clamp(1, 5);
+            for _ in 0..n {
+                for _attempt in 0..8 {
+                    let cabinet = rng.chance(0.5);
+                    let (w, d, h) = if cabinet {
+                        (rng.range(0.8, 2.0), rng.range(0.4, 0.6), rng.range(1.7, 2.1))
+                    } else {
+                        (rng.range(0.8, 1.6), rng.range(0.6, 0.8), rng.range(0.72, 0.76))
+                    };
+                    let gap = 0.03;
+                    let b = if cabinet {
+                        match rng.int(0, 3) {
+                            0 => Rect::at(rng.range(inner.x0, (inner.x1 - w).max(inner.x0)), inner.y0 + gap, w, d),
+                            1 => Rect::at(rng.range(inner.x0, (inner.x1 - w).max(inner.x0)), inner.y1 - gap - d, w, d),
+                            2 => Rect::at(inner.x0 + gap, rng.range(inner.y0, (inner.y1 - w).max(inner.y0)), d, w),
+                            _ => Rect::at(inner.x1 - gap - d, rng.range(inner.y0, (inner.y1 - w).max(inner.y0)), d, w),
+                        }
+                    } else {
+                        Rect::at(
+                            rng.range(inner.x0 + 0.5, (inner.x1 - 0.5 - w).max(inner.x0 + 0.5)),
+                            rng.range(inner.y0 + 0.5, (inner.y1 - 0.5 - d).max(inner.y0 + 0.5)),
+                            w,
+                            d,
+                        )
+                    };
+                    let clear = |p: &[f64; 3]| p[0] < b.x0 - 0.6 || p[0] > b.x1 + 0.6 || p[1] < b.y0 - 0.6 || p[1] > b.y1 + 0.6;
+                    let fits = b.x0 >= inner.x0 && b.x1 <= inner.x1 && b.y0 >= inner.y0 && b.y1 <= inner.y1;
+                    let doors_clear = l.openings.iter().filter(|o| o.door).all(|o| {
+                        let w = &l.walls[o.wall];
+                        let door = if w.horizontal {
+                            Rect { x0: o.centre - o.width / 2.0 - 0.3, x1: o.centre + o.width / 2.0 + 0.3, y0: w.c - 1.2, y1: w.c + 1.2 }
+                        } else {
+                            Rect { y0: o.centre - o.width / 2.0 - 0.3, y1: o.centre + o.width / 2.0 + 0.3, x0: w.c - 1.2, x1: w.c + 1.2 }
+                        };
+                        door.overlap(&b) == 0.0
+                    });
+                    let free = furniture.iter().all(|f: &Solid| {
+                        Rect { x0: f.min[0], y0: f.min[1], x1: f.max[0], y1: f.max[1] }.overlap(&b) == 0.0
+                    });
+                    if fits && doors_clear && free && mine.iter().all(clear) {
+                        furniture.push(Solid { min: [b.x0, b.y0, 0.0], max: [b.x1, b.y1, h], surface: Surface::Furniture { near_wall: cabinet } });
+                        break;
+                    }
+                }
+            }
+        }
+    }
+    (stations, furniture)
+}
+
+/// Ray against box (slab test): entry distance and the axis of the face hit.
+fn ray_box(o: [f64; 3], inv: [f64; 3], b: &Solid) -> Option<(f64, usize)> {
+    let mut t0 = 0.0f64;
+    let mut t1 = f64::INFINITY;
+    let mut axis = 0;
+    for k in 0..3 {
+        let mut a = (b.min[k] - o[k]) * inv[k];
+        let mut c = (b.max[k] - o[k]) * inv[k];
+        if a > c {
+            std::mem::swap(&mut a, &mut c);
+        }
+        if a.is_nan() || c.is_nan() {
+            if o[k] < b.min[k] || o[k] > b.max[k] {
+                return None;
+            }
+            continue;
+        }
+        if a > t0 {
+            t0 = a;
+            axis = k;
+        }
+        t1 = t1.min(c);
+        if t0 > t1 {
+            return None;
+        }
+    }
+    (t0 > 1e-9).then_some((t0, axis))
+}
+
+/// Casts the rays of one station.
+pub fn scan_station(l: &Layout, solids: &[Solid], st: &Station, opts: &SynthOptions, mut rng: Rng) -> Vec<Hit> {
+    let outline = l.outline;
+    let mut heights: Vec<f64> = l.rooms.iter().map(|r| r.height).collect();
+    heights.sort_by(|a, b| a.total_cmp(b));
+    heights.dedup();
+    let mut out = Vec::with_capacity(st.rays);
+    for _ in 0..st.rays {
+        // Uniform on the sphere, without the cone below the tripod.
+        let z = rng.range(-0.96, 1.0);
+        let phi = rng.range(0.0, std::f64::consts::TAU);
+        let r = (1.0 - z * z).sqrt();
+        let d = [r * phi.cos(), r * phi.sin(), z];
+        let inv = [1.0 / d[0], 1.0 / d[1], 1.0 / d[2]];
+        let o = st.p;
+        let mut best: Option<(f64, Surface, f64)> = None;
+        let mut consider = |t: f64, s: Surface, cos: f64| {
+            if best.map_or(true, |b| t < b.0) {
+                best = Some((t, s, cos));
+            }
+        };
+        for b in solids {
+            if let Some((t, axis)) = ray_box(o, inv, b) {
+                consider(t, b.surface, d[axis].abs());
+            }
+        }
+        if d[2] < 0.0 {
+            let t = -o[2] / d[2];
+            let p = [o[0] + t * d[0], o[1] + t * d[1]];
+            if outline.contains(p) {
+                consider(t, Surface::Floor, -d[2]);
+            }
+        } else if d[2] > 0.0 {
+            for &h in &heights {
+                let t = (h - o[2]) / d[2];
+                let p = [o[0] + t * d[0], o[1] + t * d[1]];
+                if let Some(room) = l.room_at(p) {
+                    if (l.rooms[room].height - h).abs() < 1e-9 {
+                        consider(t, Surface::Ceiling, d[2]);
+                        break;
+                    }
+                }
+            }
+        }
+        let Some((t, surface, cos)) = best else { continue };
+        if t > 40.0 || !rng.chance(0.3 + 0.7 * cos) {
+            continue;
+        }
+        let t = t + opts.noise * (1.0 + t / 20.0) * rng.normal();
+        out.push(Hit { p: [o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2]], surface, room: st.room });
+    }
+    out
+}
