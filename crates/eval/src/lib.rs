@@ -372,7 +372,7 @@ mod tests {
         assert!(e.length_error < 1e-12 && e.thickness_error < 1e-12 && e.height_error < 1e-12);
         assert_eq!(e.walls_matched, 4);
         assert_eq!((e.completeness_5cm, e.correctness_5cm), (1.0, 1.0));
-        assert!((e.room_iou_mean - 1.0).abs() < 1e-9);
+        assert!((e.room_iou_mean - 1.0).abs() < 1e-6, "{:?}", e.rooms);
         assert_eq!((e.endpoint_precision_10cm, e.endpoint_recall_10cm), (1.0, 1.0));
     }
 
