@@ -219,3 +219,21 @@ mod tests {
         assert_eq!(a.label_pairs(), vec![[Label::Int(1), Label::Int(2)]]);
     }
 }
+
+/// Writes the matrix as CSV like the thesis's Table 3.3; labels are written through `name`
+/// (e.g. `|l| format!("Room {l}")`).
+pub fn write_csv<W: std::io::Write>(
+    mut w: W,
+    adj: &Adjacency,
+    name: impl Fn(&Label) -> String,
+) -> std::io::Result<()> {
+    let names: Vec<String> = adj.labels.iter().map(&name).collect();
+    writeln!(w, "Rooms,{}", names.join(","))?;
+    for i in 0..names.len() {
+        let row: Vec<&str> = (0..names.len())
+            .map(|j| if adj.pairs.contains(&(i.min(j), i.max(j))) { "1" } else { "0" })
+            .collect();
+        writeln!(w, "{},{}", names[i], row.join(","))?;
+    }
+    Ok(())
+}

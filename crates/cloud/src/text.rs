@@ -484,3 +484,54 @@ mod tests {
         assert_eq!(c.unknown_codes.get("42"), Some(&1));
     }
 }
+
+/// Which columns [`write`] puts out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum WriteLayout {
+    /// `x y z class` for every point.
+    Semantic,
+    /// `x y z space` for the points that carry a space.
+    Spaces,
+    /// `x y z class space` for every point (`-1` for no space).
+    Combined,
+}
+
+/// Writes a text cloud with a header line; coordinates to 0.1 mm, classes as their codes.
+pub fn write<W: std::io::Write>(
+    mut w: W,
+    cloud: &PointCloud,
+    classes: &ClassMap,
+    layout: WriteLayout,
+) -> std::io::Result<()> {
+    use std::fmt::Write as _;
+    let header = match layout {
+        WriteLayout::Semantic => "x y z class\n",
+        WriteLayout::Spaces => "x y z space\n",
+        WriteLayout::Combined => "x y z class space\n",
+    };
+    w.write_all(header.as_bytes())?;
+    let mut buf = String::with_capacity(1 << 20);
+    for i in 0..cloud.len() {
+        let space = cloud.space[i];
+        if layout == WriteLayout::Spaces && space == NO_SPACE {
+            continue;
+        }
+        let _ = write!(buf, "{:.4} {:.4} {:.4}", cloud.x[i], cloud.y[i], cloud.z[i]);
+        if layout != WriteLayout::Spaces {
+            let _ = write!(buf, " {}", classes.code_of(cloud.class[i]).unwrap_or(-1));
+        }
+        if layout != WriteLayout::Semantic {
+            if space == NO_SPACE {
+                buf.push_str(" -1");
+            } else {
+                let _ = write!(buf, " {}", cloud.labels.get(space));
+            }
+        }
+        buf.push('\n');
+        if buf.len() > (1 << 20) - 256 {
+            w.write_all(buf.as_bytes())?;
+            buf.clear();
+        }
+    }
+    w.write_all(buf.as_bytes())
+}

@@ -74,10 +74,11 @@ pub enum AdjustMode {
 #[serde(deny_unknown_fields, default)]
 pub struct Adjust {
     pub mode: AdjustMode,
-    /// How far (m) an edge may move when snapped to its wall face.
+    /// How far (m) an edge may move when snapped to its wall face (labels leaked through doors
+    /// can stretch a room's extents by about this much).
     pub snap_range: f64,
-    /// Width (m) of the window beyond the floor's edge searched for the wall face.
-    pub face_window: f64,
+    /// Least share of an edge's length that wall points must cover for a wall face.
+    pub min_support: f64,
 }
 
 /// Merging common walls (thesis 3.3.1).
@@ -98,15 +99,31 @@ pub struct Merge {
     pub join_tolerance: f64,
 }
 
+/// What makes a refinement cell empty.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CellTest {
+    /// The thesis: fewer points than `min_share` of the room's reference cell.
+    Count,
+    /// Less than `min_coverage` of the cell's 0.2 m sub-cells hold a point: independent of the
+    /// scanner's range, whose density falls with distance squared.
+    Coverage,
+}
+
 /// Refining the boundaries of spaces (thesis 3.3.2).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Refine {
     /// Initial cell size (m) of the grid a room is divided into; thesis: 2.0. 0 disables refinement.
     pub cell: f64,
-    /// A cell holding fewer points than this share of the room's median cell is removed
-    /// (when it connects to the room's outline).
+    pub test: CellTest,
+    /// `count` test: a cell holding fewer points than this share of the room's reference cell
+    /// (the 75 % quantile of its cells) is empty.
     pub min_share: f64,
+    /// `coverage` test: a cell with less than this share of its sub-cells occupied is empty.
+    pub min_coverage: f64,
+    /// Empty regions narrower than this (m) in either direction stay (furniture's shadow).
+    pub min_notch: f64,
 }
 
 /// How a value is rounded: to the nearest step, clamped to `[min, max]`.
@@ -151,8 +168,8 @@ impl Default for Config {
             },
             adjust: Adjust {
                 mode: AdjustMode::Snap,
-                snap_range: 0.35,
-                face_window: 0.04,
+                snap_range: 2.0,
+                min_support: 0.3,
             },
             merge: Merge {
                 edge_tolerance: 0.5,
@@ -163,7 +180,10 @@ impl Default for Config {
             },
             refine: Refine {
                 cell: 1.0,
+                test: CellTest::Coverage,
                 min_share: 0.1,
+                min_coverage: 0.3,
+                min_notch: 1.5,
             },
             walls: Walls {
                 thickness_from_faces: true,
@@ -250,7 +270,10 @@ impl Config {
             },
             refine: Refine {
                 cell: 2.0,
+                test: CellTest::Count,
                 min_share: 0.1,
+                min_coverage: 0.3,
+                min_notch: 0.0,
             },
             walls: Walls {
                 thickness_from_faces: false,
@@ -353,7 +376,9 @@ impl Config {
             return Err("characteristics.extent_trim must be in [0, 0.5)".into());
         }
         pos(self.adjust.snap_range, "adjust.snap_range")?;
-        pos(self.adjust.face_window, "adjust.face_window")?;
+        if !(0.0..=1.0).contains(&self.adjust.min_support) {
+            return Err("adjust.min_support is a share between 0 and 1".into());
+        }
         pos(self.merge.edge_tolerance, "merge.edge_tolerance")?;
         nonneg(self.merge.min_overlap, "merge.min_overlap")?;
         nonneg(self.refine.cell, "refine.cell")?;

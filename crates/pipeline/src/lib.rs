@@ -41,7 +41,7 @@ pub mod geometry;
 pub mod scene;
 pub mod stages;
 
-pub use config::{AdjustMode, Config, Preset};
+pub use config::{AdjustMode, CellTest, Config, Preset};
 
 use geometry::RectPoly;
 use spacewise_cloud::{Adjacency, PointCloud};
@@ -292,11 +292,15 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
     let mut refined = 0;
     for (k, poly) in polys.iter_mut().enumerate() {
         let b = poly.bbox();
-        if let Some(mut p) = refine::refine(&b, &stats[k].points, cfg.refine.cell, cfg.refine.min_share) {
+        if let Some(mut p) = refine::refine(&b, &stats[k].points, &cfg.refine) {
             if cfg.adjust.mode == AdjustMode::Snap {
+                // A notch is real only where a wall bounds it.
                 let on_box = |c: f64| [b.x0, b.x1, b.y0, b.y1].iter().any(|v| (v - c).abs() < 1e-9);
                 let inner: Vec<usize> = (0..p.c.len()).filter(|&e| !on_box(p.c[e])).collect();
-                adjust::snap(&mut p, &inner, &room_pts[k], &scene.walls, cfg.refine.cell.max(cfg.adjust.snap_range), cfg);
+                let faces = adjust::snap(&mut p, &inner, &room_pts[k], &scene.walls, cfg.refine.cell.max(0.5), cfg);
+                if inner.iter().any(|&e| faces[e].map_or(true, |f| f.support < cfg.adjust.min_support)) {
+                    continue;
+                }
             }
             p.simplify();
             *poly = p;

@@ -166,7 +166,16 @@ pub fn furnish(l: &Layout, opts: &SynthOptions, rng: &mut Rng) -> (Vec<Station>,
                         Rect { x0: f.min[0], y0: f.min[1], x1: f.max[0], y1: f.max[1] }.overlap(&b) == 0.0
                     });
                     if fits && doors_clear && free && mine.iter().all(clear) {
-                        furniture.push(Solid { min: [b.x0, b.y0, 0.0], max: [b.x1, b.y1, h], surface: Surface::Furniture { near_wall: cabinet } });
+                        let f = Surface::Furniture { near_wall: cabinet };
+                        if cabinet {
+                            furniture.push(Solid { min: [b.x0, b.y0, 0.0], max: [b.x1, b.y1, h], surface: f });
+                        } else {
+                            // A table: a top and four legs, so the floor beneath stays visible.
+                            furniture.push(Solid { min: [b.x0, b.y0, h - 0.04], max: [b.x1, b.y1, h], surface: f });
+                            for (lx, ly) in [(b.x0, b.y0), (b.x1 - 0.05, b.y0), (b.x0, b.y1 - 0.05), (b.x1 - 0.05, b.y1 - 0.05)] {
+                                furniture.push(Solid { min: [lx, ly, 0.0], max: [lx + 0.05, ly + 0.05, h - 0.04], surface: f });
+                            }
+                        }
                         break;
                     }
                 }

@@ -5,7 +5,7 @@
 //! edge moves to the inner face of its wall as measured by [`super::face::find_face`], so rooms
 //! are net spaces and the walls lie in the gaps between them.
 
-use super::face::{find_face, Face, RoomPoints};
+use super::face::{find_face, Face, RoomPoints, Search};
 use crate::config::Config;
 use crate::geometry::{Rect, RectPoly};
 use crate::scene::ClassPoints;
@@ -58,8 +58,12 @@ pub fn snap(
 ) -> Vec<Option<Face>> {
     let mut faces = vec![None; poly.c.len()];
     for r in [range, 0.1f64.min(range)] {
+        let b = poly.bbox();
         for &k in edges {
-            if let Some(f) = find_face(&poly.edge(k), room, walls, r, cfg.adjust.face_window) {
+            let e = poly.edge(k);
+            let across = if e.horizontal { b.h() } else { b.w() };
+            let search = Search { outward: r, inward: r.min(0.45 * across), min_support: cfg.adjust.min_support };
+            if let Some(f) = find_face(&e, room, walls, &search) {
                 poly.c[k] = f.coord;
                 faces[k] = Some(f);
             }

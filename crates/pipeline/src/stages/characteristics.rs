@@ -5,7 +5,9 @@
 //! Before measuring, labels that leaked into other rooms (scanners see through doors) are
 //! dropped: on a grid of `leak_cell` metres a space keeps only the cells where it holds at least
 //! `leak_majority` of the strongest space's count, and of those only the connected groups that
-//! carry at least a quarter of its largest group's points. Extents are the `extent_trim` and
+//! carry at least a quarter of its largest group's points. (Leaks into parts of a room its own
+//! scanner did not see survive this; the boundary adjustment, which snaps each edge to the
+//! innermost wall face, takes care of them.) Extents are the `extent_trim` and
 //! `1 - extent_trim` quantiles of x and y, so a few stray points cannot stretch a room.
 
 use crate::config::Characteristics as Params;

@@ -2,11 +2,15 @@
 //! the wall points. Shared by boundary adjustment and refinement.
 //!
 //! # Algorithm
-//! In a band along the edge (its ends trimmed, so the perpendicular walls stay out), the room's
-//! own labelled points give the floor's (or ceiling's) edge: the 99.5 % quantile of their
-//! outward distance. The wall points within `window` of that edge are histogrammed at 5 mm; the
-//! peak, refined by the mean of the points within 15 mm of it, is the face. Without enough wall
-//! points the floor's edge is taken.
+//! In a band along the edge (its ends trimmed, so the perpendicular walls stay out) the wall
+//! points are histogrammed by their distance across the edge (1 cm bins). A wall face is a peak
+//! whose points near the top of the walls (the highest 0.3 m) cover at least `min_support` of
+//! the band's length (in 0.25 m pieces): walls reach the ceiling, cabinets and mislabelled
+//! furniture do not. The room's own face is the
+//! innermost such peak: going outward from the room's interior it is the first wall met, whatever
+//! lies beyond (the wall's other face, the next room, labels leaked through a door). The peak is
+//! refined by the mean of the points within 15 mm. Without a supported peak the floor's (or
+//! ceiling's) edge is taken: the 99.5 % quantile of the room's labelled points in the band.
 
 use crate::geometry::{quantile, Edge, Grid, Rect};
 use crate::scene::ClassPoints;
@@ -34,6 +38,8 @@ pub struct Face {
     pub points: usize,
     /// Standard deviation of those points about the face.
     pub residual: f64,
+    /// Share of the edge's length along which wall points were found on the face.
+    pub support: f64,
 }
 
 fn band(e: &Edge, a0: f64, a1: f64, s0: f64, s1: f64) -> Rect {
@@ -54,15 +60,79 @@ fn along_and_across(e: &Edge, p: [f64; 2]) -> (f64, f64) {
     }
 }
 
-/// The face behind edge `e` within `range` of it, or `None` when the room has no points there.
-pub fn find_face(e: &Edge, room: &RoomPoints, walls: &ClassPoints, range: f64, window: f64) -> Option<Face> {
+/// How far a face search may go.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Search {
+    /// Outward from the edge (m).
+    pub outward: f64,
+    /// Inward from the edge (m); keep it below half the room's width.
+    pub inward: f64,
+    /// Least share of the edge's length a wall face must cover.
+    pub min_support: f64,
+}
+
+/// The face behind edge `e`, or `None` when neither wall points nor the room's points tell.
+pub fn find_face(e: &Edge, room: &RoomPoints, walls: &ClassPoints, search: &Search) -> Option<Face> {
     let len = e.a1 - e.a0;
     let m = 0.3f64.min(0.25 * len);
     let (a0, a1) = (e.a0 + m, e.a1 - m);
     if a1 - a0 < 0.05 {
         return None;
     }
-    let b = band(e, a0, a1, -range, range);
+    let (lo, hi) = (-search.inward, search.outward);
+    let wb = band(e, a0, a1, lo, hi);
+    let mut ws: Vec<(f64, f64)> = Vec::new();
+    let mut zs: Vec<f64> = Vec::new();
+    walls.grid.for_each_in(&wb, |i| {
+        let p = walls.xy[i];
+        if wb.contains(p) {
+            ws.push(along_and_across(e, p));
+            zs.push(walls.z[i]);
+        }
+    });
+    let top = quantile(&mut zs.clone(), 0.98).unwrap_or(0.0) - 0.3;
+    let bin = 0.01;
+    let n = ((hi - lo) / bin).ceil() as usize + 1;
+    let pieces = (((a1 - a0) / 0.25).ceil() as usize).max(1);
+    let mut count = vec![0.0f64; n];
+    let mut hit = vec![false; n * pieces];
+    for (&(a, s), &z) in ws.iter().zip(&zs) {
+        let k = (((s - lo) / bin) as usize).min(n - 1);
+        count[k] += 1.0;
+        if z >= top {
+            let piece = (((a - a0) / 0.25) as usize).min(pieces - 1);
+            hit[k * pieces + piece] = true;
+        }
+    }
+    let smooth: Vec<f64> = (0..n)
+        .map(|k| count[k] * 2.0 + if k > 0 { count[k - 1] } else { 0.0 } + if k + 1 < n { count[k + 1] } else { 0.0 })
+        .collect();
+    let support = |k: usize| -> f64 {
+        let covered = (0..pieces)
+            .filter(|&p| (k.saturating_sub(1)..=(k + 1).min(n - 1)).any(|q| hit[q * pieces + p]))
+            .count();
+        covered as f64 / pieces as f64
+    };
+    let peak = (0..n).find(|&k| {
+        smooth[k] > 0.0
+            && (k == 0 || smooth[k] >= smooth[k - 1])
+            && (k + 1 == n || smooth[k] > smooth[k + 1])
+            && support(k) >= search.min_support
+    });
+    if let Some(k) = peak {
+        // Climb to the top of this peak (a plateau or a shoulder on its way up).
+        let mut top = k;
+        while top + 1 < n && smooth[top + 1] >= smooth[top] && (top + 1 - k) as f64 * bin < 0.03 {
+            top += 1;
+        }
+        let centre = lo + (top as f64 + 0.5) * bin;
+        let near: Vec<f64> = ws.iter().map(|w| w.1).filter(|v| (v - centre).abs() <= 0.015).collect();
+        let mean = near.iter().sum::<f64>() / near.len().max(1) as f64;
+        let var = near.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / near.len().max(1) as f64;
+        return Some(Face { coord: e.c + e.outward * mean, points: near.len(), residual: var.sqrt(), support: support(top) });
+    }
+    // No wall face: the floor's edge.
+    let b = band(e, a0, a1, lo, hi);
     let mut s = Vec::new();
     room.grid.for_each_in(&b, |i| {
         let p = room.pts[i];
@@ -74,35 +144,7 @@ pub fn find_face(e: &Edge, room: &RoomPoints, walls: &ClassPoints, range: f64, w
         return None;
     }
     let edge = quantile(&mut s, 0.995)?;
-    let (lo, hi) = (edge - window, edge + window);
-    let wb = band(e, a0, a1, lo, hi);
-    let mut ws = Vec::new();
-    walls.grid.for_each_in(&wb, |i| {
-        let p = walls.xy[i];
-        if wb.contains(p) {
-            ws.push(along_and_across(e, p).1);
-        }
-    });
-    let face = if ws.len() >= 15 {
-        let bin = 0.005;
-        let n = ((hi - lo) / bin).ceil() as usize + 1;
-        let mut h = vec![0.0f64; n];
-        for v in &ws {
-            h[(((v - lo) / bin) as usize).min(n - 1)] += 1.0;
-        }
-        let smooth: Vec<f64> = (0..n)
-            .map(|k| h[k] * 2.0 + if k > 0 { h[k - 1] } else { 0.0 } + if k + 1 < n { h[k + 1] } else { 0.0 })
-            .collect();
-        let peak = (0..n).max_by(|&a, &b| smooth[a].total_cmp(&smooth[b]).then(b.cmp(&a))).unwrap();
-        let centre = lo + (peak as f64 + 0.5) * bin;
-        let near: Vec<f64> = ws.iter().copied().filter(|v| (v - centre).abs() <= 0.015).collect();
-        let mean = near.iter().sum::<f64>() / near.len().max(1) as f64;
-        let var = near.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / near.len().max(1) as f64;
-        Face { coord: e.c + e.outward * mean, points: near.len(), residual: var.sqrt() }
-    } else {
-        Face { coord: e.c + e.outward * edge, points: 0, residual: 0.0 }
-    };
-    Some(face)
+    Some(Face { coord: e.c + e.outward * edge, points: 0, residual: 0.0, support: 0.0 })
 }
 
 #[cfg(test)]
@@ -130,8 +172,27 @@ mod tests {
         let walls = ClassPoints { grid: Grid::new(&wxy, 0.5), xy: wxy, z: vec![0.0; n] };
         let room = RoomPoints::new(floor);
         let poly = RectPoly::from_rect(&Rect { x0: 0.0, y0: 0.0, x1: 3.8, y1: 3.0 });
-        let f = find_face(&poly.edge(1), &room, &walls, 0.35, 0.04).unwrap();
+        let search = Search { outward: 1.2, inward: 1.2, min_support: 0.3 };
+        let f = find_face(&poly.edge(1), &room, &walls, &search).unwrap();
         assert!((f.coord - 4.0).abs() < 0.002, "{f:?}");
-        assert!(f.points > 100 && f.residual < 0.003);
+        assert!(f.points > 100 && f.residual < 0.003 && f.support > 0.9);
+        // From an edge stretched 1 m too far (a leak), the innermost face is still found.
+        let wide = RectPoly::from_rect(&Rect { x0: 0.0, y0: 0.0, x1: 5.0, y1: 3.0 });
+        let f = find_face(&wide.edge(1), &room, &walls, &search).unwrap();
+        assert!((f.coord - 4.0).abs() < 0.002, "{f:?}");
+        // A short mislabelled cabinet front at x = 3.5 covers a third of the edge: not a wall.
+        // A mislabelled cabinet front at x = 3.5, 2 m high, along the whole edge: walls reach
+        // 2.7 m, so the cabinet is no wall.
+        let mut wxy = walls.xy.clone();
+        let mut wz: Vec<f64> = (0..wxy.len()).map(|k| (k % 28) as f64 * 0.1).collect();
+        for j in 0..300 {
+            for k in 0..4 {
+                wxy.push([3.5, j as f64 * 0.01]);
+                wz.push(k as f64 * 0.5);
+            }
+        }
+        let cab = ClassPoints { grid: Grid::new(&wxy, 0.5), xy: wxy, z: wz };
+        let f = find_face(&wide.edge(1), &room, &cab, &search).unwrap();
+        assert!((f.coord - 4.0).abs() < 0.002, "{f:?}");
     }
 }

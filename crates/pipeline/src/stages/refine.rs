@@ -2,17 +2,22 @@
 //!
 //! # Algorithm
 //! A room's box is divided into `round(width / cell)` × `round(length / cell)` equal cells. A
-//! cell holding fewer points than `min_share` of the room's reference cell (the 75 % quantile
-//! of the cell counts) is empty; empty cells connected to the outline are cut away (an empty
-//! cell in the middle is furniture's shadow, not a notch). The room becomes the outline of the
+//! cell is empty when it holds fewer points than `min_share` of the room's reference cell (the
+//! 75 % quantile of the cell counts; the thesis's test), or, with the `coverage` test, when less
+//! than `min_coverage` of its 0.2 m sub-cells hold any point (laser scans are dense near the
+//! scanner and sparse far away, so counts mislead). Empty cells connected to the outline are cut
+//! away (an empty cell in the middle is furniture's shadow, not a notch), unless the empty region
+//! is narrower than `min_notch` (a cabinet's shadow along a wall). The room becomes the outline of the
 //! remaining cells, a rectilinear polygon; its new edges are then snapped to their wall faces
 //! like every other edge (default mode).
 
+use crate::config::{CellTest, Refine as Params};
 use crate::geometry::{largest_component, outline_cells, quantile, Rect, RectPoly};
-use std::collections::VecDeque;
+use std::collections::{HashSet, VecDeque};
 
 /// The refined outline of a room whose box is `r`, or `None` when the box stays.
-pub fn refine(r: &Rect, pts: &[[f64; 2]], cell: f64, min_share: f64) -> Option<RectPoly> {
+pub fn refine(r: &Rect, pts: &[[f64; 2]], p: &Params) -> Option<RectPoly> {
+    let cell = p.cell;
     if cell <= 0.0 {
         return None;
     }
@@ -31,9 +36,30 @@ pub fn refine(r: &Rect, pts: &[[f64; 2]], cell: f64, min_share: f64) -> Option<R
         let j = (((p[1] - r.y0) / ch) as usize).min(ny - 1);
         count[j * nx + i] += 1;
     }
-    let mut c: Vec<f64> = count.iter().map(|&v| v as f64).collect();
-    let reference = quantile(&mut c, 0.75)?;
-    let empty: Vec<bool> = count.iter().map(|&v| (v as f64) < min_share * reference).collect();
+    let empty: Vec<bool> = match p.test {
+        CellTest::Count => {
+            let mut c: Vec<f64> = count.iter().map(|&v| v as f64).collect();
+            let reference = quantile(&mut c, 0.75)?;
+            count.iter().map(|&v| (v as f64) < p.min_share * reference).collect()
+        }
+        CellTest::Coverage => {
+            let sub = 0.2;
+            let (sx, sy) = ((cw / sub).round().max(1.0) as usize, (ch / sub).round().max(1.0) as usize);
+            let mut seen: HashSet<(usize, usize)> = HashSet::new();
+            for q in pts {
+                if r.contains(*q) {
+                    let i = (((q[0] - r.x0) / (cw / sx as f64)) as usize).min(nx * sx - 1);
+                    let j = (((q[1] - r.y0) / (ch / sy as f64)) as usize).min(ny * sy - 1);
+                    seen.insert((i, j));
+                }
+            }
+            let mut cov = vec![0usize; nx * ny];
+            for (i, j) in seen {
+                cov[(j / sy) * nx + i / sx] += 1;
+            }
+            cov.iter().map(|&c| (c as f64) < p.min_coverage * (sx * sy) as f64).collect()
+        }
+    };
     // Cut empty cells reachable from the outline.
     let mut cut = vec![false; nx * ny];
     let mut q = VecDeque::new();
@@ -66,6 +92,7 @@ pub fn refine(r: &Rect, pts: &[[f64; 2]], cell: f64, min_share: f64) -> Option<R
             visit(i, j + 1);
         }
     }
+    drop_narrow(&mut cut, nx, ny, cw, ch, p.min_notch);
     if !cut.iter().any(|&v| v) {
         return None;
     }
@@ -74,6 +101,46 @@ pub fn refine(r: &Rect, pts: &[[f64; 2]], cell: f64, min_share: f64) -> Option<R
     let xs: Vec<f64> = (0..=nx).map(|i| if i == nx { r.x1 } else { r.x0 + i as f64 * cw }).collect();
     let ys: Vec<f64> = (0..=ny).map(|j| if j == ny { r.y1 } else { r.y0 + j as f64 * ch }).collect();
     outline_cells(&keep, nx, ny, &xs, &ys)
+}
+
+/// Un-cuts the groups of cut cells whose bounding box is narrower than `min` metres.
+fn drop_narrow(cut: &mut [bool], nx: usize, ny: usize, cw: f64, ch: f64, min: f64) {
+    if min <= 0.0 {
+        return;
+    }
+    let mut seen = vec![false; nx * ny];
+    for s in 0..nx * ny {
+        if !cut[s] || seen[s] {
+            continue;
+        }
+        let mut group = vec![s];
+        seen[s] = true;
+        let mut k = 0;
+        while k < group.len() {
+            let c = group[k];
+            let (i, j) = (c % nx, c / nx);
+            let mut nb = Vec::new();
+            if i > 0 { nb.push(c - 1); }
+            if i + 1 < nx { nb.push(c + 1); }
+            if j > 0 { nb.push(c - nx); }
+            if j + 1 < ny { nb.push(c + nx); }
+            for m in nb {
+                if cut[m] && !seen[m] {
+                    seen[m] = true;
+                    group.push(m);
+                }
+            }
+            k += 1;
+        }
+        let (i0, i1) = (group.iter().map(|c| c % nx).min().unwrap(), group.iter().map(|c| c % nx).max().unwrap());
+        let (j0, j1) = (group.iter().map(|c| c / nx).min().unwrap(), group.iter().map(|c| c / nx).max().unwrap());
+        let (w, h) = ((i1 - i0 + 1) as f64 * cw, (j1 - j0 + 1) as f64 * ch);
+        if w.min(h) < min - 1e-9 {
+            for c in group {
+                cut[c] = false;
+            }
+        }
+    }
 }
 
 #[cfg(test)]
@@ -92,12 +159,30 @@ mod tests {
                 }
             }
         }
-        let poly = refine(&r, &pts, 2.0, 0.1).unwrap();
+        let thesis = crate::Config::thesis().refine;
+        let poly = refine(&r, &pts, &thesis).unwrap();
         assert_eq!(poly.c.len(), 6);
         assert!((poly.area() - 40.0).abs() < 1e-9, "{}", poly.area());
         assert!(poly.area() > 0.0, "counter-clockwise");
         // A full room stays a box.
         let full: Vec<[f64; 2]> = (0..1000).map(|k| [(k % 40) as f64 * 0.2, (k / 40) as f64 * 0.24]).collect();
-        assert!(refine(&r, &full, 2.0, 0.1).is_none());
+        assert!(refine(&r, &full, &thesis).is_none());
+        // Coverage: a sparse far corner (a scanner's density falls with range) stays; the
+        // notch goes; a cabinet's shadow along a wall (0.6 m deep) stays.
+        let d = crate::Config::default().refine;
+        let mut sparse = Vec::new();
+        for i in 0..160 {
+            for j in 0..120 {
+                let p = [i as f64 * 0.05 + 0.025, j as f64 * 0.05 + 0.025];
+                let far = p[0] < 2.0 && p[1] < 2.0;
+                let shadow = p[1] > 5.4 && p[0] < 2.0;
+                if (p[0] > 4.0 && p[1] > 4.0) || shadow || (far && (i + j) % 9 != 0) {
+                    continue;
+                }
+                sparse.push(p);
+            }
+        }
+        let poly = refine(&r, &sparse, &d).unwrap();
+        assert!((poly.area() - 40.0).abs() < 1e-9, "{}", poly.area());
     }
 }

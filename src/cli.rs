@@ -1,0 +1,484 @@
+//! Argument parsing, logging and error reporting for the `spacewise` binary.
+
+use anyhow::{bail, Context, Result};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use spacewise_cloud::{adjacency, text::WriteLayout, ClassMap, PointCloud, ReadOptions, Role};
+use spacewise_model::Model;
+use spacewise_pipeline::{Config, Input, Preset};
+use spacewise_synth::{Difficulty, LabelsOn, LayoutKind, SynthOptions};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[derive(Parser)]
+#[command(name = "spacewise", version, about = "Parametric building models (JSON, SVG, IFC) from space-wise segmented indoor point clouds")]
+struct Cli {
+    /// More log output (-v: stages and Table 3.4, -vv: debug).
+    #[arg(short, long, action = clap::ArgAction::Count, global = true)]
+    verbose: u8,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Generate the built-in sample building, reconstruct it and write every output.
+    Demo {
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
+    /// Reconstruct a parametric model from a segmented point cloud.
+    Reconstruct(ReconstructArgs),
+    /// Simulate a laser scan of a generated building, with its reference model.
+    Synth(SynthArgs),
+    /// Score a model.json against a reference model.json.
+    Eval {
+        #[arg(long)]
+        reference: PathBuf,
+        #[arg(long)]
+        model: PathBuf,
+        /// Print one JSON object instead of the table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Generate buildings from easy to hard, reconstruct and score each: a Table 4.3.
+    Benchmark {
+        #[arg(long, default_value = "out/benchmark")]
+        out: PathBuf,
+        #[arg(long, default_value_t = 12)]
+        count: usize,
+        #[arg(long, default_value_t = 400_000)]
+        points: usize,
+        #[arg(long, value_enum, default_value_t = PresetArg::Default)]
+        preset: PresetArg,
+    },
+    /// Print the configuration (every threshold, as TOML) of a preset.
+    Config {
+        #[arg(long, value_enum, default_value_t = PresetArg::Default)]
+        preset: PresetArg,
+    },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum PresetArg {
+    Default,
+    Thesis,
+}
+
+impl From<PresetArg> for Preset {
+    fn from(p: PresetArg) -> Preset {
+        match p {
+            PresetArg::Default => Preset::Default,
+            PresetArg::Thesis => Preset::Thesis,
+        }
+    }
+}
+
+#[derive(Args)]
+struct ReconstructArgs {
+    /// One cloud carrying class and space per point.
+    #[arg(long, conflicts_with_all = ["semantic", "spaces"])]
+    cloud: Option<PathBuf>,
+    /// The semantic cloud (x y z class).
+    #[arg(long, requires = "spaces")]
+    semantic: Option<PathBuf>,
+    /// The space-wise floor or ceiling cloud (x y z space).
+    #[arg(long, requires = "semantic")]
+    spaces: Option<PathBuf>,
+    /// Adjacency matrix (CSV like thesis Table 3.3, or JSON pairs); derived when absent.
+    #[arg(long)]
+    adjacency: Option<PathBuf>,
+    /// Output folder for model.json and plan.svg.
+    #[arg(long)]
+    out: PathBuf,
+    /// Parameter set: default (measures) or thesis (Table 4.2 exactly).
+    #[arg(long, value_enum, default_value_t = PresetArg::Default)]
+    preset: PresetArg,
+    /// A TOML file of parameters (see `spacewise config`), applied over the preset.
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// Set one parameter, e.g. --set refine.cell=1.5 (repeatable).
+    #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
+    set: Vec<String>,
+    /// Class codes, e.g. wall=3,floor=1,ceiling=0,clutter=2 (the thesis's codes by default).
+    #[arg(long)]
+    classes: Option<String>,
+    /// Column layout of text clouds, e.g. x,y,z,r,g,b,class.
+    #[arg(long)]
+    columns: Option<String>,
+    /// Name of the class field (PLY property or text column).
+    #[arg(long)]
+    class_field: Option<String>,
+    /// Name of the space field (PLY property or text column).
+    #[arg(long)]
+    space_field: Option<String>,
+    /// Placement step d1 (m).
+    #[arg(long)]
+    d1: Option<f64>,
+    /// Placement step d2 (m).
+    #[arg(long)]
+    d2: Option<f64>,
+    /// Allowable reliability ratio (0..1).
+    #[arg(long)]
+    reliability: Option<f64>,
+    /// Common edge tolerance (m).
+    #[arg(long)]
+    edge_tolerance: Option<f64>,
+    /// Refinement cell size (m).
+    #[arg(long)]
+    refine_cell: Option<f64>,
+}
+
+#[derive(Args)]
+struct SynthArgs {
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    #[arg(long)]
+    out: PathBuf,
+    #[arg(long, value_enum, default_value_t = DifficultyArg::Medium)]
+    difficulty: DifficultyArg,
+    #[arg(long)]
+    points: Option<usize>,
+    #[arg(long, value_enum)]
+    layout: Option<LayoutArg>,
+    #[arg(long)]
+    rooms: Option<usize>,
+    /// Rotation of the storey, degrees.
+    #[arg(long, allow_hyphen_values = true)]
+    rotation: Option<f64>,
+    /// Offset X,Y,Z of the storey (georeferenced coordinates).
+    #[arg(long, value_delimiter = ',', num_args = 3, allow_hyphen_values = true)]
+    offset: Option<Vec<f64>>,
+    #[arg(long, value_enum)]
+    labels_on: Option<LabelsArg>,
+    /// Range noise (m).
+    #[arg(long)]
+    noise: Option<f64>,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum DifficultyArg {
+    Easy,
+    Medium,
+    Hard,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum LayoutArg {
+    Auto,
+    Offices,
+    Split,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum LabelsArg {
+    Floor,
+    Ceiling,
+    Both,
+}
+
+/// Runs the command line; returns the exit code.
+pub fn run() -> i32 {
+    let cli = Cli::parse();
+    let level = match cli.verbose {
+        0 => "warn",
+        1 => "info",
+        _ => "debug",
+    };
+    let filter = tracing_subscriber::EnvFilter::try_from_env("SPACEWISE_LOG").unwrap_or_else(|_| tracing_subscriber::EnvFilter::new(level));
+    tracing_subscriber::fmt().with_env_filter(filter).with_writer(std::io::stderr).with_target(false).init();
+    let verbose = cli.verbose > 0;
+    let r = match cli.command {
+        Command::Demo { out, seed } => demo(&out, seed, verbose),
+        Command::Reconstruct(a) => reconstruct_cmd(&a, verbose).map(|_| ()),
+        Command::Synth(a) => synth_cmd(&a),
+        Command::Eval { reference, model, json } => eval_cmd(&reference, &model, json),
+        Command::Benchmark { out, count, points, preset } => benchmark(&out, count, points, preset.into()),
+        Command::Config { preset } => {
+            print!("{}", Config::preset(preset.into()).to_toml());
+            Ok(())
+        }
+    };
+    match r {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("error: {e}");
+            for c in e.chain().skip(1) {
+                eprintln!("  caused by: {c}");
+            }
+            1
+        }
+    }
+}
+
+fn write_file(path: &Path, f: impl FnOnce(&mut dyn std::io::Write) -> std::io::Result<()>) -> Result<()> {
+    spacewise_export::atomic::write(path, f).with_context(|| format!("cannot write {}", path.display()))
+}
+
+fn read_cloud(path: &Path, opts: &ReadOptions, classes: &ClassMap) -> Result<PointCloud> {
+    let bar = indicatif::ProgressBar::new_spinner();
+    bar.set_message(format!("reading {}", path.display()));
+    bar.enable_steady_tick(std::time::Duration::from_millis(200));
+    let mut cloud = PointCloud::default();
+    let r = spacewise_cloud::read_path(path, opts, classes, &mut cloud);
+    bar.finish_and_clear();
+    r?;
+    tracing::info!("read {} points from {}", cloud.len(), path.display());
+    Ok(cloud)
+}
+
+fn build_config(a: &ReconstructArgs) -> Result<Config> {
+    let mut cfg = Config::preset(a.preset.into());
+    if let Some(p) = &a.config {
+        let text = std::fs::read_to_string(p).with_context(|| format!("cannot read {}", p.display()))?;
+        let doc: toml::Table = toml::from_str(&text).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+        for (section, v) in doc {
+            let Some(t) = v.as_table() else { bail!("{}: {section} is not a [section]", p.display()) };
+            for (k, val) in t {
+                cfg.set(&format!("{section}.{k}={val}")).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+            }
+        }
+    }
+    for (v, key) in [(a.d1, "placement.d1"), (a.d2, "placement.d2"), (a.reliability, "placement.reliability"), (a.edge_tolerance, "merge.edge_tolerance"), (a.refine_cell, "refine.cell")] {
+        if let Some(v) = v {
+            cfg.set(&format!("{key}={v}")).map_err(anyhow::Error::msg)?;
+        }
+    }
+    for s in &a.set {
+        cfg.set(s).map_err(anyhow::Error::msg)?;
+    }
+    cfg.validate().map_err(anyhow::Error::msg)?;
+    Ok(cfg)
+}
+
+fn reconstruct_cmd(a: &ReconstructArgs, verbose: bool) -> Result<Model> {
+    let cfg = build_config(a)?;
+    let classes = match &a.classes {
+        Some(s) => ClassMap::parse(s).map_err(|e| anyhow::anyhow!("--classes: {e}"))?,
+        None => ClassMap::thesis(),
+    };
+    let t0 = Instant::now();
+    let opts = |role| ReadOptions { role, columns: a.columns.clone(), class_field: a.class_field.clone(), space_field: a.space_field.clone() };
+    let (semantic, spaces) = match (&a.cloud, &a.semantic, &a.spaces) {
+        (Some(c), _, _) => (read_cloud(c, &opts(Role::Combined), &classes)?, None),
+        (None, Some(s), Some(p)) => {
+            let sem = read_cloud(s, &opts(Role::Semantic), &classes)?;
+            let mut so = opts(Role::Spaces);
+            so.columns = None;
+            (sem, Some(read_cloud(p, &so, &classes)?))
+        }
+        _ => bail!("give --cloud FILE, or --semantic FILE and --spaces FILE"),
+    };
+    let adj = match &a.adjacency {
+        Some(p) => Some(adjacency::read_path(p)?),
+        None => None,
+    };
+    let read_s = t0.elapsed().as_secs_f64();
+    let points = semantic.len() + spaces.as_ref().map_or(0, |s| s.len());
+    let out = spacewise_pipeline::reconstruct(&Input { semantic: &semantic, spaces: spaces.as_ref(), adjacency: adj.as_ref() }, &cfg)
+        .context("reconstruction failed")?;
+    std::fs::create_dir_all(&a.out).with_context(|| format!("cannot create {}", a.out.display()))?;
+    let model = out.model;
+    write_file(&a.out.join("model.json"), |w| w.write_all(model.to_json().as_bytes()))?;
+    let svg = spacewise_export::svg::plan(&model, Some(&semantic), 40_000);
+    write_file(&a.out.join("plan.svg"), |w| w.write_all(svg.as_bytes()))?;
+    let d = &out.diagnostics;
+    if verbose {
+        eprintln!("Table 3.4: rooms' initial characteristics");
+        eprintln!("{:>10} {:>8} {:>8} {:>28} {:>10} {:>9}", "room", "width", "length", "bottom left (x, y)", "adjacent", "points");
+        for r in &d.characteristics {
+            eprintln!("{:>10} {:>8.2} {:>8.2} {:>28} {:>10} {:>9}", r.label.to_string(), r.width, r.length, format!("({:.2}, {:.2})", r.bottom_left[0], r.bottom_left[1]), r.neighbours, r.points);
+        }
+    }
+    let interior = model.walls.iter().filter(|w| w.kind == spacewise_model::WallKind::Interior).count();
+    println!(
+        "spacewise: {} spaces, {} walls ({} interior, {} exterior) from {} points in {:.2} s (reading {:.2} s)",
+        model.spaces.len(),
+        model.walls.len(),
+        interior,
+        model.walls.len() - interior,
+        points,
+        t0.elapsed().as_secs_f64(),
+        read_s
+    );
+    for s in &d.stages {
+        println!("  {:<16} {:>8.1} ms  {}", s.name, s.seconds * 1e3, s.note);
+    }
+    for w in &d.warnings {
+        println!("  warning: {w}");
+    }
+    println!("  wrote {} and {}", a.out.join("model.json").display(), a.out.join("plan.svg").display());
+    Ok(model)
+}
+
+fn synth_options(a: &SynthArgs) -> SynthOptions {
+    let d = match a.difficulty {
+        DifficultyArg::Easy => Difficulty::Easy,
+        DifficultyArg::Medium => Difficulty::Medium,
+        DifficultyArg::Hard => Difficulty::Hard,
+    };
+    let mut o = SynthOptions::for_difficulty(a.seed, d);
+    if let Some(p) = a.points {
+        o.points = p;
+    }
+    if let Some(l) = a.layout {
+        o.layout = match l {
+            LayoutArg::Auto => LayoutKind::Auto,
+            LayoutArg::Offices => LayoutKind::Offices,
+            LayoutArg::Split => LayoutKind::Split,
+        };
+    }
+    if let Some(r) = a.rooms {
+        o.rooms = r;
+    }
+    if let Some(r) = a.rotation {
+        o.rotation_deg = r;
+    }
+    if let Some(v) = &a.offset {
+        o.offset = [v[0], v[1], v[2]];
+    }
+    if let Some(l) = a.labels_on {
+        o.labels_on = match l {
+            LabelsArg::Floor => LabelsOn::Floor,
+            LabelsArg::Ceiling => LabelsOn::Ceiling,
+            LabelsArg::Both => LabelsOn::Both,
+        };
+    }
+    if let Some(n) = a.noise {
+        o.noise = n;
+    }
+    o
+}
+
+/// Writes a generated building: semantic.txt, spaces.txt, cloud.ply, adjacency.csv, reference.json.
+fn write_building(b: &spacewise_synth::Building, out: &Path) -> Result<()> {
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let classes = ClassMap::thesis();
+    write_file(&out.join("semantic.txt"), |w| spacewise_cloud::text::write(w, &b.cloud, &classes, WriteLayout::Semantic))?;
+    write_file(&out.join("spaces.txt"), |w| spacewise_cloud::text::write(w, &b.cloud, &classes, WriteLayout::Spaces))?;
+    write_file(&out.join("cloud.txt"), |w| spacewise_cloud::text::write(w, &b.cloud, &classes, WriteLayout::Combined))?;
+    write_file(&out.join("cloud.ply"), |w| spacewise_cloud::ply::write(w, &b.cloud, &classes))?;
+    write_file(&out.join("adjacency.csv"), |w| adjacency::write_csv(w, &b.adjacency, |l| format!("Room {l}")))?;
+    write_file(&out.join("reference.json"), |w| w.write_all(b.reference.to_json().as_bytes()))?;
+    let svg = spacewise_export::svg::plan(&b.reference, Some(&b.cloud), 40_000);
+    write_file(&out.join("reference.svg"), |w| w.write_all(svg.as_bytes()))?;
+    Ok(())
+}
+
+fn synth_cmd(a: &SynthArgs) -> Result<()> {
+    let t = Instant::now();
+    let b = spacewise_synth::generate(&synth_options(a));
+    let gen = t.elapsed().as_secs_f64();
+    write_building(&b, &a.out)?;
+    println!(
+        "spacewise synth: {} points, {} spaces, {} walls, {} openings in {:.2} s; wrote {}/{{semantic.txt,spaces.txt,cloud.txt,cloud.ply,adjacency.csv,reference.json}}",
+        b.cloud.len(),
+        b.reference.spaces.len(),
+        b.reference.walls.len(),
+        b.reference.openings.len(),
+        gen,
+        a.out.display()
+    );
+    Ok(())
+}
+
+fn read_model(p: &Path) -> Result<Model> {
+    let text = std::fs::read_to_string(p).with_context(|| format!("cannot read {}", p.display()))?;
+    Model::from_json(&text).with_context(|| format!("{} is not a spacewise model", p.display()))
+}
+
+fn eval_cmd(reference: &Path, model: &Path, json: bool) -> Result<()> {
+    let r = spacewise_eval::evaluate(&read_model(reference)?, &read_model(model)?, &Default::default());
+    if json {
+        println!("{}", serde_json::to_string_pretty(&r)?);
+    } else {
+        print!("{}", r.table());
+    }
+    Ok(())
+}
+
+fn demo(out: &Path, seed: u64, verbose: bool) -> Result<()> {
+    let input = out.join("input");
+    let b = spacewise_synth::generate(&SynthOptions::for_difficulty(seed, Difficulty::Medium));
+    write_building(&b, &input)?;
+    println!("sample building (seed {seed}): {} points, {} rooms, written to {}", b.cloud.len(), b.reference.spaces.len(), input.display());
+    let args = ReconstructArgs {
+        cloud: None,
+        semantic: Some(input.join("semantic.txt")),
+        spaces: Some(input.join("spaces.txt")),
+        adjacency: Some(input.join("adjacency.csv")),
+        out: out.to_path_buf(),
+        preset: PresetArg::Default,
+        config: None,
+        set: vec![],
+        classes: None,
+        columns: None,
+        class_field: None,
+        space_field: None,
+        d1: None,
+        d2: None,
+        reliability: None,
+        edge_tolerance: None,
+        refine_cell: None,
+    };
+    let model = reconstruct_cmd(&args, verbose)?;
+    let r = spacewise_eval::evaluate(&b.reference, &model, &Default::default());
+    write_file(&out.join("accuracy.json"), |w| w.write_all(serde_json::to_string_pretty(&r).unwrap().as_bytes()))?;
+    println!("accuracy against the generator's reference ({}):", out.join("accuracy.json").display());
+    print!("{}", r.table());
+    Ok(())
+}
+
+fn benchmark(out: &Path, count: usize, points: usize, preset: Preset) -> Result<()> {
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let cfg = Config::preset(preset);
+    let bar = indicatif::ProgressBar::new(count as u64);
+    let mut rows = Vec::new();
+    for k in 0..count {
+        let d = match k * 3 / count.max(1) {
+            0 => Difficulty::Easy,
+            1 => Difficulty::Medium,
+            _ => Difficulty::Hard,
+        };
+        let seed = 100 + k as u64;
+        let mut o = SynthOptions::for_difficulty(seed, d);
+        o.points = points;
+        let b = spacewise_synth::generate(&o);
+        let t = Instant::now();
+        let rec = spacewise_pipeline::reconstruct(&Input { semantic: &b.cloud, spaces: None, adjacency: Some(&b.adjacency) }, &cfg)
+            .with_context(|| format!("building {seed} ({d:?})"))?;
+        let secs = t.elapsed().as_secs_f64();
+        let r = spacewise_eval::evaluate(&b.reference, &rec.model, &Default::default());
+        let dir = out.join(format!("b{seed}"));
+        std::fs::create_dir_all(&dir)?;
+        write_file(&dir.join("model.json"), |w| w.write_all(rec.model.to_json().as_bytes()))?;
+        write_file(&dir.join("reference.json"), |w| w.write_all(b.reference.to_json().as_bytes()))?;
+        rows.push((seed, d, b.cloud.len(), b.reference.spaces.len(), o.rotation_deg, o.offset[0] != 0.0, secs, r));
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    let mut md = String::new();
+    md.push_str("| building | difficulty | points | rooms | rotation | georef | δ length (m) | δ thickness (m) | δ height (m) | walls matched | completeness 10 cm | correctness 10 cm | room IoU | time (s) |\n");
+    md.push_str("|---|---|---:|---:|---:|:-:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    let n = rows.len().max(1) as f64;
+    let mut avg = [0.0; 7];
+    for (seed, d, pts, rooms, rot, geo, secs, r) in &rows {
+        md.push_str(&format!(
+            "| b{seed} | {d:?} | {pts} | {rooms} | {rot:.1}° | {} | {:.3} | {:.3} | {:.3} | {}/{} | {:.3} | {:.3} | {:.3} | {secs:.3} |\n",
+            if *geo { "yes" } else { "no" },
+            r.length_error, r.thickness_error, r.height_error, r.walls_matched, r.walls_reference, r.completeness_10cm, r.correctness_10cm, r.room_iou_mean
+        ));
+        for (k, v) in [r.length_error, r.thickness_error, r.height_error, r.completeness_10cm, r.correctness_10cm, r.room_iou_mean, *secs].iter().enumerate() {
+            avg[k] += v / n;
+        }
+    }
+    md.push_str(&format!(
+        "| **average** | | | | | | **{:.3}** | **{:.3}** | **{:.3}** | | **{:.3}** | **{:.3}** | **{:.3}** | **{:.3}** |\n",
+        avg[0], avg[1], avg[2], avg[3], avg[4], avg[5], avg[6]
+    ));
+    md.push_str("| thesis Table 4.3 average | | | | | | 0.13 | 0.08 | 0.07 | | | | | 10–22 |\n");
+    write_file(&out.join("benchmark.md"), |w| w.write_all(md.as_bytes()))?;
+    print!("{md}");
+    Ok(())
+}
