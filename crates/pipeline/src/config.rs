@@ -182,7 +182,7 @@ impl Default for Config {
                 cell: 1.0,
                 test: CellTest::Coverage,
                 min_share: 0.1,
-                min_coverage: 0.3,
+                min_coverage: 0.15,
                 min_notch: 1.5,
             },
             walls: Walls {

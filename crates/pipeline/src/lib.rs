@@ -293,14 +293,19 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
     for (k, poly) in polys.iter_mut().enumerate() {
         let b = poly.bbox();
         if let Some(mut p) = refine::refine(&b, &stats[k].points, &cfg.refine) {
+            tracing::debug!("space {}: refinement cut the box to {:?}", scene.labels[k], p.vertices());
             if cfg.adjust.mode == AdjustMode::Snap {
                 // A notch is real only where a wall bounds it.
                 let on_box = |c: f64| [b.x0, b.x1, b.y0, b.y1].iter().any(|v| (v - c).abs() < 1e-9);
                 let inner: Vec<usize> = (0..p.c.len()).filter(|&e| !on_box(p.c[e])).collect();
                 let faces = adjust::snap(&mut p, &inner, &room_pts[k], &scene.walls, cfg.refine.cell.max(0.5), cfg);
-                if inner.iter().any(|&e| faces[e].map_or(true, |f| f.support < cfg.adjust.min_support)) {
+                if let Some(&e) = inner.iter().find(|&&e| faces[e].map_or(true, |f| f.support < cfg.adjust.min_support)) {
+                    tracing::debug!("space {}: refinement kept the box: no wall face along the notch edge {e} ({:?})", scene.labels[k], faces[e]);
                     continue;
                 }
+                // The outline's other edges are shorter now: each sees only its own wall.
+                let all: Vec<usize> = (0..p.c.len()).collect();
+                adjust::snap(&mut p, &all, &room_pts[k], &scene.walls, 0.5, cfg);
             }
             p.simplify();
             *poly = p;

@@ -121,9 +121,11 @@ pub fn merge_walls_with_adjacency(
         }
     }
     for (k, (r, e)) in edges.iter().enumerate() {
+        let touches = |v: f64| covered[k].iter().any(|c| (c.0 - v).abs() < 1e-9 || (c.1 - v).abs() < 1e-9);
         for (s0, s1) in subtract((e.a0, e.a1), &covered[k]) {
-            // Shorter leftovers are where a perpendicular wall meets the edge.
-            if s1 - s0 < p.min_overlap {
+            // Shorter leftovers are where a perpendicular wall meets the edge; so are short
+            // stretches beside a common wall (the perpendicular wall's thickness).
+            if s1 - s0 < p.min_overlap || (s1 - s0 <= p.max_join_gap && (touches(s0) || touches(s1))) {
                 continue;
             }
             pieces.push(WallFaces {

@@ -7,7 +7,8 @@
 //! than `min_coverage` of its 0.2 m sub-cells hold any point (laser scans are dense near the
 //! scanner and sparse far away, so counts mislead). Empty cells connected to the outline are cut
 //! away (an empty cell in the middle is furniture's shadow, not a notch), unless the empty region
-//! is narrower than `min_notch` (a cabinet's shadow along a wall). The room becomes the outline of the
+//! is narrower than `min_notch` (a cabinet's shadow along a wall) or ragged (it fills less than
+//! three quarters of its bounding box: sparse scanning, not a room's notch). The room becomes the outline of the
 //! remaining cells, a rectilinear polygon; its new edges are then snapped to their wall faces
 //! like every other edge (default mode).
 
@@ -103,7 +104,8 @@ pub fn refine(r: &Rect, pts: &[[f64; 2]], p: &Params) -> Option<RectPoly> {
     outline_cells(&keep, nx, ny, &xs, &ys)
 }
 
-/// Un-cuts the groups of cut cells whose bounding box is narrower than `min` metres.
+/// Un-cuts the groups of cut cells whose bounding box is narrower than `min` metres or that fill
+/// less than three quarters of their bounding box.
 fn drop_narrow(cut: &mut [bool], nx: usize, ny: usize, cw: f64, ch: f64, min: f64) {
     if min <= 0.0 {
         return;
@@ -135,7 +137,9 @@ fn drop_narrow(cut: &mut [bool], nx: usize, ny: usize, cw: f64, ch: f64, min: f6
         let (i0, i1) = (group.iter().map(|c| c % nx).min().unwrap(), group.iter().map(|c| c % nx).max().unwrap());
         let (j0, j1) = (group.iter().map(|c| c / nx).min().unwrap(), group.iter().map(|c| c / nx).max().unwrap());
         let (w, h) = ((i1 - i0 + 1) as f64 * cw, (j1 - j0 + 1) as f64 * ch);
-        if w.min(h) < min - 1e-9 {
+        // A notch is a rectangle of another room; a ragged group is sparse scanning.
+        let fill = group.len() as f64 / ((i1 - i0 + 1) * (j1 - j0 + 1)) as f64;
+        if w.min(h) < min - 1e-9 || fill < 0.75 {
             for c in group {
                 cut[c] = false;
             }
