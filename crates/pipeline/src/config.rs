@@ -168,7 +168,7 @@ impl Default for Config {
             },
             adjust: Adjust {
                 mode: AdjustMode::Snap,
-                snap_range: 2.0,
+                snap_range: 2.5,
                 min_support: 0.3,
             },
             merge: Merge {

@@ -269,50 +269,72 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
     let min_rel = placed.iter().map(|p| p.reliability).fold(1.0, f64::min);
     diag.stage("placement", t, format!("{} rooms placed, lowest reliability {:.3}", placed.len(), min_rel));
 
-    let t = Instant::now();
     let room_pts: Vec<face::RoomPoints> = stats.iter().map(|s| face::RoomPoints::new(s.points.clone())).collect();
     let mut rects: Vec<geometry::Rect> = placed.iter().map(|p| p.rect).collect();
-    let mut polys: Vec<RectPoly>;
-    match cfg.adjust.mode {
+    let polys: Vec<RectPoly> = match cfg.adjust.mode {
         AdjustMode::Midpoint => {
+            // The thesis's order: joint edges to the middle of the gaps, then refinement.
+            let t = Instant::now();
             let nb: Vec<Vec<usize>> = stats.iter().map(|s| s.neighbours.clone()).collect();
             adjust::midpoint(&mut rects, &nb, cfg.merge.edge_tolerance);
-            polys = rects.iter().map(RectPoly::from_rect).collect();
+            diag.stage("adjust", t, "mode midpoint".into());
+            let t = Instant::now();
+            let mut refined = 0;
+            let polys = rects
+                .iter()
+                .enumerate()
+                .map(|(k, r)| match refine::refine(r, &stats[k].points, &cfg.refine) {
+                    Some(mut p) => {
+                        p.simplify();
+                        refined += 1;
+                        p
+                    }
+                    None => RectPoly::from_rect(r),
+                })
+                .collect();
+            diag.stage("refine", t, format!("{refined} rooms are not rectangles"));
+            polys
         }
         AdjustMode::Snap => {
-            polys = rects.iter().map(RectPoly::from_rect).collect();
-            for (k, poly) in polys.iter_mut().enumerate() {
-                adjust::snap(poly, &[0, 1, 2, 3], &room_pts[k], &scene.walls, cfg.adjust.snap_range, cfg);
-            }
+            // Refinement first, so that each edge of an L-shaped room sees only its own wall
+            // when it is snapped to its face.
+            let t = Instant::now();
+            let candidates: Vec<Option<RectPoly>> = rects.iter().enumerate().map(|(k, r)| refine::refine(r, &stats[k].points, &cfg.refine)).collect();
+            diag.stage("refine", t, format!("{} rooms may not be rectangles", candidates.iter().filter(|c| c.is_some()).count()));
+            let t = Instant::now();
+            let mut refined = 0;
+            let polys = candidates
+                .into_iter()
+                .enumerate()
+                .map(|(k, cand)| {
+                    let b = rects[k];
+                    if let Some(mut p) = cand {
+                        tracing::debug!("space {}: refinement cut the box to {:?}", scene.labels[k], p.vertices());
+                        let on_box = |c: f64| [b.x0, b.x1, b.y0, b.y1].iter().any(|v| (v - c).abs() < 1e-9);
+                        let inner: Vec<usize> = (0..p.c.len()).filter(|&e| !on_box(p.c[e])).collect();
+                        let all: Vec<usize> = (0..p.c.len()).collect();
+                        let faces = adjust::snap(&mut p, &all, &room_pts[k], &scene.walls, cfg.adjust.snap_range, cfg);
+                        // A notch is real only where a wall bounds it.
+                        match inner.iter().find(|&&e| faces[e].map_or(true, |f| f.support < cfg.adjust.min_support)) {
+                            None => {
+                                p.simplify();
+                                refined += 1;
+                                return p;
+                            }
+                            Some(&e) => tracing::debug!("space {}: no wall face along notch edge {e} ({:?}); the room stays a box", scene.labels[k], faces[e]),
+                        }
+                    }
+                    let mut p = RectPoly::from_rect(&b);
+                    let before = p.c.clone();
+                    let faces = adjust::snap(&mut p, &[0, 1, 2, 3], &room_pts[k], &scene.walls, cfg.adjust.snap_range, cfg);
+                    tracing::debug!("space {}: edges {:?} -> {:?} ({:?})", scene.labels[k], before, p.c, faces.iter().map(|f| f.map(|f| (f.points, (f.support * 100.0).round()))).collect::<Vec<_>>());
+                    p
+                })
+                .collect();
+            diag.stage("adjust", t, format!("edges snapped to wall faces; {refined} rooms are not rectangles"));
+            polys
         }
-    }
-    diag.stage("adjust", t, format!("mode {:?}", cfg.adjust.mode).to_lowercase());
-
-    let t = Instant::now();
-    let mut refined = 0;
-    for (k, poly) in polys.iter_mut().enumerate() {
-        let b = poly.bbox();
-        if let Some(mut p) = refine::refine(&b, &stats[k].points, &cfg.refine) {
-            tracing::debug!("space {}: refinement cut the box to {:?}", scene.labels[k], p.vertices());
-            if cfg.adjust.mode == AdjustMode::Snap {
-                // A notch is real only where a wall bounds it.
-                let on_box = |c: f64| [b.x0, b.x1, b.y0, b.y1].iter().any(|v| (v - c).abs() < 1e-9);
-                let inner: Vec<usize> = (0..p.c.len()).filter(|&e| !on_box(p.c[e])).collect();
-                let faces = adjust::snap(&mut p, &inner, &room_pts[k], &scene.walls, cfg.refine.cell.max(0.5), cfg);
-                if let Some(&e) = inner.iter().find(|&&e| faces[e].map_or(true, |f| f.support < cfg.adjust.min_support)) {
-                    tracing::debug!("space {}: refinement kept the box: no wall face along the notch edge {e} ({:?})", scene.labels[k], faces[e]);
-                    continue;
-                }
-                // The outline's other edges are shorter now: each sees only its own wall.
-                let all: Vec<usize> = (0..p.c.len()).collect();
-                adjust::snap(&mut p, &all, &room_pts[k], &scene.walls, 0.5, cfg);
-            }
-            p.simplify();
-            *poly = p;
-            refined += 1;
-        }
-    }
-    diag.stage("refine", t, format!("{refined} rooms are not rectangles"));
+    };
 
     let t = Instant::now();
     let (faces, found) = merge::merge_walls_with_adjacency(&polys, &cfg.merge);

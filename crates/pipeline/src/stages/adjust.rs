@@ -46,7 +46,8 @@ pub fn midpoint(rects: &mut [Rect], neighbours: &[Vec<usize>], tolerance: f64) {
     }
 }
 
-/// Snaps the chosen edges of `poly` to their wall faces: a pass with `range`, then a fine pass.
+/// Snaps the chosen edges of `poly` to their wall faces: two passes with `range` (the second
+/// sees the first's corrected neighbours), then a fine pass.
 /// Returns the faces found, by edge.
 pub fn snap(
     poly: &mut RectPoly,
@@ -57,7 +58,7 @@ pub fn snap(
     cfg: &Config,
 ) -> Vec<Option<Face>> {
     let mut faces = vec![None; poly.c.len()];
-    for r in [range, 0.1f64.min(range)] {
+    for r in [range, range, 0.1f64.min(range)] {
         let b = poly.bbox();
         for &k in edges {
             let e = poly.edge(k);

@@ -6,9 +6,11 @@
 //! points are histogrammed by their distance across the edge (1 cm bins). A wall face is a peak
 //! whose points near the top of the walls (the highest 0.3 m) cover at least `min_support` of
 //! the band's length (in 0.25 m pieces): walls reach the ceiling, cabinets and mislabelled
-//! furniture do not. The room's own face is the
-//! innermost such peak: going outward from the room's interior it is the first wall met, whatever
-//! lies beyond (the wall's other face, the next room, labels leaked through a door). The peak is
+//! furniture do not. Of the peaks whose support is within 0.25 of the best one, the room's own
+//! face is the innermost: going outward from the room's interior it is the first wall met,
+//! whatever lies beyond (the wall's other face, the next room, labels leaked through a door). A
+//! wall that runs along only part of the band (a neighbour's wall reached by stretched extents)
+//! loses to one that runs along all of it. The peak is
 //! refined by the mean of the points within 15 mm. Without a supported peak the floor's (or
 //! ceiling's) edge is taken: the 99.5 % quantile of the room's labelled points in the band.
 
@@ -113,12 +115,13 @@ pub fn find_face(e: &Edge, room: &RoomPoints, walls: &ClassPoints, search: &Sear
             .count();
         covered as f64 / pieces as f64
     };
-    let peak = (0..n).find(|&k| {
-        smooth[k] > 0.0
-            && (k == 0 || smooth[k] >= smooth[k - 1])
-            && (k + 1 == n || smooth[k] > smooth[k + 1])
-            && support(k) >= search.min_support
-    });
+    let peaks: Vec<(usize, f64)> = (0..n)
+        .filter(|&k| smooth[k] > 0.0 && (k == 0 || smooth[k] >= smooth[k - 1]) && (k + 1 == n || smooth[k] > smooth[k + 1]))
+        .map(|k| (k, support(k)))
+        .filter(|&(_, s)| s >= search.min_support)
+        .collect();
+    let best = peaks.iter().map(|p| p.1).fold(0.0, f64::max);
+    let peak = peaks.iter().find(|p| p.1 >= best - 0.25).map(|p| p.0);
     if let Some(k) = peak {
         // Climb to the top of this peak (a plateau or a shoulder on its way up).
         let mut top = k;

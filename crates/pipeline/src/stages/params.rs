@@ -84,20 +84,38 @@ fn thesis_thickness(walls: &ClassPoints, w: &WallFaces, c: f64, half: f64) -> Op
 }
 
 /// Depth of the reveals behind an exterior face.
+///
+/// Depths are histogrammed in 1 cm bins from 3 cm to `max`; the background of stray points
+/// (the median count of the deepest 20 cm, where no reveal reaches) is taken off every bin, and
+/// the 90 % quantile of what is left gives the depth of an even spread.
 fn reveal_depth(walls: &ClassPoints, w: &WallFaces, max: f64) -> Option<(f64, usize)> {
     let (a0, a1) = trimmed(w.a0, w.a1);
     let face = w.lo;
     let pts = across(walls, w.horizontal, a0, a1, face + w.outward * max / 2.0, max / 2.0);
-    let mut d: Vec<f64> = pts
-        .iter()
-        .map(|p| (p.0 + w.outward * max / 2.0) * w.outward)
-        .filter(|&s| s > 0.03 && s <= max)
-        .collect();
-    if d.len() < 30 {
+    let bin = 0.01;
+    let start = 0.03;
+    let n = ((max - start) / bin).round() as usize;
+    let mut h = vec![0.0f64; n];
+    for p in &pts {
+        let s = (p.0 + w.outward * max / 2.0) * w.outward;
+        if s > start && s < max {
+            h[(((s - start) / bin) as usize).min(n - 1)] += 1.0;
+        }
+    }
+    let mut tail: Vec<f64> = h[n - 20..].to_vec();
+    let background = quantile(&mut tail, 0.5)?;
+    let excess: Vec<f64> = h.iter().map(|c| (c - background * 1.5).max(0.0)).collect();
+    let total: f64 = excess.iter().sum();
+    if total < 30.0 {
         return None;
     }
-    let q = quantile(&mut d, 0.9)?;
-    Some((0.03 + (q - 0.03) / 0.9, d.len()))
+    let mut acc = 0.0;
+    let k = excess.iter().position(|e| {
+        acc += e;
+        acc >= 0.9 * total
+    })?;
+    let q = start + (k as f64 + 0.5) * bin;
+    Some((start + (q - start) / 0.9, total as usize))
 }
 
 /// Parameters of every wall.
@@ -131,12 +149,12 @@ pub fn wall_parameters(
                 }
                 WallKind::Exterior => {
                     let measured = if wc.measure_exterior {
-                        reveal_depth(walls, w, wc.interior_max.max(0.6))
+                        reveal_depth(walls, w, 0.8)
                     } else {
                         None
                     };
                     let (t, src, n) = match measured {
-                        Some((t, n)) => (quantise(t, wc.thickness_step, 0.02, f64::INFINITY), Source::Measured, n),
+                        Some((t, n)) => (quantise(t, wc.thickness_step, 0.02, wc.interior_max), Source::Measured, n),
                         None => (wc.exterior_thickness, Source::Assumed, 0),
                     };
                     (t, src, n, 0.0, w.lo + w.outward * t / 2.0)
