@@ -169,7 +169,7 @@ pub fn iou(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
     let o = a[0];
     let (pa, pb) = (polygon(a, o), polygon(b, o));
     let inter = pa.intersection(&pb).unsigned_area();
-    let union = pa.unsigned_area() + pb.unsigned_area() - inter;
+    let union = pa.union(&pb).unsigned_area();
     if union <= 0.0 {
         0.0
     } else {

@@ -34,6 +34,9 @@ pub struct Orientation {
 pub struct Characteristics {
     /// A space with fewer labelled points is skipped with a warning.
     pub min_points: usize,
+    /// Cell size (m) of the plan grid on which the wall points cut the storey into rooms, so
+    /// that labels seen through doors are dropped; 0 disables it.
+    pub wall_cell: f64,
     /// Cell size (m) of the grid used to drop labels leaked into other rooms; 0 disables it.
     pub leak_cell: f64,
     /// A space keeps a cell when it holds at least this share of the cell's strongest space.
@@ -156,6 +159,7 @@ impl Default for Config {
             },
             characteristics: Characteristics {
                 min_points: 50,
+                wall_cell: 0.05,
                 leak_cell: 0.25,
                 leak_majority: 0.5,
                 extent_trim: 0.001,
@@ -252,6 +256,7 @@ impl Config {
             },
             characteristics: Characteristics {
                 min_points: 1,
+                wall_cell: 0.0,
                 leak_cell: 0.0,
                 leak_majority: 0.5,
                 extent_trim: 0.0,
@@ -372,6 +377,7 @@ impl Config {
             return Err("placement.reliability is a share between 0 and 1".into());
         }
         nonneg(self.characteristics.leak_cell, "characteristics.leak_cell")?;
+        nonneg(self.characteristics.wall_cell, "characteristics.wall_cell")?;
         if !(0.0..0.5).contains(&self.characteristics.extent_trim) {
             return Err("characteristics.extent_trim must be in [0, 0.5)".into());
         }

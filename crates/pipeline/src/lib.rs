@@ -206,7 +206,7 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
     }
 
     let t = Instant::now();
-    let mut stats = characteristics::characteristics(&scene.rooms, &pairs, &cfg.characteristics);
+    let mut stats = characteristics::characteristics(&scene.rooms, &scene.walls.xy, &pairs, &cfg.characteristics);
     if input.adjacency.is_none() {
         pairs = characteristics::derive_adjacency(&stats, cfg.merge.edge_tolerance, cfg.merge.min_overlap);
         for s in stats.iter_mut() {

@@ -3,7 +3,12 @@
 //!
 //! # Algorithm
 //! Before measuring, labels that leaked into other rooms (scanners see through doors) are
-//! dropped: on a grid of `leak_cell` metres a space keeps only the cells where it holds at least
+//! dropped, in two steps. First the walls cut the storey into rooms: the wall points, projected
+//! on a grid of `wall_cell` metres, close every door and window in plan (their lintels and
+//! sills are wall too), so the free cells fall into one connected region per room. Each region
+//! belongs to the space that has the largest share of its own labelled points in it, and a space
+//! keeps its points in the regions it owns and in any region holding half of its points. Then, on a
+//! grid of `leak_cell` metres, a space keeps only the cells where it holds at least
 //! `leak_majority` of the strongest space's count, and of those only the connected groups that
 //! carry at least a quarter of its largest group's points. (Leaks into parts of a room its own
 //! scanner did not see survive this; the boundary adjustment, which snaps each edge to the
@@ -89,6 +94,112 @@ pub fn remove_leaks(rooms: &[Vec<[f64; 2]>], p: &Params) -> Vec<Vec<[f64; 2]>> {
         .collect()
 }
 
+/// Keeps each space's points in the wall-bounded regions it owns (see the module docs).
+pub fn split_by_walls(rooms: &[Vec<[f64; 2]>], walls: &[[f64; 2]], cell: f64) -> Vec<Vec<[f64; 2]>> {
+    if cell <= 0.0 || walls.is_empty() || rooms.len() < 2 {
+        return rooms.to_vec();
+    }
+    let mut lo = [f64::INFINITY; 2];
+    let mut hi = [f64::NEG_INFINITY; 2];
+    for p in rooms.iter().flatten().chain(walls.iter()) {
+        lo = [lo[0].min(p[0]), lo[1].min(p[1])];
+        hi = [hi[0].max(p[0]), hi[1].max(p[1])];
+    }
+    let nx = ((hi[0] - lo[0]) / cell) as usize + 3;
+    let ny = ((hi[1] - lo[1]) / cell) as usize + 3;
+    if nx * ny > 40_000_000 {
+        return rooms.to_vec();
+    }
+    let ij = |p: &[f64; 2]| (((p[0] - lo[0]) / cell) as usize + 1, ((p[1] - lo[1]) / cell) as usize + 1);
+    let mut wall = vec![false; nx * ny];
+    for p in walls {
+        let (i, j) = ij(p);
+        for dj in 0..3 {
+            for di in 0..3 {
+                wall[(j + dj - 1) * nx + i + di - 1] = true;
+            }
+        }
+    }
+    // Free regions (4-connected).
+    let mut region = vec![u32::MAX; nx * ny];
+    let mut count = 0u32;
+    for s in 0..nx * ny {
+        if wall[s] || region[s] != u32::MAX {
+            continue;
+        }
+        let mut stack = vec![s];
+        region[s] = count;
+        while let Some(c) = stack.pop() {
+            let (i, j) = (c % nx, c / nx);
+            let mut visit = |m: usize| {
+                if !wall[m] && region[m] == u32::MAX {
+                    region[m] = count;
+                    stack.push(m);
+                }
+            };
+            if i > 0 {
+                visit(c - 1);
+            }
+            if i + 1 < nx {
+                visit(c + 1);
+            }
+            if j > 0 {
+                visit(c - nx);
+            }
+            if j + 1 < ny {
+                visit(c + nx);
+            }
+        }
+        count += 1;
+    }
+    // A point on a wall cell takes the region of the nearest free cell within two cells.
+    let region_of = |p: &[f64; 2]| -> Option<u32> {
+        let (i, j) = ij(p);
+        if region[j * nx + i] != u32::MAX {
+            return Some(region[j * nx + i]);
+        }
+        for r in 1..=2usize {
+            for dj in -(r as i64)..=r as i64 {
+                for di in -(r as i64)..=r as i64 {
+                    let (a, b) = (i as i64 + di, j as i64 + dj);
+                    if a >= 0 && b >= 0 && (a as usize) < nx && (b as usize) < ny {
+                        let g = region[b as usize * nx + a as usize];
+                        if g != u32::MAX {
+                            return Some(g);
+                        }
+                    }
+                }
+            }
+        }
+        None
+    };
+    let labels: Vec<Vec<Option<u32>>> = rooms.iter().map(|pts| pts.iter().map(region_of).collect()).collect();
+    let mut votes: std::collections::HashMap<u32, Vec<usize>> = std::collections::HashMap::new();
+    for (r, l) in labels.iter().enumerate() {
+        for g in l.iter().flatten() {
+            let v = votes.entry(*g).or_insert_with(|| vec![0; rooms.len()]);
+            v[r] += 1;
+        }
+    }
+    // Owner: the space with the largest share of its own points in the region (a leak is a
+    // small share of the leaking space's points, a room's own floor most of them).
+    let totals: Vec<f64> = rooms.iter().map(|p| p.len().max(1) as f64).collect();
+    let owner: std::collections::HashMap<u32, usize> = votes
+        .iter()
+        .map(|(g, v)| (*g, (0..v.len()).max_by(|&a, &b| (v[a] as f64 / totals[a]).total_cmp(&(v[b] as f64 / totals[b])).then(b.cmp(&a))).unwrap()))
+        .collect();
+    rooms
+        .iter()
+        .enumerate()
+        .map(|(r, pts)| {
+            // A space keeps the regions it owns and the one holding at least half its points
+            // (a region the walls did not close may be shared by several rooms).
+            let keep = |g: u32| owner[&g] == r || votes[&g][r] as f64 >= 0.5 * totals[r];
+            pts.iter().zip(&labels[r]).filter(|(_, g)| g.is_some_and(keep)).map(|(p, _)| *p).collect()
+        })
+        .collect()
+}
+
 /// Robust extents of a point set.
 pub fn extents(pts: &[[f64; 2]], trim: f64) -> Rect {
     let mut xs: Vec<f64> = pts.iter().map(|p| p[0]).collect();
@@ -101,13 +212,15 @@ pub fn extents(pts: &[[f64; 2]], trim: f64) -> Rect {
     }
 }
 
-/// Table 3.4 for every room; `adjacency` holds index pairs into `rooms`.
+/// Table 3.4 for every room; `adjacency` holds index pairs into `rooms`, `walls` the wall
+/// points in plan.
 pub fn characteristics(
     rooms: &[Vec<[f64; 2]>],
+    walls: &[[f64; 2]],
     adjacency: &[(usize, usize)],
     p: &Params,
 ) -> Vec<RoomStats> {
-    let cleaned = remove_leaks(rooms, p);
+    let cleaned = remove_leaks(&split_by_walls(rooms, walls, p.wall_cell), p);
     cleaned
         .into_iter()
         .enumerate()
@@ -176,6 +289,33 @@ mod tests {
     }
 
     #[test]
+    fn walls_cut_off_what_was_seen_through_a_door() {
+        // Rooms A (x < 4) and B (x > 4.2), a wall at 4.0..4.2 with a door whose lintel closes
+        // it in plan; A's scanner saw a cone of B's floor, denser than B's own points there.
+        let mut wall = Vec::new();
+        for j in 0..300 {
+            for x in [4.0, 4.1, 4.2] {
+                wall.push([x, j as f64 * 0.01]);
+            }
+        }
+        // The exterior walls close the storey.
+        for k in 0..=840 {
+            let t = k as f64 * 0.01 - 0.1;
+            wall.extend([[t, -0.1], [t, 3.1]]);
+            if k <= 320 {
+                wall.extend([[-0.1, t], [8.2, t]]);
+            }
+        }
+        let mut ra = fill(Rect { x0: 0.0, y0: 0.0, x1: 3.95, y1: 3.0 }, 0.05);
+        ra.extend(fill(Rect { x0: 4.25, y0: 0.5, x1: 6.0, y1: 2.5 }, 0.05));
+        let rb = fill(Rect { x0: 4.25, y0: 0.0, x1: 8.0, y1: 3.0 }, 0.1);
+        let p = Params { min_points: 1, wall_cell: 0.05, leak_cell: 0.0, leak_majority: 0.5, extent_trim: 0.0 };
+        let s = characteristics(&[ra, rb], &wall, &[], &p);
+        assert!((s[0].extent.x1 - 3.95).abs() < 1e-9, "{:?}", s[0].extent);
+        assert!((s[1].extent.x0 - 4.25).abs() < 0.01 && s[1].extent.x1 > 7.9);
+    }
+
+    #[test]
     fn leaked_points_do_not_stretch_a_room() {
         let a = Rect { x0: 0.0, y0: 0.0, x1: 4.0, y1: 3.0 };
         let b = Rect { x0: 4.3, y0: 0.0, x1: 8.0, y1: 3.0 };
@@ -183,13 +323,13 @@ mod tests {
         // Room A's scanner saw 1.5 m into room B through a door.
         ra.extend(fill(Rect { x0: 4.3, y0: 1.0, x1: 5.8, y1: 2.0 }, 0.1));
         let rb = fill(b, 0.05);
-        let p = Params { min_points: 1, leak_cell: 0.25, leak_majority: 0.5, extent_trim: 0.0 };
-        let s = characteristics(&[ra.clone(), rb], &[(0, 1)], &p);
+        let p = Params { min_points: 1, wall_cell: 0.0, leak_cell: 0.25, leak_majority: 0.5, extent_trim: 0.0 };
+        let s = characteristics(&[ra.clone(), rb], &[], &[(0, 1)], &p);
         assert!((s[0].extent.x1 - 4.0).abs() < 0.06, "{:?}", s[0].extent);
         assert_eq!(s[0].neighbours, vec![1]);
         assert_eq!(s[0].total, ra.len());
         let p0 = Params { leak_cell: 0.0, ..p };
-        let s = characteristics(&[ra, fill(b, 0.05)], &[], &p0);
+        let s = characteristics(&[ra, fill(b, 0.05)], &[], &[], &p0);
         assert!(s[0].extent.x1 > 5.6, "without cleaning the leak stretches the room");
         assert_eq!(derive_adjacency(&s, 0.5, 0.2), vec![(0, 1)]);
     }
