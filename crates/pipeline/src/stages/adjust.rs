@@ -59,11 +59,9 @@ pub fn snap(
 ) -> Vec<Option<Face>> {
     let mut faces = vec![None; poly.c.len()];
     for r in [range, range, 0.1f64.min(range)] {
-        let b = poly.bbox();
         for &k in edges {
             let e = poly.edge(k);
-            let across = if e.horizontal { b.h() } else { b.w() };
-            let search = Search { outward: r, inward: r.min(0.45 * across), min_support: cfg.adjust.min_support };
+            let search = Search { outward: r, inward: r.min(0.45 * depth_behind(poly, k)), min_support: cfg.adjust.min_support };
             if let Some(f) = find_face(&e, room, walls, &search) {
                 poly.c[k] = f.coord;
                 faces[k] = Some(f);
@@ -73,9 +71,30 @@ pub fn snap(
     faces
 }
 
+/// How deep the room is behind edge `k`: the distance to the nearest opposite edge that
+/// overlaps it (for an L-shaped room, the arm's width, not the bounding box's).
+pub fn depth_behind(poly: &RectPoly, k: usize) -> f64 {
+    let e = poly.edge(k);
+    poly.edges()
+        .iter()
+        .filter(|o| o.horizontal == e.horizontal && o.outward != e.outward && o.a0.max(e.a0) < o.a1.min(e.a1))
+        .map(|o| (o.c - e.c).abs())
+        .fold(f64::INFINITY, f64::min)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn depth_behind_an_l_shaped_rooms_edges() {
+        // L: 0..8 x 0..6 without the corner x > 4, y > 4.
+        let p = RectPoly { first_horizontal: true, c: vec![0.0, 8.0, 4.0, 4.0, 6.0, 0.0] };
+        assert!(p.area() > 0.0);
+        assert_eq!(depth_behind(&p, 5), 4.0, "the left edge faces the notch edge at x = 4");
+        assert_eq!(depth_behind(&p, 0), 4.0, "the bottom edge faces the notch edge at y = 4");
+        assert_eq!(depth_behind(&p, 1), 8.0);
+    }
 
     #[test]
     fn joint_edges_meet_in_the_middle() {
