@@ -37,11 +37,12 @@ pub fn refine(r: &Rect, pts: &[[f64; 2]], p: &Params) -> Option<RectPoly> {
         let j = (((p[1] - r.y0) / ch) as usize).min(ny - 1);
         count[j * nx + i] += 1;
     }
-    let empty: Vec<bool> = match p.test {
+    // Each cell's fill, as a multiple of the emptiness threshold.
+    let level: Vec<f64> = match p.test {
         CellTest::Count => {
             let mut c: Vec<f64> = count.iter().map(|&v| v as f64).collect();
             let reference = quantile(&mut c, 0.75)?;
-            count.iter().map(|&v| (v as f64) < p.min_share * reference).collect()
+            count.iter().map(|&v| v as f64 / (p.min_share * reference).max(1e-12)).collect()
         }
         CellTest::Coverage => {
             let sub = 0.2;
@@ -58,9 +59,10 @@ pub fn refine(r: &Rect, pts: &[[f64; 2]], p: &Params) -> Option<RectPoly> {
             for (i, j) in seen {
                 cov[(j / sy) * nx + i / sx] += 1;
             }
-            cov.iter().map(|&c| (c as f64) < p.min_coverage * (sx * sy) as f64).collect()
+            cov.iter().map(|&c| c as f64 / (p.min_coverage * (sx * sy) as f64).max(1e-12)).collect()
         }
     };
+    let empty: Vec<bool> = level.iter().map(|&l| l < 1.0).collect();
     // Cut empty cells reachable from the outline.
     let mut cut = vec![false; nx * ny];
     let mut q = VecDeque::new();
@@ -93,7 +95,7 @@ pub fn refine(r: &Rect, pts: &[[f64; 2]], p: &Params) -> Option<RectPoly> {
             visit(i, j + 1);
         }
     }
-    drop_narrow(&mut cut, nx, ny, cw, ch, p.min_notch);
+    regularise(&mut cut, &level, nx, ny, cw, ch, p.min_notch);
     if !cut.iter().any(|&v| v) {
         return None;
     }
@@ -105,11 +107,14 @@ pub fn refine(r: &Rect, pts: &[[f64; 2]], p: &Params) -> Option<RectPoly> {
 }
 
 /// Un-cuts the groups of cut cells whose bounding box is narrower than `min` metres or that fill
-/// less than three quarters of their bounding box.
-fn drop_narrow(cut: &mut [bool], nx: usize, ny: usize, cw: f64, ch: f64, min: f64) {
+/// less than three quarters of their bounding box; a group that stays also takes the weakly
+/// filled cells (below three times the threshold) of its bounding box, so that a notch whose
+/// edge runs through a row of cells comes out straight.
+fn regularise(cut: &mut [bool], level: &[f64], nx: usize, ny: usize, cw: f64, ch: f64, min: f64) {
     if min <= 0.0 {
         return;
     }
+    let mut extra = Vec::new();
     let mut seen = vec![false; nx * ny];
     for s in 0..nx * ny {
         if !cut[s] || seen[s] {
@@ -143,7 +148,18 @@ fn drop_narrow(cut: &mut [bool], nx: usize, ny: usize, cw: f64, ch: f64, min: f6
             for c in group {
                 cut[c] = false;
             }
+        } else {
+            for j in j0..=j1 {
+                for i in i0..=i1 {
+                    if level[j * nx + i] < 3.0 {
+                        extra.push(j * nx + i);
+                    }
+                }
+            }
         }
+    }
+    for c in extra {
+        cut[c] = true;
     }
 }
 
