@@ -10,7 +10,11 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 #[derive(Parser)]
-#[command(name = "spacewise", version, about = "Parametric building models (JSON, SVG, IFC) from space-wise segmented indoor point clouds")]
+#[command(
+    name = "spacewise",
+    version,
+    about = "Parametric building models (JSON, SVG, IFC) from space-wise segmented indoor point clouds"
+)]
 struct Cli {
     /// More log output (-v: stages and Table 3.4, -vv: debug).
     #[arg(short, long, action = clap::ArgAction::Count, global = true)]
@@ -186,15 +190,29 @@ pub fn run() -> i32 {
         1 => "info",
         _ => "debug",
     };
-    let filter = tracing_subscriber::EnvFilter::try_from_env("SPACEWISE_LOG").unwrap_or_else(|_| tracing_subscriber::EnvFilter::new(level));
-    tracing_subscriber::fmt().with_env_filter(filter).with_writer(std::io::stderr).with_target(false).init();
+    let filter = tracing_subscriber::EnvFilter::try_from_env("SPACEWISE_LOG")
+        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new(level));
+    tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .with_target(false)
+        .init();
     let verbose = cli.verbose > 0;
     let r = match cli.command {
         Command::Demo { out, seed } => demo(&out, seed, verbose),
         Command::Reconstruct(a) => reconstruct_cmd(&a, verbose).map(|_| ()),
         Command::Synth(a) => synth_cmd(&a),
-        Command::Eval { reference, model, json } => eval_cmd(&reference, &model, json),
-        Command::Benchmark { out, count, points, preset } => benchmark(&out, count, points, preset.into()),
+        Command::Eval {
+            reference,
+            model,
+            json,
+        } => eval_cmd(&reference, &model, json),
+        Command::Benchmark {
+            out,
+            count,
+            points,
+            preset,
+        } => benchmark(&out, count, points, preset.into()),
         Command::Config { preset } => {
             print!("{}", Config::preset(preset.into()).to_toml());
             Ok(())
@@ -212,8 +230,12 @@ pub fn run() -> i32 {
     }
 }
 
-fn write_file(path: &Path, f: impl FnOnce(&mut dyn std::io::Write) -> std::io::Result<()>) -> Result<()> {
-    spacewise_export::atomic::write(path, f).with_context(|| format!("cannot write {}", path.display()))
+fn write_file(
+    path: &Path,
+    f: impl FnOnce(&mut dyn std::io::Write) -> std::io::Result<()>,
+) -> Result<()> {
+    spacewise_export::atomic::write(path, f)
+        .with_context(|| format!("cannot write {}", path.display()))
 }
 
 fn read_cloud(path: &Path, opts: &ReadOptions, classes: &ClassMap) -> Result<PointCloud> {
@@ -231,16 +253,27 @@ fn read_cloud(path: &Path, opts: &ReadOptions, classes: &ClassMap) -> Result<Poi
 fn build_config(a: &ReconstructArgs) -> Result<Config> {
     let mut cfg = Config::preset(a.preset.into());
     if let Some(p) = &a.config {
-        let text = std::fs::read_to_string(p).with_context(|| format!("cannot read {}", p.display()))?;
-        let doc: toml::Table = toml::from_str(&text).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+        let text =
+            std::fs::read_to_string(p).with_context(|| format!("cannot read {}", p.display()))?;
+        let doc: toml::Table =
+            toml::from_str(&text).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
         for (section, v) in doc {
-            let Some(t) = v.as_table() else { bail!("{}: {section} is not a [section]", p.display()) };
+            let Some(t) = v.as_table() else {
+                bail!("{}: {section} is not a [section]", p.display())
+            };
             for (k, val) in t {
-                cfg.set(&format!("{section}.{k}={val}")).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+                cfg.set(&format!("{section}.{k}={val}"))
+                    .map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
             }
         }
     }
-    for (v, key) in [(a.d1, "placement.d1"), (a.d2, "placement.d2"), (a.reliability, "placement.reliability"), (a.edge_tolerance, "merge.edge_tolerance"), (a.refine_cell, "refine.cell")] {
+    for (v, key) in [
+        (a.d1, "placement.d1"),
+        (a.d2, "placement.d2"),
+        (a.reliability, "placement.reliability"),
+        (a.edge_tolerance, "merge.edge_tolerance"),
+        (a.refine_cell, "refine.cell"),
+    ] {
         if let Some(v) = v {
             cfg.set(&format!("{key}={v}")).map_err(anyhow::Error::msg)?;
         }
@@ -259,7 +292,12 @@ fn reconstruct_cmd(a: &ReconstructArgs, verbose: bool) -> Result<Model> {
         None => ClassMap::thesis(),
     };
     let t0 = Instant::now();
-    let opts = |role| ReadOptions { role, columns: a.columns.clone(), class_field: a.class_field.clone(), space_field: a.space_field.clone() };
+    let opts = |role| ReadOptions {
+        role,
+        columns: a.columns.clone(),
+        class_field: a.class_field.clone(),
+        space_field: a.space_field.clone(),
+    };
     let (semantic, spaces) = match (&a.cloud, &a.semantic, &a.spaces) {
         (Some(c), _, _) => (read_cloud(c, &opts(Role::Combined), &classes)?, None),
         (None, Some(s), Some(p)) => {
@@ -276,22 +314,47 @@ fn reconstruct_cmd(a: &ReconstructArgs, verbose: bool) -> Result<Model> {
     };
     let read_s = t0.elapsed().as_secs_f64();
     let points = semantic.len() + spaces.as_ref().map_or(0, |s| s.len());
-    let out = spacewise_pipeline::reconstruct(&Input { semantic: &semantic, spaces: spaces.as_ref(), adjacency: adj.as_ref() }, &cfg)
-        .context("reconstruction failed")?;
-    std::fs::create_dir_all(&a.out).with_context(|| format!("cannot create {}", a.out.display()))?;
+    let out = spacewise_pipeline::reconstruct(
+        &Input {
+            semantic: &semantic,
+            spaces: spaces.as_ref(),
+            adjacency: adj.as_ref(),
+        },
+        &cfg,
+    )
+    .context("reconstruction failed")?;
+    std::fs::create_dir_all(&a.out)
+        .with_context(|| format!("cannot create {}", a.out.display()))?;
     let model = out.model;
-    write_file(&a.out.join("model.json"), |w| w.write_all(model.to_json().as_bytes()))?;
+    write_file(&a.out.join("model.json"), |w| {
+        w.write_all(model.to_json().as_bytes())
+    })?;
     let svg = spacewise_export::svg::plan(&model, Some(&semantic), 40_000);
     write_file(&a.out.join("plan.svg"), |w| w.write_all(svg.as_bytes()))?;
     let d = &out.diagnostics;
     if verbose {
         eprintln!("Table 3.4: rooms' initial characteristics");
-        eprintln!("{:>10} {:>8} {:>8} {:>28} {:>10} {:>9}", "room", "width", "length", "bottom left (x, y)", "adjacent", "points");
+        eprintln!(
+            "{:>10} {:>8} {:>8} {:>28} {:>10} {:>9}",
+            "room", "width", "length", "bottom left (x, y)", "adjacent", "points"
+        );
         for r in &d.characteristics {
-            eprintln!("{:>10} {:>8.2} {:>8.2} {:>28} {:>10} {:>9}", r.label.to_string(), r.width, r.length, format!("({:.2}, {:.2})", r.bottom_left[0], r.bottom_left[1]), r.neighbours, r.points);
+            eprintln!(
+                "{:>10} {:>8.2} {:>8.2} {:>28} {:>10} {:>9}",
+                r.label.to_string(),
+                r.width,
+                r.length,
+                format!("({:.2}, {:.2})", r.bottom_left[0], r.bottom_left[1]),
+                r.neighbours,
+                r.points
+            );
         }
     }
-    let interior = model.walls.iter().filter(|w| w.kind == spacewise_model::WallKind::Interior).count();
+    let interior = model
+        .walls
+        .iter()
+        .filter(|w| w.kind == spacewise_model::WallKind::Interior)
+        .count();
     println!(
         "spacewise: {} spaces, {} walls ({} interior, {} exterior) from {} points in {:.2} s (reading {:.2} s)",
         model.spaces.len(),
@@ -308,7 +371,11 @@ fn reconstruct_cmd(a: &ReconstructArgs, verbose: bool) -> Result<Model> {
     for w in &d.warnings {
         println!("  warning: {w}");
     }
-    println!("  wrote {} and {}", a.out.join("model.json").display(), a.out.join("plan.svg").display());
+    println!(
+        "  wrote {} and {}",
+        a.out.join("model.json").display(),
+        a.out.join("plan.svg").display()
+    );
     Ok(model)
 }
 
@@ -355,12 +422,24 @@ fn synth_options(a: &SynthArgs) -> SynthOptions {
 fn write_building(b: &spacewise_synth::Building, out: &Path) -> Result<()> {
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let classes = ClassMap::thesis();
-    write_file(&out.join("semantic.txt"), |w| spacewise_cloud::text::write(w, &b.cloud, &classes, WriteLayout::Semantic))?;
-    write_file(&out.join("spaces.txt"), |w| spacewise_cloud::text::write(w, &b.cloud, &classes, WriteLayout::Spaces))?;
-    write_file(&out.join("cloud.txt"), |w| spacewise_cloud::text::write(w, &b.cloud, &classes, WriteLayout::Combined))?;
-    write_file(&out.join("cloud.ply"), |w| spacewise_cloud::ply::write(w, &b.cloud, &classes))?;
-    write_file(&out.join("adjacency.csv"), |w| adjacency::write_csv(w, &b.adjacency, |l| format!("Room {l}")))?;
-    write_file(&out.join("reference.json"), |w| w.write_all(b.reference.to_json().as_bytes()))?;
+    write_file(&out.join("semantic.txt"), |w| {
+        spacewise_cloud::text::write(w, &b.cloud, &classes, WriteLayout::Semantic)
+    })?;
+    write_file(&out.join("spaces.txt"), |w| {
+        spacewise_cloud::text::write(w, &b.cloud, &classes, WriteLayout::Spaces)
+    })?;
+    write_file(&out.join("cloud.txt"), |w| {
+        spacewise_cloud::text::write(w, &b.cloud, &classes, WriteLayout::Combined)
+    })?;
+    write_file(&out.join("cloud.ply"), |w| {
+        spacewise_cloud::ply::write(w, &b.cloud, &classes)
+    })?;
+    write_file(&out.join("adjacency.csv"), |w| {
+        adjacency::write_csv(w, &b.adjacency, |l| format!("Room {l}"))
+    })?;
+    write_file(&out.join("reference.json"), |w| {
+        w.write_all(b.reference.to_json().as_bytes())
+    })?;
     let svg = spacewise_export::svg::plan(&b.reference, Some(&b.cloud), 40_000);
     write_file(&out.join("reference.svg"), |w| w.write_all(svg.as_bytes()))?;
     Ok(())
@@ -384,12 +463,17 @@ fn synth_cmd(a: &SynthArgs) -> Result<()> {
 }
 
 fn read_model(p: &Path) -> Result<Model> {
-    let text = std::fs::read_to_string(p).with_context(|| format!("cannot read {}", p.display()))?;
+    let text =
+        std::fs::read_to_string(p).with_context(|| format!("cannot read {}", p.display()))?;
     Model::from_json(&text).with_context(|| format!("{} is not a spacewise model", p.display()))
 }
 
 fn eval_cmd(reference: &Path, model: &Path, json: bool) -> Result<()> {
-    let r = spacewise_eval::evaluate(&read_model(reference)?, &read_model(model)?, &Default::default());
+    let r = spacewise_eval::evaluate(
+        &read_model(reference)?,
+        &read_model(model)?,
+        &Default::default(),
+    );
     if json {
         println!("{}", serde_json::to_string_pretty(&r)?);
     } else {
@@ -402,7 +486,12 @@ fn demo(out: &Path, seed: u64, verbose: bool) -> Result<()> {
     let input = out.join("input");
     let b = spacewise_synth::generate(&SynthOptions::for_difficulty(seed, Difficulty::Medium));
     write_building(&b, &input)?;
-    println!("sample building (seed {seed}): {} points, {} rooms, written to {}", b.cloud.len(), b.reference.spaces.len(), input.display());
+    println!(
+        "sample building (seed {seed}): {} points, {} rooms, written to {}",
+        b.cloud.len(),
+        b.reference.spaces.len(),
+        input.display()
+    );
     let args = ReconstructArgs {
         cloud: None,
         semantic: Some(input.join("semantic.txt")),
@@ -424,8 +513,13 @@ fn demo(out: &Path, seed: u64, verbose: bool) -> Result<()> {
     };
     let model = reconstruct_cmd(&args, verbose)?;
     let r = spacewise_eval::evaluate(&b.reference, &model, &Default::default());
-    write_file(&out.join("accuracy.json"), |w| w.write_all(serde_json::to_string_pretty(&r).unwrap().as_bytes()))?;
-    println!("accuracy against the generator's reference ({}):", out.join("accuracy.json").display());
+    write_file(&out.join("accuracy.json"), |w| {
+        w.write_all(serde_json::to_string_pretty(&r).unwrap().as_bytes())
+    })?;
+    println!(
+        "accuracy against the generator's reference ({}):",
+        out.join("accuracy.json").display()
+    );
     print!("{}", r.table());
     Ok(())
 }
@@ -446,15 +540,35 @@ fn benchmark(out: &Path, count: usize, points: usize, preset: Preset) -> Result<
         o.points = points;
         let b = spacewise_synth::generate(&o);
         let t = Instant::now();
-        let rec = spacewise_pipeline::reconstruct(&Input { semantic: &b.cloud, spaces: None, adjacency: Some(&b.adjacency) }, &cfg)
-            .with_context(|| format!("building {seed} ({d:?})"))?;
+        let rec = spacewise_pipeline::reconstruct(
+            &Input {
+                semantic: &b.cloud,
+                spaces: None,
+                adjacency: Some(&b.adjacency),
+            },
+            &cfg,
+        )
+        .with_context(|| format!("building {seed} ({d:?})"))?;
         let secs = t.elapsed().as_secs_f64();
         let r = spacewise_eval::evaluate(&b.reference, &rec.model, &Default::default());
         let dir = out.join(format!("b{seed}"));
         std::fs::create_dir_all(&dir)?;
-        write_file(&dir.join("model.json"), |w| w.write_all(rec.model.to_json().as_bytes()))?;
-        write_file(&dir.join("reference.json"), |w| w.write_all(b.reference.to_json().as_bytes()))?;
-        rows.push((seed, d, b.cloud.len(), b.reference.spaces.len(), o.rotation_deg, o.offset[0] != 0.0, secs, r));
+        write_file(&dir.join("model.json"), |w| {
+            w.write_all(rec.model.to_json().as_bytes())
+        })?;
+        write_file(&dir.join("reference.json"), |w| {
+            w.write_all(b.reference.to_json().as_bytes())
+        })?;
+        rows.push((
+            seed,
+            d,
+            b.cloud.len(),
+            b.reference.spaces.len(),
+            o.rotation_deg,
+            o.offset[0] != 0.0,
+            secs,
+            r,
+        ));
         bar.inc(1);
     }
     bar.finish_and_clear();
@@ -469,7 +583,18 @@ fn benchmark(out: &Path, count: usize, points: usize, preset: Preset) -> Result<
             if *geo { "yes" } else { "no" },
             r.length_error, r.thickness_error, r.height_error, r.walls_matched, r.walls_reference, r.completeness_10cm, r.correctness_10cm, r.room_iou_mean
         ));
-        for (k, v) in [r.length_error, r.thickness_error, r.height_error, r.completeness_10cm, r.correctness_10cm, r.room_iou_mean, *secs].iter().enumerate() {
+        for (k, v) in [
+            r.length_error,
+            r.thickness_error,
+            r.height_error,
+            r.completeness_10cm,
+            r.correctness_10cm,
+            r.room_iou_mean,
+            *secs,
+        ]
+        .iter()
+        .enumerate()
+        {
             avg[k] += v / n;
         }
     }

@@ -23,7 +23,15 @@ fn stderr(o: &Output) -> String {
 }
 
 fn synth(dir: &Path, seed: &str, extra: &[&str]) {
-    let mut a = vec!["synth", "--seed", seed, "--points", "150000", "--out", dir.to_str().unwrap()];
+    let mut a = vec![
+        "synth",
+        "--seed",
+        seed,
+        "--points",
+        "150000",
+        "--out",
+        dir.to_str().unwrap(),
+    ];
     a.extend_from_slice(extra);
     let o = run(&a);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -34,10 +42,19 @@ fn demo_writes_every_output() {
     let d = tmp("demo");
     let o = run(&["demo", "--out", d.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
-    for f in ["model.json", "plan.svg", "accuracy.json", "input/semantic.txt", "input/adjacency.csv", "input/reference.json"] {
+    for f in [
+        "model.json",
+        "plan.svg",
+        "accuracy.json",
+        "input/semantic.txt",
+        "input/adjacency.csv",
+        "input/reference.json",
+    ] {
         assert!(d.join(f).exists(), "{f}");
     }
-    let m = spacewise_model::Model::from_json(&std::fs::read_to_string(d.join("model.json")).unwrap()).unwrap();
+    let m =
+        spacewise_model::Model::from_json(&std::fs::read_to_string(d.join("model.json")).unwrap())
+            .unwrap();
     assert!(m.spaces.len() >= 8 && m.walls.len() >= 10);
     let svg = std::fs::read_to_string(d.join("plan.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.contains("W1") && svg.contains("m²"));
@@ -48,9 +65,27 @@ fn text_pair_and_ply_give_the_same_model_and_eval_scores_it() {
     let d = tmp("formats");
     synth(&d, "4", &[]);
     let s = |p: &str| d.join(p).to_str().unwrap().to_string();
-    let o = run(&["reconstruct", "--semantic", &s("semantic.txt"), "--spaces", &s("spaces.txt"), "--adjacency", &s("adjacency.csv"), "--out", &s("a")]);
+    let o = run(&[
+        "reconstruct",
+        "--semantic",
+        &s("semantic.txt"),
+        "--spaces",
+        &s("spaces.txt"),
+        "--adjacency",
+        &s("adjacency.csv"),
+        "--out",
+        &s("a"),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let o = run(&["reconstruct", "--cloud", &s("cloud.ply"), "--adjacency", &s("adjacency.csv"), "--out", &s("b")]);
+    let o = run(&[
+        "reconstruct",
+        "--cloud",
+        &s("cloud.ply"),
+        "--adjacency",
+        &s("adjacency.csv"),
+        "--out",
+        &s("b"),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let o = run(&["reconstruct", "--cloud", &s("cloud.txt"), "--out", &s("c")]);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -61,13 +96,32 @@ fn text_pair_and_ply_give_the_same_model_and_eval_scores_it() {
     assert_eq!(ma.walls.len(), mb.walls.len());
     for (x, y) in ma.walls.iter().zip(&mb.walls) {
         for k in 0..2 {
-            assert!(spacewise_model::geom::dist(x.axis[k], y.axis[k]) < 0.002, "{x:?} {y:?}");
+            assert!(
+                spacewise_model::geom::dist(x.axis[k], y.axis[k]) < 0.002,
+                "{x:?} {y:?}"
+            );
         }
     }
-    let o = run(&["eval", "--reference", &s("reference.json"), "--model", &s("a/model.json"), "--json"]);
+    let o = run(&[
+        "eval",
+        "--reference",
+        &s("reference.json"),
+        "--model",
+        &s("a/model.json"),
+        "--json",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    for k in ["length_error", "thickness_error", "height_error", "completeness_10cm", "correctness_10cm", "room_iou_mean", "walls_matched", "walls_reference"] {
+    for k in [
+        "length_error",
+        "thickness_error",
+        "height_error",
+        "completeness_10cm",
+        "correctness_10cm",
+        "room_iou_mean",
+        "walls_matched",
+        "walls_reference",
+    ] {
         assert!(v.get(k).is_some(), "{k}");
     }
     assert!(v["length_error"].as_f64().unwrap() < 0.13);
@@ -82,8 +136,14 @@ fn output_is_deterministic() {
         let o = run(&["reconstruct", "--cloud", &s("cloud.ply"), "--out", &s(out)]);
         assert!(o.status.success(), "{}", stderr(&o));
     }
-    assert_eq!(std::fs::read(d.join("x/model.json")).unwrap(), std::fs::read(d.join("y/model.json")).unwrap());
-    assert_eq!(std::fs::read(d.join("x/plan.svg")).unwrap(), std::fs::read(d.join("y/plan.svg")).unwrap());
+    assert_eq!(
+        std::fs::read(d.join("x/model.json")).unwrap(),
+        std::fs::read(d.join("y/model.json")).unwrap()
+    );
+    assert_eq!(
+        std::fs::read(d.join("x/plan.svg")).unwrap(),
+        std::fs::read(d.join("y/plan.svg")).unwrap()
+    );
 }
 
 /// Runs a reconstruct that must fail cleanly: exit code 1, the message, no output written.
@@ -110,22 +170,75 @@ fn bad_input_is_a_clear_error() {
     };
     let good_sem = f("sem.txt", "x y z class\n0 0 0 3\n1 0 0 3\n");
     let good_sp = f("sp.txt", "0.5 0.5 0 1\n");
-    fails(&["--semantic", "/nonexistent/sem.txt", "--spaces", &good_sp], &out, "/nonexistent/sem.txt");
+    fails(
+        &["--semantic", "/nonexistent/sem.txt", "--spaces", &good_sp],
+        &out,
+        "/nonexistent/sem.txt",
+    );
     let bad = f("bad.txt", "x y z class\n0 0 0 3\n0 zero 0 3\n");
-    fails(&["--semantic", &bad, "--spaces", &good_sp], &out, "bad.txt:3: y coordinate \"zero\" is not a number");
+    fails(
+        &["--semantic", &bad, "--spaces", &good_sp],
+        &out,
+        "bad.txt:3: y coordinate \"zero\" is not a number",
+    );
     let nan = f("nan.txt", "0 0 0 3\n1 1 inf 3\n");
-    fails(&["--semantic", &nan, "--spaces", &good_sp], &out, "nan.txt:2: z coordinate \"inf\" is not finite");
+    fails(
+        &["--semantic", &nan, "--spaces", &good_sp],
+        &out,
+        "nan.txt:2: z coordinate \"inf\" is not finite",
+    );
     let walls = f("nowall.txt", "0 0 0 1\n1 1 0 1\n");
-    fails(&["--semantic", &walls, "--spaces", &good_sp], &out, "no wall points");
+    fails(
+        &["--semantic", &walls, "--spaces", &good_sp],
+        &out,
+        "no wall points",
+    );
     let adj = f("adj.csv", "Rooms,Room 1,Room 2\nRoom 1,0,1\n");
-    fails(&["--semantic", &good_sem, "--spaces", &good_sp, "--adjacency", &adj], &out, "not square");
+    fails(
+        &[
+            "--semantic",
+            &good_sem,
+            "--spaces",
+            &good_sp,
+            "--adjacency",
+            &adj,
+        ],
+        &out,
+        "not square",
+    );
     let ply = f("c.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nproperty int label\nend_header\n0 0 0 3\n");
     fails(&["--cloud", &ply], &out, "no space field");
     let trunc = f("t.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 10\nproperty double x\nproperty double y\nproperty double z\nproperty int class\nproperty int space\nend_header\nabc");
     fails(&["--cloud", &trunc], &out, "ends after 0 of 10 vertices");
-    fails(&["--semantic", &good_sem, "--spaces", &good_sp, "--set", "placement.d9=1"], &out, "no key \"d9\"");
-    fails(&["--semantic", &good_sem, "--spaces", &good_sp, "--classes", "wal=3"], &out, "unknown class name");
-    fails(&["--semantic", &good_sem, "--spaces", &good_sp, "--d1=-1"], &out, "placement.d1 must be a positive number");
+    fails(
+        &[
+            "--semantic",
+            &good_sem,
+            "--spaces",
+            &good_sp,
+            "--set",
+            "placement.d9=1",
+        ],
+        &out,
+        "no key \"d9\"",
+    );
+    fails(
+        &[
+            "--semantic",
+            &good_sem,
+            "--spaces",
+            &good_sp,
+            "--classes",
+            "wal=3",
+        ],
+        &out,
+        "unknown class name",
+    );
+    fails(
+        &["--semantic", &good_sem, "--spaces", &good_sp, "--d1=-1"],
+        &out,
+        "placement.d1 must be a positive number",
+    );
 }
 
 #[test]
@@ -136,10 +249,24 @@ fn thesis_preset_and_config_file() {
     let o = run(&["config", "--preset", "thesis"]);
     assert!(o.status.success());
     let toml = String::from_utf8(o.stdout).unwrap();
-    assert!(toml.contains("d1 = 0.3048") && toml.contains("cell = 2.0"), "{toml}");
+    assert!(
+        toml.contains("d1 = 0.3048") && toml.contains("cell = 2.0"),
+        "{toml}"
+    );
     std::fs::write(d.join("thesis.toml"), &toml).unwrap();
-    let o = run(&["reconstruct", "--cloud", &s("cloud.ply"), "--config", &s("thesis.toml"), "--out", &s("t")]);
+    let o = run(&[
+        "reconstruct",
+        "--cloud",
+        &s("cloud.ply"),
+        "--config",
+        &s("thesis.toml"),
+        "--out",
+        &s("t"),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let m = spacewise_model::Model::from_json(&std::fs::read_to_string(d.join("t/model.json")).unwrap()).unwrap();
+    let m = spacewise_model::Model::from_json(
+        &std::fs::read_to_string(d.join("t/model.json")).unwrap(),
+    )
+    .unwrap();
     assert!(m.walls.iter().all(|w| w.height >= 3.0 - 1e-9));
 }

@@ -115,7 +115,11 @@ pub fn parse_csv(text: &str, path: &Path) -> Result<Adjacency, CloudError> {
     } else {
         ','
     };
-    let cells = |l: &str| -> Vec<String> { l.split(delim).map(|c| c.trim().trim_matches('"').to_string()).collect() };
+    let cells = |l: &str| -> Vec<String> {
+        l.split(delim)
+            .map(|c| c.trim().trim_matches('"').to_string())
+            .collect()
+    };
     let head = cells(header);
     if head.len() < 2 {
         return Err(CloudError::Parse {
@@ -144,7 +148,9 @@ pub fn parse_csv(text: &str, path: &Path) -> Result<Adjacency, CloudError> {
         }
         let label = Label::parse(&c[0]);
         let i = cols.iter().position(|l| *l == label).ok_or_else(|| {
-            err(format!("row label {label:?} is not among the column labels"))
+            err(format!(
+                "row label {label:?} is not among the column labels"
+            ))
         })?;
         if seen[i] {
             return Err(err(format!("space {label} has two rows")));
@@ -152,9 +158,12 @@ pub fn parse_csv(text: &str, path: &Path) -> Result<Adjacency, CloudError> {
         seen[i] = true;
         count += 1;
         for (j, v) in c[1..].iter().enumerate() {
-            let x: f64 = v
-                .parse()
-                .map_err(|_| err(format!("entry {v:?} for {label} / {} is not 0 or 1", cols[j])))?;
+            let x: f64 = v.parse().map_err(|_| {
+                err(format!(
+                    "entry {v:?} for {label} / {} is not 0 or 1",
+                    cols[j]
+                ))
+            })?;
             m[i][j] = x != 0.0;
         }
     }
@@ -204,7 +213,17 @@ mod tests {
     #[test]
     fn not_square_and_bad_entries() {
         let e = parse_csv("R,1,2\n1,0,1\n", Path::new("a.csv")).unwrap_err();
-        assert!(matches!(e, CloudError::NotSquare { rows: 1, cols: 2, .. }), "{e}");
+        assert!(
+            matches!(
+                e,
+                CloudError::NotSquare {
+                    rows: 1,
+                    cols: 2,
+                    ..
+                }
+            ),
+            "{e}"
+        );
         let e = parse_csv("R,1,2\n1,0,1\n2,1\n", Path::new("a.csv")).unwrap_err();
         assert!(e.to_string().contains("a.csv:3"), "{e}");
         let e = parse_csv("R;1;2\n1;0;x\n2;1;0\n", Path::new("a.csv")).unwrap_err();
@@ -231,7 +250,13 @@ pub fn write_csv<W: std::io::Write>(
     writeln!(w, "Rooms,{}", names.join(","))?;
     for i in 0..names.len() {
         let row: Vec<&str> = (0..names.len())
-            .map(|j| if adj.pairs.contains(&(i.min(j), i.max(j))) { "1" } else { "0" })
+            .map(|j| {
+                if adj.pairs.contains(&(i.min(j), i.max(j))) {
+                    "1"
+                } else {
+                    "0"
+                }
+            })
             .collect();
         writeln!(w, "{},{}", names[i], row.join(","))?;
     }

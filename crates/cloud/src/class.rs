@@ -164,7 +164,10 @@ mod tests {
         assert_eq!(m.class_of_token("furniture"), Some(Class::Clutter));
         assert_eq!(m.class_of_token("9"), Some(Class::Other));
         assert_eq!(m.class_of_token("banana"), None);
-        assert!(ClassMap::parse("floor=1").is_err(), "a map without walls is useless");
+        assert!(
+            ClassMap::parse("floor=1").is_err(),
+            "a map without walls is useless"
+        );
         assert!(ClassMap::parse("wal=3").is_err());
     }
 }

@@ -4,7 +4,7 @@
 //! `classification`, `semantic`, `scalar_class`, `scalar_label`), the space from another
 //! (`space`, `room`, `space_id`, `room_id`, `scalar_space`); a negative space means "no space".
 
-use crate::{ClassMap, CloudError, PointCloud, Role, ReadOptions, NO_SPACE};
+use crate::{ClassMap, CloudError, PointCloud, ReadOptions, Role, NO_SPACE};
 use rayon::prelude::*;
 use spacewise_model::Label;
 use std::io::{BufRead, BufReader, Read, Write};
@@ -177,7 +177,8 @@ fn read_header<R: BufRead>(r: &mut R, path: &Path) -> Result<(Header, usize), Cl
         if name == "vertex" {
             let mut out = Vec::new();
             for (n, s) in props {
-                let s = s.ok_or_else(|| fmt(format!("vertex list property {n:?} is not supported")))?;
+                let s =
+                    s.ok_or_else(|| fmt(format!("vertex list property {n:?} is not supported")))?;
                 out.push((n, s));
             }
             return Ok((
@@ -196,7 +197,11 @@ fn read_header<R: BufRead>(r: &mut R, path: &Path) -> Result<(Header, usize), Cl
                 "element {name:?} with list properties comes before the vertices"
             )));
         }
-        skip_bytes += count * props.iter().map(|p| p.1.map_or(0, Scalar::size)).sum::<usize>();
+        skip_bytes += count
+            * props
+                .iter()
+                .map(|p| p.1.map_or(0, Scalar::size))
+                .sum::<usize>();
         skip_lines += count;
     }
     Err(fmt("the PLY file has no vertex element".into()))
@@ -224,14 +229,23 @@ pub fn read_path(
     })?;
     let mut r = BufReader::with_capacity(1 << 20, f);
     let (h, header_lines) = read_header(&mut r, path)?;
-    let names = || h.props.iter().map(|p| p.0.as_str()).collect::<Vec<_>>().join(", ");
+    let names = || {
+        h.props
+            .iter()
+            .map(|p| p.0.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
     let pos = |n: &str| {
-        h.props.iter().position(|p| p.0 == n).ok_or_else(|| CloudError::MissingField {
-            path: path.to_path_buf(),
-            what: "coordinate",
-            wanted: n.into(),
-            available: names(),
-        })
+        h.props
+            .iter()
+            .position(|p| p.0 == n)
+            .ok_or_else(|| CloudError::MissingField {
+                path: path.to_path_buf(),
+                what: "coordinate",
+                wanted: n.into(),
+                available: names(),
+            })
     };
     let ix = [pos("x")?, pos("y")?, pos("z")?];
     let class = find(&h.props, opts.class_field.as_deref(), CLASS_NAMES);
@@ -240,7 +254,10 @@ pub fn read_path(
         return Err(CloudError::MissingField {
             path: path.to_path_buf(),
             what: "class",
-            wanted: opts.class_field.clone().unwrap_or_else(|| CLASS_NAMES.join("/")),
+            wanted: opts
+                .class_field
+                .clone()
+                .unwrap_or_else(|| CLASS_NAMES.join("/")),
             available: names(),
         });
     }
@@ -248,7 +265,10 @@ pub fn read_path(
         return Err(CloudError::MissingField {
             path: path.to_path_buf(),
             what: "space",
-            wanted: opts.space_field.clone().unwrap_or_else(|| SPACE_NAMES.join("/")),
+            wanted: opts
+                .space_field
+                .clone()
+                .unwrap_or_else(|| SPACE_NAMES.join("/")),
             available: names(),
         });
     }
@@ -400,7 +420,12 @@ fn read_ascii<R: BufRead>(
                 path: path.to_path_buf(),
                 source: e,
             })?,
-            None => return Err(err(format!("the file ends after {k} of {} vertices", h.vertices))),
+            None => {
+                return Err(err(format!(
+                    "the file ends after {k} of {} vertices",
+                    h.vertices
+                )))
+            }
         };
         let mut toks = line.split_whitespace();
         for (i, v) in vals.iter_mut().enumerate() {
@@ -469,14 +494,26 @@ mod tests {
         let p = tmp("rt.ply", &bytes);
         assert!(is_ply(&p).unwrap());
         let mut back = PointCloud::default();
-        read_path(&p, &ReadOptions::new(Role::Combined), &ClassMap::thesis(), &mut back).unwrap();
+        read_path(
+            &p,
+            &ReadOptions::new(Role::Combined),
+            &ClassMap::thesis(),
+            &mut back,
+        )
+        .unwrap();
         assert_eq!(back.x, c.x);
         assert_eq!(back.class, c.class);
         assert_eq!(back.space[0], NO_SPACE);
         assert_eq!(back.labels.get(back.space[1]), &Label::Int(9));
         // Truncated: an error naming the vertex, not a panic.
         let p = tmp("cut.ply", &bytes[..bytes.len() - 5]);
-        let e = read_path(&p, &ReadOptions::new(Role::Combined), &ClassMap::thesis(), &mut PointCloud::default()).unwrap_err();
+        let e = read_path(
+            &p,
+            &ReadOptions::new(Role::Combined),
+            &ClassMap::thesis(),
+            &mut PointCloud::default(),
+        )
+        .unwrap_err();
         assert!(e.to_string().contains("ends after 1 of 2 vertices"), "{e}");
     }
 
@@ -485,7 +522,13 @@ mod tests {
         let a = b"ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nproperty uchar label\nproperty int room_id\nend_header\n0 0 0 3 -1\n1 1 0 1 4\n";
         let p = tmp("a.ply", a);
         let mut c = PointCloud::default();
-        read_path(&p, &ReadOptions::new(Role::Combined), &ClassMap::thesis(), &mut c).unwrap();
+        read_path(
+            &p,
+            &ReadOptions::new(Role::Combined),
+            &ClassMap::thesis(),
+            &mut c,
+        )
+        .unwrap();
         assert_eq!(c.class, vec![Class::Wall, Class::Floor]);
         assert_eq!(c.labels.get(c.space[1]), &Label::Int(4));
 
@@ -496,9 +539,21 @@ mod tests {
         b.extend_from_slice(&3i16.to_be_bytes());
         let p = tmp("b.ply", &b);
         let mut c = PointCloud::default();
-        read_path(&p, &ReadOptions::new(Role::Semantic), &ClassMap::thesis(), &mut c).unwrap();
+        read_path(
+            &p,
+            &ReadOptions::new(Role::Semantic),
+            &ClassMap::thesis(),
+            &mut c,
+        )
+        .unwrap();
         assert_eq!((c.x[0], c.z[0], c.class[0]), (1.5, 3.5, Class::Wall));
-        let e = read_path(&p, &ReadOptions::new(Role::Combined), &ClassMap::thesis(), &mut PointCloud::default()).unwrap_err();
+        let e = read_path(
+            &p,
+            &ReadOptions::new(Role::Combined),
+            &ClassMap::thesis(),
+            &mut PointCloud::default(),
+        )
+        .unwrap_err();
         assert!(matches!(e, CloudError::MissingField { what: "space", .. }));
     }
 }

@@ -119,7 +119,11 @@ impl PointCloud {
     /// Parses a space token: empty, `-1`, `nan` or `none` mean no space.
     pub fn space_of_token(&mut self, token: &str) -> u32 {
         let t = token.trim();
-        if t.is_empty() || t == "-1" || t.eq_ignore_ascii_case("nan") || t.eq_ignore_ascii_case("none") {
+        if t.is_empty()
+            || t == "-1"
+            || t.eq_ignore_ascii_case("nan")
+            || t.eq_ignore_ascii_case("none")
+        {
             return NO_SPACE;
         }
         match Label::parse(t) {

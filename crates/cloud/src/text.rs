@@ -152,7 +152,13 @@ pub fn read_path(
         path: path.to_path_buf(),
         source: e,
     })?;
-    read(BufReader::with_capacity(1 << 20, file), path, opts, classes, cloud)
+    read(
+        BufReader::with_capacity(1 << 20, file),
+        path,
+        opts,
+        classes,
+        cloud,
+    )
 }
 
 /// Reads text held in memory; `name` stands for the file in messages.
@@ -260,7 +266,10 @@ fn detect_layout(
     } else if is_header {
         // Tab-separated headers may hold names with spaces ("Segmentation Index").
         let names: Vec<&str> = if delim == Delim::Whitespace && line.contains('\t') {
-            line.split('\t').map(str::trim).filter(|s| !s.is_empty()).collect()
+            line.split('\t')
+                .map(str::trim)
+                .filter(|s| !s.is_empty())
+                .collect()
         } else {
             first.clone()
         };
@@ -275,7 +284,10 @@ fn detect_layout(
             return Err(CloudError::MissingField {
                 path: path.to_path_buf(),
                 what: "class",
-                wanted: opts.class_field.clone().unwrap_or_else(|| CLASS_NAMES.join("/")),
+                wanted: opts
+                    .class_field
+                    .clone()
+                    .unwrap_or_else(|| CLASS_NAMES.join("/")),
                 available,
             });
         }
@@ -283,7 +295,10 @@ fn detect_layout(
             return Err(CloudError::MissingField {
                 path: path.to_path_buf(),
                 what: "space",
-                wanted: opts.space_field.clone().unwrap_or_else(|| SPACE_NAMES.join("/")),
+                wanted: opts
+                    .space_field
+                    .clone()
+                    .unwrap_or_else(|| SPACE_NAMES.join("/")),
                 available,
             });
         }
@@ -311,7 +326,11 @@ fn detect_layout(
         }
     };
     let pos = |c: Column| cols.iter().position(|k| *k == c);
-    let ix = [pos(Column::X).unwrap(), pos(Column::Y).unwrap(), pos(Column::Z).unwrap()];
+    let ix = [
+        pos(Column::X).unwrap(),
+        pos(Column::Y).unwrap(),
+        pos(Column::Z).unwrap(),
+    ];
     let class = pos(Column::Class);
     let space = pos(Column::Space);
     if matches!(opts.role, Role::Semantic | Role::Combined) && class.is_none() {
@@ -371,10 +390,14 @@ fn parse_row(
         Some(i) => {
             let t = toks[i];
             let c = classes.class_of_token(t).ok_or_else(|| {
-                err(format!("class {t:?} is neither an integer code nor a class name"))
+                err(format!(
+                    "class {t:?} is neither an integer code nor a class name"
+                ))
             })?;
             let unknown = c == Class::Other
-                && t.parse::<f64>().map(|v| !classes.knows(v as i64)).unwrap_or(false);
+                && t.parse::<f64>()
+                    .map(|v| !classes.knows(v as i64))
+                    .unwrap_or(false);
             (c, unknown)
         }
     };
@@ -437,7 +460,13 @@ mod tests {
 
     fn read(text: &str, role: Role) -> Result<PointCloud, CloudError> {
         let mut c = PointCloud::default();
-        read_str(text, "t.txt", &TextOptions::new(role), &ClassMap::thesis(), &mut c)?;
+        read_str(
+            text,
+            "t.txt",
+            &TextOptions::new(role),
+            &ClassMap::thesis(),
+            &mut c,
+        )?;
         Ok(c)
     }
 
@@ -467,9 +496,16 @@ mod tests {
         let e = read("x y z class\n1 2 3 3\n1 2 nan 3\n", Role::Semantic).unwrap_err();
         assert_eq!(e.to_string(), "t.txt:3: z coordinate \"nan\" is not finite");
         let e = read("1 2 3 3\n1 2\n", Role::Semantic).unwrap_err();
-        assert!(e.to_string().starts_with("t.txt:2: expected at least 4 columns"), "{e}");
+        assert!(
+            e.to_string()
+                .starts_with("t.txt:2: expected at least 4 columns"),
+            "{e}"
+        );
         let e = read("x y z r g b\n1 2 3 0 0 0\n", Role::Semantic).unwrap_err();
-        assert!(matches!(e, CloudError::MissingField { what: "class", .. }), "{e}");
+        assert!(
+            matches!(e, CloudError::MissingField { what: "class", .. }),
+            "{e}"
+        );
         let e = read("1 2 3 banana\n", Role::Semantic).unwrap_err();
         assert!(e.to_string().contains("banana"));
     }
@@ -479,7 +515,14 @@ mod tests {
         let mut c = PointCloud::default();
         let mut o = TextOptions::new(Role::Semantic);
         o.columns = Some(parse_columns("x,y,z,r,g,b,class").unwrap());
-        read_str("1,2,3,9,9,9,3\n1,2,3,9,9,9,42\n", "c.csv", &o, &ClassMap::thesis(), &mut c).unwrap();
+        read_str(
+            "1,2,3,9,9,9,3\n1,2,3,9,9,9,42\n",
+            "c.csv",
+            &o,
+            &ClassMap::thesis(),
+            &mut c,
+        )
+        .unwrap();
         assert_eq!(c.class, vec![Class::Wall, Class::Other]);
         assert_eq!(c.unknown_codes.get("42"), Some(&1));
     }

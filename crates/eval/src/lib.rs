@@ -29,7 +29,11 @@ pub struct EvalOptions {
 
 impl Default for EvalOptions {
     fn default() -> Self {
-        EvalOptions { max_angle_deg: 5.0, max_offset: 0.5, min_overlap: 0.3 }
+        EvalOptions {
+            max_angle_deg: 5.0,
+            max_offset: 0.5,
+            min_overlap: 0.3,
+        }
     }
 }
 
@@ -101,7 +105,13 @@ fn local(w: &Wall, p: [f64; 2]) -> (f64, f64) {
 fn seg_dist(w: &Wall, p: [f64; 2]) -> f64 {
     let (a, c) = local(w, p);
     let len = w.length();
-    let da = if a < 0.0 { -a } else if a > len { a - len } else { 0.0 };
+    let da = if a < 0.0 {
+        -a
+    } else if a > len {
+        a - len
+    } else {
+        0.0
+    };
     da.hypot(c)
 }
 
@@ -110,11 +120,12 @@ fn samples(w: &Wall) -> Vec<[f64; 2]> {
     let len = w.length();
     let n = ((len / 0.02).ceil() as usize).max(1);
     let u = dir(w);
-    (0..n).map(|k| {
-        let t = (k as f64 + 0.5) * len / n as f64;
-        [w.axis[0][0] + u[0] * t, w.axis[0][1] + u[1] * t]
-    })
-    .collect()
+    (0..n)
+        .map(|k| {
+            let t = (k as f64 + 0.5) * len / n as f64;
+            [w.axis[0][0] + u[0] * t, w.axis[0][1] + u[1] * t]
+        })
+        .collect()
 }
 
 /// For each sample of `from`, the distance to the nearest parallel wall of `to`.
@@ -123,7 +134,12 @@ fn nearest(from: &[Wall], to: &[Wall], max_deg: f64) -> Vec<f64> {
     for w in from {
         let cands: Vec<&Wall> = to.iter().filter(|v| parallel(w, v, max_deg)).collect();
         for p in samples(w) {
-            out.push(cands.iter().map(|v| seg_dist(v, p)).fold(f64::INFINITY, f64::min));
+            out.push(
+                cands
+                    .iter()
+                    .map(|v| seg_dist(v, p))
+                    .fold(f64::INFINITY, f64::min),
+            );
         }
     }
     out
@@ -141,7 +157,10 @@ fn endpoints(ws: &[Wall]) -> Vec<[f64; 2]> {
     let mut out: Vec<[f64; 2]> = Vec::new();
     for w in ws {
         for p in w.axis {
-            if !out.iter().any(|q| spacewise_model::geom::dist(*q, p) < 0.01) {
+            if !out
+                .iter()
+                .any(|q| spacewise_model::geom::dist(*q, p) < 0.01)
+            {
                 out.push(p);
             }
         }
@@ -153,7 +172,10 @@ fn share_near(a: &[[f64; 2]], b: &[[f64; 2]], t: f64) -> f64 {
     if a.is_empty() {
         return 0.0;
     }
-    a.iter().filter(|p| b.iter().any(|q| spacewise_model::geom::dist(**p, *q) <= t)).count() as f64 / a.len() as f64
+    a.iter()
+        .filter(|p| b.iter().any(|q| spacewise_model::geom::dist(**p, *q) <= t))
+        .count() as f64
+        / a.len() as f64
 }
 
 fn polygon(poly: &[[f64; 2]], o: [f64; 2]) -> geo::Polygon<f64> {
@@ -180,14 +202,23 @@ pub fn iou(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
 fn pair_set(m: &Model) -> BTreeSet<(Label, Label)> {
     m.adjacency
         .iter()
-        .map(|[a, b]| if a <= b { (a.clone(), b.clone()) } else { (b.clone(), a.clone()) })
+        .map(|[a, b]| {
+            if a <= b {
+                (a.clone(), b.clone())
+            } else {
+                (b.clone(), a.clone())
+            }
+        })
         .collect()
 }
 
 fn opening_centre(m: &Model, o: &Opening) -> Option<[f64; 2]> {
     let w = m.walls.iter().find(|w| w.id == o.wall)?;
     let u = dir(w);
-    Some([w.axis[0][0] + u[0] * o.offset, w.axis[0][1] + u[1] * o.offset])
+    Some([
+        w.axis[0][0] + u[0] * o.offset,
+        w.axis[0][1] + u[1] * o.offset,
+    ])
 }
 
 fn ratio(a: usize, b: usize) -> f64 {
@@ -203,7 +234,10 @@ pub fn evaluate(reference: &Model, model: &Model, o: &EvalOptions) -> Report {
     // Each model wall to its best reference wall.
     let mut assigned: Vec<Vec<usize>> = vec![Vec::new(); reference.walls.len()];
     for (mi, m) in model.walls.iter().enumerate() {
-        let mid = [(m.axis[0][0] + m.axis[1][0]) / 2.0, (m.axis[0][1] + m.axis[1][1]) / 2.0];
+        let mid = [
+            (m.axis[0][0] + m.axis[1][0]) / 2.0,
+            (m.axis[0][1] + m.axis[1][1]) / 2.0,
+        ];
         let mut best: Option<(f64, f64, usize)> = None;
         for (ri, r) in reference.walls.iter().enumerate() {
             if !parallel(m, r, o.max_angle_deg) || local(r, mid).1.abs() > o.max_offset {
@@ -215,7 +249,9 @@ pub fn evaluate(reference: &Model, model: &Model, o: &EvalOptions) -> Report {
                 continue;
             }
             let off = local(r, mid).1.abs();
-            if best.map_or(true, |b| overlap > b.0 + 1e-9 || ((overlap - b.0).abs() <= 1e-9 && off < b.1)) {
+            if best.map_or(true, |b| {
+                overlap > b.0 + 1e-9 || ((overlap - b.0).abs() <= 1e-9 && off < b.1)
+            }) {
                 best = Some((overlap, off, ri));
             }
         }
@@ -275,21 +311,45 @@ pub fn evaluate(reference: &Model, model: &Model, o: &EvalOptions) -> Report {
                 .map_or(0.0, |m| iou(&s.polygon, &m.polygon)),
         })
         .collect();
-    let matched_rooms = reference.spaces.iter().filter(|s| model.spaces.iter().any(|m| m.source_label == s.source_label)).count();
+    let matched_rooms = reference
+        .spaces
+        .iter()
+        .filter(|s| {
+            model
+                .spaces
+                .iter()
+                .any(|m| m.source_label == s.source_label)
+        })
+        .count();
     let (ra, ma) = (pair_set(reference), pair_set(model));
     let common = ra.intersection(&ma).count();
     let (op, orc) = if reference.openings.is_empty() || model.openings.is_empty() {
         (None, None)
     } else {
         let near = |a: &Model, x: &Opening, b: &Model| -> bool {
-            let Some(c) = opening_centre(a, x) else { return false };
+            let Some(c) = opening_centre(a, x) else {
+                return false;
+            };
             b.openings.iter().any(|y| {
-                y.kind == x.kind && opening_centre(b, y).is_some_and(|d| spacewise_model::geom::dist(c, d) <= 0.5)
+                y.kind == x.kind
+                    && opening_centre(b, y)
+                        .is_some_and(|d| spacewise_model::geom::dist(c, d) <= 0.5)
             })
         };
-        let tp_m = model.openings.iter().filter(|x| near(model, x, reference)).count();
-        let tp_r = reference.openings.iter().filter(|x| near(reference, x, model)).count();
-        (Some(ratio(tp_m, model.openings.len())), Some(ratio(tp_r, reference.openings.len())))
+        let tp_m = model
+            .openings
+            .iter()
+            .filter(|x| near(model, x, reference))
+            .count();
+        let tp_r = reference
+            .openings
+            .iter()
+            .filter(|x| near(reference, x, model))
+            .count();
+        (
+            Some(ratio(tp_m, model.openings.len())),
+            Some(ratio(tp_r, reference.openings.len())),
+        )
     };
     Report {
         length_error: mean(&|w| w.length_error),
@@ -304,10 +364,18 @@ pub fn evaluate(reference: &Model, model: &Model, o: &EvalOptions) -> Report {
         correctness_5cm: share_within(&mod_d, 0.05),
         correctness_10cm: share_within(&mod_d, 0.10),
         correctness_20cm: share_within(&mod_d, 0.20),
-        accuracy: if close.is_empty() { 0.0 } else { close.iter().sum::<f64>() / close.len() as f64 },
+        accuracy: if close.is_empty() {
+            0.0
+        } else {
+            close.iter().sum::<f64>() / close.len() as f64
+        },
         endpoint_precision_10cm: share_near(&me, &re, 0.10),
         endpoint_recall_10cm: share_near(&re, &me, 0.10),
-        room_iou_mean: if rooms.is_empty() { 0.0 } else { rooms.iter().map(|r| r.iou).sum::<f64>() / rooms.len() as f64 },
+        room_iou_mean: if rooms.is_empty() {
+            0.0
+        } else {
+            rooms.iter().map(|r| r.iou).sum::<f64>() / rooms.len() as f64
+        },
         rooms_reference: reference.spaces.len(),
         rooms_model: model.spaces.len(),
         rooms_matched: matched_rooms,
@@ -326,19 +394,56 @@ impl Report {
         let pct = |v: f64| format!("{:5.1} %", v * 100.0);
         let mut s = String::new();
         s.push_str("wall parameters (thesis Table 4.3)\n");
-        s.push_str(&format!("  mean |d length|     {:.3} m\n", self.length_error));
-        s.push_str(&format!("  mean |d thickness|  {:.3} m\n", self.thickness_error));
-        s.push_str(&format!("  mean |d height|     {:.3} m\n", self.height_error));
-        s.push_str(&format!("  walls matched       {} of {} ({} in the model)\n", self.walls_matched, self.walls_reference, self.walls_model));
+        s.push_str(&format!(
+            "  mean |d length|     {:.3} m\n",
+            self.length_error
+        ));
+        s.push_str(&format!(
+            "  mean |d thickness|  {:.3} m\n",
+            self.thickness_error
+        ));
+        s.push_str(&format!(
+            "  mean |d height|     {:.3} m\n",
+            self.height_error
+        ));
+        s.push_str(&format!(
+            "  walls matched       {} of {} ({} in the model)\n",
+            self.walls_matched, self.walls_reference, self.walls_model
+        ));
         s.push_str("wall axes            5 cm     10 cm    20 cm\n");
-        s.push_str(&format!("  completeness     {}  {}  {}\n", pct(self.completeness_5cm), pct(self.completeness_10cm), pct(self.completeness_20cm)));
-        s.push_str(&format!("  correctness      {}  {}  {}\n", pct(self.correctness_5cm), pct(self.correctness_10cm), pct(self.correctness_20cm)));
+        s.push_str(&format!(
+            "  completeness     {}  {}  {}\n",
+            pct(self.completeness_5cm),
+            pct(self.completeness_10cm),
+            pct(self.completeness_20cm)
+        ));
+        s.push_str(&format!(
+            "  correctness      {}  {}  {}\n",
+            pct(self.correctness_5cm),
+            pct(self.correctness_10cm),
+            pct(self.correctness_20cm)
+        ));
         s.push_str(&format!("  accuracy         {:.3} m\n", self.accuracy));
-        s.push_str(&format!("  endpoints (10 cm) precision {}  recall {}\n", pct(self.endpoint_precision_10cm), pct(self.endpoint_recall_10cm)));
-        s.push_str(&format!("rooms                {} of {} matched, mean IoU {:.3}\n", self.rooms_matched, self.rooms_reference, self.room_iou_mean));
-        s.push_str(&format!("adjacency            precision {}  recall {}\n", pct(self.adjacency_precision), pct(self.adjacency_recall)));
+        s.push_str(&format!(
+            "  endpoints (10 cm) precision {}  recall {}\n",
+            pct(self.endpoint_precision_10cm),
+            pct(self.endpoint_recall_10cm)
+        ));
+        s.push_str(&format!(
+            "rooms                {} of {} matched, mean IoU {:.3}\n",
+            self.rooms_matched, self.rooms_reference, self.room_iou_mean
+        ));
+        s.push_str(&format!(
+            "adjacency            precision {}  recall {}\n",
+            pct(self.adjacency_precision),
+            pct(self.adjacency_recall)
+        ));
         if let (Some(p), Some(r)) = (self.opening_precision, self.opening_recall) {
-            s.push_str(&format!("openings             precision {}  recall {}\n", pct(p), pct(r)));
+            s.push_str(&format!(
+                "openings             precision {}  recall {}\n",
+                pct(p),
+                pct(r)
+            ));
         }
         s
     }
@@ -350,7 +455,16 @@ mod tests {
     use spacewise_model::{Space, WallKind};
 
     fn wall(id: &str, a: [f64; 2], b: [f64; 2], t: f64) -> Wall {
-        Wall { id: id.into(), axis: [a, b], thickness: t, height: 2.7, base_elevation: 0.0, kind: WallKind::Exterior, spaces: vec!["S1".into()], evidence: None }
+        Wall {
+            id: id.into(),
+            axis: [a, b],
+            thickness: t,
+            height: 2.7,
+            base_elevation: 0.0,
+            kind: WallKind::Exterior,
+            spaces: vec!["S1".into()],
+            evidence: None,
+        }
     }
 
     fn reference() -> Model {
@@ -361,7 +475,13 @@ mod tests {
             wall("W3", [10.0, 6.0], [0.0, 6.0], 0.3),
             wall("W4", [0.0, 6.0], [0.0, 0.0], 0.3),
         ];
-        m.spaces = vec![Space::new("S1", Label::Int(1), vec![[0.15, 0.15], [9.85, 0.15], [9.85, 5.85], [0.15, 5.85]], 0.0, 2.7)];
+        m.spaces = vec![Space::new(
+            "S1",
+            Label::Int(1),
+            vec![[0.15, 0.15], [9.85, 0.15], [9.85, 5.85], [0.15, 5.85]],
+            0.0,
+            2.7,
+        )];
         m
     }
 
@@ -373,7 +493,10 @@ mod tests {
         assert_eq!(e.walls_matched, 4);
         assert_eq!((e.completeness_5cm, e.correctness_5cm), (1.0, 1.0));
         assert!((e.room_iou_mean - 1.0).abs() < 1e-6, "{:?}", e.rooms);
-        assert_eq!((e.endpoint_precision_10cm, e.endpoint_recall_10cm), (1.0, 1.0));
+        assert_eq!(
+            (e.endpoint_precision_10cm, e.endpoint_recall_10cm),
+            (1.0, 1.0)
+        );
     }
 
     #[test]
@@ -390,7 +513,11 @@ mod tests {
         assert!((e.thickness_error - 0.0125).abs() < 1e-9);
         assert!((e.height_error - 0.025).abs() < 1e-9);
         // W3 is 10 m of 32 m of reference axis: completeness at 10 cm loses it, at 20 cm not.
-        assert!((e.completeness_10cm - 22.0 / 32.0).abs() < 0.01, "{}", e.completeness_10cm);
+        assert!(
+            (e.completeness_10cm - 22.0 / 32.0).abs() < 0.01,
+            "{}",
+            e.completeness_10cm
+        );
         assert!(e.completeness_20cm > 0.99);
         // A wall split in two pieces with a gap still counts as one, by extent.
         let mut s = r.clone();
@@ -407,7 +534,13 @@ mod tests {
         let a = vec![[0.0, 0.0], [4.0, 0.0], [4.0, 3.0], [0.0, 3.0]];
         let b = vec![[1.0, 0.0], [5.0, 0.0], [5.0, 3.0], [1.0, 3.0]];
         assert!((iou(&a, &b) - 9.0 / 15.0).abs() < 1e-9);
-        let g: Vec<[f64; 2]> = a.iter().map(|p| [p[0] + 691_000.0, p[1] + 5_334_000.0]).collect();
-        assert!((iou(&g, &g) - 1.0).abs() < 1e-9, "georeferenced polygons keep precision");
+        let g: Vec<[f64; 2]> = a
+            .iter()
+            .map(|p| [p[0] + 691_000.0, p[1] + 5_334_000.0])
+            .collect();
+        assert!(
+            (iou(&g, &g) - 1.0).abs() < 1e-9,
+            "georeferenced polygons keep precision"
+        );
     }
 }

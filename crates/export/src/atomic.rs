@@ -10,9 +10,18 @@ use std::path::Path;
 /// spacewise_export::atomic::write(&p, |w| w.write_all(b"hello")).unwrap();
 /// assert_eq!(std::fs::read_to_string(&p).unwrap(), "hello");
 /// ```
-pub fn write(path: &Path, f: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> std::io::Result<()> {
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
+pub fn write(
+    path: &Path,
+    f: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> std::io::Result<()> {
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().to_string())
+        .unwrap_or_default();
     let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
     let result = (|| {
         let file = std::fs::File::create(&tmp)?;
@@ -41,7 +50,14 @@ mod tests {
         assert!(r.is_err());
         assert!(!p.exists());
         let dir = p.parent().unwrap();
-        let left = std::fs::read_dir(dir).unwrap().filter_map(|e| e.ok()).any(|e| e.file_name().to_string_lossy().contains(&format!("spacewise-atomic-{}.txt.", std::process::id())));
+        let left = std::fs::read_dir(dir)
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .any(|e| {
+                e.file_name()
+                    .to_string_lossy()
+                    .contains(&format!("spacewise-atomic-{}.txt.", std::process::id()))
+            });
         assert!(!left, "no temporary file left behind");
     }
 }

@@ -290,10 +290,16 @@ mod tests {
             0.0,
             2.7,
         ));
-        assert!(geom::area(&m.spaces[0].polygon) > 0.0, "made counter-clockwise");
+        assert!(
+            geom::area(&m.spaces[0].polygon) > 0.0,
+            "made counter-clockwise"
+        );
         let back = Model::from_json(&m.to_json()).unwrap();
         assert_eq!(back, m);
         let bad = m.to_json().replace(SCHEMA, "other/1");
-        assert!(matches!(Model::from_json(&bad), Err(ModelError::Schema { .. })));
+        assert!(matches!(
+            Model::from_json(&bad),
+            Err(ModelError::Schema { .. })
+        ));
     }
 }

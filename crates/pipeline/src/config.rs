@@ -417,7 +417,14 @@ mod tests {
         assert_eq!(t.placement.reliability, 0.95);
         assert_eq!(t.merge.edge_tolerance, 0.5);
         assert_eq!(t.refine.cell, 2.0);
-        assert_eq!((t.walls.interior_min, t.walls.interior_max, t.walls.thickness_step), (0.30, 0.60, 0.05));
+        assert_eq!(
+            (
+                t.walls.interior_min,
+                t.walls.interior_max,
+                t.walls.thickness_step
+            ),
+            (0.30, 0.60, 0.05)
+        );
         assert_eq!(t.walls.exterior_thickness, 0.30);
         assert_eq!((t.walls.height_min, t.walls.height_step), (3.0, 0.1));
     }

@@ -209,7 +209,12 @@ pub struct Grid {
 impl Grid {
     /// Indexes `pts` in cells of `cell` metres.
     pub fn new(pts: &[[f64; 2]], cell: f64) -> Grid {
-        let (mut x0, mut y0, mut x1, mut y1) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
+        let (mut x0, mut y0, mut x1, mut y1) = (
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        );
         for p in pts {
             x0 = x0.min(p[0]);
             y0 = y0.min(p[1]);
@@ -269,11 +274,20 @@ impl Grid {
         if r.x1 < self.x0 || r.y1 < self.y0 {
             return;
         }
-        let (i0, i1) = (ci(r.x0, self.x0, self.nx).unwrap(), ci(r.x1, self.x0, self.nx).unwrap());
-        let (j0, j1) = (ci(r.y0, self.y0, self.ny).unwrap(), ci(r.y1, self.y0, self.ny).unwrap());
+        let (i0, i1) = (
+            ci(r.x0, self.x0, self.nx).unwrap(),
+            ci(r.x1, self.x0, self.nx).unwrap(),
+        );
+        let (j0, j1) = (
+            ci(r.y0, self.y0, self.ny).unwrap(),
+            ci(r.y1, self.y0, self.ny).unwrap(),
+        );
         for j in j0..=j1 {
             let row = j * self.nx;
-            let (s, e) = (self.start[row + i0] as usize, self.start[row + i1 + 1] as usize);
+            let (s, e) = (
+                self.start[row + i0] as usize,
+                self.start[row + i1 + 1] as usize,
+            );
             for &it in &self.items[s..e] {
                 f(it as usize);
             }
@@ -338,9 +352,19 @@ pub fn largest_component(keep: &[bool], nx: usize, ny: usize) -> Option<Vec<bool
 
 /// Traces the counter-clockwise outline of a 4-connected set of cells of a grid whose column
 /// and row boundaries are `xs` (`nx + 1` values) and `ys` (`ny + 1`).
-pub fn outline_cells(keep: &[bool], nx: usize, ny: usize, xs: &[f64], ys: &[f64]) -> Option<RectPoly> {
+pub fn outline_cells(
+    keep: &[bool],
+    nx: usize,
+    ny: usize,
+    xs: &[f64],
+    ys: &[f64],
+) -> Option<RectPoly> {
     let at = |i: isize, j: isize| -> bool {
-        i >= 0 && j >= 0 && (i as usize) < nx && (j as usize) < ny && keep[j as usize * nx + i as usize]
+        i >= 0
+            && j >= 0
+            && (i as usize) < nx
+            && (j as usize) < ny
+            && keep[j as usize * nx + i as usize]
     };
     // Directed boundary edges between grid vertices, interior on the left.
     let mut out: BTreeMap<(usize, usize), Vec<(usize, usize)>> = BTreeMap::new();
@@ -398,7 +422,10 @@ pub fn outline_cells(keep: &[bool], nx: usize, ny: usize, xs: &[f64], ys: &[f64]
     if c.len() % 2 == 1 {
         return None;
     }
-    Some(RectPoly { first_horizontal: true, c })
+    Some(RectPoly {
+        first_horizontal: true,
+        c,
+    })
 }
 
 #[cfg(test)]
@@ -407,7 +434,12 @@ mod tests {
 
     #[test]
     fn edges_of_a_box_point_outward() {
-        let p = RectPoly::from_rect(&Rect { x0: 0.0, y0: 0.0, x1: 4.0, y1: 3.0 });
+        let p = RectPoly::from_rect(&Rect {
+            x0: 0.0,
+            y0: 0.0,
+            x1: 4.0,
+            y1: 3.0,
+        });
         let e = p.edges();
         assert_eq!((e[0].horizontal, e[0].c, e[0].outward), (true, 0.0, -1.0));
         assert_eq!((e[1].horizontal, e[1].c, e[1].outward), (false, 4.0, 1.0));
@@ -420,7 +452,12 @@ mod tests {
     fn grid_finds_points_in_a_box() {
         let pts: Vec<[f64; 2]> = (0..100).map(|i| [i as f64 * 0.1, (i % 7) as f64]).collect();
         let g = Grid::new(&pts, 0.5);
-        let r = Rect { x0: 2.0, y0: 0.0, x1: 3.0, y1: 6.0 };
+        let r = Rect {
+            x0: 2.0,
+            y0: 0.0,
+            x1: 3.0,
+            y1: 6.0,
+        };
         let mut found = Vec::new();
         g.for_each_in(&r, |i| {
             if r.contains(pts[i]) {

@@ -112,7 +112,11 @@ impl Diagnostics {
     fn stage(&mut self, name: &'static str, t: Instant, note: String) {
         let seconds = t.elapsed().as_secs_f64();
         tracing::info!(stage = name, ms = seconds * 1e3, "{note}");
-        self.stages.push(StageReport { name, seconds, note });
+        self.stages.push(StageReport {
+            name,
+            seconds,
+            note,
+        });
     }
 }
 
@@ -126,7 +130,9 @@ pub struct Reconstruction {
 fn match_label(labels: &[Label], l: &Label) -> Option<usize> {
     labels.iter().position(|k| k == l).or_else(|| {
         let n = l.trailing_number()?;
-        let hits: Vec<usize> = (0..labels.len()).filter(|&i| labels[i].trailing_number() == Some(n)).collect();
+        let hits: Vec<usize> = (0..labels.len())
+            .filter(|&i| labels[i].trailing_number() == Some(n))
+            .collect();
         (hits.len() == 1).then(|| hits[0])
     })
 }
@@ -145,13 +151,20 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
     let mut keep = Vec::new();
     for (k, pts) in scene.rooms.iter().enumerate() {
         if pts.len() < min {
-            diag.warn(format!("space {} has only {} labelled points (fewer than {min}); it is left out", scene.labels[k], pts.len()));
+            diag.warn(format!(
+                "space {} has only {} labelled points (fewer than {min}); it is left out",
+                scene.labels[k],
+                pts.len()
+            ));
         } else {
             keep.push(k);
         }
     }
     scene.labels = keep.iter().map(|&k| scene.labels[k].clone()).collect();
-    scene.rooms = keep.iter().map(|&k| std::mem::take(&mut scene.rooms[k])).collect();
+    scene.rooms = keep
+        .iter()
+        .map(|&k| std::mem::take(&mut scene.rooms[k]))
+        .collect();
     if scene.rooms.is_empty() {
         return Err(PipelineError::NoRooms { min });
     }
@@ -187,12 +200,23 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
             })
             .collect();
         if !missing.is_empty() {
-            diag.warn(format!("adjacency labels not found among the cloud's spaces: {}", missing.join(", ")));
+            diag.warn(format!(
+                "adjacency labels not found among the cloud's spaces: {}",
+                missing.join(", ")
+            ));
         }
-        let known: Vec<bool> = (0..scene.labels.len()).map(|k| map.contains(&Some(k))).collect();
-        let absent: Vec<String> = (0..scene.labels.len()).filter(|&k| !known[k]).map(|k| scene.labels[k].to_string()).collect();
+        let known: Vec<bool> = (0..scene.labels.len())
+            .map(|k| map.contains(&Some(k)))
+            .collect();
+        let absent: Vec<String> = (0..scene.labels.len())
+            .filter(|&k| !known[k])
+            .map(|k| scene.labels[k].to_string())
+            .collect();
         if !absent.is_empty() {
-            diag.warn(format!("spaces of the cloud missing from the adjacency matrix: {}", absent.join(", ")));
+            diag.warn(format!(
+                "spaces of the cloud missing from the adjacency matrix: {}",
+                absent.join(", ")
+            ));
         }
         for &(a, b) in &adj.pairs {
             if let (Some(x), Some(y)) = (map[a], map[b]) {
@@ -206,9 +230,18 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
     }
 
     let t = Instant::now();
-    let mut stats = characteristics::characteristics(&scene.rooms, &scene.walls.xy, &pairs, &cfg.characteristics);
+    let mut stats = characteristics::characteristics(
+        &scene.rooms,
+        &scene.walls.xy,
+        &pairs,
+        &cfg.characteristics,
+    );
     if input.adjacency.is_none() {
-        pairs = characteristics::derive_adjacency(&stats, cfg.merge.edge_tolerance, cfg.merge.min_overlap);
+        pairs = characteristics::derive_adjacency(
+            &stats,
+            cfg.merge.edge_tolerance,
+            cfg.merge.min_overlap,
+        );
         for s in stats.iter_mut() {
             s.neighbours.clear();
         }
@@ -219,7 +252,10 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
     }
     for (k, s) in stats.iter().enumerate() {
         if s.points.len() < min.max(1) {
-            diag.warn(format!("space {}: its labelled points all lie in other rooms (leaked labels?)", scene.labels[k]));
+            diag.warn(format!(
+                "space {}: its labelled points all lie in other rooms (leaked labels?)",
+                scene.labels[k]
+            ));
         }
     }
     let frame = scene.frame;
@@ -241,14 +277,27 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
     for r in &diag.characteristics {
         tracing::debug!(
             "room {}: width {:.2} length {:.2} bottom-left ({:.2}, {:.2}) neighbours {} points {}",
-            r.label, r.width, r.length, r.bottom_left[0], r.bottom_left[1], r.neighbours, r.points
+            r.label,
+            r.width,
+            r.length,
+            r.bottom_left[0],
+            r.bottom_left[1],
+            r.neighbours,
+            r.points
         );
     }
-    diag.stage("characteristics", t, format!("{} rooms, {} adjacent pairs", stats.len(), pairs.len()));
+    diag.stage(
+        "characteristics",
+        t,
+        format!("{} rooms, {} adjacent pairs", stats.len(), pairs.len()),
+    );
 
     let t = Instant::now();
     let primaries = primary::primary_rooms(&stats);
-    let names: Vec<String> = primaries.iter().map(|&p| scene.labels[p].to_string()).collect();
+    let names: Vec<String> = primaries
+        .iter()
+        .map(|&p| scene.labels[p].to_string())
+        .collect();
     diag.stage("primary", t, format!("primary room {}", names.join(", ")));
 
     let t = Instant::now();
@@ -267,9 +316,20 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
         ));
     }
     let min_rel = placed.iter().map(|p| p.reliability).fold(1.0, f64::min);
-    diag.stage("placement", t, format!("{} rooms placed, lowest reliability {:.3}", placed.len(), min_rel));
+    diag.stage(
+        "placement",
+        t,
+        format!(
+            "{} rooms placed, lowest reliability {:.3}",
+            placed.len(),
+            min_rel
+        ),
+    );
 
-    let room_pts: Vec<face::RoomPoints> = stats.iter().map(|s| face::RoomPoints::new(s.points.clone())).collect();
+    let room_pts: Vec<face::RoomPoints> = stats
+        .iter()
+        .map(|s| face::RoomPoints::new(s.points.clone()))
+        .collect();
     let mut rects: Vec<geometry::Rect> = placed.iter().map(|p| p.rect).collect();
     let polys: Vec<RectPoly> = match cfg.adjust.mode {
         AdjustMode::Midpoint => {
@@ -283,14 +343,16 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
             let polys = rects
                 .iter()
                 .enumerate()
-                .map(|(k, r)| match refine::refine(r, &stats[k].points, &cfg.refine) {
-                    Some(mut p) => {
-                        p.simplify();
-                        refined += 1;
-                        p
-                    }
-                    None => RectPoly::from_rect(r),
-                })
+                .map(
+                    |(k, r)| match refine::refine(r, &stats[k].points, &cfg.refine) {
+                        Some(mut p) => {
+                            p.simplify();
+                            refined += 1;
+                            p
+                        }
+                        None => RectPoly::from_rect(r),
+                    },
+                )
                 .collect();
             diag.stage("refine", t, format!("{refined} rooms are not rectangles"));
             polys
@@ -299,8 +361,19 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
             // Refinement first, so that each edge of an L-shaped room sees only its own wall
             // when it is snapped to its face.
             let t = Instant::now();
-            let candidates: Vec<Option<RectPoly>> = rects.iter().enumerate().map(|(k, r)| refine::refine(r, &stats[k].points, &cfg.refine)).collect();
-            diag.stage("refine", t, format!("{} rooms may not be rectangles", candidates.iter().filter(|c| c.is_some()).count()));
+            let candidates: Vec<Option<RectPoly>> = rects
+                .iter()
+                .enumerate()
+                .map(|(k, r)| refine::refine(r, &stats[k].points, &cfg.refine))
+                .collect();
+            diag.stage(
+                "refine",
+                t,
+                format!(
+                    "{} rooms may not be rectangles",
+                    candidates.iter().filter(|c| c.is_some()).count()
+                ),
+            );
             let t = Instant::now();
             let mut refined = 0;
             let polys = candidates
@@ -331,29 +404,67 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
                     p
                 })
                 .collect();
-            diag.stage("adjust", t, format!("edges snapped to wall faces; {refined} rooms are not rectangles"));
+            diag.stage(
+                "adjust",
+                t,
+                format!("edges snapped to wall faces; {refined} rooms are not rectangles"),
+            );
             polys
         }
     };
 
     let t = Instant::now();
     let (faces, found) = merge::merge_walls_with_adjacency(&polys, &cfg.merge);
-    diag.stage("merge", t, format!("{} walls ({} interior)", faces.len(), faces.iter().filter(|f| f.kind == spacewise_model::WallKind::Interior).count()));
+    diag.stage(
+        "merge",
+        t,
+        format!(
+            "{} walls ({} interior)",
+            faces.len(),
+            faces
+                .iter()
+                .filter(|f| f.kind == spacewise_model::WallKind::Interior)
+                .count()
+        ),
+    );
 
     let t = Instant::now();
     let labels = scene.labels.clone();
     let mut elev_warn = Vec::new();
-    let elev = elevation::elevations(&polys, &scene.floor, &scene.ceiling, &scene.walls, |k, w| {
-        elev_warn.push(format!("space {}: {w}", labels[k]))
-    });
+    let elev = elevation::elevations(
+        &polys,
+        &scene.floor,
+        &scene.ceiling,
+        &scene.walls,
+        |k, w| elev_warn.push(format!("space {}: {w}", labels[k])),
+    );
     for w in elev_warn {
         diag.warn(w);
     }
     let walls = params::wall_parameters(&faces, &elev, &scene.walls, cfg);
-    diag.stage("params", t, format!("{} walls with thickness and height", walls.len()));
+    diag.stage(
+        "params",
+        t,
+        format!("{} walls with thickness and height", walls.len()),
+    );
 
-    let model = build_model(&scene, &polys, &placed, &elev, walls, if input.adjacency.is_some() { pairs } else { found.into_iter().collect() }, cfg);
-    Ok(Reconstruction { model, diagnostics: diag })
+    let model = build_model(
+        &scene,
+        &polys,
+        &placed,
+        &elev,
+        walls,
+        if input.adjacency.is_some() {
+            pairs
+        } else {
+            found.into_iter().collect()
+        },
+        cfg,
+    );
+    Ok(Reconstruction {
+        model,
+        diagnostics: diag,
+    })
 }
 
 fn build_model(
@@ -372,7 +483,12 @@ fn build_model(
         .enumerate()
         .map(|(k, p)| {
             let poly: Vec<[f64; 2]> = p.vertices().into_iter().map(|v| f.to_world(v)).collect();
-            let h = config::quantise(elev[k].ceiling - elev[k].floor, cfg.walls.height_step, 0.0, f64::INFINITY);
+            let h = config::quantise(
+                elev[k].ceiling - elev[k].floor,
+                cfg.walls.height_step,
+                0.0,
+                f64::INFINITY,
+            );
             let mut s = Space::new(&sid(k), scene.labels[k].clone(), poly, elev[k].floor, h);
             s.reliability = placed[k].reliability;
             s
@@ -388,7 +504,11 @@ fn build_model(
         .into_iter()
         .enumerate()
         .map(|(k, w)| {
-            let (p0, p1) = if w.horizontal { ([w.a0, w.c], [w.a1, w.c]) } else { ([w.c, w.a0], [w.c, w.a1]) };
+            let (p0, p1) = if w.horizontal {
+                ([w.a0, w.c], [w.a1, w.c])
+            } else {
+                ([w.c, w.a0], [w.c, w.a1])
+            };
             Wall {
                 id: format!("W{}", k + 1),
                 axis: [f.to_world(p0), f.to_world(p1)],

@@ -59,10 +59,16 @@ fn world_xy(c: &PointCloud, keep: impl Fn(usize) -> bool) -> (Vec<[f64; 2]>, Vec
 }
 
 /// Splits the input by class and space, estimates the frame and moves everything into it.
-pub fn prepare(input: &Input, cfg: &Config, diag: &mut Diagnostics) -> Result<Scene, PipelineError> {
+pub fn prepare(
+    input: &Input,
+    cfg: &Config,
+    diag: &mut Diagnostics,
+) -> Result<Scene, PipelineError> {
     let sem = input.semantic;
     if sem.is_empty() {
-        return Err(PipelineError::Empty("the semantic cloud has no points".into()));
+        return Err(PipelineError::Empty(
+            "the semantic cloud has no points".into(),
+        ));
     }
     if !sem.unknown_codes.is_empty() {
         let list: Vec<String> = sem
@@ -97,7 +103,8 @@ pub fn prepare(input: &Input, cfg: &Config, diag: &mut Diagnostics) -> Result<Sc
         origin: [0.0, 0.0],
         angle,
     };
-    let to_frame = |v: Vec<[f64; 2]>| -> Vec<[f64; 2]> { v.into_iter().map(|p| rot.to_local(p)).collect() };
+    let to_frame =
+        |v: Vec<[f64; 2]>| -> Vec<[f64; 2]> { v.into_iter().map(|p| rot.to_local(p)).collect() };
     let walls = ClassPoints::new(to_frame(wall_shifted), wall_z);
     let (f_xy, f_z) = world_xy(sem, |i| sem.class[i] == Class::Floor);
     let floor = ClassPoints::new(to_frame(shift(f_xy)), f_z);
@@ -108,9 +115,14 @@ pub fn prepare(input: &Input, cfg: &Config, diag: &mut Diagnostics) -> Result<Sc
     let sp = input.spaces.unwrap_or(sem);
     let labelled = |i: usize| sp.space[i] != NO_SPACE;
     let use_class = input.spaces.is_none()
-        || sp.class.iter().any(|c| matches!(c, Class::Floor | Class::Ceiling));
+        || sp
+            .class
+            .iter()
+            .any(|c| matches!(c, Class::Floor | Class::Ceiling));
     let mut pick: Vec<usize> = (0..sp.len())
-        .filter(|&i| labelled(i) && (!use_class || matches!(sp.class[i], Class::Floor | Class::Ceiling)))
+        .filter(|&i| {
+            labelled(i) && (!use_class || matches!(sp.class[i], Class::Floor | Class::Ceiling))
+        })
         .collect();
     if pick.is_empty() {
         pick = (0..sp.len()).filter(|&i| labelled(i)).collect();
@@ -120,13 +132,17 @@ pub fn prepare(input: &Input, cfg: &Config, diag: &mut Diagnostics) -> Result<Sc
     }
     if pick.is_empty() {
         return Err(PipelineError::Empty(
-            "no point carries a space label: give --spaces FILE, or a cloud with a space field".into(),
+            "no point carries a space label: give --spaces FILE, or a cloud with a space field"
+                .into(),
         ));
     }
     let mut order: Vec<u32> = pick.iter().map(|&i| sp.space[i]).collect();
     order.sort_unstable();
     order.dedup();
-    let mut labels: Vec<(Label, u32)> = order.iter().map(|&s| (sp.labels.get(s).clone(), s)).collect();
+    let mut labels: Vec<(Label, u32)> = order
+        .iter()
+        .map(|&s| (sp.labels.get(s).clone(), s))
+        .collect();
     labels.sort();
     let mut slot = vec![usize::MAX; sp.labels.len()];
     for (k, (_, s)) in labels.iter().enumerate() {

@@ -111,7 +111,9 @@ impl std::str::FromStr for Difficulty {
             "easy" => Ok(Difficulty::Easy),
             "medium" => Ok(Difficulty::Medium),
             "hard" => Ok(Difficulty::Hard),
-            _ => Err(format!("unknown difficulty {s:?}: use easy, medium or hard")),
+            _ => Err(format!(
+                "unknown difficulty {s:?}: use easy, medium or hard"
+            )),
         }
     }
 }
@@ -120,19 +122,40 @@ impl SynthOptions {
     /// Options for a difficulty level; the seed also picks rotation and offset for hard ones.
     pub fn for_difficulty(seed: u64, d: Difficulty) -> SynthOptions {
         let mut r = Rng::new(seed ^ 0xA5A5);
-        let base = SynthOptions { seed, ..SynthOptions::default() };
+        let base = SynthOptions {
+            seed,
+            ..SynthOptions::default()
+        };
         match d {
-            Difficulty::Easy => SynthOptions { noise: 0.002, outliers: 0.0, mislabel: 0.0, false_ceilings: 0.0, l_shapes: false, ..base },
-            Difficulty::Medium => SynthOptions { rotation_deg: r.range(-40.0, 40.0), ..base },
+            Difficulty::Easy => SynthOptions {
+                noise: 0.002,
+                outliers: 0.0,
+                mislabel: 0.0,
+                false_ceilings: 0.0,
+                l_shapes: false,
+                ..base
+            },
+            Difficulty::Medium => SynthOptions {
+                rotation_deg: r.range(-40.0, 40.0),
+                ..base
+            },
             Difficulty::Hard => SynthOptions {
                 noise: 0.008,
                 outliers: 0.004,
                 mislabel: 0.05,
                 false_ceilings: 0.3,
                 stations_per_room: 1,
-                labels_on: if r.chance(0.5) { LabelsOn::Ceiling } else { LabelsOn::Floor },
+                labels_on: if r.chance(0.5) {
+                    LabelsOn::Ceiling
+                } else {
+                    LabelsOn::Floor
+                },
                 rotation_deg: r.range(-45.0, 45.0),
-                offset: [690_000.0 + r.range(0.0, 5000.0), 5_330_000.0 + r.range(0.0, 5000.0), 500.0 + r.range(0.0, 20.0)],
+                offset: [
+                    690_000.0 + r.range(0.0, 5000.0),
+                    5_330_000.0 + r.range(0.0, 5000.0),
+                    500.0 + r.range(0.0, 20.0),
+                ],
                 ..base
             },
         }
@@ -162,12 +185,20 @@ pub fn generate(opts: &SynthOptions) -> Building {
         .enumerate()
         .map(|(k, st)| scan::scan_station(&layout, &solids, st, opts, base.fork(k as u64 + 1)))
         .collect();
-    let frame = Frame { origin: [opts.offset[0], opts.offset[1]], angle: opts.rotation_deg.to_radians() };
+    let frame = Frame {
+        origin: [opts.offset[0], opts.offset[1]],
+        angle: opts.rotation_deg.to_radians(),
+    };
     let z0 = opts.offset[2];
-    let labels: Vec<Label> = (0..layout.rooms.len()).map(|k| Label::Int(k as i64 + 1)).collect();
+    let labels: Vec<Label> = (0..layout.rooms.len())
+        .map(|k| Label::Int(k as i64 + 1))
+        .collect();
 
     let mut cloud = PointCloud::default();
-    let ids: Vec<u32> = labels.iter().map(|l| cloud.labels.intern(l.clone())).collect();
+    let ids: Vec<u32> = labels
+        .iter()
+        .map(|l| cloud.labels.intern(l.clone()))
+        .collect();
     let mut lr = rng.fork(2);
     let bbox = layout.outline;
     let top = layout.rooms.iter().map(|r| r.height).fold(0.0, f64::max);
@@ -177,7 +208,11 @@ pub fn generate(opts: &SynthOptions) -> Building {
             Surface::Wall => Class::Wall,
             Surface::Floor => Class::Floor,
             Surface::Ceiling => Class::Ceiling,
-            Surface::Furniture { near_wall } if near_wall && lr.chance((opts.mislabel * 10.0).min(0.5)) => Class::Wall,
+            Surface::Furniture { near_wall }
+                if near_wall && lr.chance((opts.mislabel * 10.0).min(0.5)) =>
+            {
+                Class::Wall
+            }
             Surface::Furniture { .. } => Class::Clutter,
         };
         let labelled = match opts.labels_on {
@@ -193,15 +228,27 @@ pub fn generate(opts: &SynthOptions) -> Building {
             p[1] = lr.range(bbox.y0, bbox.y1);
         }
         if lr.chance(opts.outliers) {
-            let q = [lr.range(bbox.x0 - 1.0, bbox.x1 + 1.0), lr.range(bbox.y0 - 1.0, bbox.y1 + 1.0), lr.range(-0.3, top + 0.5)];
-            let c = if lr.chance(0.5) { Class::Wall } else { Class::Clutter };
+            let q = [
+                lr.range(bbox.x0 - 1.0, bbox.x1 + 1.0),
+                lr.range(bbox.y0 - 1.0, bbox.y1 + 1.0),
+                lr.range(-0.3, top + 0.5),
+            ];
+            let c = if lr.chance(0.5) {
+                Class::Wall
+            } else {
+                Class::Clutter
+            };
             push_world(&mut cloud, &frame, z0, q, c, NO_SPACE);
             continue;
         }
         push_world(&mut cloud, &frame, z0, p, class, space);
     }
     let (reference, adjacency) = reference_model(&layout, &labels, &frame, z0);
-    Building { cloud, reference, adjacency }
+    Building {
+        cloud,
+        reference,
+        adjacency,
+    }
 }
 
 fn push_world(cloud: &mut PointCloud, f: &Frame, z0: f64, p: [f64; 3], class: Class, space: u32) {
@@ -214,7 +261,11 @@ pub fn reference_model(l: &Layout, labels: &[Label], f: &Frame, z0: f64) -> (Mod
     let sid = |r: usize| format!("S{}", r + 1);
     let spaces: Vec<Space> = (0..l.rooms.len())
         .map(|r| {
-            let poly = l.room_polygon(r).into_iter().map(|p| f.to_world(p)).collect();
+            let poly = l
+                .room_polygon(r)
+                .into_iter()
+                .map(|p| f.to_world(p))
+                .collect();
             Space::new(&sid(r), labels[r].clone(), poly, z0, l.rooms[r].height)
         })
         .collect();
@@ -223,14 +274,22 @@ pub fn reference_model(l: &Layout, labels: &[Label], f: &Frame, z0: f64) -> (Mod
         .iter()
         .enumerate()
         .map(|(k, w)| {
-            let (p0, p1) = if w.horizontal { ([w.a0, w.c], [w.a1, w.c]) } else { ([w.c, w.a0], [w.c, w.a1]) };
+            let (p0, p1) = if w.horizontal {
+                ([w.a0, w.c], [w.a1, w.c])
+            } else {
+                ([w.c, w.a0], [w.c, w.a1])
+            };
             Wall {
                 id: format!("W{}", k + 1),
                 axis: [f.to_world(p0), f.to_world(p1)],
                 thickness: w.t,
                 height: l.wall_height(w),
                 base_elevation: z0,
-                kind: if w.exterior { WallKind::Exterior } else { WallKind::Interior },
+                kind: if w.exterior {
+                    WallKind::Exterior
+                } else {
+                    WallKind::Interior
+                },
                 spaces: l.rooms_of_wall(w).into_iter().map(sid).collect(),
                 evidence: None,
             }
@@ -245,7 +304,11 @@ pub fn reference_model(l: &Layout, labels: &[Label], f: &Frame, z0: f64) -> (Mod
             Opening {
                 id: format!("O{}", k + 1),
                 wall: format!("W{}", o.wall + 1),
-                kind: if o.door { OpeningKind::Door } else { OpeningKind::Window },
+                kind: if o.door {
+                    OpeningKind::Door
+                } else {
+                    OpeningKind::Window
+                },
                 offset: o.centre - w.a0,
                 width: o.width,
                 height: o.z1 - o.z0,
@@ -253,7 +316,10 @@ pub fn reference_model(l: &Layout, labels: &[Label], f: &Frame, z0: f64) -> (Mod
             }
         })
         .collect();
-    let mut adjacency = Adjacency { labels: labels.to_vec(), ..Adjacency::default() };
+    let mut adjacency = Adjacency {
+        labels: labels.to_vec(),
+        ..Adjacency::default()
+    };
     for a in 0..l.leaves.len() {
         for b in (a + 1)..l.leaves.len() {
             if let Some((_, _, s0, s1)) = layout::shared(&l.leaves[a], &l.leaves[b]) {
@@ -280,7 +346,11 @@ mod tests {
 
     #[test]
     fn deterministic_per_seed() {
-        let o = SynthOptions { seed: 5, points: 30_000, ..SynthOptions::default() };
+        let o = SynthOptions {
+            seed: 5,
+            points: 30_000,
+            ..SynthOptions::default()
+        };
         let a = generate(&o);
         let b = generate(&o);
         assert_eq!(a.cloud.x, b.cloud.x);
@@ -289,15 +359,32 @@ mod tests {
 
     #[test]
     fn labels_lie_in_their_rooms_and_walls_bound_them() {
-        let o = SynthOptions { seed: 9, points: 60_000, outliers: 0.0, ..SynthOptions::default() };
+        let o = SynthOptions {
+            seed: 9,
+            points: 60_000,
+            outliers: 0.0,
+            ..SynthOptions::default()
+        };
         let b = generate(&o);
         let m = &b.reference;
         // Most of a label's floor points lie in its own room (the rest leaked through doors).
         for s in &m.spaces {
             let idx = b.cloud.labels.find(&s.source_label).unwrap();
-            let pts: Vec<usize> = (0..b.cloud.len()).filter(|&i| b.cloud.space[i] == idx).collect();
-            let inside = pts.iter().filter(|&&i| spacewise_model::geom::contains(&s.polygon, [b.cloud.x[i], b.cloud.y[i]])).count();
-            assert!(inside as f64 > 0.8 * pts.len() as f64, "{}: {inside} of {}", s.id, pts.len());
+            let pts: Vec<usize> = (0..b.cloud.len())
+                .filter(|&i| b.cloud.space[i] == idx)
+                .collect();
+            let inside = pts
+                .iter()
+                .filter(|&&i| {
+                    spacewise_model::geom::contains(&s.polygon, [b.cloud.x[i], b.cloud.y[i]])
+                })
+                .count();
+            assert!(
+                inside as f64 > 0.8 * pts.len() as f64,
+                "{}: {inside} of {}",
+                s.id,
+                pts.len()
+            );
         }
         // Every polygon edge of every space lies on the face of a wall that names the space.
         for s in &m.spaces {
@@ -305,14 +392,20 @@ mod tests {
             for k in 0..n {
                 let (a, c) = (s.polygon[k], s.polygon[(k + 1) % n]);
                 let mid = [(a[0] + c[0]) / 2.0, (a[1] + c[1]) / 2.0];
-                let on_face = m.walls.iter().filter(|w| w.spaces.contains(&s.id)).any(|w| {
-                    let (p, q) = (w.axis[0], w.axis[1]);
-                    let len = spacewise_model::geom::dist(p, q);
-                    let u = [(q[0] - p[0]) / len, (q[1] - p[1]) / len];
-                    let along = (mid[0] - p[0]) * u[0] + (mid[1] - p[1]) * u[1];
-                    let across = ((mid[0] - p[0]) * -u[1] + (mid[1] - p[1]) * u[0]).abs();
-                    along > -0.3 && along < len + 0.3 && (across - w.thickness / 2.0).abs() < 1e-6
-                });
+                let on_face = m
+                    .walls
+                    .iter()
+                    .filter(|w| w.spaces.contains(&s.id))
+                    .any(|w| {
+                        let (p, q) = (w.axis[0], w.axis[1]);
+                        let len = spacewise_model::geom::dist(p, q);
+                        let u = [(q[0] - p[0]) / len, (q[1] - p[1]) / len];
+                        let along = (mid[0] - p[0]) * u[0] + (mid[1] - p[1]) * u[1];
+                        let across = ((mid[0] - p[0]) * -u[1] + (mid[1] - p[1]) * u[0]).abs();
+                        along > -0.3
+                            && along < len + 0.3
+                            && (across - w.thickness / 2.0).abs() < 1e-6
+                    });
                 assert!(on_face, "{} edge {k} bounds no wall", s.id);
             }
         }
@@ -320,7 +413,13 @@ mod tests {
 
     #[test]
     fn rotation_and_offset_apply_to_points_and_reference() {
-        let o = SynthOptions { seed: 2, points: 20_000, rotation_deg: 30.0, offset: [691_000.0, 5_334_000.0, 400.0], ..SynthOptions::default() };
+        let o = SynthOptions {
+            seed: 2,
+            points: 20_000,
+            rotation_deg: 30.0,
+            offset: [691_000.0, 5_334_000.0, 400.0],
+            ..SynthOptions::default()
+        };
         let b = generate(&o);
         assert!(b.cloud.x.iter().all(|x| (x - 691_000.0).abs() < 100.0));
         assert!(b.reference.walls.iter().all(|w| w.base_elevation == 400.0));

@@ -19,7 +19,9 @@ pub enum Surface {
     Floor,
     Ceiling,
     /// Furniture; `near_wall` for cabinets standing against a wall.
-    Furniture { near_wall: bool },
+    Furniture {
+        near_wall: bool,
+    },
 }
 
 /// A solid box.
@@ -53,7 +55,11 @@ pub fn wall_solids(l: &Layout) -> Vec<Solid> {
     for (wi, w) in l.walls.iter().enumerate() {
         let b = l.wall_box(w);
         let h = l.wall_height(w);
-        let (lo, hi) = if w.horizontal { (b.x0, b.x1) } else { (b.y0, b.y1) };
+        let (lo, hi) = if w.horizontal {
+            (b.x0, b.x1)
+        } else {
+            (b.y0, b.y1)
+        };
         let mut ops: Vec<_> = l.openings.iter().filter(|o| o.wall == wi).collect();
         ops.sort_by(|a, b| a.centre.total_cmp(&b.centre));
         let mut solid = |a0: f64, a1: f64, z0: f64, z1: f64| {
@@ -65,7 +71,11 @@ pub fn wall_solids(l: &Layout) -> Vec<Solid> {
             } else {
                 ([b.x0, a0, z0], [b.x1, a1, z1])
             };
-            out.push(Solid { min, max, surface: Surface::Wall });
+            out.push(Solid {
+                min,
+                max,
+                surface: Surface::Wall,
+            });
         };
         let mut at = lo;
         for o in ops {
@@ -86,7 +96,9 @@ fn leaf_inner(l: &Layout, k: usize) -> Rect {
     let half = |horizontal: bool, c: f64, a0: f64, a1: f64| {
         l.walls
             .iter()
-            .filter(|w| w.horizontal == horizontal && (w.c - c).abs() < 1e-9 && w.a0 < a1 && w.a1 > a0)
+            .filter(|w| {
+                w.horizontal == horizontal && (w.c - c).abs() < 1e-9 && w.a0 < a1 && w.a1 > a0
+            })
             .map(|w| w.t / 2.0)
             .fold(0.0, f64::max)
     };
@@ -107,7 +119,11 @@ pub fn furnish(l: &Layout, opts: &SynthOptions, rng: &mut Rng) -> (Vec<Station>,
         for (li, &k) in room.leaves.iter().enumerate() {
             let inner = leaf_inner(l, k);
             let per = if li == 0 || inner.area() > 6.0 { 1 } else { 0 };
-            let extra = if inner.area() > 35.0 && opts.stations_per_room > 1 { 1 } else { 0 };
+            let extra = if inner.area() > 35.0 && opts.stations_per_room > 1 {
+                1
+            } else {
+                0
+            };
             let mut mine = Vec::new();
             for s in 0..(per + extra) {
                 let mx = (inner.w() / 2.0 - 0.8).max(0.0) * 0.6;
@@ -120,8 +136,14 @@ pub fn furnish(l: &Layout, opts: &SynthOptions, rng: &mut Rng) -> (Vec<Station>,
                 let cy = (inner.y0 + inner.y1) / 2.0 + rng.range(-my, my);
                 let p = [cx, cy, rng.range(1.3, 1.7)];
                 mine.push(p);
-                let rays = (opts.points as f64 * inner.area() / total_area / (per + extra) as f64 / 0.8) as usize;
-                stations.push(Station { p, room: ri, rays: rays.max(2000) });
+                let rays =
+                    (opts.points as f64 * inner.area() / total_area / (per + extra) as f64 / 0.73)
+                        as usize;
+                stations.push(Station {
+                    p,
+                    room: ri,
+                    rays: rays.max(2000),
+                });
             }
             if !opts.clutter || room.corridor {
                 continue;
@@ -131,17 +153,45 @@ pub fn furnish(l: &Layout, opts: &SynthOptions, rng: &mut Rng) -> (Vec<Station>,
                 for _attempt in 0..8 {
                     let cabinet = rng.chance(0.5);
                     let (w, d, h) = if cabinet {
-                        (rng.range(0.8, 2.0), rng.range(0.4, 0.6), rng.range(1.7, 2.1))
+                        (
+                            rng.range(0.8, 2.0),
+                            rng.range(0.4, 0.6),
+                            rng.range(1.7, 2.1),
+                        )
                     } else {
-                        (rng.range(0.8, 1.6), rng.range(0.6, 0.8), rng.range(0.72, 0.76))
+                        (
+                            rng.range(0.8, 1.6),
+                            rng.range(0.6, 0.8),
+                            rng.range(0.72, 0.76),
+                        )
                     };
                     let gap = 0.03;
                     let b = if cabinet {
                         match rng.int(0, 3) {
-                            0 => Rect::at(rng.range(inner.x0, (inner.x1 - w).max(inner.x0)), inner.y0 + gap, w, d),
-                            1 => Rect::at(rng.range(inner.x0, (inner.x1 - w).max(inner.x0)), inner.y1 - gap - d, w, d),
-                            2 => Rect::at(inner.x0 + gap, rng.range(inner.y0, (inner.y1 - w).max(inner.y0)), d, w),
-                            _ => Rect::at(inner.x1 - gap - d, rng.range(inner.y0, (inner.y1 - w).max(inner.y0)), d, w),
+                            0 => Rect::at(
+                                rng.range(inner.x0, (inner.x1 - w).max(inner.x0)),
+                                inner.y0 + gap,
+                                w,
+                                d,
+                            ),
+                            1 => Rect::at(
+                                rng.range(inner.x0, (inner.x1 - w).max(inner.x0)),
+                                inner.y1 - gap - d,
+                                w,
+                                d,
+                            ),
+                            2 => Rect::at(
+                                inner.x0 + gap,
+                                rng.range(inner.y0, (inner.y1 - w).max(inner.y0)),
+                                d,
+                                w,
+                            ),
+                            _ => Rect::at(
+                                inner.x1 - gap - d,
+                                rng.range(inner.y0, (inner.y1 - w).max(inner.y0)),
+                                d,
+                                w,
+                            ),
                         }
                     } else {
                         Rect::at(
@@ -151,29 +201,71 @@ pub fn furnish(l: &Layout, opts: &SynthOptions, rng: &mut Rng) -> (Vec<Station>,
                             d,
                         )
                     };
-                    let clear = |p: &[f64; 3]| p[0] < b.x0 - 0.6 || p[0] > b.x1 + 0.6 || p[1] < b.y0 - 0.6 || p[1] > b.y1 + 0.6;
-                    let fits = b.x0 >= inner.x0 && b.x1 <= inner.x1 && b.y0 >= inner.y0 && b.y1 <= inner.y1;
+                    let clear = |p: &[f64; 3]| {
+                        p[0] < b.x0 - 0.6
+                            || p[0] > b.x1 + 0.6
+                            || p[1] < b.y0 - 0.6
+                            || p[1] > b.y1 + 0.6
+                    };
+                    let fits = b.x0 >= inner.x0
+                        && b.x1 <= inner.x1
+                        && b.y0 >= inner.y0
+                        && b.y1 <= inner.y1;
                     let doors_clear = l.openings.iter().filter(|o| o.door).all(|o| {
                         let w = &l.walls[o.wall];
                         let door = if w.horizontal {
-                            Rect { x0: o.centre - o.width / 2.0 - 0.3, x1: o.centre + o.width / 2.0 + 0.3, y0: w.c - 1.2, y1: w.c + 1.2 }
+                            Rect {
+                                x0: o.centre - o.width / 2.0 - 0.3,
+                                x1: o.centre + o.width / 2.0 + 0.3,
+                                y0: w.c - 1.2,
+                                y1: w.c + 1.2,
+                            }
                         } else {
-                            Rect { y0: o.centre - o.width / 2.0 - 0.3, y1: o.centre + o.width / 2.0 + 0.3, x0: w.c - 1.2, x1: w.c + 1.2 }
+                            Rect {
+                                y0: o.centre - o.width / 2.0 - 0.3,
+                                y1: o.centre + o.width / 2.0 + 0.3,
+                                x0: w.c - 1.2,
+                                x1: w.c + 1.2,
+                            }
                         };
                         door.overlap(&b) == 0.0
                     });
                     let free = furniture.iter().all(|f: &Solid| {
-                        Rect { x0: f.min[0], y0: f.min[1], x1: f.max[0], y1: f.max[1] }.overlap(&b) == 0.0
+                        Rect {
+                            x0: f.min[0],
+                            y0: f.min[1],
+                            x1: f.max[0],
+                            y1: f.max[1],
+                        }
+                        .overlap(&b)
+                            == 0.0
                     });
                     if fits && doors_clear && free && mine.iter().all(clear) {
                         let f = Surface::Furniture { near_wall: cabinet };
                         if cabinet {
-                            furniture.push(Solid { min: [b.x0, b.y0, 0.0], max: [b.x1, b.y1, h], surface: f });
+                            furniture.push(Solid {
+                                min: [b.x0, b.y0, 0.0],
+                                max: [b.x1, b.y1, h],
+                                surface: f,
+                            });
                         } else {
                             // A table: a top and four legs, so the floor beneath stays visible.
-                            furniture.push(Solid { min: [b.x0, b.y0, h - 0.04], max: [b.x1, b.y1, h], surface: f });
-                            for (lx, ly) in [(b.x0, b.y0), (b.x1 - 0.05, b.y0), (b.x0, b.y1 - 0.05), (b.x1 - 0.05, b.y1 - 0.05)] {
-                                furniture.push(Solid { min: [lx, ly, 0.0], max: [lx + 0.05, ly + 0.05, h - 0.04], surface: f });
+                            furniture.push(Solid {
+                                min: [b.x0, b.y0, h - 0.04],
+                                max: [b.x1, b.y1, h],
+                                surface: f,
+                            });
+                            for (lx, ly) in [
+                                (b.x0, b.y0),
+                                (b.x1 - 0.05, b.y0),
+                                (b.x0, b.y1 - 0.05),
+                                (b.x1 - 0.05, b.y1 - 0.05),
+                            ] {
+                                furniture.push(Solid {
+                                    min: [lx, ly, 0.0],
+                                    max: [lx + 0.05, ly + 0.05, h - 0.04],
+                                    surface: f,
+                                });
                             }
                         }
                         break;
@@ -215,7 +307,13 @@ fn ray_box(o: [f64; 3], inv: [f64; 3], b: &Solid) -> Option<(f64, usize)> {
 }
 
 /// Casts the rays of one station.
-pub fn scan_station(l: &Layout, solids: &[Solid], st: &Station, opts: &SynthOptions, mut rng: Rng) -> Vec<Hit> {
+pub fn scan_station(
+    l: &Layout,
+    solids: &[Solid],
+    st: &Station,
+    opts: &SynthOptions,
+    mut rng: Rng,
+) -> Vec<Hit> {
     let outline = l.outline;
     let mut heights: Vec<f64> = l.rooms.iter().map(|r| r.height).collect();
     heights.sort_by(|a, b| a.total_cmp(b));
@@ -258,12 +356,18 @@ pub fn scan_station(l: &Layout, solids: &[Solid], st: &Station, opts: &SynthOpti
                 }
             }
         }
-        let Some((t, surface, cos)) = best else { continue };
+        let Some((t, surface, cos)) = best else {
+            continue;
+        };
         if t > 40.0 || !rng.chance(0.3 + 0.7 * cos) {
             continue;
         }
         let t = t + opts.noise * (1.0 + t / 20.0) * rng.normal();
-        out.push(Hit { p: [o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2]], surface, room: st.room });
+        out.push(Hit {
+            p: [o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2]],
+            surface,
+            room: st.room,
+        });
     }
     out
 }

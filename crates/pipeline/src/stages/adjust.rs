@@ -61,7 +61,11 @@ pub fn snap(
     for r in [range, range, 0.1f64.min(range)] {
         for &k in edges {
             let e = poly.edge(k);
-            let search = Search { outward: r, inward: r.min(0.45 * depth_behind(poly, k)), min_support: cfg.adjust.min_support };
+            let search = Search {
+                outward: r,
+                inward: r.min(0.45 * depth_behind(poly, k)),
+                min_support: cfg.adjust.min_support,
+            };
             if let Some(f) = find_face(&e, room, walls, &search) {
                 poly.c[k] = f.coord;
                 faces[k] = Some(f);
@@ -77,7 +81,11 @@ pub fn depth_behind(poly: &RectPoly, k: usize) -> f64 {
     let e = poly.edge(k);
     poly.edges()
         .iter()
-        .filter(|o| o.horizontal == e.horizontal && o.outward != e.outward && o.a0.max(e.a0) < o.a1.min(e.a1))
+        .filter(|o| {
+            o.horizontal == e.horizontal
+                && o.outward != e.outward
+                && o.a0.max(e.a0) < o.a1.min(e.a1)
+        })
         .map(|o| (o.c - e.c).abs())
         .fold(f64::INFINITY, f64::min)
 }
@@ -89,19 +97,45 @@ mod tests {
     #[test]
     fn depth_behind_an_l_shaped_rooms_edges() {
         // L: 0..8 x 0..6 without the corner x > 4, y > 4.
-        let p = RectPoly { first_horizontal: true, c: vec![0.0, 8.0, 4.0, 4.0, 6.0, 0.0] };
+        let p = RectPoly {
+            first_horizontal: true,
+            c: vec![0.0, 8.0, 4.0, 4.0, 6.0, 0.0],
+        };
         assert!(p.area() > 0.0);
-        assert_eq!(depth_behind(&p, 5), 4.0, "the left edge faces the notch edge at x = 4");
-        assert_eq!(depth_behind(&p, 0), 4.0, "the bottom edge faces the notch edge at y = 4");
+        assert_eq!(
+            depth_behind(&p, 5),
+            4.0,
+            "the left edge faces the notch edge at x = 4"
+        );
+        assert_eq!(
+            depth_behind(&p, 0),
+            4.0,
+            "the bottom edge faces the notch edge at y = 4"
+        );
         assert_eq!(depth_behind(&p, 1), 8.0);
     }
 
     #[test]
     fn joint_edges_meet_in_the_middle() {
         let mut r = vec![
-            Rect { x0: 0.0, y0: 0.0, x1: 4.0, y1: 3.0 },
-            Rect { x0: 4.3, y0: 0.0, x1: 8.0, y1: 3.0 },
-            Rect { x0: 0.0, y0: 3.2, x1: 4.0, y1: 6.0 },
+            Rect {
+                x0: 0.0,
+                y0: 0.0,
+                x1: 4.0,
+                y1: 3.0,
+            },
+            Rect {
+                x0: 4.3,
+                y0: 0.0,
+                x1: 8.0,
+                y1: 3.0,
+            },
+            Rect {
+                x0: 0.0,
+                y0: 3.2,
+                x1: 4.0,
+                y1: 6.0,
+            },
         ];
         midpoint(&mut r, &[vec![1, 2], vec![0], vec![0]], 0.5);
         assert_eq!((r[0].x1, r[1].x0), (4.15, 4.15));

@@ -35,7 +35,12 @@ pub fn remove_leaks(rooms: &[Vec<[f64; 2]>], p: &Params) -> Vec<Vec<[f64; 2]>> {
     if p.leak_cell <= 0.0 || rooms.len() < 2 {
         return rooms.to_vec();
     }
-    let cell = |q: &[f64; 2]| ((q[0] / p.leak_cell).floor() as i64, (q[1] / p.leak_cell).floor() as i64);
+    let cell = |q: &[f64; 2]| {
+        (
+            (q[0] / p.leak_cell).floor() as i64,
+            (q[1] / p.leak_cell).floor() as i64,
+        )
+    };
     let mut counts: HashMap<(i64, i64, usize), u32> = HashMap::new();
     let mut best: HashMap<(i64, i64), u32> = HashMap::new();
     for (r, pts) in rooms.iter().enumerate() {
@@ -54,7 +59,9 @@ pub fn remove_leaks(rooms: &[Vec<[f64; 2]>], p: &Params) -> Vec<Vec<[f64; 2]>> {
         .map(|(r, pts)| {
             let kept: HashMap<(i64, i64), u32> = counts
                 .iter()
-                .filter(|(&(i, j, rr), &c)| rr == r && c as f64 >= p.leak_majority * best[&(i, j)] as f64)
+                .filter(|(&(i, j, rr), &c)| {
+                    rr == r && c as f64 >= p.leak_majority * best[&(i, j)] as f64
+                })
                 .map(|(&(i, j, _), &c)| ((i, j), c))
                 .collect();
             // Connected groups (8-neighbourhood) of kept cells, weighed by their points.
@@ -89,13 +96,20 @@ pub fn remove_leaks(rooms: &[Vec<[f64; 2]>], p: &Params) -> Vec<Vec<[f64; 2]>> {
                 .filter(|g| g.0 * 4 >= top)
                 .flat_map(|g| g.1)
                 .collect();
-            pts.iter().copied().filter(|q| keep.contains(&cell(q))).collect()
+            pts.iter()
+                .copied()
+                .filter(|q| keep.contains(&cell(q)))
+                .collect()
         })
         .collect()
 }
 
 /// Keeps each space's points in the wall-bounded regions it owns (see the module docs).
-pub fn split_by_walls(rooms: &[Vec<[f64; 2]>], walls: &[[f64; 2]], cell: f64) -> Vec<Vec<[f64; 2]>> {
+pub fn split_by_walls(
+    rooms: &[Vec<[f64; 2]>],
+    walls: &[[f64; 2]],
+    cell: f64,
+) -> Vec<Vec<[f64; 2]>> {
     if cell <= 0.0 || walls.is_empty() || rooms.len() < 2 {
         return rooms.to_vec();
     }
@@ -110,7 +124,12 @@ pub fn split_by_walls(rooms: &[Vec<[f64; 2]>], walls: &[[f64; 2]], cell: f64) ->
     if nx * ny > 40_000_000 {
         return rooms.to_vec();
     }
-    let ij = |p: &[f64; 2]| (((p[0] - lo[0]) / cell) as usize + 1, ((p[1] - lo[1]) / cell) as usize + 1);
+    let ij = |p: &[f64; 2]| {
+        (
+            ((p[0] - lo[0]) / cell) as usize + 1,
+            ((p[1] - lo[1]) / cell) as usize + 1,
+        )
+    };
     let mut wall = vec![false; nx * ny];
     for p in walls {
         let (i, j) = ij(p);
@@ -173,7 +192,10 @@ pub fn split_by_walls(rooms: &[Vec<[f64; 2]>], walls: &[[f64; 2]], cell: f64) ->
         }
         None
     };
-    let labels: Vec<Vec<Option<u32>>> = rooms.iter().map(|pts| pts.iter().map(region_of).collect()).collect();
+    let labels: Vec<Vec<Option<u32>>> = rooms
+        .iter()
+        .map(|pts| pts.iter().map(region_of).collect())
+        .collect();
     let mut votes: std::collections::HashMap<u32, Vec<usize>> = std::collections::HashMap::new();
     for (r, l) in labels.iter().enumerate() {
         for g in l.iter().flatten() {
@@ -186,7 +208,18 @@ pub fn split_by_walls(rooms: &[Vec<[f64; 2]>], walls: &[[f64; 2]], cell: f64) ->
     let totals: Vec<f64> = rooms.iter().map(|p| p.len().max(1) as f64).collect();
     let owner: std::collections::HashMap<u32, usize> = votes
         .iter()
-        .map(|(g, v)| (*g, (0..v.len()).max_by(|&a, &b| (v[a] as f64 / totals[a]).total_cmp(&(v[b] as f64 / totals[b])).then(b.cmp(&a))).unwrap()))
+        .map(|(g, v)| {
+            (
+                *g,
+                (0..v.len())
+                    .max_by(|&a, &b| {
+                        (v[a] as f64 / totals[a])
+                            .total_cmp(&(v[b] as f64 / totals[b]))
+                            .then(b.cmp(&a))
+                    })
+                    .unwrap(),
+            )
+        })
         .collect();
     rooms
         .iter()
@@ -195,7 +228,11 @@ pub fn split_by_walls(rooms: &[Vec<[f64; 2]>], walls: &[[f64; 2]], cell: f64) ->
             // A space keeps the regions it owns and the one holding at least half its points
             // (a region the walls did not close may be shared by several rooms).
             let keep = |g: u32| owner[&g] == r || votes[&g][r] as f64 >= 0.5 * totals[r];
-            pts.iter().zip(&labels[r]).filter(|(_, g)| g.is_some_and(keep)).map(|(p, _)| *p).collect()
+            pts.iter()
+                .zip(&labels[r])
+                .filter(|(_, g)| g.is_some_and(keep))
+                .map(|(p, _)| *p)
+                .collect()
         })
         .collect()
 }
@@ -251,7 +288,11 @@ pub fn characteristics(
 
 /// Adjacency from the rooms' extents: boxes closer than `tolerance` that share at least
 /// `min_overlap` metres of a side.
-pub fn derive_adjacency(stats: &[RoomStats], tolerance: f64, min_overlap: f64) -> Vec<(usize, usize)> {
+pub fn derive_adjacency(
+    stats: &[RoomStats],
+    tolerance: f64,
+    min_overlap: f64,
+) -> Vec<(usize, usize)> {
     let mut out = Vec::new();
     for a in 0..stats.len() {
         for b in (a + 1)..stats.len() {
@@ -306,10 +347,40 @@ mod tests {
                 wall.extend([[-0.1, t], [8.2, t]]);
             }
         }
-        let mut ra = fill(Rect { x0: 0.0, y0: 0.0, x1: 3.95, y1: 3.0 }, 0.05);
-        ra.extend(fill(Rect { x0: 4.25, y0: 0.5, x1: 6.0, y1: 2.5 }, 0.05));
-        let rb = fill(Rect { x0: 4.25, y0: 0.0, x1: 8.0, y1: 3.0 }, 0.1);
-        let p = Params { min_points: 1, wall_cell: 0.05, leak_cell: 0.0, leak_majority: 0.5, extent_trim: 0.0 };
+        let mut ra = fill(
+            Rect {
+                x0: 0.0,
+                y0: 0.0,
+                x1: 3.95,
+                y1: 3.0,
+            },
+            0.05,
+        );
+        ra.extend(fill(
+            Rect {
+                x0: 4.25,
+                y0: 0.5,
+                x1: 6.0,
+                y1: 2.5,
+            },
+            0.05,
+        ));
+        let rb = fill(
+            Rect {
+                x0: 4.25,
+                y0: 0.0,
+                x1: 8.0,
+                y1: 3.0,
+            },
+            0.1,
+        );
+        let p = Params {
+            min_points: 1,
+            wall_cell: 0.05,
+            leak_cell: 0.0,
+            leak_majority: 0.5,
+            extent_trim: 0.0,
+        };
         let s = characteristics(&[ra, rb], &wall, &[], &p);
         assert!((s[0].extent.x1 - 3.95).abs() < 1e-9, "{:?}", s[0].extent);
         assert!((s[1].extent.x0 - 4.25).abs() < 0.01 && s[1].extent.x1 > 7.9);
@@ -317,20 +388,50 @@ mod tests {
 
     #[test]
     fn leaked_points_do_not_stretch_a_room() {
-        let a = Rect { x0: 0.0, y0: 0.0, x1: 4.0, y1: 3.0 };
-        let b = Rect { x0: 4.3, y0: 0.0, x1: 8.0, y1: 3.0 };
+        let a = Rect {
+            x0: 0.0,
+            y0: 0.0,
+            x1: 4.0,
+            y1: 3.0,
+        };
+        let b = Rect {
+            x0: 4.3,
+            y0: 0.0,
+            x1: 8.0,
+            y1: 3.0,
+        };
         let mut ra = fill(a, 0.05);
         // Room A's scanner saw 1.5 m into room B through a door.
-        ra.extend(fill(Rect { x0: 4.3, y0: 1.0, x1: 5.8, y1: 2.0 }, 0.1));
+        ra.extend(fill(
+            Rect {
+                x0: 4.3,
+                y0: 1.0,
+                x1: 5.8,
+                y1: 2.0,
+            },
+            0.1,
+        ));
         let rb = fill(b, 0.05);
-        let p = Params { min_points: 1, wall_cell: 0.0, leak_cell: 0.25, leak_majority: 0.5, extent_trim: 0.0 };
+        let p = Params {
+            min_points: 1,
+            wall_cell: 0.0,
+            leak_cell: 0.25,
+            leak_majority: 0.5,
+            extent_trim: 0.0,
+        };
         let s = characteristics(&[ra.clone(), rb], &[], &[(0, 1)], &p);
         assert!((s[0].extent.x1 - 4.0).abs() < 0.06, "{:?}", s[0].extent);
         assert_eq!(s[0].neighbours, vec![1]);
         assert_eq!(s[0].total, ra.len());
-        let p0 = Params { leak_cell: 0.0, ..p };
+        let p0 = Params {
+            leak_cell: 0.0,
+            ..p
+        };
         let s = characteristics(&[ra, fill(b, 0.05)], &[], &[], &p0);
-        assert!(s[0].extent.x1 > 5.6, "without cleaning the leak stretches the room");
+        assert!(
+            s[0].extent.x1 > 5.6,
+            "without cleaning the leak stretches the room"
+        );
         assert_eq!(derive_adjacency(&s, 0.5, 0.2), vec![(0, 1)]);
     }
 }

@@ -48,9 +48,19 @@ fn band(e: &Edge, a0: f64, a1: f64, s0: f64, s1: f64) -> Rect {
     let (c0, c1) = (e.c + e.outward * s0, e.c + e.outward * s1);
     let (lo, hi) = (c0.min(c1), c0.max(c1));
     if e.horizontal {
-        Rect { x0: a0, x1: a1, y0: lo, y1: hi }
+        Rect {
+            x0: a0,
+            x1: a1,
+            y0: lo,
+            y1: hi,
+        }
     } else {
-        Rect { x0: lo, x1: hi, y0: a0, y1: a1 }
+        Rect {
+            x0: lo,
+            x1: hi,
+            y0: a0,
+            y1: a1,
+        }
     }
 }
 
@@ -74,7 +84,12 @@ pub struct Search {
 }
 
 /// The face behind edge `e`, or `None` when neither wall points nor the room's points tell.
-pub fn find_face(e: &Edge, room: &RoomPoints, walls: &ClassPoints, search: &Search) -> Option<Face> {
+pub fn find_face(
+    e: &Edge,
+    room: &RoomPoints,
+    walls: &ClassPoints,
+    search: &Search,
+) -> Option<Face> {
     let len = e.a1 - e.a0;
     let m = 0.3f64.min(0.25 * len);
     let (a0, a1) = (e.a0 + m, e.a1 - m);
@@ -107,7 +122,11 @@ pub fn find_face(e: &Edge, room: &RoomPoints, walls: &ClassPoints, search: &Sear
         }
     }
     let smooth: Vec<f64> = (0..n)
-        .map(|k| count[k] * 2.0 + if k > 0 { count[k - 1] } else { 0.0 } + if k + 1 < n { count[k + 1] } else { 0.0 })
+        .map(|k| {
+            count[k] * 2.0
+                + if k > 0 { count[k - 1] } else { 0.0 }
+                + if k + 1 < n { count[k + 1] } else { 0.0 }
+        })
         .collect();
     let support = |k: usize| -> f64 {
         let covered = (0..pieces)
@@ -116,7 +135,11 @@ pub fn find_face(e: &Edge, room: &RoomPoints, walls: &ClassPoints, search: &Sear
         covered as f64 / pieces as f64
     };
     let peaks: Vec<(usize, f64)> = (0..n)
-        .filter(|&k| smooth[k] > 0.0 && (k == 0 || smooth[k] >= smooth[k - 1]) && (k + 1 == n || smooth[k] > smooth[k + 1]))
+        .filter(|&k| {
+            smooth[k] > 0.0
+                && (k == 0 || smooth[k] >= smooth[k - 1])
+                && (k + 1 == n || smooth[k] > smooth[k + 1])
+        })
         .map(|k| (k, support(k)))
         .filter(|&(_, s)| s >= search.min_support)
         .collect();
@@ -129,10 +152,19 @@ pub fn find_face(e: &Edge, room: &RoomPoints, walls: &ClassPoints, search: &Sear
             top += 1;
         }
         let centre = lo + (top as f64 + 0.5) * bin;
-        let near: Vec<f64> = ws.iter().map(|w| w.1).filter(|v| (v - centre).abs() <= 0.015).collect();
+        let near: Vec<f64> = ws
+            .iter()
+            .map(|w| w.1)
+            .filter(|v| (v - centre).abs() <= 0.015)
+            .collect();
         let mean = near.iter().sum::<f64>() / near.len().max(1) as f64;
         let var = near.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / near.len().max(1) as f64;
-        return Some(Face { coord: e.c + e.outward * mean, points: near.len(), residual: var.sqrt(), support: support(top) });
+        return Some(Face {
+            coord: e.c + e.outward * mean,
+            points: near.len(),
+            residual: var.sqrt(),
+            support: support(top),
+        });
     }
     // No wall face: the floor's edge.
     let b = band(e, a0, a1, lo, hi);
@@ -147,7 +179,12 @@ pub fn find_face(e: &Edge, room: &RoomPoints, walls: &ClassPoints, search: &Sear
         return None;
     }
     let edge = quantile(&mut s, 0.995)?;
-    Some(Face { coord: e.c + e.outward * edge, points: 0, residual: 0.0, support: 0.0 })
+    Some(Face {
+        coord: e.c + e.outward * edge,
+        points: 0,
+        residual: 0.0,
+        support: 0.0,
+    })
 }
 
 #[cfg(test)]
@@ -172,15 +209,33 @@ mod tests {
             wxy.push([4.1 + d, j as f64 * 0.01]);
         }
         let n = wxy.len();
-        let walls = ClassPoints { grid: Grid::new(&wxy, 0.5), xy: wxy, z: vec![0.0; n] };
+        let walls = ClassPoints {
+            grid: Grid::new(&wxy, 0.5),
+            xy: wxy,
+            z: vec![0.0; n],
+        };
         let room = RoomPoints::new(floor);
-        let poly = RectPoly::from_rect(&Rect { x0: 0.0, y0: 0.0, x1: 3.8, y1: 3.0 });
-        let search = Search { outward: 1.2, inward: 1.2, min_support: 0.3 };
+        let poly = RectPoly::from_rect(&Rect {
+            x0: 0.0,
+            y0: 0.0,
+            x1: 3.8,
+            y1: 3.0,
+        });
+        let search = Search {
+            outward: 1.2,
+            inward: 1.2,
+            min_support: 0.3,
+        };
         let f = find_face(&poly.edge(1), &room, &walls, &search).unwrap();
         assert!((f.coord - 4.0).abs() < 0.002, "{f:?}");
         assert!(f.points > 100 && f.residual < 0.003 && f.support > 0.9);
         // From an edge stretched 1 m too far (a leak), the innermost face is still found.
-        let wide = RectPoly::from_rect(&Rect { x0: 0.0, y0: 0.0, x1: 5.0, y1: 3.0 });
+        let wide = RectPoly::from_rect(&Rect {
+            x0: 0.0,
+            y0: 0.0,
+            x1: 5.0,
+            y1: 3.0,
+        });
         let f = find_face(&wide.edge(1), &room, &walls, &search).unwrap();
         assert!((f.coord - 4.0).abs() < 0.002, "{f:?}");
         // A short mislabelled cabinet front at x = 3.5 covers a third of the edge: not a wall.
@@ -194,7 +249,11 @@ mod tests {
                 wz.push(k as f64 * 0.5);
             }
         }
-        let cab = ClassPoints { grid: Grid::new(&wxy, 0.5), xy: wxy, z: wz };
+        let cab = ClassPoints {
+            grid: Grid::new(&wxy, 0.5),
+            xy: wxy,
+            z: wz,
+        };
         let f = find_face(&wide.edge(1), &room, &cab, &search).unwrap();
         assert!((f.coord - 4.0).abs() < 0.002, "{f:?}");
     }

@@ -121,11 +121,17 @@ pub fn merge_walls_with_adjacency(
         }
     }
     for (k, (r, e)) in edges.iter().enumerate() {
-        let touches = |v: f64| covered[k].iter().any(|c| (c.0 - v).abs() < 1e-9 || (c.1 - v).abs() < 1e-9);
+        let touches = |v: f64| {
+            covered[k]
+                .iter()
+                .any(|c| (c.0 - v).abs() < 1e-9 || (c.1 - v).abs() < 1e-9)
+        };
         for (s0, s1) in subtract((e.a0, e.a1), &covered[k]) {
             // Shorter leftovers are where a perpendicular wall meets the edge; so are short
             // stretches beside a common wall (the perpendicular wall's thickness).
-            if s1 - s0 < p.min_overlap || (s1 - s0 <= p.max_join_gap && (touches(s0) || touches(s1))) {
+            if s1 - s0 < p.min_overlap
+                || (s1 - s0 <= p.max_join_gap && (touches(s0) || touches(s1)))
+            {
                 continue;
             }
             pieces.push(WallFaces {
@@ -191,13 +197,23 @@ mod tests {
     #[test]
     fn two_offices_on_a_corridor() {
         // Offices A and B (0.1 m wall between them), a corridor above behind a 0.2 m wall.
-        let polys = vec![rp(0.0, 0.0, 4.0, 3.0), rp(4.1, 0.0, 8.0, 3.0), rp(0.0, 3.2, 8.0, 5.0)];
+        let polys = vec![
+            rp(0.0, 0.0, 4.0, 3.0),
+            rp(4.1, 0.0, 8.0, 3.0),
+            rp(0.0, 3.2, 8.0, 5.0),
+        ];
         let w = merge_walls(&polys, &crate::Config::default().merge);
         let interior: Vec<&WallFaces> = w.iter().filter(|w| w.kind == WallKind::Interior).collect();
         assert_eq!(interior.len(), 2, "{w:#?}");
         let corridor = interior.iter().find(|w| w.horizontal).unwrap();
         let near = |a: f64, b: f64| (a - b).abs() < 1e-9;
-        assert!(near(corridor.lo, 3.0) && near(corridor.hi, 3.2) && near(corridor.a0, 0.0) && near(corridor.a1, 8.0), "{corridor:?}");
+        assert!(
+            near(corridor.lo, 3.0)
+                && near(corridor.hi, 3.2)
+                && near(corridor.a0, 0.0)
+                && near(corridor.a1, 8.0),
+            "{corridor:?}"
+        );
         assert_eq!(corridor.rooms, vec![0, 1, 2]);
         let ab = interior.iter().find(|w| !w.horizontal).unwrap();
         assert!(near(ab.lo, 4.0) && near(ab.hi, 4.1), "{ab:?}");
@@ -205,12 +221,18 @@ mod tests {
         // corridor, collinear), right likewise.
         let ext: Vec<&WallFaces> = w.iter().filter(|w| w.kind == WallKind::Exterior).collect();
         assert_eq!(ext.len(), 4, "{ext:#?}");
-        let bottom = ext.iter().find(|w| w.horizontal && w.outward < 0.0).unwrap();
+        let bottom = ext
+            .iter()
+            .find(|w| w.horizontal && w.outward < 0.0)
+            .unwrap();
         assert_eq!((bottom.a0, bottom.a1), (0.0, 8.0));
     }
 
     #[test]
     fn subtract_intervals() {
-        assert_eq!(subtract((0.0, 10.0), &[(2.0, 3.0), (5.0, 12.0)]), vec![(0.0, 2.0), (3.0, 5.0)]);
+        assert_eq!(
+            subtract((0.0, 10.0), &[(2.0, 3.0), (5.0, 12.0)]),
+            vec![(0.0, 2.0), (3.0, 5.0)]
+        );
     }
 }

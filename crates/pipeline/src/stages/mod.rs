@@ -1,13 +1,13 @@
 //! The stages of the thesis's Figure 3.1, one module each, in the order they run.
 
-pub mod orientation;
-pub mod characteristics;
-pub mod primary;
-pub mod placement;
-pub mod reliability;
-pub mod face;
 pub mod adjust;
-pub mod refine;
-pub mod merge;
+pub mod characteristics;
 pub mod elevation;
+pub mod face;
+pub mod merge;
+pub mod orientation;
 pub mod params;
+pub mod placement;
+pub mod primary;
+pub mod refine;
+pub mod reliability;

@@ -28,7 +28,7 @@ pub fn dominant_angle(pts: &[[f64; 2]]) -> f64 {
     if pts.len() < 2 {
         return 0.0;
     }
-    let stride = (pts.len() / 150_000).max(1);
+    let stride = (pts.len() / 60_000).max(1);
     let sample: Vec<[f64; 2]> = pts.iter().step_by(stride).copied().collect();
     let mut best = 0.0;
     let mut best_score = f64::NEG_INFINITY;
@@ -95,9 +95,14 @@ fn line_fit_correction(pts: &[[f64; 2]], a: f64) -> f64 {
                 continue;
             }
             let centre = lo + (k as f64 + 0.5) * bin;
-            let near: Vec<&[f64; 2]> = rot.iter().filter(|p| (p[0] - centre).abs() <= 0.03).collect();
+            let near: Vec<&[f64; 2]> = rot
+                .iter()
+                .filter(|p| (p[0] - centre).abs() <= 0.03)
+                .collect();
             let m = near.len() as f64;
-            let (ma, mb) = near.iter().fold((0.0, 0.0), |acc, p| (acc.0 + p[0] / m, acc.1 + p[1] / m));
+            let (ma, mb) = near
+                .iter()
+                .fold((0.0, 0.0), |acc, p| (acc.0 + p[0] / m, acc.1 + p[1] / m));
             let (mut sab, mut sbb) = (0.0, 0.0);
             let mut bmin = f64::INFINITY;
             let mut bmax = f64::NEG_INFINITY;

@@ -47,14 +47,31 @@ pub struct FrameWall {
 fn band(horizontal: bool, a0: f64, a1: f64, c0: f64, c1: f64) -> Rect {
     let (lo, hi) = (c0.min(c1), c0.max(c1));
     if horizontal {
-        Rect { x0: a0, x1: a1, y0: lo, y1: hi }
+        Rect {
+            x0: a0,
+            x1: a1,
+            y0: lo,
+            y1: hi,
+        }
     } else {
-        Rect { x0: lo, x1: hi, y0: a0, y1: a1 }
+        Rect {
+            x0: lo,
+            x1: hi,
+            y0: a0,
+            y1: a1,
+        }
     }
 }
 
 /// Wall points in a box, as (distance across from `c`, z).
-fn across(walls: &ClassPoints, horizontal: bool, a0: f64, a1: f64, c: f64, half: f64) -> Vec<(f64, f64)> {
+fn across(
+    walls: &ClassPoints,
+    horizontal: bool,
+    a0: f64,
+    a1: f64,
+    c: f64,
+    half: f64,
+) -> Vec<(f64, f64)> {
     let b = band(horizontal, a0, a1, c - half, c + half);
     let mut out = Vec::new();
     walls.grid.for_each_in(&b, |i| {
@@ -91,7 +108,14 @@ fn thesis_thickness(walls: &ClassPoints, w: &WallFaces, c: f64, half: f64) -> Op
 fn reveal_depth(walls: &ClassPoints, w: &WallFaces, max: f64) -> Option<(f64, usize)> {
     let (a0, a1) = trimmed(w.a0, w.a1);
     let face = w.lo;
-    let pts = across(walls, w.horizontal, a0, a1, face + w.outward * max / 2.0, max / 2.0);
+    let pts = across(
+        walls,
+        w.horizontal,
+        a0,
+        a1,
+        face + w.outward * max / 2.0,
+        max / 2.0,
+    );
     let bin = 0.01;
     let start = 0.03;
     let n = ((max - start) / bin).round() as usize;
@@ -133,7 +157,7 @@ pub fn wall_parameters(
                 WallKind::Interior => {
                     let mid = (w.lo + w.hi) / 2.0;
                     let gap = w.hi - w.lo;
-                    let measured = if wc.thickness_from_faces && gap >= 0.02 {
+                    let measured = if wc.thickness_from_faces && gap >= 0.04 {
                         Some((gap, 0))
                     } else {
                         thesis_thickness(walls, w, mid, cfg.merge.edge_tolerance / 2.0)
@@ -143,7 +167,14 @@ pub fn wall_parameters(
                         None => (wc.exterior_thickness, Source::Assumed, 0),
                     };
                     let t = quantise(t, wc.thickness_step, wc.interior_min, wc.interior_max);
-                    let fit = across(walls, w.horizontal, trimmed(w.a0, w.a1).0, trimmed(w.a0, w.a1).1, mid, gap / 2.0 + 0.02);
+                    let fit = across(
+                        walls,
+                        w.horizontal,
+                        trimmed(w.a0, w.a1).0,
+                        trimmed(w.a0, w.a1).1,
+                        mid,
+                        gap / 2.0 + 0.02,
+                    );
                     let residual = face_residual(&fit, gap / 2.0);
                     (t, src, n.max(fit.len()), residual, mid)
                 }
@@ -154,7 +185,11 @@ pub fn wall_parameters(
                         None
                     };
                     let (t, src, n) = match measured {
-                        Some((t, n)) => (quantise(t, wc.thickness_step, 0.02, wc.interior_max), Source::Measured, n),
+                        Some((t, n)) => (
+                            quantise(t, wc.thickness_step, 0.02, wc.interior_max),
+                            Source::Measured,
+                            n,
+                        ),
                         None => (wc.exterior_thickness, Source::Assumed, 0),
                     };
                     (t, src, n, 0.0, w.lo + w.outward * t / 2.0)
@@ -202,17 +237,40 @@ fn height_of(
     cfg: &Config,
 ) -> (f64, f64, Source) {
     let wc = &cfg.walls;
-    let base = w.rooms.iter().map(|&r| el[r].floor).fold(f64::INFINITY, f64::min);
+    let base = w
+        .rooms
+        .iter()
+        .map(|&r| el[r].floor)
+        .fold(f64::INFINITY, f64::min);
     if wc.height_from_rooms {
-        let top = w.rooms.iter().map(|&r| el[r].ceiling).fold(f64::NEG_INFINITY, f64::max);
+        let top = w
+            .rooms
+            .iter()
+            .map(|&r| el[r].ceiling)
+            .fold(f64::NEG_INFINITY, f64::max);
         let h = quantise(top - base, wc.height_step, wc.height_min, f64::INFINITY);
         return (base, h, Source::Measured);
     }
     let (a0, a1) = trimmed(w.a0, w.a1);
-    let pts = across(walls, w.horizontal, a0, a1, c, (t / 2.0).max(cfg.merge.edge_tolerance / 2.0));
+    let pts = across(
+        walls,
+        w.horizontal,
+        a0,
+        a1,
+        c,
+        (t / 2.0).max(cfg.merge.edge_tolerance / 2.0),
+    );
     if pts.len() < 10 {
-        let top = w.rooms.iter().map(|&r| el[r].ceiling).fold(f64::NEG_INFINITY, f64::max);
-        return (base, quantise(top - base, wc.height_step, wc.height_min, f64::INFINITY), Source::Assumed);
+        let top = w
+            .rooms
+            .iter()
+            .map(|&r| el[r].ceiling)
+            .fold(f64::NEG_INFINITY, f64::max);
+        return (
+            base,
+            quantise(top - base, wc.height_step, wc.height_min, f64::INFINITY),
+            Source::Assumed,
+        );
     }
     let lo = pts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
     let hi = pts.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
@@ -256,15 +314,27 @@ mod tests {
     use crate::geometry::Grid;
 
     fn empty() -> ClassPoints {
-        ClassPoints { xy: vec![], z: vec![], grid: Grid::new(&[], 0.5) }
+        ClassPoints {
+            xy: vec![],
+            z: vec![],
+            grid: Grid::new(&[], 0.5),
+        }
     }
 
     #[test]
     fn walls_join_axis_to_axis() {
         // One room 4 x 3 with exterior walls of 0.3 (assumed) on all sides.
-        let poly = crate::geometry::RectPoly::from_rect(&Rect { x0: 0.0, y0: 0.0, x1: 4.0, y1: 3.0 });
+        let poly = crate::geometry::RectPoly::from_rect(&Rect {
+            x0: 0.0,
+            y0: 0.0,
+            x1: 4.0,
+            y1: 3.0,
+        });
         let faces = super::super::merge::merge_walls(&[poly], &crate::Config::default().merge);
-        let el = [Elevation { floor: 0.0, ceiling: 2.7 }];
+        let el = [Elevation {
+            floor: 0.0,
+            ceiling: 2.7,
+        }];
         let w = wall_parameters(&faces, &el, &empty(), &crate::Config::default());
         assert_eq!(w.len(), 4);
         for wall in &w {
@@ -292,8 +362,20 @@ mod tests {
         }
         let grid = Grid::new(&xy, 0.5);
         let walls = ClassPoints { xy, z, grid };
-        let faces = vec![WallFaces { horizontal: false, kind: WallKind::Interior, lo: 4.0, hi: 4.0, outward: 0.0, a0: 0.0, a1: 3.0, rooms: vec![0, 1] }];
-        let el = [Elevation { floor: 0.0, ceiling: 2.7 }; 2];
+        let faces = vec![WallFaces {
+            horizontal: false,
+            kind: WallKind::Interior,
+            lo: 4.0,
+            hi: 4.0,
+            outward: 0.0,
+            a0: 0.0,
+            a1: 3.0,
+            rooms: vec![0, 1],
+        }];
+        let el = [Elevation {
+            floor: 0.0,
+            ceiling: 2.7,
+        }; 2];
         let w = wall_parameters(&faces, &el, &walls, &cfg);
         assert_eq!(w[0].thickness, 0.30);
         assert_eq!(w[0].height, 3.0, "2.7 m of points, 3.0 m minimum");

@@ -46,7 +46,14 @@ impl Counter {
                 sum[k] += sum[k - 1] + sum[k - nx - 1] - sum[k - nx - 2];
             }
         }
-        Counter { x0, y0, res, nx, ny, sum }
+        Counter {
+            x0,
+            y0,
+            res,
+            nx,
+            ny,
+            sum,
+        }
     }
 
     /// Points inside `r` (to the table's resolution).
@@ -58,7 +65,9 @@ impl Counter {
             return 0;
         }
         let w = self.nx + 1;
-        self.sum[j1 * w + i1] + self.sum[j0 * w + i0] - self.sum[j0 * w + i1] - self.sum[j1 * w + i0]
+        self.sum[j1 * w + i1] + self.sum[j0 * w + i0]
+            - self.sum[j0 * w + i1]
+            - self.sum[j1 * w + i0]
     }
 }
 
@@ -98,7 +107,9 @@ pub fn place_rooms(stats: &[RoomStats], primaries: &[usize], p: &Params) -> Vec<
         .collect();
     let mut placed: Vec<Option<Placed>> = vec![None; stats.len()];
     let gaps: Vec<f64> = if p.max_gap > 0.0 {
-        (0..=((p.max_gap / p.d2).floor() as usize)).map(|k| k as f64 * p.d2).collect()
+        (0..=((p.max_gap / p.d2).floor() as usize))
+            .map(|k| k as f64 * p.d2)
+            .collect()
     } else {
         vec![0.0]
     };
@@ -127,7 +138,10 @@ pub fn place_rooms(stats: &[RoomStats], primaries: &[usize], p: &Params) -> Vec<
                     .collect();
                 let free = |r: &Rect| others.iter().all(|o| r.overlap(o) <= 0.1 * r.area());
                 let mut best: Option<(u32, Rect, Side, f64, f64)> = None;
-                let consider = |best: &mut Option<(u32, Rect, Side, f64, f64)>, side: Side, gap: f64, slide: f64| {
+                let consider = |best: &mut Option<(u32, Rect, Side, f64, f64)>,
+                                side: Side,
+                                gap: f64,
+                                slide: f64| {
                     let r = trial(&prect, w, h, side, gap, slide);
                     if !free(&r) {
                         return;
@@ -162,7 +176,9 @@ pub fn place_rooms(stats: &[RoomStats], primaries: &[usize], p: &Params) -> Vec<
                     }
                 }
                 let total = stats[c].points.len();
-                let (count, rect) = best.map(|b| (b.0 as usize, b.1)).unwrap_or((0, stats[c].extent));
+                let (count, rect) = best
+                    .map(|b| (b.0 as usize, b.1))
+                    .unwrap_or((0, stats[c].extent));
                 placed[c] = Some(reliability::check(
                     rect,
                     count,
@@ -209,22 +225,58 @@ mod tests {
     }
 
     fn stats(r: Rect, n: Vec<usize>) -> RoomStats {
-        RoomStats { points: grid_pts(r), total: 0, extent: r, neighbours: n }
+        RoomStats {
+            points: grid_pts(r),
+            total: 0,
+            extent: r,
+            neighbours: n,
+        }
     }
 
     #[test]
     fn counter_counts_boxes() {
-        let r = Rect { x0: 0.0, y0: 0.0, x1: 2.0, y1: 1.0 };
+        let r = Rect {
+            x0: 0.0,
+            y0: 0.0,
+            x1: 2.0,
+            y1: 1.0,
+        };
         let c = Counter::new(&grid_pts(r), &r, 0.05);
         assert_eq!(c.count(&r), 800);
-        assert_eq!(c.count(&Rect { x0: 0.0, y0: 0.0, x1: 1.0, y1: 1.0 }), 400);
-        assert_eq!(c.count(&Rect { x0: 5.0, y0: 5.0, x1: 6.0, y1: 6.0 }), 0);
+        assert_eq!(
+            c.count(&Rect {
+                x0: 0.0,
+                y0: 0.0,
+                x1: 1.0,
+                y1: 1.0
+            }),
+            400
+        );
+        assert_eq!(
+            c.count(&Rect {
+                x0: 5.0,
+                y0: 5.0,
+                x1: 6.0,
+                y1: 6.0
+            }),
+            0
+        );
     }
 
     #[test]
     fn neighbour_lands_beside_the_primary_across_its_wall() {
-        let a = Rect { x0: 0.0, y0: 0.0, x1: 4.0, y1: 3.0 };
-        let b = Rect { x0: 4.2, y0: 0.5, x1: 7.0, y1: 3.5 };
+        let a = Rect {
+            x0: 0.0,
+            y0: 0.0,
+            x1: 4.0,
+            y1: 3.0,
+        };
+        let b = Rect {
+            x0: 4.2,
+            y0: 0.5,
+            x1: 7.0,
+            y1: 3.5,
+        };
         let s = vec![stats(a, vec![1]), stats(b, vec![0])];
         let p = crate::Config::default().placement;
         let out = place_rooms(&s, &[0], &p);

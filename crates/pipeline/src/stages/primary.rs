@@ -51,13 +51,31 @@ mod tests {
     use crate::geometry::Rect;
 
     fn room(n: Vec<usize>, w: f64) -> RoomStats {
-        RoomStats { points: vec![], total: 0, extent: Rect { x0: 0.0, y0: 0.0, x1: w, y1: 1.0 }, neighbours: n }
+        RoomStats {
+            points: vec![],
+            total: 0,
+            extent: Rect {
+                x0: 0.0,
+                y0: 0.0,
+                x1: w,
+                y1: 1.0,
+            },
+            neighbours: n,
+        }
     }
 
     #[test]
     fn most_neighbours_then_largest() {
         // Thesis Table 3.4: room 7 (index 3 here) has four neighbours.
-        let s = vec![room(vec![3], 9.0), room(vec![3], 1.0), room(vec![3], 1.0), room(vec![0, 1, 2, 4], 2.0), room(vec![3], 1.0), room(vec![6], 1.0), room(vec![5], 3.0)];
+        let s = vec![
+            room(vec![3], 9.0),
+            room(vec![3], 1.0),
+            room(vec![3], 1.0),
+            room(vec![0, 1, 2, 4], 2.0),
+            room(vec![3], 1.0),
+            room(vec![6], 1.0),
+            room(vec![5], 3.0),
+        ];
         assert_eq!(primary_rooms(&s), vec![3, 6]);
     }
 }

@@ -42,11 +42,17 @@ pub fn refine(r: &Rect, pts: &[[f64; 2]], p: &Params) -> Option<RectPoly> {
         CellTest::Count => {
             let mut c: Vec<f64> = count.iter().map(|&v| v as f64).collect();
             let reference = quantile(&mut c, 0.75)?;
-            count.iter().map(|&v| v as f64 / (p.min_share * reference).max(1e-12)).collect()
+            count
+                .iter()
+                .map(|&v| v as f64 / (p.min_share * reference).max(1e-12))
+                .collect()
         }
         CellTest::Coverage => {
             let sub = 0.2;
-            let (sx, sy) = ((cw / sub).round().max(1.0) as usize, (ch / sub).round().max(1.0) as usize);
+            let (sx, sy) = (
+                (cw / sub).round().max(1.0) as usize,
+                (ch / sub).round().max(1.0) as usize,
+            );
             let mut seen: HashSet<(usize, usize)> = HashSet::new();
             for q in pts {
                 if r.contains(*q) {
@@ -59,7 +65,9 @@ pub fn refine(r: &Rect, pts: &[[f64; 2]], p: &Params) -> Option<RectPoly> {
             for (i, j) in seen {
                 cov[(j / sy) * nx + i / sx] += 1;
             }
-            cov.iter().map(|&c| c as f64 / (p.min_coverage * (sx * sy) as f64).max(1e-12)).collect()
+            cov.iter()
+                .map(|&c| c as f64 / (p.min_coverage * (sx * sy) as f64).max(1e-12))
+                .collect()
         }
     };
     let empty: Vec<bool> = level.iter().map(|&l| l < 1.0).collect();
@@ -101,8 +109,12 @@ pub fn refine(r: &Rect, pts: &[[f64; 2]], p: &Params) -> Option<RectPoly> {
     }
     let keep: Vec<bool> = cut.iter().map(|&v| !v).collect();
     let keep = largest_component(&keep, nx, ny)?;
-    let xs: Vec<f64> = (0..=nx).map(|i| if i == nx { r.x1 } else { r.x0 + i as f64 * cw }).collect();
-    let ys: Vec<f64> = (0..=ny).map(|j| if j == ny { r.y1 } else { r.y0 + j as f64 * ch }).collect();
+    let xs: Vec<f64> = (0..=nx)
+        .map(|i| if i == nx { r.x1 } else { r.x0 + i as f64 * cw })
+        .collect();
+    let ys: Vec<f64> = (0..=ny)
+        .map(|j| if j == ny { r.y1 } else { r.y0 + j as f64 * ch })
+        .collect();
     outline_cells(&keep, nx, ny, &xs, &ys)
 }
 
@@ -127,10 +139,18 @@ fn regularise(cut: &mut [bool], level: &[f64], nx: usize, ny: usize, cw: f64, ch
             let c = group[k];
             let (i, j) = (c % nx, c / nx);
             let mut nb = Vec::new();
-            if i > 0 { nb.push(c - 1); }
-            if i + 1 < nx { nb.push(c + 1); }
-            if j > 0 { nb.push(c - nx); }
-            if j + 1 < ny { nb.push(c + nx); }
+            if i > 0 {
+                nb.push(c - 1);
+            }
+            if i + 1 < nx {
+                nb.push(c + 1);
+            }
+            if j > 0 {
+                nb.push(c - nx);
+            }
+            if j + 1 < ny {
+                nb.push(c + nx);
+            }
             for m in nb {
                 if cut[m] && !seen[m] {
                     seen[m] = true;
@@ -139,8 +159,14 @@ fn regularise(cut: &mut [bool], level: &[f64], nx: usize, ny: usize, cw: f64, ch
             }
             k += 1;
         }
-        let (i0, i1) = (group.iter().map(|c| c % nx).min().unwrap(), group.iter().map(|c| c % nx).max().unwrap());
-        let (j0, j1) = (group.iter().map(|c| c / nx).min().unwrap(), group.iter().map(|c| c / nx).max().unwrap());
+        let (i0, i1) = (
+            group.iter().map(|c| c % nx).min().unwrap(),
+            group.iter().map(|c| c % nx).max().unwrap(),
+        );
+        let (j0, j1) = (
+            group.iter().map(|c| c / nx).min().unwrap(),
+            group.iter().map(|c| c / nx).max().unwrap(),
+        );
         let (w, h) = ((i1 - i0 + 1) as f64 * cw, (j1 - j0 + 1) as f64 * ch);
         // A notch is a rectangle of another room; a ragged group is sparse scanning.
         let fill = group.len() as f64 / ((i1 - i0 + 1) * (j1 - j0 + 1)) as f64;
@@ -169,7 +195,12 @@ mod tests {
 
     #[test]
     fn an_l_shaped_room_loses_its_empty_corner() {
-        let r = Rect { x0: 0.0, y0: 0.0, x1: 8.0, y1: 6.0 };
+        let r = Rect {
+            x0: 0.0,
+            y0: 0.0,
+            x1: 8.0,
+            y1: 6.0,
+        };
         let mut pts = Vec::new();
         for i in 0..160 {
             for j in 0..120 {
@@ -185,7 +216,9 @@ mod tests {
         assert!((poly.area() - 40.0).abs() < 1e-9, "{}", poly.area());
         assert!(poly.area() > 0.0, "counter-clockwise");
         // A full room stays a box.
-        let full: Vec<[f64; 2]> = (0..1000).map(|k| [(k % 40) as f64 * 0.2, (k / 40) as f64 * 0.24]).collect();
+        let full: Vec<[f64; 2]> = (0..1000)
+            .map(|k| [(k % 40) as f64 * 0.2, (k / 40) as f64 * 0.24])
+            .collect();
         assert!(refine(&r, &full, &thesis).is_none());
         // Coverage: a sparse far corner (a scanner's density falls with range) stays; the
         // notch goes; a cabinet's shadow along a wall (0.6 m deep) stays.

@@ -50,8 +50,18 @@ mod tests {
 
     #[test]
     fn falls_back_below_the_allowable_ratio() {
-        let own = Rect { x0: 1.0, y0: 1.0, x1: 2.0, y1: 2.0 };
-        let placed = Rect { x0: 5.0, y0: 5.0, x1: 6.0, y1: 6.0 };
+        let own = Rect {
+            x0: 1.0,
+            y0: 1.0,
+            x1: 2.0,
+            y1: 2.0,
+        };
+        let placed = Rect {
+            x0: 5.0,
+            y0: 5.0,
+            x1: 6.0,
+            y1: 6.0,
+        };
         let ok = check(placed, 96, 100, &own, 100, 0.95, 0);
         assert_eq!((ok.rect, ok.fallback), (placed, false));
         let bad = check(placed, 50, 100, &own, 99, 0.95, 0);
