@@ -33,9 +33,9 @@ enum Command {
         seed: u64,
     },
     /// Reconstruct a parametric model from a segmented point cloud.
-    Reconstruct(ReconstructArgs),
+    Reconstruct(Box<ReconstructArgs>),
     /// Simulate a laser scan of a generated building, with its reference model.
-    Synth(SynthArgs),
+    Synth(Box<SynthArgs>),
     /// Score a model.json against a reference model.json.
     Eval {
         #[arg(long)]

@@ -196,6 +196,30 @@ pub fn parse_csv(text: &str, path: &Path) -> Result<Adjacency, CloudError> {
     Ok(adj)
 }
 
+/// Writes the matrix as CSV like the thesis's Table 3.3; labels are written through `name`
+/// (e.g. `|l| format!("Room {l}")`).
+pub fn write_csv<W: std::io::Write>(
+    mut w: W,
+    adj: &Adjacency,
+    name: impl Fn(&Label) -> String,
+) -> std::io::Result<()> {
+    let names: Vec<String> = adj.labels.iter().map(&name).collect();
+    writeln!(w, "Rooms,{}", names.join(","))?;
+    for i in 0..names.len() {
+        let row: Vec<&str> = (0..names.len())
+            .map(|j| {
+                if adj.pairs.contains(&(i.min(j), i.max(j))) {
+                    "1"
+                } else {
+                    "0"
+                }
+            })
+            .collect();
+        writeln!(w, "{},{}", names[i], row.join(","))?;
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -237,28 +261,4 @@ mod tests {
         let a = parse_json("{\"pairs\": [[1, 2]]}", Path::new("a.json")).unwrap();
         assert_eq!(a.label_pairs(), vec![[Label::Int(1), Label::Int(2)]]);
     }
-}
-
-/// Writes the matrix as CSV like the thesis's Table 3.3; labels are written through `name`
-/// (e.g. `|l| format!("Room {l}")`).
-pub fn write_csv<W: std::io::Write>(
-    mut w: W,
-    adj: &Adjacency,
-    name: impl Fn(&Label) -> String,
-) -> std::io::Result<()> {
-    let names: Vec<String> = adj.labels.iter().map(&name).collect();
-    writeln!(w, "Rooms,{}", names.join(","))?;
-    for i in 0..names.len() {
-        let row: Vec<&str> = (0..names.len())
-            .map(|j| {
-                if adj.pairs.contains(&(i.min(j), i.max(j))) {
-                    "1"
-                } else {
-                    "0"
-                }
-            })
-            .collect();
-        writeln!(w, "{},{}", names[i], row.join(","))?;
-    }
-    Ok(())
 }

@@ -102,6 +102,9 @@ impl Scalar {
     }
 }
 
+/// An element of the header: name, count, properties (`None` for list properties).
+type Element = (String, usize, Vec<(String, Option<Scalar>)>);
+
 struct Header {
     encoding: Encoding,
     vertices: usize,
@@ -119,7 +122,7 @@ fn read_header<R: BufRead>(r: &mut R, path: &Path) -> Result<(Header, usize), Cl
     };
     let mut line = String::new();
     let mut encoding = None;
-    let mut elements: Vec<(String, usize, Vec<(String, Option<Scalar>)>)> = Vec::new();
+    let mut elements: Vec<Element> = Vec::new();
     let mut lines = 0;
     loop {
         line.clear();

@@ -10,7 +10,7 @@ use crate::{class::Class, ClassMap, CloudError, PointCloud, Role, NO_SPACE};
 use rayon::prelude::*;
 use spacewise_model::Label;
 use std::io::{BufRead, BufReader};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// One column of a text layout.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -128,7 +128,7 @@ enum Delim {
     Semicolon,
 }
 
-fn split<'a>(line: &'a str, d: Delim) -> Vec<&'a str> {
+fn split(line: &str, d: Delim) -> Vec<&str> {
     match d {
         Delim::Whitespace => line.split_whitespace().collect(),
         Delim::Comma => line.split(',').map(str::trim).collect(),
@@ -357,11 +357,11 @@ fn parse_row(
     line: &str,
     line_no: usize,
     l: &Layout,
-    path: &PathBuf,
+    path: &Path,
     classes: &ClassMap,
 ) -> Result<Row, CloudError> {
     let err = |message: String| CloudError::Parse {
-        path: path.clone(),
+        path: path.to_path_buf(),
         line: line_no,
         message,
     };

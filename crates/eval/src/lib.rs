@@ -249,7 +249,7 @@ pub fn evaluate(reference: &Model, model: &Model, o: &EvalOptions) -> Report {
                 continue;
             }
             let off = local(r, mid).1.abs();
-            if best.map_or(true, |b| {
+            if best.is_none_or(|b| {
                 overlap > b.0 + 1e-9 || ((overlap - b.0).abs() <= 1e-9 && off < b.1)
             }) {
                 best = Some((overlap, off, ri));
@@ -468,21 +468,22 @@ mod tests {
     }
 
     fn reference() -> Model {
-        let mut m = Model::default();
-        m.walls = vec![
-            wall("W1", [0.0, 0.0], [10.0, 0.0], 0.3),
-            wall("W2", [10.0, 0.0], [10.0, 6.0], 0.3),
-            wall("W3", [10.0, 6.0], [0.0, 6.0], 0.3),
-            wall("W4", [0.0, 6.0], [0.0, 0.0], 0.3),
-        ];
-        m.spaces = vec![Space::new(
-            "S1",
-            Label::Int(1),
-            vec![[0.15, 0.15], [9.85, 0.15], [9.85, 5.85], [0.15, 5.85]],
-            0.0,
-            2.7,
-        )];
-        m
+        Model {
+            walls: vec![
+                wall("W1", [0.0, 0.0], [10.0, 0.0], 0.3),
+                wall("W2", [10.0, 0.0], [10.0, 6.0], 0.3),
+                wall("W3", [10.0, 6.0], [0.0, 6.0], 0.3),
+                wall("W4", [0.0, 6.0], [0.0, 0.0], 0.3),
+            ],
+            spaces: vec![Space::new(
+                "S1",
+                Label::Int(1),
+                vec![[0.15, 0.15], [9.85, 0.15], [9.85, 5.85], [0.15, 5.85]],
+                0.0,
+                2.7,
+            )],
+            ..Model::default()
+        }
     }
 
     #[test]

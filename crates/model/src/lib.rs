@@ -250,14 +250,12 @@ impl Model {
 /// Rounds every float in a JSON value to 1e-4 so that output is stable and readable.
 fn round_numbers(v: &mut serde_json::Value) {
     match v {
-        serde_json::Value::Number(n) => {
-            if n.is_f64() {
-                if let Some(f) = n.as_f64() {
-                    let r = (f * 1e4).round() / 1e4;
-                    let r = if r == 0.0 { 0.0 } else { r };
-                    if let Some(num) = serde_json::Number::from_f64(r) {
-                        *n = num;
-                    }
+        serde_json::Value::Number(n) if n.is_f64() => {
+            if let Some(f) = n.as_f64() {
+                let r = (f * 1e4).round() / 1e4;
+                let r = if r == 0.0 { 0.0 } else { r };
+                if let Some(num) = serde_json::Number::from_f64(r) {
+                    *n = num;
                 }
             }
         }

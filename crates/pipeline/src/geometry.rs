@@ -87,7 +87,7 @@ impl RectPoly {
     }
 
     pub fn is_horizontal(&self, k: usize) -> bool {
-        (k % 2 == 0) == self.first_horizontal
+        k.is_multiple_of(2) == self.first_horizontal
     }
 
     pub fn vertices(&self) -> Vec<[f64; 2]> {
@@ -342,7 +342,7 @@ pub fn largest_component(keep: &[bool], nx: usize, ny: usize) -> Option<Vec<bool
             }
         }
         sizes.push(n);
-        if best.map_or(true, |b| n > b.1) {
+        if best.is_none_or(|b| n > b.1) {
             best = Some((id, n));
         }
     }

@@ -388,7 +388,7 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
                         let all: Vec<usize> = (0..p.c.len()).collect();
                         let faces = adjust::snap(&mut p, &all, &room_pts[k], &scene.walls, cfg.adjust.snap_range, cfg);
                         // A notch is real only where a wall bounds it.
-                        match inner.iter().find(|&&e| faces[e].map_or(true, |f| f.support < cfg.adjust.min_support)) {
+                        match inner.iter().find(|&&e| faces[e].is_none_or(|f| f.support < cfg.adjust.min_support)) {
                             None => {
                                 p.simplify();
                                 refined += 1;

@@ -326,7 +326,7 @@ impl Layout {
             for &m in &l {
                 in_room[m] = rooms.len();
             }
-            let is_corridor = corridor.map_or(false, |c| l.contains(&c));
+            let is_corridor = corridor.is_some_and(|c| l.contains(&c));
             let height = if !is_corridor && rng.chance(opts.false_ceilings) {
                 storey - rng.range(0.2, 0.45)
             } else {

@@ -329,7 +329,7 @@ pub fn scan_station(
         let o = st.p;
         let mut best: Option<(f64, Surface, f64)> = None;
         let mut consider = |t: f64, s: Surface, cos: f64| {
-            if best.map_or(true, |b| t < b.0) {
+            if best.is_none_or(|b| t < b.0) {
                 best = Some((t, s, cos));
             }
         };

@@ -293,7 +293,7 @@ fn join_ends(walls: &mut [FrameWall], tol: f64) {
                 let miss = (near - a).abs();
                 let reach = w.thickness / 2.0 + tol;
                 let covers = w.c >= v.a0 - reach && w.c <= v.a1 + reach;
-                if miss <= tol && covers && best.map_or(true, |b| miss < b.0) {
+                if miss <= tol && covers && best.is_none_or(|b| miss < b.0) {
                     best = Some((miss, v.c));
                 }
             }

@@ -147,7 +147,7 @@ pub fn place_rooms(stats: &[RoomStats], primaries: &[usize], p: &Params) -> Vec<
                         return;
                     }
                     let n = counters[c].count(&r);
-                    if best.as_ref().map_or(true, |b| n > b.0) {
+                    if best.as_ref().is_none_or(|b| n > b.0) {
                         *best = Some((n, r, side, gap, slide));
                     }
                 };
