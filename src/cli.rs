@@ -57,6 +57,16 @@ enum Command {
         #[arg(long, value_enum, default_value_t = PresetArg::Default)]
         preset: PresetArg,
     },
+    /// Write a model.json again as IFC (and glTF), without the cloud.
+    Export {
+        #[arg(long)]
+        model: PathBuf,
+        #[arg(long)]
+        ifc: Option<PathBuf>,
+        /// Name of the projected CRS for georeferenced models.
+        #[arg(long, default_value = "EPSG:25832")]
+        crs: String,
+    },
     /// Print the configuration (every threshold, as TOML) of a preset.
     Config {
         #[arg(long, value_enum, default_value_t = PresetArg::Default)]
@@ -132,6 +142,9 @@ struct ReconstructArgs {
     /// Refinement cell size (m).
     #[arg(long)]
     refine_cell: Option<f64>,
+    /// Name of the projected CRS written into the IFC of georeferenced models.
+    #[arg(long, default_value = "EPSG:25832")]
+    crs: String,
 }
 
 #[derive(Args)]
@@ -152,7 +165,7 @@ struct SynthArgs {
     #[arg(long, allow_hyphen_values = true)]
     rotation: Option<f64>,
     /// Offset X,Y,Z of the storey (georeferenced coordinates).
-    #[arg(long, value_delimiter = ',', num_args = 3, allow_hyphen_values = true)]
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     offset: Option<Vec<f64>>,
     #[arg(long, value_enum)]
     labels_on: Option<LabelsArg>,
@@ -213,6 +226,7 @@ pub fn run() -> i32 {
             points,
             preset,
         } => benchmark(&out, count, points, preset.into()),
+        Command::Export { model, ifc, crs } => export_cmd(&model, ifc.as_deref(), &crs),
         Command::Config { preset } => {
             print!("{}", Config::preset(preset.into()).to_toml());
             Ok(())
@@ -331,6 +345,7 @@ fn reconstruct_cmd(a: &ReconstructArgs, verbose: bool) -> Result<Model> {
     })?;
     let svg = spacewise_export::svg::plan(&model, Some(&semantic), 40_000);
     write_file(&a.out.join("plan.svg"), |w| w.write_all(svg.as_bytes()))?;
+    write_ifc(&model, &a.out.join("model.ifc"), &a.crs)?;
     let d = &out.diagnostics;
     if verbose {
         eprintln!("Table 3.4: rooms' initial characteristics");
@@ -379,7 +394,7 @@ fn reconstruct_cmd(a: &ReconstructArgs, verbose: bool) -> Result<Model> {
     Ok(model)
 }
 
-fn synth_options(a: &SynthArgs) -> SynthOptions {
+fn synth_options(a: &SynthArgs) -> Result<SynthOptions> {
     let d = match a.difficulty {
         DifficultyArg::Easy => Difficulty::Easy,
         DifficultyArg::Medium => Difficulty::Medium,
@@ -403,7 +418,10 @@ fn synth_options(a: &SynthArgs) -> SynthOptions {
         o.rotation_deg = r;
     }
     if let Some(v) = &a.offset {
-        o.offset = [v[0], v[1], v[2]];
+        let [x, y, z] = v[..] else {
+            bail!("--offset takes X,Y,Z (three numbers), not {v:?}")
+        };
+        o.offset = [x, y, z];
     }
     if let Some(l) = a.labels_on {
         o.labels_on = match l {
@@ -415,7 +433,7 @@ fn synth_options(a: &SynthArgs) -> SynthOptions {
     if let Some(n) = a.noise {
         o.noise = n;
     }
-    o
+    Ok(o)
 }
 
 /// Writes a generated building: semantic.txt, spaces.txt, cloud.ply, adjacency.csv, reference.json.
@@ -447,7 +465,7 @@ fn write_building(b: &spacewise_synth::Building, out: &Path) -> Result<()> {
 
 fn synth_cmd(a: &SynthArgs) -> Result<()> {
     let t = Instant::now();
-    let b = spacewise_synth::generate(&synth_options(a));
+    let b = spacewise_synth::generate(&synth_options(a)?);
     let gen = t.elapsed().as_secs_f64();
     write_building(&b, &a.out)?;
     println!(
@@ -459,6 +477,29 @@ fn synth_cmd(a: &SynthArgs) -> Result<()> {
         gen,
         a.out.display()
     );
+    Ok(())
+}
+
+fn write_ifc(model: &Model, path: &Path, crs: &str) -> Result<()> {
+    let opts = spacewise_export::ifc::IfcOptions {
+        crs_name: crs.to_string(),
+        file_name: path
+            .file_name()
+            .map(|n| n.to_string_lossy().to_string())
+            .unwrap_or_default(),
+        ..Default::default()
+    };
+    let text = spacewise_export::ifc::write(model, &opts);
+    write_file(path, |w| w.write_all(text.as_bytes()))
+}
+
+fn export_cmd(model: &Path, ifc: Option<&Path>, crs: &str) -> Result<()> {
+    let m = read_model(model)?;
+    let Some(ifc) = ifc else {
+        bail!("nothing to export: give --ifc FILE")
+    };
+    write_ifc(&m, ifc, crs)?;
+    println!("wrote {}", ifc.display());
     Ok(())
 }
 
@@ -510,6 +551,7 @@ fn demo(out: &Path, seed: u64, verbose: bool) -> Result<()> {
         reliability: None,
         edge_tolerance: None,
         refine_cell: None,
+        crs: "EPSG:25832".into(),
     };
     let model = reconstruct_cmd(&args, verbose)?;
     let r = spacewise_eval::evaluate(&b.reference, &model, &Default::default());

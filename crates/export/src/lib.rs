@@ -1,5 +1,8 @@
-//! Writers for a [`spacewise_model::Model`]: the SVG floor plan ([`svg`]); and [`atomic`], which
-//! every file writer of the project goes through so that no output is ever half written.
+//! Writers for a [`spacewise_model::Model`]: IFC4 ([`ifc`], over the small STEP writer
+//! [`step`]), binary glTF ([`glb`]), the SVG floor plan ([`svg`]); and [`atomic`], which every
+//! file writer of the project goes through so that no output is ever half written.
 
 pub mod atomic;
+pub mod ifc;
+pub mod step;
 pub mod svg;

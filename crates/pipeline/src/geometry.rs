@@ -158,6 +158,40 @@ impl RectPoly {
         spacewise_model::geom::contains(&self.vertices(), p)
     }
 
+    /// Whether the outline is a simple counter-clockwise polygon: positive area, every edge
+    /// running the way its neighbours' order needs, and no two edges that are not neighbours
+    /// touching.
+    pub fn is_simple(&self) -> bool {
+        let n = self.c.len();
+        if n < 4 || n % 2 == 1 || self.area() <= 0.0 {
+            return false;
+        }
+        let v = self.vertices();
+        let seg = |k: usize| (v[k], v[(k + 1) % n]);
+        let touches = |a: ([f64; 2], [f64; 2]), b: ([f64; 2], [f64; 2])| {
+            let (ax0, ax1) = (a.0[0].min(a.1[0]), a.0[0].max(a.1[0]));
+            let (ay0, ay1) = (a.0[1].min(a.1[1]), a.0[1].max(a.1[1]));
+            let (bx0, bx1) = (b.0[0].min(b.1[0]), b.0[0].max(b.1[0]));
+            let (by0, by1) = (b.0[1].min(b.1[1]), b.0[1].max(b.1[1]));
+            ax0 <= bx1 && bx0 <= ax1 && ay0 <= by1 && by0 <= ay1
+        };
+        for i in 0..n {
+            let (a, b) = seg(i);
+            if (a[0] - b[0]).abs() + (a[1] - b[1]).abs() < 1e-9 {
+                return false;
+            }
+            for j in (i + 2)..n {
+                if i == 0 && j == n - 1 {
+                    continue;
+                }
+                if touches(seg(i), seg(j)) {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+
     /// Removes zero-length edges and merges collinear neighbours; keeps the polygon valid.
     pub fn simplify(&mut self) {
         loop {
@@ -446,6 +480,28 @@ mod tests {
         assert_eq!((e[2].horizontal, e[2].c, e[2].outward), (true, 3.0, 1.0));
         assert_eq!((e[3].horizontal, e[3].c, e[3].outward), (false, 0.0, -1.0));
         assert_eq!((e[2].a0, e[2].a1), (0.0, 4.0));
+    }
+
+    #[test]
+    fn simple_and_self_intersecting_outlines() {
+        let l = RectPoly {
+            first_horizontal: true,
+            c: vec![0.0, 8.0, 4.0, 4.0, 6.0, 0.0],
+        };
+        assert!(l.is_simple());
+        // The notch's vertical edge pushed past the right side: the outline crosses itself.
+        let bad = RectPoly {
+            first_horizontal: true,
+            c: vec![0.0, 8.0, 4.0, 9.0, 6.0, 0.0],
+        };
+        assert!(!bad.is_simple());
+        let inverted = RectPoly::from_rect(&Rect {
+            x0: 2.0,
+            y0: 0.0,
+            x1: 1.0,
+            y1: 1.0,
+        });
+        assert!(!inverted.is_simple());
     }
 
     #[test]

@@ -389,6 +389,7 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
                         let faces = adjust::snap(&mut p, &all, &room_pts[k], &scene.walls, cfg.adjust.snap_range, cfg);
                         // A notch is real only where a wall bounds it.
                         match inner.iter().find(|&&e| faces[e].is_none_or(|f| f.support < cfg.adjust.min_support)) {
+                            None if !p.is_simple() => tracing::debug!("space {}: the snapped outline crosses itself; the room stays a box", scene.labels[k]),
                             None => {
                                 p.simplify();
                                 refined += 1;
@@ -400,6 +401,9 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
                     let mut p = RectPoly::from_rect(&b);
                     let before = p.c.clone();
                     let faces = adjust::snap(&mut p, &[0, 1, 2, 3], &room_pts[k], &scene.walls, cfg.adjust.snap_range, cfg);
+                    if !p.is_simple() {
+                        p = RectPoly::from_rect(&b);
+                    }
                     tracing::debug!("space {}: edges {:?} -> {:?} ({:?})", scene.labels[k], before, p.c, faces.iter().map(|f| f.map(|f| (f.points, (f.support * 100.0).round()))).collect::<Vec<_>>());
                     p
                 })

@@ -1,0 +1,994 @@
+//! IFC4 output: walls, spaces, openings, space boundaries and wall joins, for every BIM program.
+//!
+//! The model is written near the origin: when its coordinates are georeferenced (beyond 10 km)
+//! an `IfcMapConversion` carries the offset and the building's rotation to an `IfcProjectedCRS`,
+//! so viewers keep full precision. GlobalIds are derived from the model's content and each
+//! element's id, and the header's timestamp is fixed (or `SOURCE_DATE_EPOCH`), so the same model
+//! gives a byte-identical file.
+//!
+//! Per wall: an `IfcWall` named by its id, with an `Axis` (2D polyline) and a `Body`
+//! (`IfcExtrudedAreaSolid` of a rectangle centred on the axis), a wall type per distinct kind and
+//! thickness ("Interior 150 mm") with its `IfcMaterialLayerSet`, an `IfcMaterialLayerSetUsage`,
+//! `Pset_WallCommon` (IsExternal), `Qto_WallBaseQuantities` and `Spacewise_WallEvidence` (how
+//! thickness and height were obtained). Per space: an `IfcSpace` named by its input label,
+//! extruded from its polygon, with `Qto_SpaceBaseQuantities`. `IfcRelSpaceBoundary` ties each
+//! space to the walls that bound it; `IfcRelConnectsPathElements` keeps joined walls joined.
+
+use crate::step::{e, f, guid, r, reals, refs, s, StepFile, Value};
+use spacewise_model::{geom, Model, OpeningKind, Source, Wall, WallKind};
+use std::collections::BTreeMap;
+
+/// Options of the IFC writer.
+#[derive(Debug, Clone)]
+pub struct IfcOptions {
+    pub project_name: String,
+    /// Name of the projected CRS of georeferenced models (e.g. `EPSG:25832`).
+    pub crs_name: String,
+    /// The header's timestamp (ISO 8601).
+    pub timestamp: String,
+    /// File name written into the header.
+    pub file_name: String,
+}
+
+impl Default for IfcOptions {
+    fn default() -> Self {
+        let timestamp = std::env::var("SOURCE_DATE_EPOCH")
+            .ok()
+            .and_then(|v| v.parse::<i64>().ok())
+            .map(iso8601)
+            .unwrap_or_else(|| "1970-01-01T00:00:00".into());
+        IfcOptions {
+            project_name: "spacewise".into(),
+            crs_name: "EPSG:25832".into(),
+            timestamp,
+            file_name: "model.ifc".into(),
+        }
+    }
+}
+
+/// Seconds since 1970 as `YYYY-MM-DDThh:mm:ss` (UTC).
+fn iso8601(secs: i64) -> String {
+    let days = secs.div_euclid(86_400);
+    let rem = secs.rem_euclid(86_400);
+    // Civil from days (Howard Hinnant's algorithm).
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let y = yoe + era * 400;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = if m <= 2 { y + 1 } else { y };
+    format!(
+        "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}",
+        rem / 3600,
+        rem / 60 % 60,
+        rem % 60
+    )
+}
+
+/// Where the file's local frame sits in the model's world frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Placement {
+    pub origin: [f64; 3],
+    /// Rotation of the local x axis from world east (radians).
+    pub angle: f64,
+    pub georeferenced: bool,
+}
+
+impl Placement {
+    /// Georeferenced models (beyond 10 km) move to a whole-metre origin and the building's axes.
+    pub fn of(m: &Model) -> Placement {
+        let pts: Vec<[f64; 2]> = m
+            .walls
+            .iter()
+            .flat_map(|w| w.axis)
+            .chain(m.spaces.iter().flat_map(|s| s.polygon.iter().copied()))
+            .collect();
+        let far = pts
+            .iter()
+            .any(|p| p[0].abs() > 10_000.0 || p[1].abs() > 10_000.0);
+        if !far {
+            return Placement {
+                origin: [0.0; 3],
+                angle: 0.0,
+                georeferenced: false,
+            };
+        }
+        let x0 = pts
+            .iter()
+            .map(|p| p[0])
+            .fold(f64::INFINITY, f64::min)
+            .floor();
+        let y0 = pts
+            .iter()
+            .map(|p| p[1])
+            .fold(f64::INFINITY, f64::min)
+            .floor();
+        let z0 = m
+            .spaces
+            .iter()
+            .map(|s| s.floor_elevation)
+            .chain(m.walls.iter().map(|w| w.base_elevation))
+            .fold(f64::INFINITY, f64::min);
+        let z0 = if z0.is_finite() { z0.floor() } else { 0.0 };
+        // The longest wall's direction, modulo 90 degrees.
+        let angle = m
+            .walls
+            .iter()
+            .max_by(|a, b| a.length().total_cmp(&b.length()).then(b.id.cmp(&a.id)))
+            .map(|w| {
+                let a = (w.axis[1][1] - w.axis[0][1]).atan2(w.axis[1][0] - w.axis[0][0]);
+                let q = std::f64::consts::FRAC_PI_2;
+                let a = a.rem_euclid(q);
+                if a > q / 2.0 {
+                    a - q
+                } else {
+                    a
+                }
+            })
+            .unwrap_or(0.0);
+        Placement {
+            origin: [x0, y0, z0],
+            angle,
+            georeferenced: true,
+        }
+    }
+
+    pub fn local(&self, p: [f64; 2]) -> [f64; 2] {
+        geom::Frame {
+            origin: [self.origin[0], self.origin[1]],
+            angle: self.angle,
+        }
+        .to_local(p)
+    }
+}
+
+struct Ctx {
+    f: StepFile,
+    key: String,
+    origin3: usize,
+    z: usize,
+    x: usize,
+    body: usize,
+    axis: usize,
+}
+
+impl Ctx {
+    fn guid(&self, what: &str) -> Value {
+        s(&guid(&format!("{}/{what}", self.key)))
+    }
+    fn point3(&mut self, p: [f64; 3]) -> usize {
+        self.f.add("IFCCARTESIANPOINT", vec![reals(&p)])
+    }
+    fn point2(&mut self, p: [f64; 2]) -> usize {
+        self.f.add("IFCCARTESIANPOINT", vec![reals(&p)])
+    }
+    fn dir3(&mut self, d: [f64; 3]) -> usize {
+        self.f.add("IFCDIRECTION", vec![reals(&d)])
+    }
+    fn placement(&mut self, rel: Option<usize>, at: [f64; 3], xdir: Option<[f64; 2]>) -> usize {
+        let p = self.point3(at);
+        let xd = xdir.map(|d| self.dir3([d[0], d[1], 0.0]));
+        let ax = self.f.add(
+            "IFCAXIS2PLACEMENT3D",
+            vec![
+                r(p),
+                xd.map(|_| r(self.z)).unwrap_or(Value::Null),
+                xd.map(r).unwrap_or(Value::Null),
+            ],
+        );
+        self.f.add(
+            "IFCLOCALPLACEMENT",
+            vec![rel.map(r).unwrap_or(Value::Null), r(ax)],
+        )
+    }
+    fn rel(&mut self, kind: &str, what: &str, mut attrs: Vec<Value>) -> usize {
+        let mut v = vec![self.guid(what), Value::Null, Value::Null, Value::Null];
+        v.append(&mut attrs);
+        self.f.add(kind, v)
+    }
+    fn pset(&mut self, owner: &str, name: &str, props: Vec<(&str, Value)>, objects: &[usize]) {
+        let ids: Vec<usize> = props
+            .into_iter()
+            .map(|(n, v)| {
+                self.f.add(
+                    "IFCPROPERTYSINGLEVALUE",
+                    vec![s(n), Value::Null, v, Value::Null],
+                )
+            })
+            .collect();
+        let g = self.guid(&format!("{owner}/{name}"));
+        let ps = self.f.add(
+            "IFCPROPERTYSET",
+            vec![g, Value::Null, s(name), Value::Null, refs(&ids)],
+        );
+        self.rel(
+            "IFCRELDEFINESBYPROPERTIES",
+            &format!("{owner}/{name}/rel"),
+            vec![refs(objects), r(ps)],
+        );
+    }
+    fn quantities(
+        &mut self,
+        owner: &str,
+        name: &str,
+        q: Vec<(&'static str, &str, f64)>,
+        object: usize,
+    ) {
+        let ids: Vec<usize> = q
+            .into_iter()
+            .map(|(kind, n, v)| {
+                self.f.add(
+                    kind,
+                    vec![s(n), Value::Null, Value::Null, f(v), Value::Null],
+                )
+            })
+            .collect();
+        let g = self.guid(&format!("{owner}/{name}"));
+        let eq = self.f.add(
+            "IFCELEMENTQUANTITY",
+            vec![
+                g,
+                Value::Null,
+                s(name),
+                Value::Null,
+                Value::Null,
+                refs(&ids),
+            ],
+        );
+        self.rel(
+            "IFCRELDEFINESBYPROPERTIES",
+            &format!("{owner}/{name}/rel"),
+            vec![refs(&[object]), r(eq)],
+        );
+    }
+}
+
+fn typed(t: &'static str, v: Value) -> Value {
+    Value::Typed(t, Box::new(v))
+}
+
+fn source(v: Source) -> &'static str {
+    match v {
+        Source::Measured => "measured",
+        Source::Assumed => "assumed",
+    }
+}
+
+/// The IFC4 file of a model.
+pub fn write(m: &Model, opts: &IfcOptions) -> String {
+    let place = Placement::of(m);
+    let key = guid(&m.to_json());
+    let mut c = Ctx {
+        f: StepFile::default(),
+        key,
+        origin3: 0,
+        z: 0,
+        x: 0,
+        body: 0,
+        axis: 0,
+    };
+    c.origin3 = c.point3([0.0, 0.0, 0.0]);
+    c.z = c.dir3([0.0, 0.0, 1.0]);
+    c.x = c.dir3([1.0, 0.0, 0.0]);
+    let world =
+        c.f.add("IFCAXIS2PLACEMENT3D", vec![r(c.origin3), r(c.z), r(c.x)]);
+    let north = c.f.add("IFCDIRECTION", vec![reals(&[0.0, 1.0])]);
+    let ctx = c.f.add(
+        "IFCGEOMETRICREPRESENTATIONCONTEXT",
+        vec![
+            Value::Null,
+            s("Model"),
+            Value::Int(3),
+            f(1e-5),
+            r(world),
+            r(north),
+        ],
+    );
+    c.body = c.f.add(
+        "IFCGEOMETRICREPRESENTATIONSUBCONTEXT",
+        vec![
+            s("Body"),
+            s("Model"),
+            Value::Derived,
+            Value::Derived,
+            Value::Derived,
+            Value::Derived,
+            r(ctx),
+            Value::Null,
+            e("MODEL_VIEW"),
+            Value::Null,
+        ],
+    );
+    c.axis = c.f.add(
+        "IFCGEOMETRICREPRESENTATIONSUBCONTEXT",
+        vec![
+            s("Axis"),
+            s("Model"),
+            Value::Derived,
+            Value::Derived,
+            Value::Derived,
+            Value::Derived,
+            r(ctx),
+            Value::Null,
+            e("GRAPH_VIEW"),
+            Value::Null,
+        ],
+    );
+    let units: Vec<usize> = [
+        ("LENGTHUNIT", "METRE"),
+        ("AREAUNIT", "SQUARE_METRE"),
+        ("VOLUMEUNIT", "CUBIC_METRE"),
+        ("PLANEANGLEUNIT", "RADIAN"),
+    ]
+    .iter()
+    .map(|(u, n)| {
+        c.f.add("IFCSIUNIT", vec![Value::Derived, e(u), Value::Null, e(n)])
+    })
+    .collect();
+    let ua = c.f.add("IFCUNITASSIGNMENT", vec![refs(&units)]);
+    let g = c.guid("project");
+    let project = c.f.add(
+        "IFCPROJECT",
+        vec![
+            g,
+            Value::Null,
+            s(&opts.project_name),
+            Value::Null,
+            Value::Null,
+            Value::Null,
+            Value::Null,
+            refs(&[ctx]),
+            r(ua),
+        ],
+    );
+    if place.georeferenced {
+        let crs = c.f.add(
+            "IFCPROJECTEDCRS",
+            vec![
+                s(&opts.crs_name),
+                Value::Null,
+                Value::Null,
+                Value::Null,
+                Value::Null,
+                Value::Null,
+                Value::Null,
+            ],
+        );
+        c.f.add(
+            "IFCMAPCONVERSION",
+            vec![
+                r(ctx),
+                r(crs),
+                f(place.origin[0]),
+                f(place.origin[1]),
+                f(place.origin[2]),
+                f(place.angle.cos()),
+                f(place.angle.sin()),
+                f(1.0),
+            ],
+        );
+    }
+    let site_pl = c.placement(None, [0.0; 3], None);
+    let g = c.guid("site");
+    let site = c.f.add(
+        "IFCSITE",
+        vec![
+            g,
+            Value::Null,
+            s("Site"),
+            Value::Null,
+            Value::Null,
+            r(site_pl),
+            Value::Null,
+            Value::Null,
+            e("ELEMENT"),
+            Value::Null,
+            Value::Null,
+            Value::Null,
+            Value::Null,
+            Value::Null,
+        ],
+    );
+    let bld_pl = c.placement(Some(site_pl), [0.0; 3], None);
+    let g = c.guid("building");
+    let building = c.f.add(
+        "IFCBUILDING",
+        vec![
+            g,
+            Value::Null,
+            s("Building"),
+            Value::Null,
+            Value::Null,
+            r(bld_pl),
+            Value::Null,
+            Value::Null,
+            e("ELEMENT"),
+            Value::Null,
+            Value::Null,
+            Value::Null,
+        ],
+    );
+    let elevation = m
+        .spaces
+        .iter()
+        .map(|s| s.floor_elevation)
+        .chain(m.walls.iter().map(|w| w.base_elevation))
+        .fold(f64::INFINITY, f64::min);
+    let elevation = if elevation.is_finite() {
+        elevation - place.origin[2]
+    } else {
+        0.0
+    };
+    let storey_pl = c.placement(Some(bld_pl), [0.0, 0.0, elevation], None);
+    let g = c.guid("storey");
+    let storey = c.f.add(
+        "IFCBUILDINGSTOREY",
+        vec![
+            g,
+            Value::Null,
+            s("Storey"),
+            Value::Null,
+            Value::Null,
+            r(storey_pl),
+            Value::Null,
+            Value::Null,
+            e("ELEMENT"),
+            f(elevation),
+        ],
+    );
+    c.rel(
+        "IFCRELAGGREGATES",
+        "agg/project",
+        vec![r(project), refs(&[site])],
+    );
+    c.rel(
+        "IFCRELAGGREGATES",
+        "agg/site",
+        vec![r(site), refs(&[building])],
+    );
+    c.rel(
+        "IFCRELAGGREGATES",
+        "agg/building",
+        vec![r(building), refs(&[storey])],
+    );
+    let z_of = |z: f64| z - place.origin[2] - elevation;
+
+    // Walls.
+    let mut wall_ids: BTreeMap<&str, usize> = BTreeMap::new();
+    let mut wall_pl: BTreeMap<&str, usize> = BTreeMap::new();
+    let mut groups: BTreeMap<(bool, i64), Vec<(usize, f64)>> = BTreeMap::new();
+    for w in &m.walls {
+        let (a, b) = (place.local(w.axis[0]), place.local(w.axis[1]));
+        let len = geom::dist(a, b);
+        let u = if len > 0.0 {
+            [(b[0] - a[0]) / len, (b[1] - a[1]) / len]
+        } else {
+            [1.0, 0.0]
+        };
+        let pl = c.placement(
+            Some(storey_pl),
+            [a[0], a[1], z_of(w.base_elevation)],
+            Some(u),
+        );
+        let p0 = c.point2([0.0, 0.0]);
+        let p1 = c.point2([len, 0.0]);
+        let line = c.f.add("IFCPOLYLINE", vec![refs(&[p0, p1])]);
+        let axis_rep = c.f.add(
+            "IFCSHAPEREPRESENTATION",
+            vec![r(c.axis), s("Axis"), s("Curve2D"), refs(&[line])],
+        );
+        let centre = c.point2([len / 2.0, 0.0]);
+        let p2 = c.f.add("IFCAXIS2PLACEMENT2D", vec![r(centre), Value::Null]);
+        let prof = c.f.add(
+            "IFCRECTANGLEPROFILEDEF",
+            vec![e("AREA"), Value::Null, r(p2), f(len), f(w.thickness)],
+        );
+        let at = c.f.add(
+            "IFCAXIS2PLACEMENT3D",
+            vec![r(c.origin3), Value::Null, Value::Null],
+        );
+        let solid = c.f.add(
+            "IFCEXTRUDEDAREASOLID",
+            vec![r(prof), r(at), r(c.z), f(w.height)],
+        );
+        let body_rep = c.f.add(
+            "IFCSHAPEREPRESENTATION",
+            vec![r(c.body), s("Body"), s("SweptSolid"), refs(&[solid])],
+        );
+        let shape = c.f.add(
+            "IFCPRODUCTDEFINITIONSHAPE",
+            vec![Value::Null, Value::Null, refs(&[axis_rep, body_rep])],
+        );
+        let g = c.guid(&format!("wall/{}", w.id));
+        let id = c.f.add(
+            "IFCWALL",
+            vec![
+                g,
+                Value::Null,
+                s(&w.id),
+                Value::Null,
+                Value::Null,
+                r(pl),
+                r(shape),
+                s(&w.id),
+                e("STANDARD"),
+            ],
+        );
+        wall_ids.insert(&w.id, id);
+        wall_pl.insert(&w.id, pl);
+        let ext = w.kind == WallKind::Exterior;
+        groups
+            .entry((ext, (w.thickness * 1000.0).round() as i64))
+            .or_default()
+            .push((id, w.thickness));
+        c.pset(
+            &format!("wall/{}", w.id),
+            "Pset_WallCommon",
+            vec![
+                ("IsExternal", typed("IFCBOOLEAN", Value::Bool(ext))),
+                ("Reference", typed("IFCIDENTIFIER", s(&w.id))),
+            ],
+            &[id],
+        );
+        c.quantities(
+            &format!("wall/{}", w.id),
+            "Qto_WallBaseQuantities",
+            vec![
+                ("IFCQUANTITYLENGTH", "Length", len),
+                ("IFCQUANTITYLENGTH", "Width", w.thickness),
+                ("IFCQUANTITYLENGTH", "Height", w.height),
+                ("IFCQUANTITYAREA", "GrossSideArea", len * w.height),
+                (
+                    "IFCQUANTITYVOLUME",
+                    "GrossVolume",
+                    len * w.thickness * w.height,
+                ),
+            ],
+            id,
+        );
+        let mut ev = vec![(
+            "Kind",
+            typed("IFCLABEL", s(if ext { "exterior" } else { "interior" })),
+        )];
+        if let Some(x) = &w.evidence {
+            ev.push((
+                "ThicknessSource",
+                typed("IFCLABEL", s(source(x.thickness_source))),
+            ));
+            ev.push((
+                "HeightSource",
+                typed("IFCLABEL", s(source(x.height_source))),
+            ));
+            ev.push((
+                "PointsUsed",
+                typed("IFCINTEGER", Value::Int(x.points as i64)),
+            ));
+            ev.push(("FitResidual", typed("IFCLENGTHMEASURE", f(x.residual))));
+        }
+        c.pset(
+            &format!("wall/{}", w.id),
+            "Spacewise_WallEvidence",
+            ev,
+            &[id],
+        );
+    }
+    // Wall types, one per kind and thickness, with their material layers.
+    let mat =
+        c.f.add("IFCMATERIAL", vec![s("Wall"), Value::Null, Value::Null]);
+    for ((ext, mm), walls) in &groups {
+        let t = walls[0].1;
+        let name = format!("{} {mm} mm", if *ext { "Exterior" } else { "Interior" });
+        let layer = c.f.add(
+            "IFCMATERIALLAYER",
+            vec![
+                r(mat),
+                f(t),
+                Value::Null,
+                Value::Null,
+                Value::Null,
+                Value::Null,
+                Value::Null,
+            ],
+        );
+        let set = c.f.add(
+            "IFCMATERIALLAYERSET",
+            vec![refs(&[layer]), s(&name), Value::Null],
+        );
+        let usage = c.f.add(
+            "IFCMATERIALLAYERSETUSAGE",
+            vec![r(set), e("AXIS2"), e("POSITIVE"), f(-t / 2.0), Value::Null],
+        );
+        let g = c.guid(&format!("type/{name}"));
+        let ty = c.f.add(
+            "IFCWALLTYPE",
+            vec![
+                g,
+                Value::Null,
+                s(&name),
+                Value::Null,
+                Value::Null,
+                Value::Null,
+                Value::Null,
+                Value::Null,
+                Value::Null,
+                e("STANDARD"),
+            ],
+        );
+        let ids: Vec<usize> = walls.iter().map(|w| w.0).collect();
+        c.rel(
+            "IFCRELDEFINESBYTYPE",
+            &format!("type/{name}/rel"),
+            vec![refs(&ids), r(ty)],
+        );
+        c.rel(
+            "IFCRELASSOCIATESMATERIAL",
+            &format!("type/{name}/mat"),
+            vec![refs(&[ty]), r(set)],
+        );
+        c.rel(
+            "IFCRELASSOCIATESMATERIAL",
+            &format!("type/{name}/usage"),
+            vec![refs(&ids), r(usage)],
+        );
+    }
+
+    // Openings, with the doors and windows that fill them.
+    let mut fillers = Vec::new();
+    for o in &m.openings {
+        let (Some(w), Some(&host)) = (
+            m.walls.iter().find(|w| w.id == o.wall),
+            wall_ids.get(o.wall.as_str()),
+        ) else {
+            continue;
+        };
+        let pl = c.placement(
+            Some(wall_pl[o.wall.as_str()]),
+            [o.offset - o.width / 2.0, -w.thickness / 2.0 - 0.01, o.sill],
+            None,
+        );
+        let centre = c.point2([o.width / 2.0, w.thickness / 2.0 + 0.01]);
+        let p2 = c.f.add("IFCAXIS2PLACEMENT2D", vec![r(centre), Value::Null]);
+        let prof = c.f.add(
+            "IFCRECTANGLEPROFILEDEF",
+            vec![
+                e("AREA"),
+                Value::Null,
+                r(p2),
+                f(o.width),
+                f(w.thickness + 0.02),
+            ],
+        );
+        let at = c.f.add(
+            "IFCAXIS2PLACEMENT3D",
+            vec![r(c.origin3), Value::Null, Value::Null],
+        );
+        let solid = c.f.add(
+            "IFCEXTRUDEDAREASOLID",
+            vec![r(prof), r(at), r(c.z), f(o.height)],
+        );
+        let rep = c.f.add(
+            "IFCSHAPEREPRESENTATION",
+            vec![r(c.body), s("Body"), s("SweptSolid"), refs(&[solid])],
+        );
+        let shape = c.f.add(
+            "IFCPRODUCTDEFINITIONSHAPE",
+            vec![Value::Null, Value::Null, refs(&[rep])],
+        );
+        let g = c.guid(&format!("opening/{}", o.id));
+        let op = c.f.add(
+            "IFCOPENINGELEMENT",
+            vec![
+                g,
+                Value::Null,
+                s(&o.id),
+                Value::Null,
+                Value::Null,
+                r(pl),
+                r(shape),
+                Value::Null,
+                e("OPENING"),
+            ],
+        );
+        c.rel(
+            "IFCRELVOIDSELEMENT",
+            &format!("opening/{}/voids", o.id),
+            vec![r(host), r(op)],
+        );
+        let fpl = c.placement(Some(pl), [0.0; 3], None);
+        let g = c.guid(&format!("filler/{}", o.id));
+        let filler = match o.kind {
+            OpeningKind::Door => c.f.add(
+                "IFCDOOR",
+                vec![
+                    g,
+                    Value::Null,
+                    s(&o.id),
+                    Value::Null,
+                    Value::Null,
+                    r(fpl),
+                    Value::Null,
+                    Value::Null,
+                    f(o.height),
+                    f(o.width),
+                    e("DOOR"),
+                    Value::Null,
+                    Value::Null,
+                ],
+            ),
+            OpeningKind::Window => c.f.add(
+                "IFCWINDOW",
+                vec![
+                    g,
+                    Value::Null,
+                    s(&o.id),
+                    Value::Null,
+                    Value::Null,
+                    r(fpl),
+                    Value::Null,
+                    Value::Null,
+                    f(o.height),
+                    f(o.width),
+                    e("WINDOW"),
+                    Value::Null,
+                    Value::Null,
+                ],
+            ),
+        };
+        c.rel(
+            "IFCRELFILLSELEMENT",
+            &format!("opening/{}/fills", o.id),
+            vec![r(op), r(filler)],
+        );
+        fillers.push(filler);
+    }
+    let mut contained: Vec<usize> = wall_ids.values().copied().collect();
+    contained.sort_unstable();
+    contained.extend(fillers);
+    c.rel(
+        "IFCRELCONTAINEDINSPATIALSTRUCTURE",
+        "contained",
+        vec![refs(&contained), r(storey)],
+    );
+
+    // Wall joins.
+    for (i, a) in m.walls.iter().enumerate() {
+        for b in m.walls.iter().skip(i + 1) {
+            if let Some((ta, tb)) = join(a, b) {
+                let ga = wall_ids[a.id.as_str()];
+                let gb = wall_ids[b.id.as_str()];
+                c.rel(
+                    "IFCRELCONNECTSPATHELEMENTS",
+                    &format!("join/{}/{}", a.id, b.id),
+                    vec![
+                        Value::Null,
+                        r(ga),
+                        r(gb),
+                        Value::List(vec![]),
+                        Value::List(vec![]),
+                        e(tb),
+                        e(ta),
+                    ],
+                );
+            }
+        }
+    }
+
+    // Spaces.
+    let mut space_ids = Vec::new();
+    for sp in &m.spaces {
+        let pl = c.placement(Some(storey_pl), [0.0, 0.0, z_of(sp.floor_elevation)], None);
+        let mut pts: Vec<usize> = sp
+            .polygon
+            .iter()
+            .map(|p| {
+                let q = place.local(*p);
+                c.point2(q)
+            })
+            .collect();
+        if let Some(&first) = pts.first() {
+            pts.push(first);
+        }
+        let line = c.f.add("IFCPOLYLINE", vec![refs(&pts)]);
+        let prof = c.f.add(
+            "IFCARBITRARYCLOSEDPROFILEDEF",
+            vec![e("AREA"), Value::Null, r(line)],
+        );
+        let at = c.f.add(
+            "IFCAXIS2PLACEMENT3D",
+            vec![r(c.origin3), Value::Null, Value::Null],
+        );
+        let solid = c.f.add(
+            "IFCEXTRUDEDAREASOLID",
+            vec![r(prof), r(at), r(c.z), f(sp.height)],
+        );
+        let rep = c.f.add(
+            "IFCSHAPEREPRESENTATION",
+            vec![r(c.body), s("Body"), s("SweptSolid"), refs(&[solid])],
+        );
+        let shape = c.f.add(
+            "IFCPRODUCTDEFINITIONSHAPE",
+            vec![Value::Null, Value::Null, refs(&[rep])],
+        );
+        let g = c.guid(&format!("space/{}", sp.id));
+        let id = c.f.add(
+            "IFCSPACE",
+            vec![
+                g,
+                Value::Null,
+                s(&sp.source_label.to_string()),
+                Value::Null,
+                Value::Null,
+                r(pl),
+                r(shape),
+                s(&sp.id),
+                e("ELEMENT"),
+                e("INTERNAL"),
+                Value::Null,
+            ],
+        );
+        c.quantities(
+            &format!("space/{}", sp.id),
+            "Qto_SpaceBaseQuantities",
+            vec![
+                ("IFCQUANTITYAREA", "NetFloorArea", sp.area),
+                ("IFCQUANTITYLENGTH", "Height", sp.height),
+                (
+                    "IFCQUANTITYLENGTH",
+                    "GrossPerimeter",
+                    geom::perimeter(&sp.polygon),
+                ),
+            ],
+            id,
+        );
+        for w in m.walls.iter().filter(|w| w.spaces.contains(&sp.id)) {
+            let ie = if w.kind == WallKind::Exterior {
+                "EXTERNAL"
+            } else {
+                "INTERNAL"
+            };
+            c.rel(
+                "IFCRELSPACEBOUNDARY",
+                &format!("boundary/{}/{}", sp.id, w.id),
+                vec![
+                    r(id),
+                    r(wall_ids[w.id.as_str()]),
+                    Value::Null,
+                    e("PHYSICAL"),
+                    e(ie),
+                ],
+            );
+        }
+        space_ids.push(id);
+    }
+    if !space_ids.is_empty() {
+        c.rel(
+            "IFCRELAGGREGATES",
+            "agg/storey",
+            vec![r(storey), refs(&space_ids)],
+        );
+    }
+    c.f.finish(&opts.file_name, &opts.timestamp, "IFC4")
+}
+
+/// How two walls join: the connection type of each (`ATSTART`, `ATEND`, `ATPATH`).
+fn join(a: &Wall, b: &Wall) -> Option<(&'static str, &'static str)> {
+    let tol = 0.01;
+    let end = |w: &Wall, p: [f64; 2]| -> Option<&'static str> {
+        if geom::dist(w.axis[0], p) <= tol {
+            Some("ATSTART")
+        } else if geom::dist(w.axis[1], p) <= tol {
+            Some("ATEND")
+        } else {
+            None
+        }
+    };
+    let on_path = |w: &Wall, p: [f64; 2]| -> bool {
+        let (q0, q1) = (w.axis[0], w.axis[1]);
+        let len = geom::dist(q0, q1);
+        if len <= 0.0 {
+            return false;
+        }
+        let u = [(q1[0] - q0[0]) / len, (q1[1] - q0[1]) / len];
+        let d = [p[0] - q0[0], p[1] - q0[1]];
+        let t = d[0] * u[0] + d[1] * u[1];
+        let n = (d[0] * u[1] - d[1] * u[0]).abs();
+        n <= tol && t > tol && t < len - tol
+    };
+    for pa in a.axis {
+        if let Some(ta) = end(a, pa) {
+            if let Some(tb) = end(b, pa) {
+                return Some((ta, tb));
+            }
+            if on_path(b, pa) {
+                return Some((ta, "ATPATH"));
+            }
+        }
+    }
+    for pb in b.axis {
+        if let Some(tb) = end(b, pb) {
+            if on_path(a, pb) {
+                return Some(("ATPATH", tb));
+            }
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use spacewise_model::{Label, Space};
+
+    fn room(offset: [f64; 2]) -> Model {
+        let o = |x: f64, y: f64| [x + offset[0], y + offset[1]];
+        let w = |id: &str, a, b, kind| Wall {
+            id: id.into(),
+            axis: [a, b],
+            thickness: 0.3,
+            height: 2.7,
+            base_elevation: 400.0,
+            kind,
+            spaces: vec!["S1".into()],
+            evidence: None,
+        };
+        Model {
+            walls: vec![
+                w("W1", o(0.0, 0.0), o(4.3, 0.0), WallKind::Exterior),
+                w("W2", o(4.3, 0.0), o(4.3, 3.3), WallKind::Exterior),
+                w("W3", o(4.3, 3.3), o(0.0, 3.3), WallKind::Exterior),
+                w("W4", o(0.0, 3.3), o(0.0, 0.0), WallKind::Exterior),
+                w("W5", o(2.0, 0.0), o(2.0, 3.3), WallKind::Interior),
+            ],
+            spaces: vec![Space::new(
+                "S1",
+                Label::Text("Room 'A'".into()),
+                vec![o(0.15, 0.15), o(4.15, 0.15), o(4.15, 3.15), o(0.15, 3.15)],
+                400.0,
+                2.7,
+            )],
+            ..Model::default()
+        }
+    }
+
+    #[test]
+    fn a_room_in_ifc() {
+        let m = room([0.0, 0.0]);
+        let t = write(&m, &IfcOptions::default());
+        assert_eq!(t.matches("=IFCWALL(").count(), 5);
+        assert_eq!(t.matches("=IFCSPACE(").count(), 1);
+        assert_eq!(t.matches("=IFCRELSPACEBOUNDARY(").count(), 5);
+        assert!(t.contains("'Room ''A'''"));
+        assert!(!t.contains("IFCMAPCONVERSION"));
+        assert!(t.contains("'Exterior 300 mm'"));
+        // W1 ends where W2 starts; W5 meets W1 and W3 on their paths.
+        assert!(t.contains(".ATSTART.,.ATEND.);"), "W1 end joins W2 start");
+        assert!(t.contains(".ATPATH."));
+        assert_eq!(t, write(&m, &IfcOptions::default()), "byte-identical");
+    }
+
+    #[test]
+    fn georeferenced_models_sit_near_the_origin() {
+        let m = room([691_000.5, 5_334_000.25]);
+        let t = write(&m, &IfcOptions::default());
+        assert!(t.contains("IFCMAPCONVERSION"));
+        assert!(
+            t.contains("691000.,5334000.,400.,1.,0.,1.)"),
+            "{}",
+            t.lines().find(|l| l.contains("MAPCONVERSION")).unwrap()
+        );
+        assert!(
+            !t.contains("691000.5"),
+            "no large coordinates in the geometry"
+        );
+    }
+
+    #[test]
+    fn timestamps() {
+        assert_eq!(iso8601(0), "1970-01-01T00:00:00");
+        assert_eq!(iso8601(1_765_700_000), "2025-12-14T08:13:20");
+    }
+}

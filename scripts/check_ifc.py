@@ -1,0 +1,127 @@
+#!/usr/bin/env python3
+"""Checks IFC files written by spacewise against their model.json, with IfcOpenShell.
+
+Usage: check_ifc.py MODEL.json FILE.ifc [MODEL.json FILE.ifc ...]
+
+For each pair: `python -m ifcopenshell.validate --rules` finds no error; units are set; every
+IfcWall and IfcSpace gets a shape from ifcopenshell.geom; each wall's volume is length x
+thickness x height of model.json (less its openings) within 1 %; each space's volume is area x
+height within 1 %; counts match; georeferenced models sit near the origin with an
+IfcMapConversion; and reading the IFC back gives the walls (axis, thickness, height) and spaces
+(labels) of model.json.
+"""
+import json
+import math
+import subprocess
+import sys
+
+import ifcopenshell
+import ifcopenshell.geom
+import ifcopenshell.util.shape
+import ifcopenshell.util.placement
+
+
+def fail(msg):
+    raise AssertionError(msg)
+
+
+def check(model_path, ifc_path):
+    model = json.load(open(model_path))
+    r = subprocess.run([sys.executable, "-m", "ifcopenshell.validate", "--rules", ifc_path], capture_output=True, text=True)
+    if r.returncode != 0 or "0 error(s) found" not in (r.stdout + r.stderr):
+        fail(f"{ifc_path}: validation failed:\n{r.stdout[-3000:]}{r.stderr[-3000:]}")
+    f = ifcopenshell.open(ifc_path)
+    units = {u.UnitType: u.Name for u in f.by_type("IfcSIUnit")}
+    for ut, name in [("LENGTHUNIT", "METRE"), ("AREAUNIT", "SQUARE_METRE"), ("VOLUMEUNIT", "CUBIC_METRE"), ("PLANEANGLEUNIT", "RADIAN")]:
+        if units.get(ut) != name:
+            fail(f"{ifc_path}: {ut} is {units.get(ut)}, not {name}")
+    walls = {w.Name: w for w in f.by_type("IfcWall")}
+    spaces = f.by_type("IfcSpace")
+    if len(walls) != len(model["walls"]) or len(spaces) != len(model["spaces"]):
+        fail(f"{ifc_path}: {len(walls)} walls, {len(spaces)} spaces; model.json has {len(model['walls'])}, {len(model['spaces'])}")
+    settings = ifcopenshell.geom.settings()
+    openings = {}
+    for o in model.get("openings", []):
+        openings.setdefault(o["wall"], []).append(o)
+    # Map conversion (georeferenced models) and the local frame.
+    mc = f.by_type("IfcMapConversion")
+    far = any(abs(c) > 10_000 for w in model["walls"] for p in w["axis"] for c in p)
+    if far and not mc:
+        fail(f"{ifc_path}: georeferenced model without IfcMapConversion")
+    if mc:
+        m = mc[0]
+        e0, n0, h0 = m.Eastings, m.Northings, m.OrthogonalHeight
+        a, b = m.XAxisAbscissa, m.XAxisOrdinate or 0.0
+        norm = math.hypot(a, b)
+        a, b = a / norm, b / norm
+    else:
+        e0 = n0 = h0 = 0.0
+        a, b = 1.0, 0.0
+    big = [p.Coordinates for p in f.by_type("IfcCartesianPoint") if any(abs(c) > 10_000 for c in p.Coordinates)]
+    if big:
+        fail(f"{ifc_path}: coordinates far from the origin: {big[:3]}")
+
+    def world(x, y):
+        return (e0 + a * x - b * y, n0 + b * x + a * y)
+
+    for w in model["walls"]:
+        ent = walls.get(w["id"])
+        if ent is None:
+            fail(f"{ifc_path}: no IfcWall named {w['id']}")
+        shape = ifcopenshell.geom.create_shape(settings, ent)
+        vol = ifcopenshell.util.shape.get_volume(shape.geometry)
+        length = math.dist(w["axis"][0], w["axis"][1])
+        expect = length * w["thickness"] * w["height"]
+        expect -= sum(o["width"] * o["height"] * w["thickness"] for o in openings.get(w["id"], []))
+        if abs(vol - expect) > 0.01 * expect:
+            fail(f"{ifc_path}: wall {w['id']} volume {vol:.4f} m3, model.json {expect:.4f} m3")
+        # Read back: placement origin is the axis start, x along the axis.
+        mat = ifcopenshell.util.placement.get_local_placement(ent.ObjectPlacement)
+        x, y = world(mat[0][3], mat[1][3])
+        if math.dist((x, y), w["axis"][0]) > 0.01:
+            fail(f"{ifc_path}: wall {w['id']} starts at {(x, y)}, model.json {w['axis'][0]}")
+        z = mat[2][3] + h0
+        if abs(z - w["base_elevation"]) > 0.01:
+            fail(f"{ifc_path}: wall {w['id']} base {z}, model.json {w['base_elevation']}")
+        qto = [d.RelatingPropertyDefinition for d in ent.IsDefinedBy if d.RelatingPropertyDefinition.Name == "Qto_WallBaseQuantities"]
+        q = {x.Name: getattr(x, "LengthValue", None) for x in qto[0].Quantities}
+        if abs(q["Width"] - w["thickness"]) > 1e-4 or abs(q["Height"] - w["height"]) > 1e-4 or abs(q["Length"] - length) > 1e-4:
+            fail(f"{ifc_path}: wall {w['id']} quantities {q} differ from model.json")
+    labels = sorted(str(s["source_label"]) for s in model["spaces"])
+    if sorted(s.Name for s in spaces) != labels:
+        fail(f"{ifc_path}: space names {sorted(s.Name for s in spaces)}, model.json labels {labels}")
+    by_id = {s["id"]: s for s in model["spaces"]}
+    for ent in spaces:
+        sp = by_id[ent.LongName]
+        shape = ifcopenshell.geom.create_shape(settings, ent)
+        vol = ifcopenshell.util.shape.get_volume(shape.geometry)
+        expect = sp["area"] * sp["height"]
+        if abs(vol - expect) > 0.01 * expect:
+            fail(f"{ifc_path}: space {sp['id']} volume {vol:.3f}, model.json {expect:.3f}")
+    boundaries = len(f.by_type("IfcRelSpaceBoundary"))
+    expect_b = sum(len(w["spaces"]) for w in model["walls"])
+    if boundaries != expect_b:
+        fail(f"{ifc_path}: {boundaries} space boundaries, expected {expect_b}")
+    print(f"ok {ifc_path}: {len(walls)} walls, {len(spaces)} spaces, {boundaries} boundaries, "
+          f"{len(f.by_type('IfcRelConnectsPathElements'))} joins, {len(f.by_type('IfcOpeningElement'))} openings, "
+          f"{'map conversion' if mc else 'local coordinates'}")
+
+
+def main(args):
+    if len(args) < 2 or len(args) % 2:
+        print(__doc__)
+        return 2
+    failures = 0
+    for k in range(0, len(args), 2):
+        try:
+            check(args[k], args[k + 1])
+        except AssertionError as e:
+            print(f"FAILED {e}")
+            failures += 1
+    total = len(args) // 2
+    print(f"{total - failures} passed, {failures} failed")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,136 @@
+//! Every IFC we write, checked by IfcOpenShell (`scripts/check_ifc.py`): the demo building, a
+//! rotated one, a georeferenced one at x ≈ 691 000, y ≈ 5 334 000, and a reference model with
+//! doors and windows, exported from its model.json.
+//!
+//! IfcOpenShell lives in `.venv` (`scripts/setup-ifcopenshell.sh`, which `.ci/run` calls) or at
+//! `$SPACEWISE_PYTHON`. Without it the test says so and passes only outside CI.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn python() -> Option<PathBuf> {
+    if let Ok(p) = std::env::var("SPACEWISE_PYTHON") {
+        return Some(PathBuf::from(p));
+    }
+    let venv = Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/python");
+    venv.exists().then_some(venv)
+}
+
+fn run(args: &[&str]) {
+    let o = Command::new(env!("CARGO_BIN_EXE_spacewise"))
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+#[test]
+fn ifcopenshell_accepts_our_ifc() {
+    let Some(py) = python() else {
+        assert!(
+            std::env::var("CI").is_err(),
+            "CI must provide IfcOpenShell: run scripts/setup-ifcopenshell.sh"
+        );
+        eprintln!(
+            "IfcOpenShell not installed: run scripts/setup-ifcopenshell.sh to check the IFC output"
+        );
+        return;
+    };
+    let d = std::env::temp_dir().join(format!("spacewise-ifc-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    let p = |s: &str| d.join(s).to_str().unwrap().to_string();
+    run(&["demo", "--out", &p("demo")]);
+    let mut pairs = vec![p("demo/model.json"), p("demo/model.ifc")];
+    for (seed, difficulty, extra) in [
+        ("21", "medium", vec!["--rotation", "28"]),
+        ("22", "hard", vec!["--offset", "691000,5334000,480"]),
+    ] {
+        let dir = p(&format!("b{seed}"));
+        let mut a = vec![
+            "synth",
+            "--seed",
+            seed,
+            "--difficulty",
+            difficulty,
+            "--points",
+            "200000",
+            "--out",
+            &dir,
+        ];
+        a.extend(extra);
+        run(&a);
+        run(&[
+            "reconstruct",
+            "--cloud",
+            &format!("{dir}/cloud.ply"),
+            "--out",
+            &format!("{dir}/out"),
+        ]);
+        pairs.push(format!("{dir}/out/model.json"));
+        pairs.push(format!("{dir}/out/model.ifc"));
+        run(&[
+            "export",
+            "--model",
+            &format!("{dir}/reference.json"),
+            "--ifc",
+            &format!("{dir}/reference.ifc"),
+        ]);
+        pairs.push(format!("{dir}/reference.json"));
+        pairs.push(format!("{dir}/reference.ifc"));
+    }
+    let ifc = std::fs::read_to_string(d.join("b22/out/model.ifc")).unwrap();
+    assert!(ifc.contains("IFCMAPCONVERSION") && ifc.contains("IFCPROJECTEDCRS('EPSG:25832'"));
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/check_ifc.py");
+    let o = Command::new(py).arg(script).args(&pairs).output().unwrap();
+    let out = String::from_utf8_lossy(&o.stdout);
+    println!("{out}");
+    assert!(
+        o.status.success(),
+        "{out}{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(out.contains(&format!("{} passed, 0 failed", pairs.len() / 2)));
+}
+
+#[test]
+fn ifc_is_byte_identical_for_the_same_model() {
+    let d = std::env::temp_dir().join(format!("spacewise-ifc-det-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    let p = |s: &str| d.join(s).to_str().unwrap().to_string();
+    run(&[
+        "synth",
+        "--seed",
+        "5",
+        "--points",
+        "100000",
+        "--out",
+        &p("b"),
+    ]);
+    std::fs::create_dir_all(d.join("x")).unwrap();
+    std::fs::create_dir_all(d.join("y")).unwrap();
+    run(&[
+        "export",
+        "--model",
+        &p("b/reference.json"),
+        "--ifc",
+        &p("x/m.ifc"),
+    ]);
+    run(&[
+        "export",
+        "--model",
+        &p("b/reference.json"),
+        "--ifc",
+        &p("y/m.ifc"),
+    ]);
+    let (a, b) = (
+        std::fs::read(d.join("x/m.ifc")).unwrap(),
+        std::fs::read(d.join("y/m.ifc")).unwrap(),
+    );
+    assert!(a == b, "two exports of one model differ");
+}
