@@ -63,6 +63,8 @@ enum Command {
         model: PathBuf,
         #[arg(long)]
         ifc: Option<PathBuf>,
+        #[arg(long)]
+        glb: Option<PathBuf>,
         /// Name of the projected CRS for georeferenced models.
         #[arg(long, default_value = "EPSG:25832")]
         crs: String,
@@ -226,7 +228,12 @@ pub fn run() -> i32 {
             points,
             preset,
         } => benchmark(&out, count, points, preset.into()),
-        Command::Export { model, ifc, crs } => export_cmd(&model, ifc.as_deref(), &crs),
+        Command::Export {
+            model,
+            ifc,
+            glb,
+            crs,
+        } => export_cmd(&model, ifc.as_deref(), glb.as_deref(), &crs),
         Command::Config { preset } => {
             print!("{}", Config::preset(preset.into()).to_toml());
             Ok(())
@@ -346,6 +353,8 @@ fn reconstruct_cmd(a: &ReconstructArgs, verbose: bool) -> Result<Model> {
     let svg = spacewise_export::svg::plan(&model, Some(&semantic), 40_000);
     write_file(&a.out.join("plan.svg"), |w| w.write_all(svg.as_bytes()))?;
     write_ifc(&model, &a.out.join("model.ifc"), &a.crs)?;
+    let glb = spacewise_export::glb::write(&model);
+    write_file(&a.out.join("model.glb"), |w| w.write_all(&glb))?;
     let d = &out.diagnostics;
     if verbose {
         eprintln!("Table 3.4: rooms' initial characteristics");
@@ -493,13 +502,20 @@ fn write_ifc(model: &Model, path: &Path, crs: &str) -> Result<()> {
     write_file(path, |w| w.write_all(text.as_bytes()))
 }
 
-fn export_cmd(model: &Path, ifc: Option<&Path>, crs: &str) -> Result<()> {
+fn export_cmd(model: &Path, ifc: Option<&Path>, glb: Option<&Path>, crs: &str) -> Result<()> {
     let m = read_model(model)?;
-    let Some(ifc) = ifc else {
-        bail!("nothing to export: give --ifc FILE")
-    };
-    write_ifc(&m, ifc, crs)?;
-    println!("wrote {}", ifc.display());
+    if ifc.is_none() && glb.is_none() {
+        bail!("nothing to export: give --ifc FILE and/or --glb FILE");
+    }
+    if let Some(ifc) = ifc {
+        write_ifc(&m, ifc, crs)?;
+        println!("wrote {}", ifc.display());
+    }
+    if let Some(glb) = glb {
+        let bytes = spacewise_export::glb::write(&m);
+        write_file(glb, |w| w.write_all(&bytes))?;
+        println!("wrote {}", glb.display());
+    }
     Ok(())
 }
 

@@ -3,6 +3,7 @@
 //! file writer of the project goes through so that no output is ever half written.
 
 pub mod atomic;
+pub mod glb;
 pub mod ifc;
 pub mod step;
 pub mod svg;

@@ -1,9 +1,10 @@
-//! Every IFC we write, checked by IfcOpenShell (`scripts/check_ifc.py`): the demo building, a
-//! rotated one, a georeferenced one at x ≈ 691 000, y ≈ 5 334 000, and a reference model with
-//! doors and windows, exported from its model.json.
+//! Every IFC and glTF we write, checked by independent tools: IfcOpenShell
+//! (`scripts/check_ifc.py`) and the Khronos glTF validator (`scripts/check_glb.js`), on the demo
+//! building, a rotated one, a georeferenced one at x ≈ 691 000, y ≈ 5 334 000, and reference
+//! models with doors and windows, exported from their model.json.
 //!
-//! IfcOpenShell lives in `.venv` (`scripts/setup-ifcopenshell.sh`, which `.ci/run` calls) or at
-//! `$SPACEWISE_PYTHON`. Without it the test says so and passes only outside CI.
+//! The tools live in `.venv` and `.tools` (`scripts/setup-checkers.sh`, which `.ci/run` calls;
+//! or `$SPACEWISE_PYTHON`). Without them the test says so, and passes only outside CI.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Installs the independent checkers the tests use on our outputs:
+#   .venv/         IfcOpenShell and pytest (tests/exports.rs checks every IFC with them)
+#   .tools/        the Khronos glTF validator (checks every .glb)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+if [ ! -x .venv/bin/python ] || ! .venv/bin/python -c "import ifcopenshell, pytest" 2>/dev/null; then
+    python3 -m venv .venv
+    .venv/bin/pip install --quiet --disable-pip-version-check ifcopenshell pytest
+fi
+.venv/bin/python -c "import ifcopenshell; print('IfcOpenShell', ifcopenshell.version)"
+if [ ! -d .tools/node_modules/gltf-validator ]; then
+    mkdir -p .tools
+    (cd .tools && npm install --silent --no-audit --no-fund gltf-validator >/dev/null)
+fi
+echo "gltf-validator $(node -e "console.log(require('./.tools/node_modules/gltf-validator/package.json').version)")"
