@@ -118,7 +118,7 @@ pub fn triangulate(poly: &[[f64; 2]]) -> Vec<[usize; 3]> {
 }
 
 fn pad(v: &mut Vec<u8>, with: u8) {
-    while v.len() % 4 != 0 {
+    while !v.len().is_multiple_of(4) {
         v.push(with);
     }
 }
