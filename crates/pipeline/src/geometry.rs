@@ -489,10 +489,16 @@ mod tests {
             c: vec![0.0, 8.0, 4.0, 4.0, 6.0, 0.0],
         };
         assert!(l.is_simple());
-        // The notch's vertical edge pushed past the right side: the outline crosses itself.
-        let bad = RectPoly {
+        // A step outward is still simple; the notch's vertical edge pushed past the left side
+        // makes the outline cross itself.
+        let step = RectPoly {
             first_horizontal: true,
             c: vec![0.0, 8.0, 4.0, 9.0, 6.0, 0.0],
+        };
+        assert!(step.is_simple());
+        let bad = RectPoly {
+            first_horizontal: true,
+            c: vec![0.0, 8.0, 4.0, -1.0, 6.0, 0.0],
         };
         assert!(!bad.is_simple());
         let inverted = RectPoly::from_rect(&Rect {
