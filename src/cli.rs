@@ -271,8 +271,18 @@ fn read_cloud(path: &Path, opts: &ReadOptions, classes: &ClassMap) -> Result<Poi
     Ok(cloud)
 }
 
-fn build_config(a: &ReconstructArgs) -> Result<Config> {
+/// How input files are read, from the `[input]` section of a config file; flags win.
+#[derive(Default)]
+struct InputSettings {
+    classes: Option<String>,
+    columns: Option<String>,
+    class_field: Option<String>,
+    space_field: Option<String>,
+}
+
+fn build_config(a: &ReconstructArgs) -> Result<(Config, InputSettings)> {
     let mut cfg = Config::preset(a.preset.into());
+    let mut input = InputSettings::default();
     if let Some(p) = &a.config {
         let text =
             std::fs::read_to_string(p).with_context(|| format!("cannot read {}", p.display()))?;
@@ -282,6 +292,21 @@ fn build_config(a: &ReconstructArgs) -> Result<Config> {
             let Some(t) = v.as_table() else {
                 bail!("{}: {section} is not a [section]", p.display())
             };
+            if section == "input" {
+                for (k, val) in t {
+                    let text = val.as_str().map(str::to_string).ok_or_else(|| {
+                        anyhow::anyhow!("{}: input.{k} must be a string", p.display())
+                    })?;
+                    match k.as_str() {
+                        "classes" => input.classes = Some(text),
+                        "columns" => input.columns = Some(text),
+                        "class_field" => input.class_field = Some(text),
+                        "space_field" => input.space_field = Some(text),
+                        _ => bail!("{}: [input] has no key {k:?} (classes, columns, class_field, space_field)", p.display()),
+                    }
+                }
+                continue;
+            }
             for (k, val) in t {
                 cfg.set(&format!("{section}.{k}={val}"))
                     .map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
@@ -302,22 +327,32 @@ fn build_config(a: &ReconstructArgs) -> Result<Config> {
     for s in &a.set {
         cfg.set(s).map_err(anyhow::Error::msg)?;
     }
+    for (flag, setting) in [
+        (&a.classes, &mut input.classes),
+        (&a.columns, &mut input.columns),
+        (&a.class_field, &mut input.class_field),
+        (&a.space_field, &mut input.space_field),
+    ] {
+        if flag.is_some() {
+            *setting = flag.clone();
+        }
+    }
     cfg.validate().map_err(anyhow::Error::msg)?;
-    Ok(cfg)
+    Ok((cfg, input))
 }
 
 fn reconstruct_cmd(a: &ReconstructArgs, verbose: bool) -> Result<Model> {
-    let cfg = build_config(a)?;
-    let classes = match &a.classes {
-        Some(s) => ClassMap::parse(s).map_err(|e| anyhow::anyhow!("--classes: {e}"))?,
+    let (cfg, input) = build_config(a)?;
+    let classes = match &input.classes {
+        Some(s) => ClassMap::parse(s).map_err(|e| anyhow::anyhow!("class map: {e}"))?,
         None => ClassMap::thesis(),
     };
     let t0 = Instant::now();
     let opts = |role| ReadOptions {
         role,
-        columns: a.columns.clone(),
-        class_field: a.class_field.clone(),
-        space_field: a.space_field.clone(),
+        columns: input.columns.clone(),
+        class_field: input.class_field.clone(),
+        space_field: input.space_field.clone(),
     };
     let (semantic, spaces) = match (&a.cloud, &a.semantic, &a.spaces) {
         (Some(c), _, _) => (read_cloud(c, &opts(Role::Combined), &classes)?, None),

@@ -251,8 +251,12 @@ pub fn read_path(
             })
     };
     let ix = [pos("x")?, pos("y")?, pos("z")?];
-    let class = find(&h.props, opts.class_field.as_deref(), CLASS_NAMES);
-    let space = find(&h.props, opts.space_field.as_deref(), SPACE_NAMES);
+    let mut class = find(&h.props, opts.class_field.as_deref(), CLASS_NAMES);
+    let mut space = find(&h.props, opts.space_field.as_deref(), SPACE_NAMES);
+    // In a space-wise cloud, a lone `label` (or `class`) property is the space.
+    if opts.role == Role::Spaces && space.is_none() && opts.space_field.is_none() {
+        space = class.take();
+    }
     if matches!(opts.role, Role::Semantic | Role::Combined) && class.is_none() {
         return Err(CloudError::MissingField {
             path: path.to_path_buf(),

@@ -273,10 +273,16 @@ fn detect_layout(
         } else {
             first.clone()
         };
-        let cols: Vec<Column> = names
+        let mut cols: Vec<Column> = names
             .iter()
             .map(|n| column_of_name(n, opts.class_field.as_deref(), opts.space_field.as_deref()))
             .collect();
+        // In a space-wise cloud, a lone `label` (or `class`) column is the space.
+        if opts.role == Role::Spaces && !cols.contains(&Column::Space) {
+            if let Some(k) = cols.iter().position(|c| *c == Column::Class) {
+                cols[k] = Column::Space;
+            }
+        }
         let wanted_class = matches!(opts.role, Role::Semantic | Role::Combined);
         let wanted_space = matches!(opts.role, Role::Spaces | Role::Combined);
         let available = names.join(", ");
@@ -489,6 +495,12 @@ mod tests {
         let c = read("1,2,0,1,7\n", Role::Combined).unwrap();
         assert_eq!(c.class[0], Class::Floor);
         assert_eq!(c.labels.get(c.space[0]), &Label::Int(7));
+    }
+
+    #[test]
+    fn a_space_wise_cloud_may_call_its_space_label() {
+        let c = read("x y z label\n1 2 0 9\n", Role::Spaces).unwrap();
+        assert_eq!(c.labels.get(c.space[0]), &Label::Int(9));
     }
 
     #[test]

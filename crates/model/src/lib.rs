@@ -76,8 +76,12 @@ pub struct Space {
     pub id: String,
     pub source_label: Label,
     pub polygon: Vec<[f64; 2]>,
+    #[serde(default)]
     pub floor_elevation: f64,
+    #[serde(default)]
     pub height: f64,
+    /// Floor area; recomputed from the polygon when a file leaves it out.
+    #[serde(default)]
     pub area: f64,
     /// Share of the space's labelled points that fall inside the placed space (thesis 3.2.3).
     #[serde(default = "one")]
@@ -86,6 +90,14 @@ pub struct Space {
 
 fn one() -> f64 {
     1.0
+}
+
+fn schema() -> String {
+    SCHEMA.to_string()
+}
+
+fn metres() -> String {
+    "m".to_string()
 }
 
 impl Space {
@@ -111,9 +123,10 @@ impl Space {
 }
 
 /// Whether a wall separates two spaces or bounds the building.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum WallKind {
+    #[default]
     Interior,
     Exterior,
 }
@@ -146,8 +159,11 @@ pub struct Wall {
     pub axis: [[f64; 2]; 2],
     pub thickness: f64,
     pub height: f64,
+    #[serde(default)]
     pub base_elevation: f64,
+    #[serde(default)]
     pub kind: WallKind,
+    #[serde(default)]
     pub spaces: Vec<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub evidence: Option<Evidence>,
@@ -186,10 +202,15 @@ pub enum OpeningKind {
 /// The whole parameter model of one storey.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Model {
+    #[serde(default = "schema")]
     pub schema: String,
+    #[serde(default = "metres")]
     pub units: String,
+    #[serde(default)]
     pub spaces: Vec<Space>,
+    #[serde(default)]
     pub walls: Vec<Wall>,
+    #[serde(default)]
     pub adjacency: Vec<[Label; 2]>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub openings: Vec<Opening>,
@@ -229,9 +250,16 @@ impl Model {
         s
     }
 
-    /// Reads a model and checks its schema and units.
+    /// Reads a model and checks its schema and units. Optional keys may be left out (`schema`,
+    /// `units`, `adjacency`, a wall's `kind`, `spaces` and `base_elevation`, a space's `area`,
+    /// `floor_elevation`, `height`, `reliability`); a missing area is computed from the polygon.
     pub fn from_json(text: &str) -> Result<Model, ModelError> {
-        let m: Model = serde_json::from_str(text)?;
+        let mut m: Model = serde_json::from_str(text)?;
+        for s in &mut m.spaces {
+            if s.area == 0.0 {
+                s.area = geom::area(&s.polygon).abs();
+            }
+        }
         if m.schema != SCHEMA {
             return Err(ModelError::Schema { found: m.schema });
         }
