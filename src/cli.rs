@@ -69,6 +69,16 @@ enum Command {
         #[arg(long, default_value = "EPSG:25832")]
         crs: String,
     },
+    /// Count, bound and histogram a cloud (the read-only baseline for timing).
+    Info {
+        file: PathBuf,
+        #[arg(long)]
+        classes: Option<String>,
+        #[arg(long)]
+        class_field: Option<String>,
+        #[arg(long)]
+        space_field: Option<String>,
+    },
     /// Print the configuration (every threshold, as TOML) of a preset.
     Config {
         #[arg(long, value_enum, default_value_t = PresetArg::Default)]
@@ -234,6 +244,12 @@ pub fn run() -> i32 {
             glb,
             crs,
         } => export_cmd(&model, ifc.as_deref(), glb.as_deref(), &crs),
+        Command::Info {
+            file,
+            classes,
+            class_field,
+            space_field,
+        } => info_cmd(&file, classes.as_deref(), class_field, space_field),
         Command::Config { preset } => {
             print!("{}", Config::preset(preset.into()).to_toml());
             Ok(())
@@ -480,7 +496,7 @@ fn synth_options(a: &SynthArgs) -> Result<SynthOptions> {
     Ok(o)
 }
 
-/// Writes a generated building: semantic.txt, spaces.txt, cloud.ply, adjacency.csv, reference.json.
+/// Writes a generated building in every format the readers take, with its adjacency and reference.
 fn write_building(b: &spacewise_synth::Building, out: &Path) -> Result<()> {
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let classes = ClassMap::thesis();
@@ -496,6 +512,16 @@ fn write_building(b: &spacewise_synth::Building, out: &Path) -> Result<()> {
     write_file(&out.join("cloud.ply"), |w| {
         spacewise_cloud::ply::write(w, &b.cloud, &classes)
     })?;
+    write_file(&out.join("cloud.las"), |w| {
+        spacewise_cloud::las::write(w, &b.cloud, &classes, false)
+    })?;
+    write_file(&out.join("cloud.laz"), |w| {
+        spacewise_cloud::las::write(w, &b.cloud, &classes, true)
+    })?;
+    write_file(&out.join("cloud.pcd"), |w| {
+        spacewise_cloud::pcd::write(w, &b.cloud, &classes)
+    })?;
+    write_s3dis(b, &out.join("s3dis").join("Area_1"))?;
     write_file(&out.join("adjacency.csv"), |w| {
         adjacency::write_csv(w, &b.adjacency, |l| format!("Room {l}"))
     })?;
@@ -507,13 +533,48 @@ fn write_building(b: &spacewise_synth::Building, out: &Path) -> Result<()> {
     Ok(())
 }
 
+/// The S3DIS layout: `<room>/Annotations/<class>_1.txt` (`x y z r g b`), each point in the room
+/// whose station saw it.
+fn write_s3dis(b: &spacewise_synth::Building, area: &Path) -> Result<()> {
+    use std::fmt::Write as _;
+    let names: Vec<String> = b
+        .reference
+        .spaces
+        .iter()
+        .map(|s| format!("room_{}", s.source_label))
+        .collect();
+    let mut files: std::collections::BTreeMap<(usize, &'static str), String> = Default::default();
+    for i in 0..b.cloud.len() {
+        let room = b.seen_from[i] as usize;
+        let class = match b.cloud.class[i] {
+            spacewise_cloud::Class::Clutter => "clutter",
+            c => c.name(),
+        };
+        let t = files.entry((room, class)).or_default();
+        let _ = writeln!(
+            t,
+            "{:.4} {:.4} {:.4} 128 128 128",
+            b.cloud.x[i], b.cloud.y[i], b.cloud.z[i]
+        );
+    }
+    for ((room, class), text) in files {
+        let dir = area.join(&names[room]).join("Annotations");
+        std::fs::create_dir_all(&dir)
+            .with_context(|| format!("cannot create {}", dir.display()))?;
+        write_file(&dir.join(format!("{class}_1.txt")), |w| {
+            w.write_all(text.as_bytes())
+        })?;
+    }
+    Ok(())
+}
+
 fn synth_cmd(a: &SynthArgs) -> Result<()> {
     let t = Instant::now();
     let b = spacewise_synth::generate(&synth_options(a)?);
     let gen = t.elapsed().as_secs_f64();
     write_building(&b, &a.out)?;
     println!(
-        "spacewise synth: {} points, {} spaces, {} walls, {} openings in {:.2} s; wrote {}/{{semantic.txt,spaces.txt,cloud.txt,cloud.ply,adjacency.csv,reference.json}}",
+        "spacewise synth: {} points, {} spaces, {} walls, {} openings in {:.2} s; wrote {}/{{semantic.txt,spaces.txt,cloud.txt,cloud.ply,cloud.las,cloud.laz,cloud.pcd,s3dis/Area_1,adjacency.csv,reference.json}}",
         b.cloud.len(),
         b.reference.spaces.len(),
         b.reference.walls.len(),
@@ -550,6 +611,53 @@ fn export_cmd(model: &Path, ifc: Option<&Path>, glb: Option<&Path>, crs: &str) -
         let bytes = spacewise_export::glb::write(&m);
         write_file(glb, |w| w.write_all(&bytes))?;
         println!("wrote {}", glb.display());
+    }
+    Ok(())
+}
+
+fn info_cmd(
+    file: &Path,
+    classes: Option<&str>,
+    class_field: Option<String>,
+    space_field: Option<String>,
+) -> Result<()> {
+    let classes = match classes {
+        Some(s) => ClassMap::parse(s).map_err(|e| anyhow::anyhow!("class map: {e}"))?,
+        None => ClassMap::thesis(),
+    };
+    let t = Instant::now();
+    // Read as a semantic cloud, taking a space field when there is one.
+    let opts = ReadOptions {
+        role: Role::Semantic,
+        columns: None,
+        class_field,
+        space_field,
+    };
+    let c = read_cloud(file, &opts, &classes)?;
+    let secs = t.elapsed().as_secs_f64();
+    println!(
+        "{}: {} points read in {:.2} s",
+        file.display(),
+        c.len(),
+        secs
+    );
+    if let Some([lo, hi]) = c.bounds() {
+        println!(
+            "  bounds x {:.3} .. {:.3}  y {:.3} .. {:.3}  z {:.3} .. {:.3}",
+            lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]
+        );
+    }
+    println!("  classes:");
+    for (k, n) in c.class_histogram() {
+        println!("    {:<8} {n}", k.name());
+    }
+    if !c.unknown_codes.is_empty() {
+        println!("  codes not in the class map: {:?}", c.unknown_codes);
+    }
+    let spaces = c.space_histogram();
+    println!("  spaces: {}", spaces.len());
+    for (k, n) in spaces {
+        println!("    {:<12} {n}", c.labels.get(k).to_string());
     }
     Ok(())
 }

@@ -60,8 +60,29 @@ fn demo_writes_every_output() {
     assert!(svg.starts_with("<svg") && svg.contains("W1") && svg.contains("m²"));
 }
 
+fn model(p: &Path) -> spacewise_model::Model {
+    spacewise_model::Model::from_json(&std::fs::read_to_string(p).unwrap()).unwrap()
+}
+
+/// Wall axes of two models agree within `tol` metres, wall by wall.
+fn same_walls(a: &spacewise_model::Model, b: &spacewise_model::Model, tol: f64, what: &str) {
+    assert_eq!(a.walls.len(), b.walls.len(), "{what}: wall count");
+    for (x, y) in a.walls.iter().zip(&b.walls) {
+        for k in 0..2 {
+            assert!(
+                spacewise_model::geom::dist(x.axis[k], y.axis[k]) < tol,
+                "{what}: {x:?} {y:?}"
+            );
+        }
+        assert!(
+            (x.thickness - y.thickness).abs() <= tol && (x.height - y.height).abs() <= tol,
+            "{what}: {x:?} {y:?}"
+        );
+    }
+}
+
 #[test]
-fn text_pair_and_ply_give_the_same_model_and_eval_scores_it() {
+fn every_format_gives_the_same_model_and_eval_scores_it() {
     let d = tmp("formats");
     synth(&d, "4", &[]);
     let s = |p: &str| d.join(p).to_str().unwrap().to_string();
@@ -74,40 +95,53 @@ fn text_pair_and_ply_give_the_same_model_and_eval_scores_it() {
         "--adjacency",
         &s("adjacency.csv"),
         "--out",
-        &s("a"),
+        &s("pair"),
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
+    let base = model(&d.join("pair/model.json"));
+    for f in [
+        "cloud.txt",
+        "cloud.ply",
+        "cloud.las",
+        "cloud.laz",
+        "cloud.pcd",
+    ] {
+        let out = s(&format!("out-{f}"));
+        let o = run(&[
+            "reconstruct",
+            "--cloud",
+            &s(f),
+            "--adjacency",
+            &s("adjacency.csv"),
+            "--out",
+            &out,
+        ]);
+        assert!(o.status.success(), "{f}: {}", stderr(&o));
+        // Text and LAS store coordinates to 0.1 mm, PLY and PCD as doubles.
+        same_walls(&base, &model(&Path::new(&out).join("model.json")), 0.002, f);
+    }
+    // S3DIS: rooms are folders (room_<label>), every point of a room is labelled, adjacency is
+    // derived: the same walls to the centimetre.
     let o = run(&[
         "reconstruct",
         "--cloud",
-        &s("cloud.ply"),
-        "--adjacency",
-        &s("adjacency.csv"),
+        &s("s3dis/Area_1"),
         "--out",
-        &s("b"),
+        &s("out-s3dis"),
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let o = run(&["reconstruct", "--cloud", &s("cloud.txt"), "--out", &s("c")]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let a = std::fs::read_to_string(d.join("a/model.json")).unwrap();
-    let b = std::fs::read_to_string(d.join("b/model.json")).unwrap();
-    let ma = spacewise_model::Model::from_json(&a).unwrap();
-    let mb = spacewise_model::Model::from_json(&b).unwrap();
-    assert_eq!(ma.walls.len(), mb.walls.len());
-    for (x, y) in ma.walls.iter().zip(&mb.walls) {
-        for k in 0..2 {
-            assert!(
-                spacewise_model::geom::dist(x.axis[k], y.axis[k]) < 0.002,
-                "{x:?} {y:?}"
-            );
-        }
-    }
+    let m = model(&d.join("out-s3dis/model.json"));
+    assert!(m
+        .spaces
+        .iter()
+        .all(|sp| sp.source_label.to_string().starts_with("room_")));
+    same_walls(&base, &m, 0.02, "s3dis");
     let o = run(&[
         "eval",
         "--reference",
         &s("reference.json"),
         "--model",
-        &s("a/model.json"),
+        &s("pair/model.json"),
         "--json",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -125,6 +159,12 @@ fn text_pair_and_ply_give_the_same_model_and_eval_scores_it() {
         assert!(v.get(k).is_some(), "{k}");
     }
     assert!(v["length_error"].as_f64().unwrap() < 0.13);
+    let o = run(&["info", &s("cloud.laz")]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success() && out.contains("spaces: 12") && out.contains("wall"),
+        "{out}"
+    );
 }
 
 #[test]

@@ -20,8 +20,12 @@
 pub mod adjacency;
 pub mod class;
 pub mod error;
+#[cfg(feature = "laz")]
+pub mod las;
+pub mod pcd;
 pub mod ply;
 pub mod points;
+pub mod s3dis;
 pub mod text;
 
 pub use adjacency::Adjacency;
@@ -79,9 +83,12 @@ pub fn read_path(
         });
     }
     if path.is_dir() {
+        if s3dis::is_area(path) {
+            return s3dis::read_area(path, cloud);
+        }
         return Err(CloudError::Format {
             path: path.to_path_buf(),
-            message: "is a folder; pass a point cloud file (.txt, .xyz, .csv, .ply)".into(),
+            message: "is a folder but not an S3DIS area (<room>/Annotations/<class>_<k>.txt); pass a point cloud file".into(),
         });
     }
     if ply::is_ply(path)? {
@@ -91,10 +98,31 @@ pub fn read_path(
             .extension()
             .map(|e| e.to_string_lossy().to_lowercase())
             .unwrap_or_default();
-        match ext.as_str() {
-            "las" | "laz" | "e57" | "pcd" => Err(CloudError::Format {
+        let mut magic = [0u8; 4];
+        if let Ok(mut f) = std::fs::File::open(path) {
+            use std::io::Read;
+            let _ = f.read(&mut magic);
+        }
+        if &magic == b"LASF" || ext == "las" || ext == "laz" {
+            #[cfg(feature = "laz")]
+            return las::read_path(path, opts, classes, cloud);
+            #[cfg(not(feature = "laz"))]
+            return Err(CloudError::Format {
                 path: path.to_path_buf(),
-                message: format!(".{ext} is not read yet; convert to PLY or text (x y z label)"),
+                message:
+                    "LAS/LAZ support is not built in: enable the `laz` feature of spacewise-cloud"
+                        .into(),
+            });
+        }
+        if ext == "pcd" || magic.starts_with(b"# .P") || magic.starts_with(b"VERS") {
+            return pcd::read_path(path, opts, classes, cloud);
+        }
+        match ext.as_str() {
+            "e57" => Err(CloudError::Format {
+                path: path.to_path_buf(),
+                message: format!(
+                    ".{ext} is not read yet; convert to LAS, PLY or text (x y z label)"
+                ),
             }),
             _ => {
                 let mut t = text::TextOptions::new(opts.role);

@@ -170,6 +170,9 @@ pub struct Building {
     pub cloud: PointCloud,
     pub reference: Model,
     pub adjacency: Adjacency,
+    /// Per point, the room (index into the reference's spaces) whose station saw it; what a
+    /// scanner-position split (S3DIS, E57 scans) assigns points by.
+    pub seen_from: Vec<u32>,
 }
 
 /// Generates the building of `opts` (deterministic per seed and options).
@@ -199,6 +202,7 @@ pub fn generate(opts: &SynthOptions) -> Building {
         .iter()
         .map(|l| cloud.labels.intern(l.clone()))
         .collect();
+    let mut seen_from = Vec::new();
     let mut lr = rng.fork(2);
     let bbox = layout.outline;
     let top = layout.rooms.iter().map(|r| r.height).fold(0.0, f64::max);
@@ -239,15 +243,18 @@ pub fn generate(opts: &SynthOptions) -> Building {
                 Class::Clutter
             };
             push_world(&mut cloud, &frame, z0, q, c, NO_SPACE);
+            seen_from.push(h.room as u32);
             continue;
         }
         push_world(&mut cloud, &frame, z0, p, class, space);
+        seen_from.push(h.room as u32);
     }
     let (reference, adjacency) = reference_model(&layout, &labels, &frame, z0);
     Building {
         cloud,
         reference,
         adjacency,
+        seen_from,
     }
 }
 
