@@ -184,6 +184,13 @@ struct SynthArgs {
     /// Range noise (m).
     #[arg(long)]
     noise: Option<f64>,
+    /// Cloud formats to write: txt (semantic.txt, spaces.txt, cloud.txt), ply, las, laz, pcd, s3dis.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "txt,ply,las,laz,pcd,s3dis"
+    )]
+    formats: Vec<String>,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -211,7 +218,7 @@ enum LabelsArg {
 pub fn run() -> i32 {
     let cli = Cli::parse();
     let level = match cli.verbose {
-        0 => "warn",
+        0 => "error",
         1 => "info",
         _ => "debug",
     };
@@ -447,9 +454,8 @@ fn reconstruct_cmd(a: &ReconstructArgs, verbose: bool) -> Result<Model> {
         println!("  warning: {w}");
     }
     println!(
-        "  wrote {} and {}",
-        a.out.join("model.json").display(),
-        a.out.join("plan.svg").display()
+        "  wrote {}/{{model.json,plan.svg,model.ifc,model.glb}}",
+        a.out.display()
     );
     Ok(model)
 }
@@ -497,31 +503,46 @@ fn synth_options(a: &SynthArgs) -> Result<SynthOptions> {
 }
 
 /// Writes a generated building in every format the readers take, with its adjacency and reference.
-fn write_building(b: &spacewise_synth::Building, out: &Path) -> Result<()> {
+fn write_building(b: &spacewise_synth::Building, out: &Path, formats: &[String]) -> Result<()> {
+    for f in formats {
+        if !["txt", "ply", "las", "laz", "pcd", "s3dis"].contains(&f.as_str()) {
+            bail!("--formats: unknown format {f:?} (txt, ply, las, laz, pcd, s3dis)");
+        }
+    }
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let classes = ClassMap::thesis();
-    write_file(&out.join("semantic.txt"), |w| {
-        spacewise_cloud::text::write(w, &b.cloud, &classes, WriteLayout::Semantic)
-    })?;
-    write_file(&out.join("spaces.txt"), |w| {
-        spacewise_cloud::text::write(w, &b.cloud, &classes, WriteLayout::Spaces)
-    })?;
-    write_file(&out.join("cloud.txt"), |w| {
-        spacewise_cloud::text::write(w, &b.cloud, &classes, WriteLayout::Combined)
-    })?;
-    write_file(&out.join("cloud.ply"), |w| {
-        spacewise_cloud::ply::write(w, &b.cloud, &classes)
-    })?;
-    write_file(&out.join("cloud.las"), |w| {
-        spacewise_cloud::las::write(w, &b.cloud, &classes, false)
-    })?;
-    write_file(&out.join("cloud.laz"), |w| {
-        spacewise_cloud::las::write(w, &b.cloud, &classes, true)
-    })?;
-    write_file(&out.join("cloud.pcd"), |w| {
-        spacewise_cloud::pcd::write(w, &b.cloud, &classes)
-    })?;
-    write_s3dis(b, &out.join("s3dis").join("Area_1"))?;
+    let want = |f: &str| formats.iter().any(|x| x == f);
+    if want("txt") {
+        for (name, layout) in [
+            ("semantic.txt", WriteLayout::Semantic),
+            ("spaces.txt", WriteLayout::Spaces),
+            ("cloud.txt", WriteLayout::Combined),
+        ] {
+            write_file(&out.join(name), |w| {
+                spacewise_cloud::text::write(w, &b.cloud, &classes, layout)
+            })?;
+        }
+    }
+    if want("ply") {
+        write_file(&out.join("cloud.ply"), |w| {
+            spacewise_cloud::ply::write(w, &b.cloud, &classes)
+        })?;
+    }
+    for (f, compress) in [("las", false), ("laz", true)] {
+        if want(f) {
+            write_file(&out.join(format!("cloud.{f}")), |w| {
+                spacewise_cloud::las::write(w, &b.cloud, &classes, compress)
+            })?;
+        }
+    }
+    if want("pcd") {
+        write_file(&out.join("cloud.pcd"), |w| {
+            spacewise_cloud::pcd::write(w, &b.cloud, &classes)
+        })?;
+    }
+    if want("s3dis") {
+        write_s3dis(b, &out.join("s3dis").join("Area_1"))?;
+    }
     write_file(&out.join("adjacency.csv"), |w| {
         adjacency::write_csv(w, &b.adjacency, |l| format!("Room {l}"))
     })?;
@@ -572,15 +593,16 @@ fn synth_cmd(a: &SynthArgs) -> Result<()> {
     let t = Instant::now();
     let b = spacewise_synth::generate(&synth_options(a)?);
     let gen = t.elapsed().as_secs_f64();
-    write_building(&b, &a.out)?;
+    write_building(&b, &a.out, &a.formats)?;
     println!(
-        "spacewise synth: {} points, {} spaces, {} walls, {} openings in {:.2} s; wrote {}/{{semantic.txt,spaces.txt,cloud.txt,cloud.ply,cloud.las,cloud.laz,cloud.pcd,s3dis/Area_1,adjacency.csv,reference.json}}",
+        "spacewise synth: {} points, {} spaces, {} walls, {} openings in {:.2} s; wrote {} ({}, adjacency.csv, reference.json)",
         b.cloud.len(),
         b.reference.spaces.len(),
         b.reference.walls.len(),
         b.reference.openings.len(),
         gen,
-        a.out.display()
+        a.out.display(),
+        a.formats.join(", ")
     );
     Ok(())
 }
@@ -685,7 +707,7 @@ fn eval_cmd(reference: &Path, model: &Path, json: bool) -> Result<()> {
 fn demo(out: &Path, seed: u64, verbose: bool) -> Result<()> {
     let input = out.join("input");
     let b = spacewise_synth::generate(&SynthOptions::for_difficulty(seed, Difficulty::Medium));
-    write_building(&b, &input)?;
+    write_building(&b, &input, &["txt".into(), "ply".into()])?;
     println!(
         "sample building (seed {seed}): {} points, {} rooms, written to {}",
         b.cloud.len(),

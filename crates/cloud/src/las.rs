@@ -309,7 +309,7 @@ mod tests {
     fn sample() -> PointCloud {
         let mut c = PointCloud::default();
         let s = c.labels.intern(Label::Int(7));
-        c.push([691_000.12345, 5_334_000.5, 480.25], Class::Wall, NO_SPACE);
+        c.push([691_000.123_45, 5_334_000.5, 480.25], Class::Wall, NO_SPACE);
         c.push([691_001.0, 5_334_001.0, 480.0], Class::Floor, s);
         c
     }
@@ -331,7 +331,7 @@ mod tests {
             )
             .unwrap();
             assert_eq!(back.len(), 2);
-            assert!((back.x[0] - 691_000.12345).abs() < 1e-4, "{}", back.x[0]);
+            assert!((back.x[0] - 691_000.123_45).abs() < 1e-4, "{}", back.x[0]);
             assert_eq!(back.class, vec![Class::Wall, Class::Floor]);
             assert_eq!(back.space[0], NO_SPACE);
             assert_eq!(back.labels.get(back.space[1]), &Label::Int(7));

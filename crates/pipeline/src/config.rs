@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Config {
+    pub prepare: Prepare,
     pub orientation: Orientation,
     pub characteristics: Characteristics,
     pub placement: Placement,
@@ -16,6 +17,18 @@ pub struct Config {
     pub merge: Merge,
     pub refine: Refine,
     pub walls: Walls,
+}
+
+/// Splitting the input by class. Huge clouds are thinned evenly (every k-th point of a class)
+/// to these counts, which keeps every later stage's cost bounded; 0 keeps every point.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Prepare {
+    pub max_wall_points: usize,
+    /// Floor and ceiling points each (used for elevations).
+    pub max_surface_points: usize,
+    /// Space-labelled points (used for room extents).
+    pub max_space_points: usize,
 }
 
 /// Estimating the building's dominant wall direction.
@@ -153,6 +166,11 @@ pub struct Walls {
 impl Default for Config {
     fn default() -> Self {
         Config {
+            prepare: Prepare {
+                max_wall_points: 600_000,
+                max_surface_points: 300_000,
+                max_space_points: 800_000,
+            },
             orientation: Orientation {
                 auto: true,
                 angle_deg: 0.0,
@@ -213,7 +231,7 @@ macro_rules! impl_default_from_config {
         }
     )*};
 }
-impl_default_from_config!(Orientation => orientation, Characteristics => characteristics,
+impl_default_from_config!(Prepare => prepare, Orientation => orientation, Characteristics => characteristics,
     Placement => placement, Adjust => adjust, Merge => merge, Refine => refine, Walls => walls);
 
 /// Named parameter sets.
@@ -250,6 +268,11 @@ impl Config {
     pub fn thesis() -> Config {
         let d = Config::default();
         Config {
+            prepare: Prepare {
+                max_wall_points: 0,
+                max_surface_points: 0,
+                max_space_points: 0,
+            },
             orientation: Orientation {
                 auto: false,
                 angle_deg: 0.0,
@@ -325,7 +348,7 @@ impl Config {
         let sec = doc
             .get_mut(section)
             .and_then(|s| s.as_table_mut())
-            .ok_or_else(|| format!("--set: no section {section:?} (sections: orientation, characteristics, placement, adjust, merge, refine, walls)"))?;
+            .ok_or_else(|| format!("--set: no section {section:?} (sections: prepare, orientation, characteristics, placement, adjust, merge, refine, walls)"))?;
         let old = sec
             .get(field)
             .ok_or_else(|| format!("--set: section {section} has no key {field:?}"))?

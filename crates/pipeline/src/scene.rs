@@ -46,16 +46,22 @@ pub struct Scene {
     pub rooms: Vec<Vec<[f64; 2]>>,
 }
 
-fn world_xy(c: &PointCloud, keep: impl Fn(usize) -> bool) -> (Vec<[f64; 2]>, Vec<f64>) {
-    let mut xy = Vec::new();
-    let mut z = Vec::new();
-    for i in 0..c.len() {
-        if keep(i) {
-            xy.push([c.x[i], c.y[i]]);
-            z.push(c.z[i]);
-        }
+/// Every `k`-th index for which `keep` holds, `k` chosen so that at most `max` remain (0: all).
+fn thin(n: usize, keep: impl Fn(usize) -> bool, max: usize) -> Vec<usize> {
+    let all: Vec<usize> = (0..n).filter(|&i| keep(i)).collect();
+    if max == 0 || all.len() <= max {
+        return all;
     }
-    (xy, z)
+    let k = all.len().div_ceil(max);
+    all.into_iter().step_by(k).collect()
+}
+
+fn world_xy(c: &PointCloud, keep: impl Fn(usize) -> bool, max: usize) -> (Vec<[f64; 2]>, Vec<f64>) {
+    let idx = thin(c.len(), keep, max);
+    (
+        idx.iter().map(|&i| [c.x[i], c.y[i]]).collect(),
+        idx.iter().map(|&i| c.z[i]).collect(),
+    )
 }
 
 /// Splits the input by class and space, estimates the frame and moves everything into it.
@@ -83,7 +89,8 @@ pub fn prepare(
     }
     let bounds = sem.bounds().unwrap();
     let origin = [bounds[0][0].floor(), bounds[0][1].floor()];
-    let (wall_xy, wall_z) = world_xy(sem, |i| sem.class[i] == Class::Wall);
+    let pc = &cfg.prepare;
+    let (wall_xy, wall_z) = world_xy(sem, |i| sem.class[i] == Class::Wall, pc.max_wall_points);
     if wall_xy.is_empty() {
         return Err(PipelineError::NoWalls);
     }
@@ -106,9 +113,13 @@ pub fn prepare(
     let to_frame =
         |v: Vec<[f64; 2]>| -> Vec<[f64; 2]> { v.into_iter().map(|p| rot.to_local(p)).collect() };
     let walls = ClassPoints::new(to_frame(wall_shifted), wall_z);
-    let (f_xy, f_z) = world_xy(sem, |i| sem.class[i] == Class::Floor);
+    let (f_xy, f_z) = world_xy(sem, |i| sem.class[i] == Class::Floor, pc.max_surface_points);
     let floor = ClassPoints::new(to_frame(shift(f_xy)), f_z);
-    let (c_xy, c_z) = world_xy(sem, |i| sem.class[i] == Class::Ceiling);
+    let (c_xy, c_z) = world_xy(
+        sem,
+        |i| sem.class[i] == Class::Ceiling,
+        pc.max_surface_points,
+    );
     let ceiling = ClassPoints::new(to_frame(shift(c_xy)), c_z);
 
     // Space-labelled points: the space-wise cloud, or the floor/ceiling points of a combined one.

@@ -5,7 +5,7 @@
 //! Before measuring, labels that leaked into other rooms (scanners see through doors) are
 //! dropped, in two steps. First the walls cut the storey into rooms: the wall points, projected
 //! on a grid of `wall_cell` metres, close every door and window in plan (their lintels and
-//! sills are wall too), so the free cells fall into one connected region per room. Each region
+//! sills are wall too; even a sparse lintel must count, so any wall point marks its cell), so the free cells fall into one connected region per room. Each region
 //! belongs to the space that has the largest share of its own labelled points in it, and a space
 //! keeps its points in the regions it owns and in any region holding half of its points. Then, on a
 //! grid of `leak_cell` metres, a space keeps only the cells where it holds at least

@@ -30,11 +30,17 @@ pub fn dominant_angle(pts: &[[f64; 2]]) -> f64 {
     }
     let stride = (pts.len() / 60_000).max(1);
     let sample: Vec<[f64; 2]> = pts.iter().step_by(stride).copied().collect();
+    // The coarse search needs fewer points.
+    let coarse: Vec<[f64; 2]> = sample
+        .iter()
+        .step_by((sample.len() / 15_000).max(1))
+        .copied()
+        .collect();
     let mut best = 0.0;
     let mut best_score = f64::NEG_INFINITY;
     for k in 0..90 {
         let a = (k as f64).to_radians();
-        let s = score(&sample, a, 0.1);
+        let s = score(&coarse, a, 0.1);
         if s > best_score {
             best_score = s;
             best = a;
