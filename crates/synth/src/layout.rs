@@ -4,7 +4,7 @@
 //! Walls are centred on the partition lines of a guillotine partition of the building's outline,
 //! so every wall is straight, runs axis to axis, and has one thickness. A room is one leaf of the
 //! partition or two merged leaves (the wall between them removed): an L-shape when they do not
-//! line up.
+//! line up, a T-shape when one's side lies strictly inside the other's.
 
 use crate::rng::Rng;
 use crate::{LayoutKind, SynthOptions};
@@ -255,7 +255,7 @@ impl Layout {
                     let mut used = vec![false; leaves.len()];
                     for a in 0..leaves.len() {
                         for b in (a + 1)..leaves.len() {
-                            if used[a] || used[b] || merges.len() >= 2 {
+                            if used[a] || used[b] || merges.len() >= 3 {
                                 continue;
                             }
                             if let Some((h, _, s0, s1)) = shared(&leaves[a], &leaves[b]) {
@@ -265,11 +265,19 @@ impl Layout {
                                 } else {
                                     ((pa.y0, pa.y1), (pb.y0, pb.y1))
                                 };
+                                // Notches of at least 1.6 m (the reconstruction's `refine.min_notch`
+                                // takes smaller ones for furniture's shadow).
                                 let misaligned =
-                                    (ra.0 - rb.0).abs() > 1.0 || (ra.1 - rb.1).abs() > 1.0;
+                                    (ra.0 - rb.0).abs() > 1.6 || (ra.1 - rb.1).abs() > 1.6;
                                 let aligned_one_end =
                                     (ra.0 - rb.0).abs() < 1e-9 || (ra.1 - rb.1).abs() < 1e-9;
-                                if misaligned && aligned_one_end && s1 - s0 > 1.5 && rng.chance(0.5)
+                                // One side strictly inside the other, 1.6 m short at both ends.
+                                let t_shape = (rb.0 - ra.0 > 1.6 && ra.1 - rb.1 > 1.6)
+                                    || (ra.0 - rb.0 > 1.6 && rb.1 - ra.1 > 1.6);
+                                if misaligned
+                                    && (aligned_one_end || t_shape)
+                                    && s1 - s0 > 1.5
+                                    && rng.chance(0.5)
                                 {
                                     merges.push((a, b));
                                     used[a] = true;
