@@ -278,13 +278,7 @@ pub fn write<W: std::io::Write>(
     let mut out = las::Writer::new(std::io::Cursor::new(Vec::new()), header).map_err(io)?;
     for i in 0..cloud.len() {
         let code = classes.code_of(cloud.class[i]).unwrap_or(1).clamp(0, 31) as u8;
-        let s: i32 = match cloud.space[i] {
-            NO_SPACE => -1,
-            k => match cloud.labels.get(k) {
-                Label::Int(v) => *v as i32,
-                Label::Text(_) => -1,
-            },
-        };
+        let s = cloud.space_code(i);
         let p = las::Point {
             x: cloud.x[i],
             y: cloud.y[i],

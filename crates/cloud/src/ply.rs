@@ -463,13 +463,7 @@ pub fn write<W: Write>(mut w: W, cloud: &PointCloud, classes: &ClassMap) -> std:
         buf.extend_from_slice(&cloud.z[i].to_le_bytes());
         let code = classes.code_of(cloud.class[i]).unwrap_or(-1) as i32;
         buf.extend_from_slice(&code.to_le_bytes());
-        let s = match cloud.space[i] {
-            NO_SPACE => -1,
-            s => match cloud.labels.get(s) {
-                Label::Int(v) => *v as i32,
-                Label::Text(_) => -1,
-            },
-        };
+        let s = cloud.space_code(i);
         buf.extend_from_slice(&s.to_le_bytes());
         if buf.len() >= 32 * 4096 {
             w.write_all(&buf)?;

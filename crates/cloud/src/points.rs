@@ -116,6 +116,18 @@ impl PointCloud {
         Some([lo, hi])
     }
 
+    /// The space of point `i` as an integer code for formats that store integers: the label's
+    /// number, or -1 for no space (and for text labels).
+    pub fn space_code(&self, i: usize) -> i32 {
+        match self.space[i] {
+            NO_SPACE => -1,
+            k => match self.labels.get(k) {
+                Label::Int(v) => *v as i32,
+                Label::Text(_) => -1,
+            },
+        }
+    }
+
     /// Parses a space token: empty, `-1`, `nan` or `none` mean no space.
     pub fn space_of_token(&mut self, token: &str) -> u32 {
         let t = token.trim();

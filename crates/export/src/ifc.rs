@@ -185,6 +185,27 @@ impl Ctx {
             vec![rel.map(r).unwrap_or(Value::Null), r(ax)],
         )
     }
+    /// A `Body` representation: `profile` extruded along z by `depth`.
+    fn body(&mut self, profile: usize, depth: f64) -> usize {
+        let at = self.f.add(
+            "IFCAXIS2PLACEMENT3D",
+            vec![r(self.origin3), Value::Null, Value::Null],
+        );
+        let solid = self.f.add(
+            "IFCEXTRUDEDAREASOLID",
+            vec![r(profile), r(at), r(self.z), f(depth)],
+        );
+        self.f.add(
+            "IFCSHAPEREPRESENTATION",
+            vec![r(self.body), s("Body"), s("SweptSolid"), refs(&[solid])],
+        )
+    }
+    fn shape(&mut self, reps: &[usize]) -> usize {
+        self.f.add(
+            "IFCPRODUCTDEFINITIONSHAPE",
+            vec![Value::Null, Value::Null, refs(reps)],
+        )
+    }
     fn rel(&mut self, kind: &str, what: &str, mut attrs: Vec<Value>) -> usize {
         let mut v = vec![self.guid(what), Value::Null, Value::Null, Value::Null];
         v.append(&mut attrs);
@@ -487,22 +508,8 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
             "IFCRECTANGLEPROFILEDEF",
             vec![e("AREA"), Value::Null, r(p2), f(len), f(w.thickness)],
         );
-        let at = c.f.add(
-            "IFCAXIS2PLACEMENT3D",
-            vec![r(c.origin3), Value::Null, Value::Null],
-        );
-        let solid = c.f.add(
-            "IFCEXTRUDEDAREASOLID",
-            vec![r(prof), r(at), r(c.z), f(w.height)],
-        );
-        let body_rep = c.f.add(
-            "IFCSHAPEREPRESENTATION",
-            vec![r(c.body), s("Body"), s("SweptSolid"), refs(&[solid])],
-        );
-        let shape = c.f.add(
-            "IFCPRODUCTDEFINITIONSHAPE",
-            vec![Value::Null, Value::Null, refs(&[axis_rep, body_rep])],
-        );
+        let body_rep = c.body(prof, w.height);
+        let shape = c.shape(&[axis_rep, body_rep]);
         let g = c.guid(&format!("wall/{}", w.id));
         let id = c.f.add(
             "IFCWALL",
@@ -662,22 +669,8 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
                 f(w.thickness + 0.02),
             ],
         );
-        let at = c.f.add(
-            "IFCAXIS2PLACEMENT3D",
-            vec![r(c.origin3), Value::Null, Value::Null],
-        );
-        let solid = c.f.add(
-            "IFCEXTRUDEDAREASOLID",
-            vec![r(prof), r(at), r(c.z), f(o.height)],
-        );
-        let rep = c.f.add(
-            "IFCSHAPEREPRESENTATION",
-            vec![r(c.body), s("Body"), s("SweptSolid"), refs(&[solid])],
-        );
-        let shape = c.f.add(
-            "IFCPRODUCTDEFINITIONSHAPE",
-            vec![Value::Null, Value::Null, refs(&[rep])],
-        );
+        let rep = c.body(prof, o.height);
+        let shape = c.shape(&[rep]);
         let g = c.guid(&format!("opening/{}", o.id));
         let op = c.f.add(
             "IFCOPENINGELEMENT",
@@ -797,22 +790,8 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
             "IFCARBITRARYCLOSEDPROFILEDEF",
             vec![e("AREA"), Value::Null, r(line)],
         );
-        let at = c.f.add(
-            "IFCAXIS2PLACEMENT3D",
-            vec![r(c.origin3), Value::Null, Value::Null],
-        );
-        let solid = c.f.add(
-            "IFCEXTRUDEDAREASOLID",
-            vec![r(prof), r(at), r(c.z), f(sp.height)],
-        );
-        let rep = c.f.add(
-            "IFCSHAPEREPRESENTATION",
-            vec![r(c.body), s("Body"), s("SweptSolid"), refs(&[solid])],
-        );
-        let shape = c.f.add(
-            "IFCPRODUCTDEFINITIONSHAPE",
-            vec![Value::Null, Value::Null, refs(&[rep])],
-        );
+        let rep = c.body(prof, sp.height);
+        let shape = c.shape(&[rep]);
         let g = c.guid(&format!("space/{}", sp.id));
         let id = c.f.add(
             "IFCSPACE",
