@@ -210,12 +210,15 @@ fn read_header<R: BufRead>(r: &mut R, path: &Path) -> Result<(Header, usize), Cl
     Err(fmt("the PLY file has no vertex element".into()))
 }
 
+/// A property by name; the defaults also match CloudCompare's `scalar_` prefix
+/// (`scalar_Classification`).
 fn find(props: &[(String, Scalar)], wanted: Option<&str>, defaults: &[&str]) -> Option<usize> {
+    let bare = |n: &str| n.strip_prefix("scalar_").unwrap_or(n).to_ascii_lowercase();
     match wanted {
         Some(w) => props.iter().position(|p| p.0.eq_ignore_ascii_case(w)),
         None => defaults
             .iter()
-            .find_map(|d| props.iter().position(|p| p.0.eq_ignore_ascii_case(d))),
+            .find_map(|d| props.iter().position(|p| bare(&p.0) == bare(d))),
     }
 }
 
@@ -533,7 +536,7 @@ mod tests {
         assert_eq!(c.class, vec![Class::Wall, Class::Floor]);
         assert_eq!(c.labels.get(c.space[1]), &Label::Int(4));
 
-        let mut b = b"ply\nformat binary_big_endian 1.0\nelement vertex 1\nproperty double x\nproperty double y\nproperty double z\nproperty short classification\nend_header\n".to_vec();
+        let mut b = b"ply\nformat binary_big_endian 1.0\nelement vertex 1\nproperty double x\nproperty double y\nproperty double z\nproperty short scalar_Classification\nend_header\n".to_vec();
         for v in [1.5f64, 2.5, 3.5] {
             b.extend_from_slice(&v.to_be_bytes());
         }

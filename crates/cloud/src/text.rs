@@ -83,11 +83,14 @@ pub fn parse_columns(spec: &str) -> Result<Vec<Column>, String> {
 }
 
 fn normalise(name: &str) -> String {
-    name.trim()
+    let n = name
+        .trim()
         .trim_start_matches("//")
         .trim()
         .to_ascii_lowercase()
-        .replace([' ', '-'], "_")
+        .replace([' ', '-'], "_");
+    // CloudCompare writes scalar fields as `scalar_<name>`.
+    n.strip_prefix("scalar_").map(str::to_string).unwrap_or(n)
 }
 
 fn column_of_name(name: &str, class_field: Option<&str>, space_field: Option<&str>) -> Column {
