@@ -5,8 +5,9 @@
 //!   does, twice the mean distance of the wall points in the wall's box to its centre line,
 //!   rounded to `thickness_step` and clamped to `[interior_min, interior_max]`.
 //! - Exterior thickness: a scan from inside sees one face only, but window and door reveals
-//!   show the wall's depth: wall points behind the face spread evenly over `[0, t]`, so
-//!   `t = 0.03 + (q90 - 0.03) / 0.9` of their depths. Without reveals, `exterior_thickness`.
+//!   show the wall's depth: wall points behind the face spread evenly over `[0, t]` and stop
+//!   there, so `t` is where their depth histogram drops to a quarter. Without reveals (or when
+//!   the histogram shows no clear drop above the stray points), `exterior_thickness`.
 //! - Height: from the rooms' floor and ceiling elevations (default: a wall spans from the lowest
 //!   floor to the highest ceiling of its rooms, so a room's walls agree), or, as the thesis does,
 //!   the z range of the wall points in the wall's box, rounded up in `height_step` steps with
@@ -17,7 +18,7 @@
 
 use super::merge::WallFaces;
 use crate::config::{quantise, Config};
-use crate::geometry::{quantile, Rect};
+use crate::geometry::Rect;
 use crate::scene::ClassPoints;
 use spacewise_model::{Evidence, Source, WallKind};
 
@@ -102,9 +103,8 @@ fn thesis_thickness(walls: &ClassPoints, w: &WallFaces, c: f64, half: f64) -> Op
 
 /// Depth of the reveals behind an exterior face.
 ///
-/// Depths are histogrammed in 1 cm bins from 3 cm to `max`; the background of stray points
-/// (the median count of the deepest 20 cm, where no reveal reaches) is taken off every bin, and
-/// the 90 % quantile of what is left gives the depth of an even spread.
+/// Depths are histogrammed in 1 cm bins from 3 cm to `max`; the reveals (jambs, sills,
+/// lintels) fill the bins evenly up to the wall's depth, stray points spread thinly beyond.
 fn reveal_depth(walls: &ClassPoints, w: &WallFaces, max: f64) -> Option<(f64, usize)> {
     let (a0, a1) = trimmed(w.a0, w.a1);
     let face = w.lo;
@@ -113,33 +113,48 @@ fn reveal_depth(walls: &ClassPoints, w: &WallFaces, max: f64) -> Option<(f64, us
         w.horizontal,
         a0,
         a1,
-        face + w.outward * max / 2.0,
-        max / 2.0,
+        face + w.outward * (max - 0.1) / 2.0,
+        (max + 0.1) / 2.0,
     );
+    let depth = |p: &(f64, f64)| (p.0 + w.outward * (max - 0.1) / 2.0) * w.outward;
+    // The face's own scatter, from the points just in front of it (the room's side has no
+    // reveals): the histogram starts beyond three times that.
+    let front: Vec<f64> = pts
+        .iter()
+        .map(depth)
+        .filter(|&s| (-0.1..0.0).contains(&s))
+        .collect();
+    let sigma = (front.iter().map(|s| s * s).sum::<f64>() / front.len().max(1) as f64).sqrt();
     let bin = 0.01;
-    let start = 0.03;
+    let start = (3.0 * sigma + 0.01).max(0.03);
+    if start > max / 2.0 {
+        return None;
+    }
     let n = ((max - start) / bin).round() as usize;
     let mut h = vec![0.0f64; n];
     for p in &pts {
-        let s = (p.0 + w.outward * max / 2.0) * w.outward;
+        let s = depth(p);
         if s > start && s < max {
             h[(((s - start) / bin) as usize).min(n - 1)] += 1.0;
         }
     }
-    let mut tail: Vec<f64> = h[n - 20..].to_vec();
-    let background = quantile(&mut tail, 0.5)?;
-    let excess: Vec<f64> = h.iter().map(|c| (c - background * 1.5).max(0.0)).collect();
-    let total: f64 = excess.iter().sum();
-    if total < 30.0 {
-        return None;
-    }
+    // The reveals end where the depth histogram drops: the first bin after which the next five
+    // hold less than a quarter of the mean before it, that mean being well above the background
+    // of stray points (the deepest 30 cm, where no reveal reaches).
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
+    let background = mean(&h[n - 30..]);
     let mut acc = 0.0;
-    let k = excess.iter().position(|e| {
-        acc += e;
-        acc >= 0.9 * total
-    })?;
-    let q = start + (k as f64 + 0.5) * bin;
-    Some((start + (q - start) / 0.9, total as usize))
+    for k in 0..n - 5 {
+        acc += h[k];
+        if k < 4 {
+            continue;
+        }
+        let inside = acc / (k + 1) as f64;
+        if inside >= 3.0 * (background + 0.5) && mean(&h[k + 1..k + 6]) <= 0.25 * inside {
+            return Some((start + (k + 1) as f64 * bin, acc as usize));
+        }
+    }
+    None
 }
 
 /// Parameters of every wall.
