@@ -693,44 +693,29 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
         );
         let fpl = c.placement(Some(pl), [0.0; 3], None);
         let g = c.guid(&format!("filler/{}", o.id));
-        let filler = match o.kind {
-            OpeningKind::Door => c.f.add(
-                "IFCDOOR",
-                vec![
-                    g,
-                    Value::Null,
-                    s(&o.id),
-                    Value::Null,
-                    Value::Null,
-                    r(fpl),
-                    Value::Null,
-                    Value::Null,
-                    f(o.height),
-                    f(o.width),
-                    e("DOOR"),
-                    Value::Null,
-                    Value::Null,
-                ],
-            ),
-            OpeningKind::Window => c.f.add(
-                "IFCWINDOW",
-                vec![
-                    g,
-                    Value::Null,
-                    s(&o.id),
-                    Value::Null,
-                    Value::Null,
-                    r(fpl),
-                    Value::Null,
-                    Value::Null,
-                    f(o.height),
-                    f(o.width),
-                    e("WINDOW"),
-                    Value::Null,
-                    Value::Null,
-                ],
-            ),
+        let (entity, kind) = match o.kind {
+            OpeningKind::Door => ("IFCDOOR", "DOOR"),
+            OpeningKind::Window => ("IFCWINDOW", "WINDOW"),
         };
+        // IfcDoor and IfcWindow share their attribute layout in IFC4.
+        let filler = c.f.add(
+            entity,
+            vec![
+                g,
+                Value::Null,
+                s(&o.id),
+                Value::Null,
+                Value::Null,
+                r(fpl),
+                Value::Null,
+                Value::Null,
+                f(o.height),
+                f(o.width),
+                e(kind),
+                Value::Null,
+                Value::Null,
+            ],
+        );
         c.rel(
             "IFCRELFILLSELEMENT",
             &format!("opening/{}/fills", o.id),

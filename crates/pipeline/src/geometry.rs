@@ -46,6 +46,35 @@ impl Rect {
     pub fn contains(&self, p: [f64; 2]) -> bool {
         p[0] >= self.x0 && p[0] <= self.x1 && p[1] >= self.y0 && p[1] <= self.y1
     }
+
+    /// The box along an axis-parallel line: `a0..a1` along it, `c0..c1` (either order) across.
+    pub fn band(horizontal: bool, a0: f64, a1: f64, c0: f64, c1: f64) -> Rect {
+        let (lo, hi) = (c0.min(c1), c0.max(c1));
+        if horizontal {
+            Rect {
+                x0: a0,
+                x1: a1,
+                y0: lo,
+                y1: hi,
+            }
+        } else {
+            Rect {
+                x0: lo,
+                x1: hi,
+                y0: a0,
+                y1: a1,
+            }
+        }
+    }
+}
+
+/// The end points of an axis-parallel segment at `c` running from `a0` to `a1`.
+pub fn axis_points(horizontal: bool, c: f64, a0: f64, a1: f64) -> [[f64; 2]; 2] {
+    if horizontal {
+        [[a0, c], [a1, c]]
+    } else {
+        [[c, a0], [c, a1]]
+    }
 }
 
 /// A rectilinear polygon, counter-clockwise, as alternating edge coordinates.

@@ -508,11 +508,7 @@ fn build_model(
         .into_iter()
         .enumerate()
         .map(|(k, w)| {
-            let (p0, p1) = if w.horizontal {
-                ([w.a0, w.c], [w.a1, w.c])
-            } else {
-                ([w.c, w.a0], [w.c, w.a1])
-            };
+            let [p0, p1] = geometry::axis_points(w.horizontal, w.c, w.a0, w.a1);
             Wall {
                 id: format!("W{}", k + 1),
                 axis: [f.to_world(p0), f.to_world(p1)],

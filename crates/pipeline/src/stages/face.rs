@@ -45,23 +45,13 @@ pub struct Face {
 }
 
 fn band(e: &Edge, a0: f64, a1: f64, s0: f64, s1: f64) -> Rect {
-    let (c0, c1) = (e.c + e.outward * s0, e.c + e.outward * s1);
-    let (lo, hi) = (c0.min(c1), c0.max(c1));
-    if e.horizontal {
-        Rect {
-            x0: a0,
-            x1: a1,
-            y0: lo,
-            y1: hi,
-        }
-    } else {
-        Rect {
-            x0: lo,
-            x1: hi,
-            y0: a0,
-            y1: a1,
-        }
-    }
+    Rect::band(
+        e.horizontal,
+        a0,
+        a1,
+        e.c + e.outward * s0,
+        e.c + e.outward * s1,
+    )
 }
 
 fn along_and_across(e: &Edge, p: [f64; 2]) -> (f64, f64) {

@@ -45,25 +45,6 @@ pub struct FrameWall {
     pub evidence: Evidence,
 }
 
-fn band(horizontal: bool, a0: f64, a1: f64, c0: f64, c1: f64) -> Rect {
-    let (lo, hi) = (c0.min(c1), c0.max(c1));
-    if horizontal {
-        Rect {
-            x0: a0,
-            x1: a1,
-            y0: lo,
-            y1: hi,
-        }
-    } else {
-        Rect {
-            x0: lo,
-            x1: hi,
-            y0: a0,
-            y1: a1,
-        }
-    }
-}
-
 /// Wall points in a box, as (distance across from `c`, z).
 fn across(
     walls: &ClassPoints,
@@ -73,7 +54,7 @@ fn across(
     c: f64,
     half: f64,
 ) -> Vec<(f64, f64)> {
-    let b = band(horizontal, a0, a1, c - half, c + half);
+    let b = Rect::band(horizontal, a0, a1, c - half, c + half);
     let mut out = Vec::new();
     walls.grid.for_each_in(&b, |i| {
         let p = walls.xy[i];
