@@ -157,6 +157,10 @@ struct ReconstructArgs {
     /// Name of the projected CRS written into the IFC of georeferenced models.
     #[arg(long, default_value = "EPSG:25832")]
     crs: String,
+    /// Keep at most about this many points of a LAS/LAZ or binary PLY file while reading it
+    /// (every k-th point), so that huge clouds stay in bounded memory.
+    #[arg(long, default_value_t = 25_000_000)]
+    max_points: usize,
 }
 
 #[derive(Args)]
@@ -373,6 +377,7 @@ fn reconstruct_cmd(a: &ReconstructArgs, verbose: bool) -> Result<Model> {
     let t0 = Instant::now();
     let opts = |role| ReadOptions {
         role,
+        max_points: Some(a.max_points),
         columns: input.columns.clone(),
         class_field: input.class_field.clone(),
         space_field: input.space_field.clone(),
@@ -650,6 +655,7 @@ fn info_cmd(
     let t = Instant::now();
     // Read as a semantic cloud, taking a space field when there is one.
     let opts = ReadOptions {
+        max_points: None,
         role: Role::Semantic,
         columns: None,
         class_field,
@@ -733,6 +739,7 @@ fn demo(out: &Path, seed: u64, verbose: bool) -> Result<()> {
         edge_tolerance: None,
         refine_cell: None,
         crs: "EPSG:25832".into(),
+        max_points: 25_000_000,
     };
     let model = reconstruct_cmd(&args, verbose)?;
     let r = spacewise_eval::evaluate(&b.reference, &model, &Default::default());

@@ -161,7 +161,10 @@ pub fn read_path(
         });
     }
     let total = header.number_of_points();
-    cloud.x.reserve(total.min(1 << 28) as usize);
+    let stride = opts
+        .max_points
+        .map_or(1, |m| total.div_ceil(m.max(1) as u64).max(1)) as usize;
+    cloud.x.reserve((total as usize / stride).min(1 << 28));
     let mut pd = las::PointDataBuilder::new().for_header(&header).build();
     let mut done: u64 = 0;
     loop {
@@ -204,6 +207,9 @@ pub fn read_path(
             }
         };
         for (i, ((x, y), z)) in pd.x().zip(pd.y()).zip(pd.z()).enumerate() {
+            if !(done as usize + i).is_multiple_of(stride) {
+                continue;
+            }
             let c = match &class {
                 Some(f) => {
                     let code = value(i, f) as i64;
@@ -329,6 +335,11 @@ mod tests {
             assert_eq!(back.class, vec![Class::Wall, Class::Floor]);
             assert_eq!(back.space[0], NO_SPACE);
             assert_eq!(back.labels.get(back.space[1]), &Label::Int(7));
+            let mut thin = ReadOptions::new(Role::Combined);
+            thin.max_points = Some(1);
+            let mut one = PointCloud::default();
+            read_path(&p, &thin, &ClassMap::thesis(), &mut one).unwrap();
+            assert_eq!(one.len(), 1, "every second point of two");
             let mut o = ReadOptions::new(Role::Combined);
             o.space_field = Some("nope".into());
             let e = read_path(&p, &o, &ClassMap::thesis(), &mut PointCloud::default()).unwrap_err();

@@ -56,11 +56,15 @@ pub struct ReadOptions {
     pub class_field: Option<String>,
     /// Name of the space property/column, when it is not one of the usual names.
     pub space_field: Option<String>,
+    /// Keep at most about this many points, every k-th one as the file goes (LAS/LAZ and PLY,
+    /// whose headers give the count), so that a huge file never has to fit in memory whole.
+    pub max_points: Option<usize>,
 }
 
 impl ReadOptions {
     pub fn new(role: Role) -> Self {
         ReadOptions {
+            max_points: None,
             role,
             columns: None,
             class_field: None,

@@ -285,7 +285,12 @@ pub fn read_path(
     let fields = Fields { ix, class, space };
     match h.encoding {
         Encoding::Ascii => read_ascii(r, path, &h, header_lines, &fields, classes, cloud),
-        enc => read_binary(r, path, &h, enc, &fields, classes, cloud),
+        enc => {
+            let stride = opts
+                .max_points
+                .map_or(1, |m| h.vertices.div_ceil(m.max(1)).max(1));
+            read_binary(r, path, &h, enc, &fields, classes, cloud, stride)
+        }
     }
 }
 
@@ -325,6 +330,7 @@ fn push_record(
     Ok(())
 }
 
+#[allow(clippy::too_many_arguments)]
 fn read_binary<R: Read>(
     mut r: R,
     path: &Path,
@@ -333,6 +339,7 @@ fn read_binary<R: Read>(
     f: &Fields,
     classes: &ClassMap,
     cloud: &mut PointCloud,
+    stride: usize,
 ) -> Result<(), CloudError> {
     let io = |e| CloudError::Io {
         path: path.to_path_buf(),
@@ -391,6 +398,9 @@ fn read_binary<R: Read>(
             })
             .collect();
         for (k, vals) in decoded.chunks(h.props.len()).enumerate() {
+            if !(done + k).is_multiple_of(stride) {
+                continue;
+            }
             push_record(vals, f, classes, cloud).map_err(|m| CloudError::Parse {
                 path: path.to_path_buf(),
                 line: done + k + 1,
