@@ -161,6 +161,9 @@ struct ReconstructArgs {
     /// (every k-th point), so that huge clouds stay in bounded memory.
     #[arg(long, default_value_t = 25_000_000)]
     max_points: usize,
+    /// E57: make each scan (scanner position) a space.
+    #[arg(long)]
+    space_from_scan: bool,
 }
 
 #[derive(Args)]
@@ -188,11 +191,11 @@ struct SynthArgs {
     /// Range noise (m).
     #[arg(long)]
     noise: Option<f64>,
-    /// Cloud formats to write: txt (semantic.txt, spaces.txt, cloud.txt), ply, las, laz, pcd, s3dis.
+    /// Cloud formats to write: txt (semantic.txt, spaces.txt, cloud.txt), ply, las, laz, pcd, e57, s3dis.
     #[arg(
         long,
         value_delimiter = ',',
-        default_value = "txt,ply,las,laz,pcd,s3dis"
+        default_value = "txt,ply,las,laz,pcd,e57,s3dis"
     )]
     formats: Vec<String>,
 }
@@ -378,6 +381,7 @@ fn reconstruct_cmd(a: &ReconstructArgs, verbose: bool) -> Result<Model> {
     let opts = |role| ReadOptions {
         role,
         max_points: Some(a.max_points),
+        space_from_scan: a.space_from_scan,
         columns: input.columns.clone(),
         class_field: input.class_field.clone(),
         space_field: input.space_field.clone(),
@@ -510,8 +514,8 @@ fn synth_options(a: &SynthArgs) -> Result<SynthOptions> {
 /// Writes a generated building in every format the readers take, with its adjacency and reference.
 fn write_building(b: &spacewise_synth::Building, out: &Path, formats: &[String]) -> Result<()> {
     for f in formats {
-        if !["txt", "ply", "las", "laz", "pcd", "s3dis"].contains(&f.as_str()) {
-            bail!("--formats: unknown format {f:?} (txt, ply, las, laz, pcd, s3dis)");
+        if !["txt", "ply", "las", "laz", "pcd", "e57", "s3dis"].contains(&f.as_str()) {
+            bail!("--formats: unknown format {f:?} (txt, ply, las, laz, pcd, e57, s3dis)");
         }
     }
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
@@ -543,6 +547,18 @@ fn write_building(b: &spacewise_synth::Building, out: &Path, formats: &[String])
     if want("pcd") {
         write_file(&out.join("cloud.pcd"), |w| {
             spacewise_cloud::pcd::write(w, &b.cloud, &classes)
+        })?;
+    }
+    if want("e57") {
+        // One scan per room's stations, named like the S3DIS rooms.
+        let names: Vec<String> = b
+            .reference
+            .spaces
+            .iter()
+            .map(|s| format!("room_{}", s.source_label))
+            .collect();
+        write_file(&out.join("cloud.e57"), |w| {
+            spacewise_cloud::e57::write(w, &b.cloud, &classes, &b.seen_from, &names)
         })?;
     }
     if want("s3dis") {
@@ -656,6 +672,7 @@ fn info_cmd(
     // Read as a semantic cloud, taking a space field when there is one.
     let opts = ReadOptions {
         max_points: None,
+        space_from_scan: false,
         role: Role::Semantic,
         columns: None,
         class_field,
@@ -740,6 +757,7 @@ fn demo(out: &Path, seed: u64, verbose: bool) -> Result<()> {
         refine_cell: None,
         crs: "EPSG:25832".into(),
         max_points: 25_000_000,
+        space_from_scan: false,
     };
     let model = reconstruct_cmd(&args, verbose)?;
     let r = spacewise_eval::evaluate(&b.reference, &model, &Default::default());

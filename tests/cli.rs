@@ -117,7 +117,7 @@ fn every_format_gives_the_same_model_and_eval_scores_it() {
             &out,
         ]);
         assert!(o.status.success(), "{f}: {}", stderr(&o));
-        // Text and LAS store coordinates to 0.1 mm, PLY and PCD as doubles.
+        // Text and LAS store coordinates to 0.1 mm, PLY, PCD and E57 as doubles.
         same_walls(&base, &model(&Path::new(&out).join("model.json")), 0.002, f);
     }
     // S3DIS: rooms are folders (room_<label>), every point of a room is labelled, adjacency is

@@ -19,6 +19,7 @@
 
 pub mod adjacency;
 pub mod class;
+pub mod e57;
 pub mod error;
 #[cfg(feature = "laz")]
 pub mod las;
@@ -59,12 +60,15 @@ pub struct ReadOptions {
     /// Keep at most about this many points, every k-th one as the file goes (LAS/LAZ and PLY,
     /// whose headers give the count), so that a huge file never has to fit in memory whole.
     pub max_points: Option<usize>,
+    /// E57: each scan is a space (named after the scan).
+    pub space_from_scan: bool,
 }
 
 impl ReadOptions {
     pub fn new(role: Role) -> Self {
         ReadOptions {
             max_points: None,
+            space_from_scan: false,
             role,
             columns: None,
             class_field: None,
@@ -121,25 +125,19 @@ pub fn read_path(
         if ext == "pcd" || magic.starts_with(b"# .P") || magic.starts_with(b"VERS") {
             return pcd::read_path(path, opts, classes, cloud);
         }
-        match ext.as_str() {
-            "e57" => Err(CloudError::Format {
-                path: path.to_path_buf(),
-                message: format!(
-                    ".{ext} is not read yet; convert to LAS, PLY or text (x y z label)"
-                ),
-            }),
-            _ => {
-                let mut t = text::TextOptions::new(opts.role);
-                if let Some(c) = &opts.columns {
-                    t.columns = Some(text::parse_columns(c).map_err(|m| CloudError::Format {
-                        path: path.to_path_buf(),
-                        message: m,
-                    })?);
-                }
-                t.class_field = opts.class_field.clone();
-                t.space_field = opts.space_field.clone();
-                text::read_path(path, &t, classes, cloud)
-            }
+        // E57 files start with the signature "ASTM-E57".
+        if ext == "e57" || &magic == b"ASTM" {
+            return e57::read_path(path, opts, classes, cloud);
         }
+        let mut t = text::TextOptions::new(opts.role);
+        if let Some(c) = &opts.columns {
+            t.columns = Some(text::parse_columns(c).map_err(|m| CloudError::Format {
+                path: path.to_path_buf(),
+                message: m,
+            })?);
+        }
+        t.class_field = opts.class_field.clone();
+        t.space_field = opts.space_field.clone();
+        text::read_path(path, &t, classes, cloud)
     }
 }
