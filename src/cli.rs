@@ -402,15 +402,30 @@ fn reconstruct_cmd(a: &ReconstructArgs, verbose: bool) -> Result<Model> {
     };
     let read_s = t0.elapsed().as_secs_f64();
     let points = semantic.len() + spaces.as_ref().map_or(0, |s| s.len());
-    let out = spacewise_pipeline::reconstruct(
+    // A bar over the stages for large inputs (hidden when stderr is not a terminal).
+    let bar = if points > 1_000_000 {
+        indicatif::ProgressBar::new(spacewise_pipeline::STAGES.len() as u64)
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} stages, last: {msg}")
+            .unwrap(),
+    );
+    let out = spacewise_pipeline::reconstruct_with(
         &Input {
             semantic: &semantic,
             spaces: spaces.as_ref(),
             adjacency: adj.as_ref(),
         },
         &cfg,
+        &mut |stage| {
+            bar.set_message(stage);
+            bar.inc(1);
+        },
     )
     .context("reconstruction failed")?;
+    bar.finish_and_clear();
     std::fs::create_dir_all(&a.out)
         .with_context(|| format!("cannot create {}", a.out.display()))?;
     let model = out.model;

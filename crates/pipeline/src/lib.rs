@@ -127,6 +127,17 @@ pub struct Reconstruction {
     pub diagnostics: Diagnostics,
 }
 
+fn report(
+    diag: &mut Diagnostics,
+    progress: &mut dyn FnMut(&'static str),
+    name: &'static str,
+    t: Instant,
+    note: String,
+) {
+    diag.stage(name, t, note);
+    progress(name);
+}
+
 fn match_label(labels: &[Label], l: &Label) -> Option<usize> {
     labels.iter().position(|k| k == l).or_else(|| {
         let n = l.trailing_number()?;
@@ -139,6 +150,27 @@ fn match_label(labels: &[Label], l: &Label) -> Option<usize> {
 
 /// Runs the whole pipeline.
 pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, PipelineError> {
+    reconstruct_with(input, cfg, &mut |_| {})
+}
+
+/// The stages, in the order [`reconstruct_with`] reports them.
+pub const STAGES: [&str; 8] = [
+    "prepare",
+    "characteristics",
+    "primary",
+    "placement",
+    "refine",
+    "adjust",
+    "merge",
+    "params",
+];
+
+/// [`reconstruct`], calling `progress` with each stage's name as it ends (for progress bars).
+pub fn reconstruct_with(
+    input: &Input,
+    cfg: &Config,
+    progress: &mut dyn FnMut(&'static str),
+) -> Result<Reconstruction, PipelineError> {
     cfg.validate().map_err(PipelineError::Config)?;
     let mut diag = Diagnostics::default();
 
@@ -168,7 +200,9 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
     if scene.rooms.is_empty() {
         return Err(PipelineError::NoRooms { min });
     }
-    diag.stage(
+    report(
+        &mut diag,
+        progress,
         "prepare",
         t,
         format!(
@@ -177,7 +211,7 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
             scene.floor.len(),
             scene.ceiling.len(),
             scene.rooms.len(),
-            diag.angle_deg
+            scene.frame.angle.to_degrees()
         ),
     );
 
@@ -286,7 +320,9 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
             r.points
         );
     }
-    diag.stage(
+    report(
+        &mut diag,
+        progress,
         "characteristics",
         t,
         format!("{} rooms, {} adjacent pairs", stats.len(), pairs.len()),
@@ -298,7 +334,13 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
         .iter()
         .map(|&p| scene.labels[p].to_string())
         .collect();
-    diag.stage("primary", t, format!("primary room {}", names.join(", ")));
+    report(
+        &mut diag,
+        progress,
+        "primary",
+        t,
+        format!("primary room {}", names.join(", ")),
+    );
 
     let t = Instant::now();
     let placed = placement::place_rooms(&stats, &primaries, &cfg.placement);
@@ -316,7 +358,9 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
         ));
     }
     let min_rel = placed.iter().map(|p| p.reliability).fold(1.0, f64::min);
-    diag.stage(
+    report(
+        &mut diag,
+        progress,
         "placement",
         t,
         format!(
@@ -337,7 +381,7 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
             let t = Instant::now();
             let nb: Vec<Vec<usize>> = stats.iter().map(|s| s.neighbours.clone()).collect();
             adjust::midpoint(&mut rects, &nb, cfg.merge.edge_tolerance);
-            diag.stage("adjust", t, "mode midpoint".into());
+            report(&mut diag, progress, "adjust", t, "mode midpoint".into());
             let t = Instant::now();
             let mut refined = 0;
             let polys = rects
@@ -354,7 +398,13 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
                     },
                 )
                 .collect();
-            diag.stage("refine", t, format!("{refined} rooms are not rectangles"));
+            report(
+                &mut diag,
+                progress,
+                "refine",
+                t,
+                format!("{refined} rooms are not rectangles"),
+            );
             polys
         }
         AdjustMode::Snap => {
@@ -366,7 +416,9 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
                 .enumerate()
                 .map(|(k, r)| refine::refine(r, &stats[k].points, &cfg.refine))
                 .collect();
-            diag.stage(
+            report(
+                &mut diag,
+                progress,
                 "refine",
                 t,
                 format!(
@@ -408,7 +460,9 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
                     p
                 })
                 .collect();
-            diag.stage(
+            report(
+                &mut diag,
+                progress,
                 "adjust",
                 t,
                 format!("edges snapped to wall faces; {refined} rooms are not rectangles"),
@@ -419,7 +473,9 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
 
     let t = Instant::now();
     let (faces, found) = merge::merge_walls_with_adjacency(&polys, &cfg.merge);
-    diag.stage(
+    report(
+        &mut diag,
+        progress,
         "merge",
         t,
         format!(
@@ -446,7 +502,9 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
         diag.warn(w);
     }
     let walls = params::wall_parameters(&faces, &elev, &scene.walls, cfg);
-    diag.stage(
+    report(
+        &mut diag,
+        progress,
         "params",
         t,
         format!("{} walls with thickness and height", walls.len()),
