@@ -143,25 +143,12 @@ pub fn read_path(
                 });
             }
             let c = match class {
-                Some(i) => {
-                    let code = value(&p[i], &proto[i].data_type) as i64;
-                    if !classes.knows(code) {
-                        cloud.note_unknown(&code.to_string());
-                    }
-                    classes.class_of_code(code)
-                }
+                Some(i) => cloud.class_of_code(classes, value(&p[i], &proto[i].data_type) as i64),
                 None => Class::Other,
             };
             let s = match (scan_label, space) {
                 (Some(l), _) => l,
-                (None, Some(i)) => {
-                    let v = value(&p[i], &proto[i].data_type);
-                    if v < 0.0 {
-                        NO_SPACE
-                    } else {
-                        cloud.labels.intern(Label::Int(v as i64))
-                    }
-                }
+                (None, Some(i)) => cloud.space_of_value(value(&p[i], &proto[i].data_type)),
                 (None, None) => NO_SPACE,
             };
             cloud.push(q, c, s);

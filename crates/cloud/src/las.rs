@@ -211,13 +211,7 @@ pub fn read_path(
                 continue;
             }
             let c = match &class {
-                Some(f) => {
-                    let code = value(i, f) as i64;
-                    if !classes.knows(code) {
-                        cloud.note_unknown(&code.to_string());
-                    }
-                    classes.class_of_code(code)
-                }
+                Some(f) => cloud.class_of_code(classes, value(i, f) as i64),
                 None => crate::Class::Other,
             };
             let s = match &space {

@@ -3,7 +3,6 @@
 //! `room`, `space_id`, `room_id`); and a binary writer.
 
 use crate::{ClassMap, CloudError, PointCloud, ReadOptions, Role, NO_SPACE};
-use spacewise_model::Label;
 use std::io::Write;
 use std::path::Path;
 
@@ -259,19 +258,10 @@ pub fn read_path(
             });
         }
         let c = match class {
-            Some(i) => {
-                let code = vals[i] as i64;
-                if !classes.knows(code) {
-                    cloud.note_unknown(&code.to_string());
-                }
-                classes.class_of_code(code)
-            }
+            Some(i) => cloud.class_of_code(classes, vals[i] as i64),
             None => crate::Class::Other,
         };
-        let s = match space {
-            Some(i) if vals[i] >= 0.0 => cloud.labels.intern(Label::Int(vals[i] as i64)),
-            _ => NO_SPACE,
-        };
+        let s = space.map_or(NO_SPACE, |i| cloud.space_of_value(vals[i]));
         cloud.push(p, c, s);
         Ok(())
     };
@@ -402,6 +392,7 @@ pub fn write<W: Write>(mut w: W, cloud: &PointCloud, classes: &ClassMap) -> std:
 mod tests {
     use super::*;
     use crate::Class;
+    use spacewise_model::Label;
 
     fn tmp(name: &str, bytes: &[u8]) -> std::path::PathBuf {
         let p = std::env::temp_dir().join(format!("spacewise-pcd-{}-{name}", std::process::id()));

@@ -6,7 +6,6 @@
 
 use crate::{ClassMap, CloudError, PointCloud, ReadOptions, Role, NO_SPACE};
 use rayon::prelude::*;
-use spacewise_model::Label;
 use std::io::{BufRead, BufReader, Read, Write};
 use std::path::Path;
 
@@ -311,21 +310,10 @@ fn push_record(
         return Err(format!("coordinates {p:?} are not finite"));
     }
     let class = match f.class {
-        Some(i) => {
-            let code = vals[i] as i64;
-            if !classes.knows(code) {
-                cloud.note_unknown(&code.to_string());
-            }
-            classes.class_of_code(code)
-        }
+        Some(i) => cloud.class_of_code(classes, vals[i] as i64),
         None => crate::Class::Other,
     };
-    let space = match f.space {
-        Some(i) if vals[i] >= 0.0 && vals[i].is_finite() => {
-            cloud.labels.intern(Label::Int(vals[i] as i64))
-        }
-        _ => NO_SPACE,
-    };
+    let space = f.space.map_or(NO_SPACE, |i| cloud.space_of_value(vals[i]));
     cloud.push(p, class, space);
     Ok(())
 }
@@ -490,6 +478,7 @@ pub fn write<W: Write>(mut w: W, cloud: &PointCloud, classes: &ClassMap) -> std:
 mod tests {
     use super::*;
     use crate::Class;
+    use spacewise_model::Label;
 
     fn tmp(name: &str, bytes: &[u8]) -> std::path::PathBuf {
         let p = std::env::temp_dir().join(format!("spacewise-ply-{}-{name}", std::process::id()));

@@ -116,6 +116,24 @@ impl PointCloud {
         Some([lo, hi])
     }
 
+    /// The class of an integer code, noting codes the class map does not know.
+    pub fn class_of_code(&mut self, classes: &crate::ClassMap, code: i64) -> Class {
+        if !classes.knows(code) {
+            self.note_unknown(&code.to_string());
+        }
+        classes.class_of_code(code)
+    }
+
+    /// The space of a numeric label as binary formats store it: negative or not finite is no
+    /// space.
+    pub fn space_of_value(&mut self, v: f64) -> u32 {
+        if v >= 0.0 && v.is_finite() {
+            self.labels.intern(Label::Int(v as i64))
+        } else {
+            NO_SPACE
+        }
+    }
+
     /// The space of point `i` as an integer code for formats that store integers: the label's
     /// number, or -1 for no space (and for text labels).
     pub fn space_code(&self, i: usize) -> i32 {
