@@ -368,6 +368,19 @@ pub fn quantile(v: &mut [f64], q: f64) -> Option<f64> {
     Some(*x)
 }
 
+/// The 4-neighbours of cell `k` of an `nx` × `ny` row-major grid.
+pub fn neighbours4(k: usize, nx: usize, ny: usize) -> impl Iterator<Item = usize> {
+    let (i, j) = (k % nx, k / nx);
+    [
+        (i > 0).then(|| k - 1),
+        (i + 1 < nx).then(|| k + 1),
+        (j > 0).then(|| k - nx),
+        (j + 1 < ny).then(|| k + nx),
+    ]
+    .into_iter()
+    .flatten()
+}
+
 /// The largest 4-connected group of `true` cells of an `nx` × `ny` grid (row-major).
 pub fn largest_component(keep: &[bool], nx: usize, ny: usize) -> Option<Vec<bool>> {
     let mut label = vec![usize::MAX; nx * ny];
@@ -383,21 +396,7 @@ pub fn largest_component(keep: &[bool], nx: usize, ny: usize) -> Option<Vec<bool
         let mut n = 0;
         while let Some(k) = q.pop_front() {
             n += 1;
-            let (i, j) = (k % nx, k / nx);
-            let mut nb = Vec::with_capacity(4);
-            if i > 0 {
-                nb.push(k - 1);
-            }
-            if i + 1 < nx {
-                nb.push(k + 1);
-            }
-            if j > 0 {
-                nb.push(k - nx);
-            }
-            if j + 1 < ny {
-                nb.push(k + nx);
-            }
-            for m in nb {
+            for m in neighbours4(k, nx, ny) {
                 if keep[m] && label[m] == usize::MAX {
                     label[m] = id;
                     q.push_back(m);

@@ -149,24 +149,11 @@ pub fn split_by_walls(
         let mut stack = vec![s];
         region[s] = count;
         while let Some(c) = stack.pop() {
-            let (i, j) = (c % nx, c / nx);
-            let mut visit = |m: usize| {
+            for m in crate::geometry::neighbours4(c, nx, ny) {
                 if !wall[m] && region[m] == u32::MAX {
                     region[m] = count;
                     stack.push(m);
                 }
-            };
-            if i > 0 {
-                visit(c - 1);
-            }
-            if i + 1 < nx {
-                visit(c + 1);
-            }
-            if j > 0 {
-                visit(c - nx);
-            }
-            if j + 1 < ny {
-                visit(c + nx);
             }
         }
         count += 1;

@@ -13,7 +13,7 @@
 //! like every other edge (default mode).
 
 use crate::config::{CellTest, Refine as Params};
-use crate::geometry::{largest_component, outline_cells, quantile, Rect, RectPoly};
+use crate::geometry::{largest_component, neighbours4, outline_cells, quantile, Rect, RectPoly};
 use std::collections::{HashSet, VecDeque};
 
 /// The refined outline of a room whose box is `r`, or `None` when the box stays.
@@ -78,29 +78,16 @@ pub fn refine(r: &Rect, pts: &[[f64; 2]], p: &Params) -> Option<RectPoly> {
         for i in 0..nx {
             if (i == 0 || j == 0 || i == nx - 1 || j == ny - 1) && empty[j * nx + i] {
                 cut[j * nx + i] = true;
-                q.push_back((i, j));
+                q.push_back(j * nx + i);
             }
         }
     }
-    while let Some((i, j)) = q.pop_front() {
-        let mut visit = |a: usize, b: usize| {
-            let k = b * nx + a;
-            if empty[k] && !cut[k] {
-                cut[k] = true;
-                q.push_back((a, b));
+    while let Some(k) = q.pop_front() {
+        for m in neighbours4(k, nx, ny) {
+            if empty[m] && !cut[m] {
+                cut[m] = true;
+                q.push_back(m);
             }
-        };
-        if i > 0 {
-            visit(i - 1, j);
-        }
-        if j > 0 {
-            visit(i, j - 1);
-        }
-        if i + 1 < nx {
-            visit(i + 1, j);
-        }
-        if j + 1 < ny {
-            visit(i, j + 1);
         }
     }
     regularise(&mut cut, &level, nx, ny, cw, ch, p.min_notch);
@@ -136,22 +123,7 @@ fn regularise(cut: &mut [bool], level: &[f64], nx: usize, ny: usize, cw: f64, ch
         seen[s] = true;
         let mut k = 0;
         while k < group.len() {
-            let c = group[k];
-            let (i, j) = (c % nx, c / nx);
-            let mut nb = Vec::new();
-            if i > 0 {
-                nb.push(c - 1);
-            }
-            if i + 1 < nx {
-                nb.push(c + 1);
-            }
-            if j > 0 {
-                nb.push(c - nx);
-            }
-            if j + 1 < ny {
-                nb.push(c + nx);
-            }
-            for m in nb {
+            for m in neighbours4(group[k], nx, ny) {
                 if cut[m] && !seen[m] {
                     seen[m] = true;
                     group.push(m);
