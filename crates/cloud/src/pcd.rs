@@ -370,22 +370,7 @@ pub fn read_path(
 pub fn write<W: Write>(mut w: W, cloud: &PointCloud, classes: &ClassMap) -> std::io::Result<()> {
     let n = cloud.len();
     write!(w, "# .PCD v0.7 - written by spacewise\nVERSION 0.7\nFIELDS x y z class space\nSIZE 8 8 8 4 4\nTYPE F F F I I\nCOUNT 1 1 1 1 1\nWIDTH {n}\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS {n}\nDATA binary\n")?;
-    let mut buf = Vec::with_capacity(32 * 4096);
-    for i in 0..n {
-        for v in [cloud.x[i], cloud.y[i], cloud.z[i]] {
-            buf.extend_from_slice(&v.to_le_bytes());
-        }
-        buf.extend_from_slice(
-            &(classes.code_of(cloud.class[i]).unwrap_or(-1) as i32).to_le_bytes(),
-        );
-        let s = cloud.space_code(i);
-        buf.extend_from_slice(&s.to_le_bytes());
-        if buf.len() > 32 * 4000 {
-            w.write_all(&buf)?;
-            buf.clear();
-        }
-    }
-    w.write_all(&buf)
+    crate::points::write_records(&mut w, cloud, classes)
 }
 
 #[cfg(test)]

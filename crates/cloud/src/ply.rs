@@ -457,21 +457,7 @@ pub fn write<W: Write>(mut w: W, cloud: &PointCloud, classes: &ClassMap) -> std:
         "ply\nformat binary_little_endian 1.0\ncomment written by spacewise\nelement vertex {}\nproperty double x\nproperty double y\nproperty double z\nproperty int class\nproperty int space\nend_header\n",
         cloud.len()
     )?;
-    let mut buf = Vec::with_capacity(32 * 4096);
-    for i in 0..cloud.len() {
-        buf.extend_from_slice(&cloud.x[i].to_le_bytes());
-        buf.extend_from_slice(&cloud.y[i].to_le_bytes());
-        buf.extend_from_slice(&cloud.z[i].to_le_bytes());
-        let code = classes.code_of(cloud.class[i]).unwrap_or(-1) as i32;
-        buf.extend_from_slice(&code.to_le_bytes());
-        let s = cloud.space_code(i);
-        buf.extend_from_slice(&s.to_le_bytes());
-        if buf.len() >= 32 * 4096 {
-            w.write_all(&buf)?;
-            buf.clear();
-        }
-    }
-    w.write_all(&buf)
+    crate::points::write_records(&mut w, cloud, classes)
 }
 
 #[cfg(test)]

@@ -166,3 +166,26 @@ impl PointCloud {
         *self.unknown_codes.entry(code.to_string()).or_insert(0) += 1;
     }
 }
+
+/// Writes every point as a little-endian record `x y z` (f64), class code and space code (i32;
+/// -1: none or unmapped): the body of the binary PLY and PCD files we write.
+pub(crate) fn write_records<W: std::io::Write>(
+    w: &mut W,
+    cloud: &PointCloud,
+    classes: &crate::ClassMap,
+) -> std::io::Result<()> {
+    let mut buf = Vec::with_capacity(32 * 4096);
+    for i in 0..cloud.len() {
+        for v in [cloud.x[i], cloud.y[i], cloud.z[i]] {
+            buf.extend_from_slice(&v.to_le_bytes());
+        }
+        let code = classes.code_of(cloud.class[i]).unwrap_or(-1) as i32;
+        buf.extend_from_slice(&code.to_le_bytes());
+        buf.extend_from_slice(&cloud.space_code(i).to_le_bytes());
+        if buf.len() >= 32 * 4096 {
+            w.write_all(&buf)?;
+            buf.clear();
+        }
+    }
+    w.write_all(&buf)
+}
