@@ -206,6 +206,29 @@ impl Ctx {
             vec![Value::Null, Value::Null, refs(reps)],
         )
     }
+    /// An IfcProduct: GlobalId (from `key`), no owner history, `name`, no description or object
+    /// type, its placement and shape, then the entity's own attributes.
+    fn product(
+        &mut self,
+        entity: &str,
+        key: &str,
+        name: &str,
+        placement: usize,
+        shape: Option<usize>,
+        own: Vec<Value>,
+    ) -> usize {
+        let mut v = vec![
+            self.guid(key),
+            Value::Null,
+            s(name),
+            Value::Null,
+            Value::Null,
+            r(placement),
+            shape.map(r).unwrap_or(Value::Null),
+        ];
+        v.extend(own);
+        self.f.add(entity, v)
+    }
     fn rel(&mut self, kind: &str, what: &str, mut attrs: Vec<Value>) -> usize {
         let mut v = vec![self.guid(what), Value::Null, Value::Null, Value::Null];
         v.append(&mut attrs);
@@ -510,20 +533,13 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
         );
         let body_rep = c.body(prof, w.height);
         let shape = c.shape(&[axis_rep, body_rep]);
-        let g = c.guid(&format!("wall/{}", w.id));
-        let id = c.f.add(
+        let id = c.product(
             "IFCWALL",
-            vec![
-                g,
-                Value::Null,
-                s(&w.id),
-                Value::Null,
-                Value::Null,
-                r(pl),
-                r(shape),
-                s(&w.id),
-                e("STANDARD"),
-            ],
+            &format!("wall/{}", w.id),
+            &w.id,
+            pl,
+            Some(shape),
+            vec![s(&w.id), e("STANDARD")],
         );
         wall_ids.insert(&w.id, id);
         wall_pl.insert(&w.id, pl);
@@ -671,20 +687,13 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
         );
         let rep = c.body(prof, o.height);
         let shape = c.shape(&[rep]);
-        let g = c.guid(&format!("opening/{}", o.id));
-        let op = c.f.add(
+        let op = c.product(
             "IFCOPENINGELEMENT",
-            vec![
-                g,
-                Value::Null,
-                s(&o.id),
-                Value::Null,
-                Value::Null,
-                r(pl),
-                r(shape),
-                Value::Null,
-                e("OPENING"),
-            ],
+            &format!("opening/{}", o.id),
+            &o.id,
+            pl,
+            Some(shape),
+            vec![Value::Null, e("OPENING")],
         );
         c.rel(
             "IFCRELVOIDSELEMENT",
@@ -692,22 +701,18 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
             vec![r(host), r(op)],
         );
         let fpl = c.placement(Some(pl), [0.0; 3], None);
-        let g = c.guid(&format!("filler/{}", o.id));
         let (entity, kind) = match o.kind {
             OpeningKind::Door => ("IFCDOOR", "DOOR"),
             OpeningKind::Window => ("IFCWINDOW", "WINDOW"),
         };
         // IfcDoor and IfcWindow share their attribute layout in IFC4.
-        let filler = c.f.add(
+        let filler = c.product(
             entity,
+            &format!("filler/{}", o.id),
+            &o.id,
+            fpl,
+            None,
             vec![
-                g,
-                Value::Null,
-                s(&o.id),
-                Value::Null,
-                Value::Null,
-                r(fpl),
-                Value::Null,
                 Value::Null,
                 f(o.height),
                 f(o.width),
@@ -777,22 +782,13 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
         );
         let rep = c.body(prof, sp.height);
         let shape = c.shape(&[rep]);
-        let g = c.guid(&format!("space/{}", sp.id));
-        let id = c.f.add(
+        let id = c.product(
             "IFCSPACE",
-            vec![
-                g,
-                Value::Null,
-                s(&sp.source_label.to_string()),
-                Value::Null,
-                Value::Null,
-                r(pl),
-                r(shape),
-                s(&sp.id),
-                e("ELEMENT"),
-                e("INTERNAL"),
-                Value::Null,
-            ],
+            &format!("space/{}", sp.id),
+            &sp.source_label.to_string(),
+            pl,
+            Some(shape),
+            vec![s(&sp.id), e("ELEMENT"), e("INTERNAL"), Value::Null],
         );
         c.quantities(
             &format!("space/{}", sp.id),
