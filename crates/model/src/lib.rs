@@ -189,6 +189,40 @@ pub struct Opening {
     pub height: f64,
     /// Height of the opening's bottom above the wall base.
     pub sill: f64,
+    /// The spaces it opens into: two for an interior door, one for an exterior door or a window
+    /// (ids of [`Model::spaces`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub spaces: Vec<String>,
+    /// What the points said about it (written by the reconstruction).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub evidence: Option<OpeningEvidence>,
+}
+
+/// Why the reconstruction believes in an opening.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OpeningEvidence {
+    /// Faces of the wall on which the opening was seen empty (1 or 2).
+    pub faces: u8,
+    /// Share of the opening's cells on its faces that were seen (scanned around, not occluded)
+    /// and held no wall point.
+    pub empty_share: f64,
+    /// Wall points across the wall's thickness at the opening's sides, top and sill (reveals).
+    pub reveal_points: usize,
+    /// Floor points (or labels of the next space) seen through a door.
+    pub through_points: usize,
+}
+
+/// A door between spaces, or between a space and the outside: what indoor navigation and egress
+/// analysis need.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Connection {
+    /// The door's opening id.
+    pub door: String,
+    /// The one or two space ids it joins.
+    pub spaces: Vec<String>,
+    /// A door to the outside.
+    #[serde(default)]
+    pub exterior: bool,
 }
 
 /// Door or window.
@@ -214,6 +248,9 @@ pub struct Model {
     pub adjacency: Vec<[Label; 2]>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub openings: Vec<Opening>,
+    /// Doors as links between spaces (and to the outside), derived from `openings`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub connectivity: Vec<Connection>,
 }
 
 impl Default for Model {
@@ -225,6 +262,7 @@ impl Default for Model {
             walls: Vec::new(),
             adjacency: Vec::new(),
             openings: Vec::new(),
+            connectivity: Vec::new(),
         }
     }
 }
@@ -272,6 +310,36 @@ impl Model {
     /// The space with this id.
     pub fn space(&self, id: &str) -> Option<&Space> {
         self.spaces.iter().find(|s| s.id == id)
+    }
+
+    /// The wall with this id.
+    pub fn wall(&self, id: &str) -> Option<&Wall> {
+        self.walls.iter().find(|w| w.id == id)
+    }
+
+    /// The door connectivity of the openings: one entry per door, joining its one or two
+    /// spaces (a door with one space leads outside), in the openings' order.
+    ///
+    /// ```
+    /// use spacewise_model::{Model, Opening, OpeningKind};
+    /// let mut m = Model::default();
+    /// m.openings.push(Opening { id: "O1".into(), wall: "W1".into(), kind: OpeningKind::Door,
+    ///     offset: 1.0, width: 0.9, height: 2.1, sill: 0.0, spaces: vec!["S1".into(), "S2".into()],
+    ///     evidence: None });
+    /// let c = m.derive_connectivity();
+    /// assert_eq!(c[0].spaces, ["S1", "S2"]);
+    /// assert!(!c[0].exterior);
+    /// ```
+    pub fn derive_connectivity(&self) -> Vec<Connection> {
+        self.openings
+            .iter()
+            .filter(|o| o.kind == OpeningKind::Door && !o.spaces.is_empty())
+            .map(|o| Connection {
+                door: o.id.clone(),
+                spaces: o.spaces.clone(),
+                exterior: o.spaces.len() == 1,
+            })
+            .collect()
     }
 }
 

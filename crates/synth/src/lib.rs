@@ -316,6 +316,8 @@ pub fn reference_model(l: &Layout, labels: &[Label], f: &Frame, z0: f64) -> (Mod
                 width: o.width,
                 height: o.z1 - o.z0,
                 sill: o.z0,
+                spaces: opening_spaces(l, w, o).into_iter().map(sid).collect(),
+                evidence: None,
             }
         })
         .collect();
@@ -333,14 +335,34 @@ pub fn reference_model(l: &Layout, labels: &[Label], f: &Frame, z0: f64) -> (Mod
             }
         }
     }
-    let model = Model {
+    let mut model = Model {
         spaces,
         walls,
         adjacency: adjacency.label_pairs(),
         openings,
         ..Model::default()
     };
+    model.connectivity = model.derive_connectivity();
     (model, adjacency)
+}
+
+/// The rooms on the two sides of an opening's centre (one for exterior walls), sorted.
+fn opening_spaces(l: &Layout, w: &layout::LWall, o: &layout::LOpening) -> Vec<usize> {
+    let d = w.t / 2.0 + 0.05;
+    let mut rooms: Vec<usize> = [-d, d]
+        .iter()
+        .filter_map(|&s| {
+            let p = if w.horizontal {
+                [o.centre, w.c + s]
+            } else {
+                [w.c + s, o.centre]
+            };
+            l.room_at(p)
+        })
+        .collect();
+    rooms.sort_unstable();
+    rooms.dedup();
+    rooms
 }
 
 #[cfg(test)]
