@@ -12,7 +12,8 @@
 //!   2 cm; accuracy is the mean distance of the model samples within 20 cm.
 //! - Endpoint precision and recall within 10 cm.
 //! - Room IoU per space (matched by label; a missing room scores 0), room counts, adjacency
-//!   precision and recall, opening precision and recall (same kind, centres within 0.5 m).
+//!   precision and recall; openings matched one to one (same type, plan centres within 0.3 m,
+//!   closest first): precision, recall, F1 and mean width, height and sill errors.
 
 use geo::{Area, BooleanOps};
 use serde::Serialize;
@@ -25,6 +26,8 @@ pub struct EvalOptions {
     pub max_angle_deg: f64,
     pub max_offset: f64,
     pub min_overlap: f64,
+    /// Openings match when of the same type with plan centres this close (m).
+    pub opening_distance: f64,
 }
 
 impl Default for EvalOptions {
@@ -33,6 +36,7 @@ impl Default for EvalOptions {
             max_angle_deg: 5.0,
             max_offset: 0.5,
             min_overlap: 0.3,
+            opening_distance: 0.3,
         }
     }
 }
@@ -45,6 +49,18 @@ pub struct WallMatch {
     pub length_error: f64,
     pub thickness_error: f64,
     pub height_error: f64,
+}
+
+/// One reference opening and the model opening matched to it.
+#[derive(Debug, Clone, Serialize)]
+pub struct OpeningMatch {
+    pub reference: String,
+    pub model: Option<String>,
+    /// Plan distance of the centres (m).
+    pub distance: f64,
+    pub width_error: f64,
+    pub height_error: f64,
+    pub sill_error: f64,
 }
 
 /// One reference room.
@@ -80,6 +96,15 @@ pub struct Report {
     pub adjacency_recall: f64,
     pub opening_precision: Option<f64>,
     pub opening_recall: Option<f64>,
+    pub opening_f1: Option<f64>,
+    pub openings_reference: usize,
+    pub openings_model: usize,
+    pub openings_matched: usize,
+    /// Mean |Δ width|, |Δ height| and |Δ sill| (m) over matched openings.
+    pub opening_width_error: Option<f64>,
+    pub opening_height_error: Option<f64>,
+    pub opening_sill_error: Option<f64>,
+    pub openings: Vec<OpeningMatch>,
     pub walls: Vec<WallMatch>,
     pub rooms: Vec<RoomScore>,
 }
@@ -221,6 +246,62 @@ fn opening_centre(m: &Model, o: &Opening) -> Option<[f64; 2]> {
     ])
 }
 
+/// One-to-one matching of openings: same type, plan centres within `max` metres, closest pairs
+/// first. One entry per reference opening.
+fn match_openings(reference: &Model, model: &Model, max: f64) -> Vec<OpeningMatch> {
+    let rc: Vec<Option<[f64; 2]>> = reference
+        .openings
+        .iter()
+        .map(|o| opening_centre(reference, o))
+        .collect();
+    let mc: Vec<Option<[f64; 2]>> = model
+        .openings
+        .iter()
+        .map(|o| opening_centre(model, o))
+        .collect();
+    let mut pairs = Vec::new();
+    for (i, r) in reference.openings.iter().enumerate() {
+        for (j, m) in model.openings.iter().enumerate() {
+            if let (Some(a), Some(b)) = (rc[i], mc[j]) {
+                let d = spacewise_model::geom::dist(a, b);
+                if r.kind == m.kind && d <= max {
+                    pairs.push((d, i, j));
+                }
+            }
+        }
+    }
+    pairs.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+    let mut taken_m = vec![false; model.openings.len()];
+    let mut out: Vec<OpeningMatch> = reference
+        .openings
+        .iter()
+        .map(|r| OpeningMatch {
+            reference: r.id.clone(),
+            model: None,
+            distance: f64::INFINITY,
+            width_error: 0.0,
+            height_error: 0.0,
+            sill_error: 0.0,
+        })
+        .collect();
+    for (d, i, j) in pairs {
+        if out[i].model.is_some() || taken_m[j] {
+            continue;
+        }
+        taken_m[j] = true;
+        let (r, m) = (&reference.openings[i], &model.openings[j]);
+        out[i] = OpeningMatch {
+            reference: r.id.clone(),
+            model: Some(m.id.clone()),
+            distance: d,
+            width_error: (m.width - r.width).abs(),
+            height_error: (m.height - r.height).abs(),
+            sill_error: (m.sill - r.sill).abs(),
+        };
+    }
+    out
+}
+
 fn ratio(a: usize, b: usize) -> f64 {
     if b == 0 {
         0.0
@@ -323,34 +404,26 @@ pub fn evaluate(reference: &Model, model: &Model, o: &EvalOptions) -> Report {
         .count();
     let (ra, ma) = (pair_set(reference), pair_set(model));
     let common = ra.intersection(&ma).count();
-    let (op, orc) = if reference.openings.is_empty() || model.openings.is_empty() {
-        (None, None)
-    } else {
-        let near = |a: &Model, x: &Opening, b: &Model| -> bool {
-            let Some(c) = opening_centre(a, x) else {
-                return false;
-            };
-            b.openings.iter().any(|y| {
-                y.kind == x.kind
-                    && opening_centre(b, y)
-                        .is_some_and(|d| spacewise_model::geom::dist(c, d) <= 0.5)
-            })
-        };
-        let tp_m = model
-            .openings
-            .iter()
-            .filter(|x| near(model, x, reference))
-            .count();
-        let tp_r = reference
-            .openings
-            .iter()
-            .filter(|x| near(reference, x, model))
-            .count();
-        (
-            Some(ratio(tp_m, model.openings.len())),
-            Some(ratio(tp_r, reference.openings.len())),
-        )
+    let openings = match_openings(reference, model, o.opening_distance);
+    let tp = openings.iter().filter(|m| m.model.is_some()).count();
+    let (nr, nm) = (reference.openings.len(), model.openings.len());
+    let op = (nm > 0).then(|| ratio(tp, nm));
+    let orc = (nr > 0).then(|| ratio(tp, nr));
+    let f1 = match (op, orc) {
+        (Some(p), Some(r)) if p + r > 0.0 => Some(2.0 * p * r / (p + r)),
+        (Some(_), Some(_)) => Some(0.0),
+        _ => None,
     };
+    let matched: Vec<&OpeningMatch> = openings.iter().filter(|m| m.model.is_some()).collect();
+    let mean_of = |f: &dyn Fn(&OpeningMatch) -> f64| {
+        (!matched.is_empty())
+            .then(|| matched.iter().map(|m| f(m)).sum::<f64>() / matched.len() as f64)
+    };
+    let (ow, oh, os) = (
+        mean_of(&|m| m.width_error),
+        mean_of(&|m| m.height_error),
+        mean_of(&|m| m.sill_error),
+    );
     Report {
         length_error: mean(&|w| w.length_error),
         thickness_error: mean(&|w| w.thickness_error),
@@ -383,6 +456,14 @@ pub fn evaluate(reference: &Model, model: &Model, o: &EvalOptions) -> Report {
         adjacency_recall: ratio(common, ra.len()),
         opening_precision: op,
         opening_recall: orc,
+        opening_f1: f1,
+        openings_reference: nr,
+        openings_model: nm,
+        openings_matched: tp,
+        opening_width_error: ow,
+        opening_height_error: oh,
+        opening_sill_error: os,
+        openings,
         walls,
         rooms,
     }
@@ -438,12 +519,26 @@ impl Report {
             pct(self.adjacency_precision),
             pct(self.adjacency_recall)
         ));
-        if let (Some(p), Some(r)) = (self.opening_precision, self.opening_recall) {
+        if self.openings_reference + self.openings_model > 0 {
+            let opt = |v: Option<f64>| v.map_or("   -   ".to_string(), pct);
             s.push_str(&format!(
-                "openings             precision {}  recall {}\n",
-                pct(p),
-                pct(r)
+                "openings             {} of {} matched ({} in the model): precision {}  recall {}  F1 {}\n",
+                self.openings_matched,
+                self.openings_reference,
+                self.openings_model,
+                opt(self.opening_precision),
+                opt(self.opening_recall),
+                opt(self.opening_f1)
             ));
+            if let (Some(w), Some(h), Some(sill)) = (
+                self.opening_width_error,
+                self.opening_height_error,
+                self.opening_sill_error,
+            ) {
+                s.push_str(&format!(
+                    "  mean |d width| {w:.3} m  |d height| {h:.3} m  |d sill| {sill:.3} m\n"
+                ));
+            }
         }
         s
     }

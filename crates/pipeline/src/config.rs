@@ -17,6 +17,7 @@ pub struct Config {
     pub merge: Merge,
     pub refine: Refine,
     pub walls: Walls,
+    pub openings: Openings,
 }
 
 /// Splitting the input by class. Huge clouds are thinned evenly (every k-th point of a class)
@@ -163,6 +164,58 @@ pub struct Walls {
     pub height_step: f64,
 }
 
+/// Finding doors and windows in the wall points (see `stages/openings.rs`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Openings {
+    /// Look for openings; the thesis preset does not.
+    pub enabled: bool,
+    /// A face's image cells are sized so that a typical cell holds this many points...
+    pub points_per_cell: f64,
+    /// ... but no smaller than this (m) ...
+    pub cell_min: f64,
+    /// ... and no larger (m).
+    pub cell_max: f64,
+    /// Wall points within this distance (m) of a face belong to it (into the wall, at most 40 %
+    /// of its thickness).
+    pub face_tolerance: f64,
+    /// Points up to this far (m) in front of a face (and within half the room's depth) hide it:
+    /// a cupboard or a door leaf, not an opening.
+    pub occluder_depth: f64,
+    /// What stands in front of a face below this height (m) also hides the face beneath it:
+    /// scanners stand higher, so a table shadows the wall under it.
+    pub shadow_height: f64,
+    /// The ends of each face's stretch left out (m): where the next wall meets it.
+    pub end_margin: f64,
+    /// The band below a room's ceiling left out (m): too close to the ceiling to tell.
+    pub ceiling_margin: f64,
+    /// A face with fewer points gets no image (a warning names such walls).
+    pub min_face_points: usize,
+    /// Narrowest and widest opening (m).
+    pub min_width: f64,
+    pub max_width: f64,
+    /// Lowest opening (m).
+    pub min_height: f64,
+    /// A gap reaching the floor is a door when at least this tall (m); shorter ones are
+    /// furniture's shadows.
+    pub door_min_height: f64,
+    /// A gap whose bottom is within this of the floor (m) reaches the floor.
+    pub door_floor_gap: f64,
+    /// An opening seen on one face only (exterior walls, or where the other face is hidden)
+    /// needs this many reveal points (wall points across the wall's thickness at its sides)...
+    pub min_reveal_points: usize,
+    /// ... or this many floor points seen through it (a door); else it is a scan shadow.
+    pub min_through_points: usize,
+    /// Least share of a wall's seen face cells that hold points: a "wall" mostly seen through
+    /// is a room outline gone astray, and its gaps are not looked at.
+    pub min_wall_seen: f64,
+    /// Least share of an opening's cells that must be open.
+    pub min_fill: f64,
+    /// Least share of the cells beside an opening (sides, below a window, above unless it reaches
+    /// the ceiling) that must hold face points: the wall is seen around it.
+    pub min_frame: f64,
+}
+
 impl Default for Config {
     fn default() -> Self {
         Config {
@@ -218,6 +271,28 @@ impl Default for Config {
                 height_min: 0.0,
                 height_step: 0.01,
             },
+            openings: Openings {
+                enabled: true,
+                points_per_cell: 4.0,
+                cell_min: 0.03,
+                cell_max: 0.15,
+                face_tolerance: 0.04,
+                occluder_depth: 1.2,
+                shadow_height: 1.3,
+                end_margin: 0.03,
+                ceiling_margin: 0.08,
+                min_face_points: 100,
+                min_width: 0.5,
+                max_width: 3.0,
+                min_height: 0.4,
+                door_min_height: 1.7,
+                door_floor_gap: 0.15,
+                min_reveal_points: 10,
+                min_through_points: 2,
+                min_wall_seen: 0.4,
+                min_fill: 0.75,
+                min_frame: 0.5,
+            },
         }
     }
 }
@@ -232,7 +307,8 @@ macro_rules! impl_default_from_config {
     )*};
 }
 impl_default_from_config!(Prepare => prepare, Orientation => orientation, Characteristics => characteristics,
-    Placement => placement, Adjust => adjust, Merge => merge, Refine => refine, Walls => walls);
+    Placement => placement, Adjust => adjust, Merge => merge, Refine => refine, Walls => walls,
+    Openings => openings);
 
 /// Named parameter sets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -314,6 +390,10 @@ impl Config {
                 height_min: 3.0,
                 height_step: 0.1,
             },
+            openings: Openings {
+                enabled: false,
+                ..d.openings
+            },
         }
     }
 
@@ -348,7 +428,7 @@ impl Config {
         let sec = doc
             .get_mut(section)
             .and_then(|s| s.as_table_mut())
-            .ok_or_else(|| format!("--set: no section {section:?} (sections: prepare, orientation, characteristics, placement, adjust, merge, refine, walls)"))?;
+            .ok_or_else(|| format!("--set: no section {section:?} (sections: prepare, orientation, characteristics, placement, adjust, merge, refine, walls, openings)"))?;
         let old = sec
             .get(field)
             .ok_or_else(|| format!("--set: section {section} has no key {field:?}"))?

@@ -45,7 +45,7 @@ pub use config::{AdjustMode, CellTest, Config, Preset};
 
 use geometry::RectPoly;
 use spacewise_cloud::{Adjacency, PointCloud};
-use spacewise_model::{Label, Model, Space, Wall};
+use spacewise_model::{Label, Model, Opening, Space, Wall};
 use stages::*;
 use std::time::Instant;
 
@@ -154,7 +154,7 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
 }
 
 /// The stages, in the order [`reconstruct_with`] reports them.
-pub const STAGES: [&str; 8] = [
+pub const STAGES: [&str; 9] = [
     "prepare",
     "characteristics",
     "primary",
@@ -163,6 +163,7 @@ pub const STAGES: [&str; 8] = [
     "adjust",
     "merge",
     "params",
+    "openings",
 ];
 
 /// [`reconstruct`], calling `progress` with each stage's name as it ends (for progress bars).
@@ -472,7 +473,7 @@ pub fn reconstruct_with(
     };
 
     let t = Instant::now();
-    let (faces, found) = merge::merge_walls_with_adjacency(&polys, &cfg.merge);
+    let (faces, shared) = merge::merge_walls_with_adjacency(&polys, &cfg.merge);
     report(
         &mut diag,
         progress,
@@ -501,7 +502,7 @@ pub fn reconstruct_with(
     for w in elev_warn {
         diag.warn(w);
     }
-    let walls = params::wall_parameters(&faces, &elev, &scene.walls, cfg);
+    let walls = order_walls(params::wall_parameters(&faces, &elev, &scene.walls, cfg));
     report(
         &mut diag,
         progress,
@@ -510,16 +511,50 @@ pub fn reconstruct_with(
         format!("{} walls with thickness and height", walls.len()),
     );
 
+    let t = Instant::now();
+    let found = openings::find_openings(
+        &walls,
+        &polys,
+        &elev,
+        openings::Clouds {
+            walls: &scene.walls,
+            clutter: &scene.clutter,
+            floor: &scene.floor,
+            openings: &scene.openings,
+        },
+        &cfg.openings,
+    );
+    if !found.sparse.is_empty() {
+        let ids: Vec<String> = found.sparse.iter().map(|k| format!("W{}", k + 1)).collect();
+        diag.warn(format!(
+            "walls with too few points to look for openings: {}",
+            ids.join(", ")
+        ));
+    }
+    let doors = found
+        .openings
+        .iter()
+        .filter(|o| o.kind == spacewise_model::OpeningKind::Door)
+        .count();
+    report(
+        &mut diag,
+        progress,
+        "openings",
+        t,
+        format!("{doors} doors, {} windows", found.openings.len() - doors),
+    );
+
     let model = build_model(
         &scene,
         &polys,
         &placed,
         &elev,
         walls,
+        found.openings,
         if input.adjacency.is_some() {
             pairs
         } else {
-            found.into_iter().collect()
+            shared.into_iter().collect()
         },
         cfg,
     );
@@ -529,12 +564,26 @@ pub fn reconstruct_with(
     })
 }
 
+/// Walls in the order of their ids: horizontal first, interior before exterior, then by
+/// position.
+fn order_walls(mut walls: Vec<params::FrameWall>) -> Vec<params::FrameWall> {
+    walls.sort_by(|a, b| {
+        (b.horizontal, a.kind == spacewise_model::WallKind::Exterior)
+            .cmp(&(a.horizontal, b.kind == spacewise_model::WallKind::Exterior))
+            .then(a.c.total_cmp(&b.c))
+            .then(a.a0.total_cmp(&b.a0))
+    });
+    walls
+}
+
+#[allow(clippy::too_many_arguments)]
 fn build_model(
     scene: &scene::Scene,
     polys: &[RectPoly],
     placed: &[placement::Placed],
     elev: &[params::Elevation],
-    mut walls: Vec<params::FrameWall>,
+    walls: Vec<params::FrameWall>,
+    openings: Vec<openings::FrameOpening>,
     adjacency: Vec<(usize, usize)>,
     cfg: &Config,
 ) -> Model {
@@ -556,12 +605,21 @@ fn build_model(
             s
         })
         .collect();
-    walls.sort_by(|a, b| {
-        (b.horizontal, a.kind == spacewise_model::WallKind::Exterior)
-            .cmp(&(a.horizontal, b.kind == spacewise_model::WallKind::Exterior))
-            .then(a.c.total_cmp(&b.c))
-            .then(a.a0.total_cmp(&b.a0))
-    });
+    let openings: Vec<Opening> = openings
+        .into_iter()
+        .enumerate()
+        .map(|(k, o)| Opening {
+            id: format!("O{}", k + 1),
+            wall: format!("W{}", o.wall + 1),
+            kind: o.kind,
+            offset: o.centre - walls[o.wall].a0,
+            width: o.width,
+            height: o.height,
+            sill: o.sill,
+            spaces: o.rooms.iter().map(|&r| sid(r)).collect(),
+            evidence: Some(o.evidence),
+        })
+        .collect();
     let walls: Vec<Wall> = walls
         .into_iter()
         .enumerate()
@@ -579,13 +637,16 @@ fn build_model(
             }
         })
         .collect();
-    Model {
+    let mut model = Model {
         spaces,
         walls,
         adjacency: adjacency
             .into_iter()
             .map(|(a, b)| [scene.labels[a].clone(), scene.labels[b].clone()])
             .collect(),
+        openings,
         ..Model::default()
-    }
+    };
+    model.connectivity = model.derive_connectivity();
+    model
 }

@@ -41,6 +41,10 @@ pub struct Scene {
     pub walls: ClassPoints,
     pub floor: ClassPoints,
     pub ceiling: ClassPoints,
+    /// Furniture and other clutter: what may hide a wall from the scanner.
+    pub clutter: ClassPoints,
+    /// Points classed door or window (when the segmentation has those classes).
+    pub openings: ClassPoints,
     /// Space labels, sorted; `rooms[i]` holds the labelled points of `labels[i]`.
     pub labels: Vec<Label>,
     pub rooms: Vec<Vec<[f64; 2]>>,
@@ -121,6 +125,14 @@ pub fn prepare(
         pc.max_surface_points,
     );
     let ceiling = ClassPoints::new(to_frame(shift(c_xy)), c_z);
+    let (k_xy, k_z) = world_xy(sem, |i| sem.class[i] == Class::Clutter, pc.max_wall_points);
+    let clutter = ClassPoints::new(to_frame(shift(k_xy)), k_z);
+    let (o_xy, o_z) = world_xy(
+        sem,
+        |i| matches!(sem.class[i], Class::Door | Class::Window),
+        pc.max_wall_points,
+    );
+    let openings = ClassPoints::new(to_frame(shift(o_xy)), o_z);
 
     // Space-labelled points: the space-wise cloud, or the floor/ceiling points of a combined one.
     let sp = input.spaces.unwrap_or(sem);
@@ -169,6 +181,8 @@ pub fn prepare(
         walls,
         floor,
         ceiling,
+        clutter,
+        openings,
         labels: labels.into_iter().map(|(l, _)| l).collect(),
         rooms,
     })

@@ -64,6 +64,8 @@ pub struct SynthOptions {
     /// as often.
     pub mislabel: f64,
     pub clutter: bool,
+    /// Share of the windows that a cupboard may stand in front of.
+    pub window_furniture: f64,
     pub l_shapes: bool,
     /// Share of rooms with a lower (false) ceiling.
     pub false_ceilings: f64,
@@ -86,6 +88,7 @@ impl Default for SynthOptions {
             outliers: 0.001,
             mislabel: 0.02,
             clutter: true,
+            window_furniture: 0.15,
             l_shapes: true,
             false_ceilings: 0.15,
             stations_per_room: 2,

@@ -230,6 +230,26 @@ pub fn furnish(l: &Layout, opts: &SynthOptions, rng: &mut Rng) -> (Vec<Station>,
                         };
                         door.overlap(&b) == 0.0
                     });
+                    // Cupboards stand in front of a window only where the seed allows it
+                    // (`window_furniture` of the windows).
+                    let windows_clear =
+                        !cabinet
+                            || l.openings.iter().enumerate().filter(|(_, o)| !o.door).all(
+                                |(k, o)| {
+                                    let w = &l.walls[o.wall];
+                                    let zone = Rect::band(
+                                        w.horizontal,
+                                        o.centre - o.width / 2.0 - 0.1,
+                                        o.centre + o.width / 2.0 + 0.1,
+                                        w.c - 0.8,
+                                        w.c + 0.8,
+                                    );
+                                    zone.overlap(&b) == 0.0
+                                        || rng
+                                            .fork(0x5717_0000 + k as u64)
+                                            .chance(opts.window_furniture)
+                                },
+                            );
                     let free = furniture.iter().all(|f: &Solid| {
                         Rect {
                             x0: f.min[0],
@@ -240,7 +260,7 @@ pub fn furnish(l: &Layout, opts: &SynthOptions, rng: &mut Rng) -> (Vec<Station>,
                         .overlap(&b)
                             == 0.0
                     });
-                    if fits && doors_clear && free && mine.iter().all(clear) {
+                    if fits && doors_clear && windows_clear && free && mine.iter().all(clear) {
                         let f = Surface::Furniture { near_wall: cabinet };
                         if cabinet {
                             furniture.push(Solid {

@@ -27,6 +27,10 @@ pub struct WallFaces {
     pub a1: f64,
     /// Room indices, sorted.
     pub rooms: Vec<usize>,
+    /// Where each face borders a room: `sides[0]` the low side's face (`lo`), `sides[1]` the
+    /// high side's (`hi`), as `(a0, a1, room)` stretches along the wall. An exterior wall has
+    /// one side only. Openings are looked for on these stretches, and name their rooms from them.
+    pub sides: [Vec<(f64, f64, usize)>; 2],
 }
 
 impl WallFaces {
@@ -114,6 +118,8 @@ pub fn merge_walls_with_adjacency(
                     a0: t0,
                     a1: t1,
                     rooms,
+                    // Edge a faces outward to +: its room lies on the wall's low side.
+                    sides: [vec![(t0, t1, ra)], vec![(t0, t1, rb)]],
                 });
                 covered[i].push((t0, t1));
                 covered[j].push((t0, t1));
@@ -134,6 +140,7 @@ pub fn merge_walls_with_adjacency(
             {
                 continue;
             }
+            let side = vec![(s0, s1, *r)];
             pieces.push(WallFaces {
                 horizontal: e.horizontal,
                 kind: WallKind::Exterior,
@@ -143,6 +150,11 @@ pub fn merge_walls_with_adjacency(
                 a0: s0,
                 a1: s1,
                 rooms: vec![*r],
+                sides: if e.outward > 0.0 {
+                    [side, vec![]]
+                } else {
+                    [vec![], side]
+                },
             });
         }
     }
@@ -178,6 +190,9 @@ fn merge_collinear(mut pieces: Vec<WallFaces>, p: &Params) -> Vec<WallFaces> {
                 o.rooms.extend(w.rooms);
                 o.rooms.sort_unstable();
                 o.rooms.dedup();
+                for (mine, theirs) in o.sides.iter_mut().zip(w.sides) {
+                    mine.extend(theirs);
+                }
             }
             None => out.push(w),
         }

@@ -5,6 +5,7 @@ pub mod characteristics;
 pub mod elevation;
 pub mod face;
 pub mod merge;
+pub mod openings;
 pub mod orientation;
 pub mod params;
 pub mod placement;

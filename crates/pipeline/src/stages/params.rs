@@ -43,6 +43,9 @@ pub struct FrameWall {
     pub kind: WallKind,
     pub rooms: Vec<usize>,
     pub evidence: Evidence,
+    /// The faces' stretches along rooms, as in [`WallFaces::sides`]: side 0 is the face at
+    /// `c - thickness / 2`, side 1 the face at `c + thickness / 2`.
+    pub sides: [Vec<(f64, f64, usize)>; 2],
 }
 
 /// Wall points in a box, as (distance across from `c`, z).
@@ -202,6 +205,7 @@ pub fn wall_parameters(
                 base,
                 kind: w.kind,
                 rooms: w.rooms.clone(),
+                sides: w.sides.clone(),
                 evidence: Evidence {
                     thickness_source: tsrc,
                     height_source: hsrc,
@@ -367,6 +371,7 @@ mod tests {
             a0: 0.0,
             a1: 3.0,
             rooms: vec![0, 1],
+            sides: [vec![(0.0, 3.0, 0)], vec![(0.0, 3.0, 1)]],
         }];
         let el = [Elevation {
             floor: 0.0,

@@ -1,0 +1,922 @@
+//! Stage "openings": doors and windows found in the wall points (the thesis's future work, 5.2).
+//!
+//! # Algorithm
+//! Each wall is looked at face by face. A face is the plane at half the wall's thickness from
+//! its axis on one side, along the stretches where it bounds a room ([`FrameWall::sides`]), from
+//! that room's floor to just below its ceiling (the band above a false ceiling is never seen, so
+//! it is not looked at). The face's wall points are binned into an image along the wall × height
+//! whose cells are sized to the face's point density (`points_per_cell` points in a typical
+//! cell, between `cell_min` and `cell_max`), so that a cell empty of points means something.
+//!
+//! A cell of a face is *occupied* when it holds a face point, *hidden* when points stand in front
+//! of it on the room's side (a cupboard, a door leaf: up to `occluder_depth` from the face, and
+//! less than half the room's depth), *unknown* off the face's stretches, and *empty* otherwise.
+//! A cell of the wall is *open* when no face has it occupied and at least one face has it empty:
+//! an interior door is empty on both faces, while a gap on one face where the other face is seen
+//! is a scan shadow, not an opening. Points of the classes `door` and `window`, when the input
+//! has them, are not wall.
+//!
+//! Open cells group into 4-connected regions; each region's rectangle is fitted by trimming
+//! rows and columns that are mostly closed. A rectangle is an opening when it is mostly open
+//! (`min_fill`), of a door's or window's size, and *framed*: the face is seen at its sides
+//! (`min_frame` of the cells beside it occupied, or the wall's end), below it unless it reaches
+//! the floor (a door: at least `door_min_height` tall), and above it unless it reaches the
+//! ceiling. Its edges are then measured from the points: the jambs, sill and lintel are where
+//! the wall points beside it (face and reveal: the points across the wall's thickness) end.
+//! Overlapping candidates: the better supported one wins. Evidence kept: the faces it was seen
+//! empty on, the open share of its cells, reveal points, and floor points seen through a door.
+
+use super::params::{Elevation, FrameWall};
+use crate::config::Openings as Params;
+use crate::geometry::{quantile, Rect, RectPoly};
+use crate::scene::ClassPoints;
+use spacewise_model::{OpeningEvidence, OpeningKind};
+
+/// A door or window in the building frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrameOpening {
+    /// Index of its wall in the list given to [`find_openings`].
+    pub wall: usize,
+    pub kind: OpeningKind,
+    /// Centre along the wall (the frame's x for horizontal walls, y for vertical ones).
+    pub centre: f64,
+    pub width: f64,
+    /// Bottom above the wall's base.
+    pub sill: f64,
+    pub height: f64,
+    /// Rooms it opens into, sorted.
+    pub rooms: Vec<usize>,
+    pub evidence: OpeningEvidence,
+    support: f64,
+}
+
+/// The clouds the stage looks at, in the building frame.
+#[derive(Debug, Clone, Copy)]
+pub struct Clouds<'a> {
+    pub walls: &'a ClassPoints,
+    /// What may stand in front of a wall.
+    pub clutter: &'a ClassPoints,
+    /// Floor points, seen through doors.
+    pub floor: &'a ClassPoints,
+    /// Points classed door or window.
+    pub openings: &'a ClassPoints,
+}
+
+/// What the stage found.
+#[derive(Debug, Clone, Default)]
+pub struct Found {
+    pub openings: Vec<FrameOpening>,
+    /// Walls whose faces hold too few points for an image (indices).
+    pub sparse: Vec<usize>,
+}
+
+/// Position of a plan point in a wall's own terms: (along the wall, across from its axis).
+fn wall_coords(w: &FrameWall, p: [f64; 2]) -> (f64, f64) {
+    if w.horizontal {
+        (p[0], p[1] - w.c)
+    } else {
+        (p[1], p[0] - w.c)
+    }
+}
+
+/// The wall's points of one cloud within `reach` of its axis, as (along, across, z).
+fn gather(w: &FrameWall, pts: &ClassPoints, a0: f64, a1: f64, reach: f64) -> Vec<[f64; 3]> {
+    let b = Rect::band(w.horizontal, a0, a1, w.c - reach, w.c + reach);
+    let mut out = Vec::new();
+    pts.grid.for_each_in(&b, |i| {
+        let p = pts.xy[i];
+        if b.contains(p) {
+            let (a, c) = wall_coords(w, p);
+            out.push([a, c, pts.z[i]]);
+        }
+    });
+    out
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum State {
+    Unknown,
+    Empty,
+    Occupied,
+}
+
+/// One face's image.
+struct FaceImage {
+    state: Vec<State>,
+    /// Rows (from the bottom) where the face's room has its floor and its ceiling band starts.
+    floor_row: Vec<usize>,
+    top_row: Vec<usize>,
+}
+
+/// The wall's image: cells of `cell` metres from (`a0`, base).
+struct Image {
+    a0: f64,
+    /// Where the wall's axis starts (offsets in the log are from there).
+    axis0: f64,
+    cell: f64,
+    nx: usize,
+    nz: usize,
+}
+
+impl Image {
+    fn col(&self, a: f64) -> Option<usize> {
+        let i = ((a - self.a0) / self.cell).floor();
+        (i >= 0.0 && (i as usize) < self.nx).then_some(i as usize)
+    }
+    fn row(&self, z: f64) -> Option<usize> {
+        let j = (z / self.cell).floor();
+        (j >= 0.0 && (j as usize) < self.nz).then_some(j as usize)
+    }
+    fn cell_of(&self, a: f64, z: f64) -> Option<usize> {
+        Some(self.row(z)? * self.nx + self.col(a)?)
+    }
+}
+
+/// Side `s` (0: low, 1: high) as (the face's across coordinate, the direction into its room).
+fn face_of(w: &FrameWall, s: usize) -> (f64, f64) {
+    let dir = if s == 0 { -1.0 } else { 1.0 };
+    (dir * w.thickness / 2.0, dir)
+}
+
+/// How deep the room behind side `s` of the wall reaches, from the face.
+fn room_depth(w: &FrameWall, s: usize, poly: &RectPoly) -> f64 {
+    let b = poly.bbox();
+    let (lo, hi) = if w.horizontal {
+        (b.y0, b.y1)
+    } else {
+        (b.x0, b.x1)
+    };
+    let (f, dir) = face_of(w, s);
+    let face = w.c + f;
+    if dir > 0.0 {
+        hi - face
+    } else {
+        face - lo
+    }
+}
+
+/// Finds the openings of every wall. `rooms` are the rooms' outlines and `elevations` their
+/// floors and ceilings, by room index as in [`FrameWall::sides`].
+pub fn find_openings(
+    walls: &[FrameWall],
+    rooms: &[RectPoly],
+    elevations: &[Elevation],
+    clouds: Clouds,
+    p: &Params,
+) -> Found {
+    let mut found = Found::default();
+    if !p.enabled {
+        return found;
+    }
+    for (k, w) in walls.iter().enumerate() {
+        let _span = tracing::debug_span!("wall", id = format!("W{}", k + 1)).entered();
+        match wall_openings(k, w, rooms, elevations, clouds, p) {
+            Some(mut v) => found.openings.append(&mut v),
+            None => found.sparse.push(k),
+        }
+    }
+    found
+}
+
+/// One wall's points and faces, gathered once for every image scale.
+struct View<'a> {
+    index: usize,
+    w: &'a FrameWall,
+    el: &'a [Elevation],
+    /// (side, a0, a1, room) of every face stretch, ends trimmed.
+    stretches: Vec<(usize, f64, f64, usize)>,
+    /// Sides with enough face points for an image.
+    sides: Vec<usize>,
+    a0: f64,
+    a1: f64,
+    half: f64,
+    tol_in: f64,
+    tol_out: f64,
+    /// How far in front of each face points hide it.
+    depth: [f64; 2],
+    wall_pts: Vec<[f64; 3]>,
+    clutter_pts: Vec<[f64; 3]>,
+    floor_pts: Vec<[f64; 3]>,
+    door_window: Vec<[f64; 3]>,
+    /// Cell size for the face's typical density.
+    cell: f64,
+}
+
+/// The images of a wall at one cell size.
+struct Images {
+    img: Image,
+    faces: Vec<Option<FaceImage>>,
+    occupied: Vec<bool>,
+    open: Vec<bool>,
+    /// Per column, the lowest floor row and the highest top row over the faces.
+    floor_row: Vec<usize>,
+    top_row: Vec<usize>,
+}
+
+impl<'a> View<'a> {
+    /// `None` when the faces hold too few points; `Some` with no sides when the wall has no
+    /// face long enough for an opening.
+    fn new(
+        index: usize,
+        w: &'a FrameWall,
+        rooms: &[RectPoly],
+        el: &'a [Elevation],
+        clouds: Clouds,
+        p: &Params,
+    ) -> Option<View<'a>> {
+        let stretches: Vec<(usize, f64, f64, usize)> = (0..2)
+            .flat_map(|s| {
+                w.sides[s]
+                    .iter()
+                    .map(move |&(a0, a1, r)| (s, a0 + p.end_margin, a1 - p.end_margin, r))
+            })
+            .filter(|st| st.2 - st.1 > p.min_width)
+            .collect();
+        let a0 = stretches.iter().map(|s| s.1).fold(f64::INFINITY, f64::min);
+        let a1 = stretches
+            .iter()
+            .map(|s| s.2)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let half = w.thickness / 2.0;
+        let mut v = View {
+            index,
+            w,
+            el,
+            stretches,
+            sides: Vec::new(),
+            a0,
+            a1,
+            half,
+            tol_in: p.face_tolerance.min(0.4 * w.thickness),
+            tol_out: p.face_tolerance,
+            depth: [0.0; 2],
+            wall_pts: Vec::new(),
+            clutter_pts: Vec::new(),
+            floor_pts: Vec::new(),
+            door_window: Vec::new(),
+            cell: p.cell_max,
+        };
+        if v.stretches.is_empty() || w.height <= 0.0 {
+            return Some(v);
+        }
+        v.depth = [0, 1].map(|s| {
+            v.stretches
+                .iter()
+                .filter(|st| st.0 == s)
+                .map(|st| room_depth(w, s, &rooms[st.3]) * 0.45)
+                .fold(p.occluder_depth, f64::min)
+                .max(0.0)
+        });
+        let reach = half + v.tol_out + v.depth[0].max(v.depth[1]) + 0.05;
+        v.wall_pts = gather(w, clouds.walls, a0, a1, reach);
+        v.clutter_pts = gather(w, clouds.clutter, a0, a1, reach);
+        v.floor_pts = gather(w, clouds.floor, a0, a1, half);
+        v.door_window = gather(w, clouds.openings, a0, a1, half + v.tol_out);
+        // Density of each face: points per square metre, the 75 % quantile over 0.5 m blocks.
+        let mut density = [0.0f64; 2];
+        let mut counts = [0usize; 2];
+        let nb = (((a1 - a0) / 0.5).ceil() as usize).max(1);
+        let nzb = ((w.height / 0.5).ceil() as usize).max(1);
+        for (s, dens) in density.iter_mut().enumerate() {
+            let mut blocks = vec![0.0f64; nb * nzb];
+            for q in &v.wall_pts {
+                let (ss, d) = v.side_of(q[1]);
+                if ss == s && v.is_face(d) && v.on_stretch(s, q[0]) {
+                    let bi = (((q[0] - a0) / 0.5) as usize).min(nb - 1);
+                    let bj = (((q[2] - w.base).max(0.0) / 0.5) as usize).min(nzb - 1);
+                    blocks[bj * nb + bi] += 1.0;
+                    counts[s] += 1;
+                }
+            }
+            let mut filled: Vec<f64> = blocks.into_iter().filter(|&b| b > 0.0).collect();
+            *dens = quantile(&mut filled, 0.75).unwrap_or(0.0) / 0.25;
+        }
+        v.sides = (0..2)
+            .filter(|&s| counts[s] >= p.min_face_points && v.stretches.iter().any(|st| st.0 == s))
+            .collect();
+        if v.sides.is_empty() {
+            return None;
+        }
+        let rho = v
+            .sides
+            .iter()
+            .map(|&s| density[s])
+            .fold(f64::INFINITY, f64::min);
+        v.cell = (p.points_per_cell / rho.max(1e-9))
+            .sqrt()
+            .clamp(p.cell_min, p.cell_max);
+        Some(v)
+    }
+
+    /// Which side a point at `across` lies on, and its distance from that side's face
+    /// (positive into the room, negative into the wall).
+    fn side_of(&self, across: f64) -> (usize, f64) {
+        if across < 0.0 {
+            (0, -across - self.half)
+        } else {
+            (1, across - self.half)
+        }
+    }
+
+    fn is_face(&self, d: f64) -> bool {
+        d >= -self.tol_in && d <= self.tol_out
+    }
+
+    fn on_stretch(&self, s: usize, a: f64) -> bool {
+        self.stretches
+            .iter()
+            .any(|st| st.0 == s && st.1 <= a && a <= st.2)
+    }
+
+    /// The faces' images at cell size `cell`.
+    fn images(&self, cell: f64, p: &Params) -> Images {
+        let w = self.w;
+        let base = w.base;
+        let img = Image {
+            a0: self.a0,
+            axis0: w.a0,
+            cell,
+            nx: (((self.a1 - self.a0) / cell).ceil() as usize).max(1),
+            nz: ((w.height / cell).ceil() as usize).max(1),
+        };
+        let n = img.nx * img.nz;
+        let mut faces: Vec<Option<FaceImage>> = vec![None, None];
+        for &s in &self.sides {
+            let mut occupied = vec![false; n];
+            let mut hidden = vec![false; n];
+            // What stands in front of the face hides its cell, and below the scanner's height
+            // everything under it too (a table's shadow).
+            let mut hide = |q: &[f64; 3]| {
+                if let Some(k) = img.cell_of(q[0], q[2] - base) {
+                    hidden[k] = true;
+                    if q[2] - base < p.shadow_height {
+                        let mut c = k;
+                        while c >= img.nx {
+                            c -= img.nx;
+                            hidden[c] = true;
+                        }
+                    }
+                }
+            };
+            for q in &self.wall_pts {
+                let (ss, d) = self.side_of(q[1]);
+                if ss != s {
+                    continue;
+                }
+                if self.is_face(d) {
+                    if let Some(k) = img.cell_of(q[0], q[2] - base) {
+                        occupied[k] = true;
+                    }
+                } else if d > self.tol_out + 0.02 && d <= self.depth[s] {
+                    hide(q);
+                }
+            }
+            for q in &self.clutter_pts {
+                let (ss, d) = self.side_of(q[1]);
+                if ss != s || d <= -self.tol_in || d > self.depth[s] {
+                    continue;
+                }
+                if self.is_face(d) {
+                    // Wall points classed clutter, or something flat against the wall: the
+                    // face is not open there.
+                    if let Some(k) = img.cell_of(q[0], q[2] - base) {
+                        occupied[k] = true;
+                    }
+                } else {
+                    hide(q);
+                }
+            }
+            let mut floor_row = vec![usize::MAX; img.nx];
+            let mut top_row = vec![0usize; img.nx];
+            for st in self.stretches.iter().filter(|st| st.0 == s) {
+                let e = &self.el[st.3];
+                let f = img.row((e.floor - base).max(0.0)).unwrap_or(0);
+                let top = ((e.ceiling - base - p.ceiling_margin) / cell)
+                    .floor()
+                    .max(0.0) as usize;
+                let top = top.min(img.nz);
+                for (i, (fr, tr)) in floor_row.iter_mut().zip(top_row.iter_mut()).enumerate() {
+                    let a = self.a0 + (i as f64 + 0.5) * cell;
+                    if st.1 <= a && a <= st.2 && top > f {
+                        *fr = (*fr).min(f);
+                        *tr = (*tr).max(top);
+                    }
+                }
+            }
+            let state = (0..n)
+                .map(|k| {
+                    let (i, j) = (k % img.nx, k / img.nx);
+                    if floor_row[i] == usize::MAX || j < floor_row[i] || j >= top_row[i] {
+                        State::Unknown
+                    } else if occupied[k] {
+                        State::Occupied
+                    } else if hidden[k] {
+                        State::Unknown
+                    } else {
+                        State::Empty
+                    }
+                })
+                .collect();
+            faces[s] = Some(FaceImage {
+                state,
+                floor_row,
+                top_row,
+            });
+        }
+        let known: Vec<&FaceImage> = faces.iter().flatten().collect();
+        let occupied: Vec<bool> = (0..n)
+            .map(|k| known.iter().any(|f| f.state[k] == State::Occupied))
+            .collect();
+        let open: Vec<bool> = (0..n)
+            .map(|k| !occupied[k] && known.iter().any(|f| f.state[k] == State::Empty))
+            .collect();
+        let floor_row = (0..img.nx)
+            .map(|i| {
+                known
+                    .iter()
+                    .map(|f| f.floor_row[i])
+                    .min()
+                    .unwrap_or(usize::MAX)
+            })
+            .collect();
+        let top_row = (0..img.nx)
+            .map(|i| known.iter().map(|f| f.top_row[i]).max().unwrap_or(0))
+            .collect();
+        if tracing::enabled!(tracing::Level::TRACE) {
+            // The image, top row first: '#' occupied, '.' open, '-' unknown on every face.
+            let rows: Vec<String> = (0..img.nz)
+                .rev()
+                .map(|j| {
+                    (0..img.nx)
+                        .map(|i| {
+                            let k = j * img.nx + i;
+                            if occupied[k] {
+                                '#'
+                            } else if open[k] {
+                                '.'
+                            } else {
+                                '-'
+                            }
+                        })
+                        .collect()
+                })
+                .collect();
+            tracing::trace!(
+                "image from {:.2} m, cell {cell:.3} m, faces {:?}:\n{}",
+                self.a0 - w.a0,
+                self.sides,
+                rows.join("\n")
+            );
+        }
+        Images {
+            img,
+            faces,
+            occupied,
+            open,
+            floor_row,
+            top_row,
+        }
+    }
+
+    /// The openings seen at cell size `cell`.
+    fn openings_at(&self, cell: f64, p: &Params) -> Vec<FrameOpening> {
+        let im = self.images(cell, p);
+        let (nx, nz) = (im.img.nx, im.img.nz);
+        let mut out = Vec::new();
+        // A wall seen empty over most of its face is no wall there (a room's outline went
+        // astray): its gaps say nothing about doors.
+        let (o, c) = im
+            .open
+            .iter()
+            .zip(&im.occupied)
+            .fold((0, 0), |a, (&o, &c)| (a.0 + o as usize, a.1 + c as usize));
+        if (c as f64) < p.min_wall_seen * (o + c) as f64 {
+            tracing::debug!(
+                "the face is seen over {c} of {} cells: not looked at",
+                o + c
+            );
+            return out;
+        }
+        let mut seen = vec![false; nx * nz];
+        let min_cells = ((p.min_width * p.min_height / (cell * cell) * 0.5) as usize).max(4);
+        for s0 in 0..nx * nz {
+            if !im.open[s0] || seen[s0] {
+                continue;
+            }
+            let mut group = vec![s0];
+            seen[s0] = true;
+            let mut g = 0;
+            while g < group.len() {
+                for m in crate::geometry::neighbours4(group[g], nx, nz) {
+                    if im.open[m] && !seen[m] {
+                        seen[m] = true;
+                        group.push(m);
+                    }
+                }
+                g += 1;
+            }
+            if group.len() < min_cells {
+                continue;
+            }
+            match candidate(&group, &im, p) {
+                Some(c) => {
+                    tracing::trace!("candidate {c:?}");
+                    out.extend(measure(self, &im, &c, p));
+                }
+                None => tracing::trace!(
+                    "open region at cell {} of {} cells: no candidate",
+                    group[0],
+                    group.len()
+                ),
+            }
+        }
+        out
+    }
+}
+
+/// The openings of one wall; `None` when its faces hold too few points for an image.
+///
+/// The image is looked at with cells of 1, 1.6 and 2.5 times the size its density asks for,
+/// so that an opening in a sparsely scanned part of a wall is found too; where candidates of
+/// different scales overlap, the best framed and filled one wins.
+fn wall_openings(
+    index: usize,
+    w: &FrameWall,
+    rooms: &[RectPoly],
+    el: &[Elevation],
+    clouds: Clouds,
+    p: &Params,
+) -> Option<Vec<FrameOpening>> {
+    let v = View::new(index, w, rooms, el, clouds, p)?;
+    if v.sides.is_empty() {
+        return Some(Vec::new());
+    }
+    let mut kept: Vec<FrameOpening> = Vec::new();
+    for k in [1.0, 1.6, 2.5] {
+        // Within a scale, the better supported of overlapping candidates wins; a coarser
+        // scale only adds what the finer ones did not see.
+        let mut found = v.openings_at(v.cell * k, p);
+        found.sort_by(|a, b| b.support.total_cmp(&a.support));
+        for o in found {
+            let overlaps = |k: &FrameOpening| {
+                (o.centre - k.centre).abs() < (o.width + k.width) / 2.0
+                    && o.sill < k.sill + k.height
+                    && k.sill < o.sill + o.height
+            };
+            if !kept.iter().any(overlaps) {
+                kept.push(o);
+            }
+        }
+    }
+    kept.sort_by(|a, b| a.centre.total_cmp(&b.centre));
+    Some(kept)
+}
+
+/// A candidate rectangle, in cells (inclusive bounds).
+#[derive(Debug, Clone)]
+struct Cand {
+    x0: usize,
+    x1: usize,
+    z0: usize,
+    z1: usize,
+    door: bool,
+    support: f64,
+}
+
+/// What a hidden or unknown cell weighs against a rectangle (an open cell weighs 1).
+const HIDDEN_WEIGHT: f64 = 0.25;
+
+/// The rectangle within `bbox` (cells, inclusive) of greatest weight, open cells counting 1,
+/// occupied ones -3 (a stray point inside an opening is forgiven, a jamb is not) and hidden or
+/// unknown ones -[`HIDDEN_WEIGHT`] (they may be open, but the visible part decides). Rows pairs by Kadane's
+/// algorithm over the columns: O(rows² × columns).
+fn best_rectangle(
+    open: &[bool],
+    occupied: &[bool],
+    nx: usize,
+    bbox: (usize, usize, usize, usize),
+) -> (usize, usize, usize, usize) {
+    let (x0, x1, z0, z1) = bbox;
+    let weight = |k: usize| {
+        if open[k] {
+            1.0
+        } else if occupied[k] {
+            -3.0
+        } else {
+            -HIDDEN_WEIGHT
+        }
+    };
+    let mut best = (f64::NEG_INFINITY, bbox);
+    let mut col = vec![0.0f64; x1 - x0 + 1];
+    for a in z0..=z1 {
+        col.iter_mut().for_each(|v| *v = 0.0);
+        for b in a..=z1 {
+            for (i, v) in col.iter_mut().enumerate() {
+                *v += weight(b * nx + x0 + i);
+            }
+            // Kadane over the column sums.
+            let (mut run, mut start) = (0.0, 0);
+            for (i, &v) in col.iter().enumerate() {
+                if run <= 0.0 {
+                    run = v;
+                    start = i;
+                } else {
+                    run += v;
+                }
+                if run > best.0 {
+                    best = (run, (x0 + start, x0 + i, a, b));
+                }
+            }
+        }
+    }
+    best.1
+}
+
+/// Fits a rectangle to a region of open cells and checks that it is framed like an opening.
+fn candidate(group: &[usize], im: &Images, p: &Params) -> Option<Cand> {
+    let (img, open, occupied) = (&im.img, &im.open, &im.occupied);
+    let (floor_row, top_row) = (&im.floor_row, &im.top_row);
+    let nx = img.nx;
+    let (mut x0, mut x1) = (usize::MAX, 0);
+    let (mut z0, mut z1) = (usize::MAX, 0);
+    for &k in group {
+        x0 = x0.min(k % nx);
+        x1 = x1.max(k % nx);
+        z0 = z0.min(k / nx);
+        z1 = z1.max(k / nx);
+    }
+    // Open and occupied cells of a block; hidden and unknown cells count for neither, so that
+    // a window half behind a cupboard is measured on its visible part.
+    let tally = |x0: usize, x1: usize, z0: usize, z1: usize| -> (usize, usize) {
+        let (mut o, mut c) = (0, 0);
+        for j in z0..=z1 {
+            for i in x0..=x1 {
+                o += open[j * nx + i] as usize;
+                c += occupied[j * nx + i] as usize;
+            }
+        }
+        (o, c)
+    };
+    (x0, x1, z0, z1) = best_rectangle(open, occupied, nx, (x0, x1, z0, z1));
+    let (o, c) = tally(x0, x1, z0, z1);
+    let cells = (x1 - x0 + 1) * (z1 - z0 + 1);
+    // Open among the seen cells, and seen open over at least 45 % of the rectangle.
+    let fill = if 20 * o >= 9 * cells {
+        o as f64 / (o + c) as f64
+    } else {
+        0.0
+    };
+    let (w, h) = (
+        (x1 - x0 + 1) as f64 * img.cell,
+        (z1 - z0 + 1) as f64 * img.cell,
+    );
+    let at = img.a0 - img.axis0 + (x0 + x1 + 1) as f64 * img.cell / 2.0;
+    let why = |reason: &str| {
+        tracing::debug!(
+            "opening candidate at {at:.2} ({w:.2} x {h:.2} m from {:.2} m, cell {:.3}): {reason}",
+            z0 as f64 * img.cell,
+            img.cell
+        );
+    };
+    if fill < p.min_fill || w < p.min_width || w > p.max_width || h < p.min_height {
+        why(&format!("fill {fill:.2} or size out of range"));
+        return None;
+    }
+    // The share of occupied cells in a strip of two cells beside the rectangle.
+    // `None` where the strip is hidden (behind a cupboard) or off the face: it cannot tell.
+    let strip = |cells: Vec<usize>| -> Option<f64> {
+        let seen = cells.iter().filter(|&&k| occupied[k] || open[k]).count();
+        if seen < 2.max(cells.len() / 5) {
+            return None;
+        }
+        Some(cells.iter().filter(|&&k| occupied[k]).count() as f64 / seen as f64)
+    };
+    let column = |i: usize| (z0..=z1).map(move |j| j * nx + i);
+    let row = |j: usize| (x0..=x1).map(move |i| j * nx + i);
+    // The lowest floor and highest ceiling band over the rectangle's columns.
+    let floor = (x0..=x1).map(|i| floor_row[i]).min().unwrap_or(0);
+    let top = (x0..=x1).map(|i| top_row[i]).max().unwrap_or(img.nz);
+    let reach_floor = z0 as f64 * img.cell <= floor as f64 * img.cell + p.door_floor_gap;
+    let reach_top = z1 + 2 >= top;
+    let mut frame = Vec::new();
+    if x0 >= 1 {
+        frame.push(strip(
+            column(x0 - 1)
+                .chain(x0.checked_sub(2).into_iter().flat_map(column))
+                .collect(),
+        ));
+    }
+    if x1 + 1 < nx {
+        frame.push(strip(
+            column(x1 + 1)
+                .chain((x1 + 2 < nx).then_some(x1 + 2).into_iter().flat_map(column))
+                .collect(),
+        ));
+    }
+    if !reach_floor {
+        if z0 == 0 {
+            why("starts below the floor band");
+            return None;
+        }
+        frame.push(strip(
+            row(z0 - 1)
+                .chain(z0.checked_sub(2).into_iter().flat_map(row))
+                .collect(),
+        ));
+    }
+    if !reach_top {
+        frame.push(strip(
+            row(z1 + 1)
+                .chain(
+                    (z1 + 2 < img.nz)
+                        .then_some(z1 + 2)
+                        .into_iter()
+                        .flat_map(row),
+                )
+                .collect(),
+        ));
+    }
+    let sides = frame.len();
+    let frame: Vec<f64> = frame.into_iter().flatten().collect();
+    // Framed where the wall is seen, and seen on at least half of its sides.
+    if frame.iter().any(|&f| f < p.min_frame) || 2 * frame.len() < sides {
+        why(&format!(
+            "not framed by the wall: {frame:.2?} of {sides} sides seen"
+        ));
+        return None;
+    }
+    let door = reach_floor;
+    if door && h < p.door_min_height {
+        why("reaches the floor but is too low for a door");
+        return None;
+    }
+    let framed = frame.iter().sum::<f64>() / frame.len().max(1) as f64;
+    Some(Cand {
+        x0,
+        x1,
+        z0,
+        z1,
+        door,
+        support: fill * framed,
+    })
+}
+
+/// The candidate's edges measured from the points around it, and its evidence.
+fn measure(v: &View, im: &Images, c: &Cand, p: &Params) -> Option<FrameOpening> {
+    let (index, w, img, faces, el, half) = (v.index, v.w, &im.img, &im.faces, v.el, v.half);
+    let (wall_pts, floor_pts, door_window) = (&v.wall_pts, &v.floor_pts, &v.door_window);
+    let stretches = &v.stretches;
+    let cell = img.cell;
+    let base = w.base;
+    let mut left = img.a0 + c.x0 as f64 * cell;
+    let mut right = img.a0 + (c.x1 + 1) as f64 * cell;
+    let mut bottom = c.z0 as f64 * cell;
+    let mut top = (c.z1 + 1) as f64 * cell;
+    let body = |q: &[f64; 3]| q[1].abs() <= half + p.face_tolerance;
+    let win = (2.0 * cell).max(0.1);
+    // Jambs: where the wall points beside the gap end, at heights well inside it.
+    let (zl, zh) = (bottom + win, top - win);
+    let edge = |lo: f64, hi: f64, q: f64| -> Option<f64> {
+        let mut v: Vec<f64> = wall_pts
+            .iter()
+            .filter(|x| {
+                body(x) && x[0] >= lo && x[0] <= hi && x[2] - base >= zl && x[2] - base <= zh
+            })
+            .map(|x| x[0])
+            .collect();
+        (v.len() >= 3).then(|| quantile(&mut v, q)).flatten()
+    };
+    if let Some(e) = edge(left - win, left + win.min(0.4 * (right - left)), 0.97) {
+        left = e;
+    }
+    if let Some(e) = edge(right - win.min(0.4 * (right - left)), right + win, 0.03) {
+        right = e;
+    }
+    // Sill and lintel, likewise, over the middle of the opening's width.
+    let (al, ah) = (left + win, right - win);
+    let level = |lo: f64, hi: f64, q: f64| -> Option<f64> {
+        let mut v: Vec<f64> = wall_pts
+            .iter()
+            .filter(|x| {
+                body(x) && x[0] >= al && x[0] <= ah && x[2] - base >= lo && x[2] - base <= hi
+            })
+            .map(|x| x[2] - base)
+            .collect();
+        (v.len() >= 3).then(|| quantile(&mut v, q)).flatten()
+    };
+    let door = c.door;
+    let centre = (left + right) / 2.0;
+    // The floor under it: the highest floor of the rooms it opens into.
+    let rooms_at = |a: f64| -> Vec<usize> {
+        let mut r: Vec<usize> = stretches
+            .iter()
+            .filter(|st| st.1 - p.end_margin <= a && a <= st.2 + p.end_margin)
+            .map(|st| st.3)
+            .collect();
+        r.sort_unstable();
+        r.dedup();
+        r
+    };
+    let rooms = rooms_at(centre);
+    let floor = rooms
+        .iter()
+        .map(|&r| el[r].floor - base)
+        .fold(0.0f64, f64::max);
+    if door {
+        bottom = floor;
+    } else if let Some(s) = level(bottom - win, bottom + win.min(0.3 * (top - bottom)), 0.97) {
+        bottom = s;
+    }
+    let ceiling = rooms
+        .iter()
+        .map(|&r| el[r].ceiling - base)
+        .fold(f64::INFINITY, f64::min);
+    if let Some(t) = level(top - win.min(0.3 * (top - bottom)), top + win, 0.03) {
+        top = t;
+    } else if top > ceiling {
+        top = ceiling;
+    }
+    // Never past the wall: its axis runs from a0 to a1, its height from its base.
+    let (lo, hi) = (w.a0.min(w.a1), w.a0.max(w.a1));
+    let (left, right) = (left.max(lo), right.min(hi));
+    let top = top.min(w.height);
+    let width = right - left;
+    let height = top - bottom;
+    if width < p.min_width || height < p.min_height || width > p.max_width {
+        tracing::debug!(
+            "opening at {:.2}: measured {width:.2} x {height:.2} m, out of range",
+            (left + right) / 2.0 - w.a0
+        );
+        return None;
+    }
+    let in_rect =
+        |x: &[f64; 3]| x[0] >= left && x[0] <= right && x[2] - base >= bottom && x[2] - base <= top;
+    // Reveals: points inside the wall's thickness on the opening's own jambs, sill and lintel.
+    let j = (0.5 * cell).max(0.03);
+    let near = |v: f64, at: f64| (v - at).abs() <= j;
+    let reveal_points = wall_pts
+        .iter()
+        .filter(|x| {
+            let (a, z) = (x[0], x[2] - base);
+            let inside_a = a >= left && a <= right;
+            let inside_z = z >= bottom && z <= top;
+            x[1].abs() < half - 0.01
+                && (((near(a, left) || near(a, right)) && inside_z)
+                    || ((near(z, top) || (!door && near(z, bottom))) && inside_a))
+        })
+        .count();
+    // Floor seen under the wall (2 cm inside its faces, beyond the faces' scatter).
+    let through_points = floor_pts
+        .iter()
+        .filter(|x| x[1].abs() < half - 0.02 && x[0] >= left && x[0] <= right)
+        .count()
+        + door_window.iter().filter(|x| in_rect(x)).count();
+    let n_cells = (c.x1 - c.x0 + 1) * (c.z1 - c.z0 + 1);
+    let face_empty = |f: &FaceImage| {
+        let mut e = 0;
+        for j in c.z0..=c.z1 {
+            for i in c.x0..=c.x1 {
+                e += (f.state[j * img.nx + i] == State::Empty) as usize;
+            }
+        }
+        e as f64 / n_cells as f64
+    };
+    let shares: Vec<f64> = faces.iter().flatten().map(face_empty).collect();
+    let faces_seen = shares.iter().filter(|&&s| s >= 0.5).count() as u8;
+    let empty_share = shares.iter().copied().fold(0.0, f64::max);
+    // A shadow looks like an opening on the face it falls on; an opening shows the wall's
+    // thickness at its sides (reveals), or the floor running on through it. Seen on both faces,
+    // half the evidence will do.
+    let enough = if faces_seen >= 2 {
+        reveal_points + through_points >= p.min_reveal_points / 2
+    } else {
+        reveal_points >= p.min_reveal_points || through_points >= p.min_through_points
+    };
+    if !enough {
+        tracing::debug!(
+            "opening at {:.2}: {faces_seen} faces, {reveal_points} reveal and {through_points} floor points: a shadow",
+            (left + right) / 2.0 - w.a0
+        );
+        return None;
+    }
+    Some(FrameOpening {
+        wall: index,
+        kind: if door {
+            OpeningKind::Door
+        } else {
+            OpeningKind::Window
+        },
+        centre: (left + right) / 2.0,
+        width,
+        sill: bottom.max(0.0),
+        height,
+        rooms,
+        evidence: OpeningEvidence {
+            faces: faces_seen.max(1),
+            empty_share: (empty_share * 1000.0).round() / 1000.0,
+            reveal_points,
+            through_points,
+        },
+        support: c.support,
+    })
+}
