@@ -8,7 +8,9 @@ IfcWall and IfcSpace gets a shape from ifcopenshell.geom; each wall's volume is 
 thickness x height of model.json (less its openings) within 1 %; each space's volume is area x
 height within 1 %; counts match; georeferenced models sit near the origin with an
 IfcMapConversion; and reading the IFC back gives the walls (axis, thickness, height) and spaces
-(labels) of model.json.
+(labels) of model.json; there are as many IfcDoor and IfcWindow as model.json has doors and
+windows, each with its size, a body, its type and common property set, filling an opening of its
+wall, and doors are space boundaries of the spaces they connect.
 """
 import json
 import math
@@ -98,12 +100,36 @@ def check(model_path, ifc_path):
         expect = sp["area"] * sp["height"]
         if abs(vol - expect) > 0.01 * expect:
             fail(f"{ifc_path}: space {sp['id']} volume {vol:.3f}, model.json {expect:.3f}")
+    # Doors and windows: as many as model.json has, each with a shape, filling an opening of
+    # its wall, with its size and the common property set.
+    for kind, entity, pset in [("door", "IfcDoor", "Pset_DoorCommon"), ("window", "IfcWindow", "Pset_WindowCommon")]:
+        want = [o for o in model.get("openings", []) if o["type"] == kind]
+        got = {e.Name: e for e in f.by_type(entity)}
+        if len(got) != len(want):
+            fail(f"{ifc_path}: {len(got)} {entity}, model.json has {len(want)} {kind}s")
+        for o in want:
+            ent = got.get(o["id"])
+            if ent is None:
+                fail(f"{ifc_path}: no {entity} named {o['id']}")
+            if abs(ent.OverallWidth - o["width"]) > 1e-3 or abs(ent.OverallHeight - o["height"]) > 1e-3:
+                fail(f"{ifc_path}: {o['id']} is {ent.OverallWidth} x {ent.OverallHeight}, model.json {o['width']} x {o['height']}")
+            shape = ifcopenshell.geom.create_shape(settings, ent)
+            if ifcopenshell.util.shape.get_volume(shape.geometry) <= 0:
+                fail(f"{ifc_path}: {o['id']} has no body")
+            fills = ent.FillsVoids
+            if not fills or fills[0].RelatingOpeningElement.VoidsElements[0].RelatingBuildingElement.Name != o["wall"]:
+                fail(f"{ifc_path}: {o['id']} does not fill an opening of {o['wall']}")
+            props = {d.RelatingPropertyDefinition.Name for d in ent.IsDefinedBy}
+            if pset not in props or not ent.IsTypedBy:
+                fail(f"{ifc_path}: {o['id']} lacks {pset} or its type")
     boundaries = len(f.by_type("IfcRelSpaceBoundary"))
     expect_b = sum(len(w["spaces"]) for w in model["walls"])
+    expect_b += sum(len(o.get("spaces", [])) for o in model.get("openings", []) if o["type"] == "door")
     if boundaries != expect_b:
         fail(f"{ifc_path}: {boundaries} space boundaries, expected {expect_b}")
     print(f"ok {ifc_path}: {len(walls)} walls, {len(spaces)} spaces, {boundaries} boundaries, "
-          f"{len(f.by_type('IfcRelConnectsPathElements'))} joins, {len(f.by_type('IfcOpeningElement'))} openings, "
+          f"{len(f.by_type('IfcRelConnectsPathElements'))} joins, {len(f.by_type('IfcOpeningElement'))} openings "
+          f"({len(f.by_type('IfcDoor'))} doors, {len(f.by_type('IfcWindow'))} windows), "
           f"{'map conversion' if mc else 'local coordinates'}")
 
 

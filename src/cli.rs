@@ -52,6 +52,9 @@ enum Command {
         out: PathBuf,
         #[arg(long, default_value_t = 12)]
         count: usize,
+        /// Seed of the first building (the benchmark's are 100 on; others are held out).
+        #[arg(long, default_value_t = 100)]
+        first_seed: u64,
         #[arg(long, default_value_t = 400_000)]
         points: usize,
         #[arg(long, value_enum, default_value_t = PresetArg::Default)]
@@ -65,6 +68,9 @@ enum Command {
         ifc: Option<PathBuf>,
         #[arg(long)]
         glb: Option<PathBuf>,
+        /// The floor plan (SVG), without points.
+        #[arg(long)]
+        svg: Option<PathBuf>,
         /// Name of the projected CRS for georeferenced models.
         #[arg(long, default_value = "EPSG:25832")]
         crs: String,
@@ -249,15 +255,17 @@ pub fn run() -> i32 {
         Command::Benchmark {
             out,
             count,
+            first_seed,
             points,
             preset,
-        } => benchmark(&out, count, points, preset.into()),
+        } => benchmark(&out, count, first_seed, points, preset.into()),
         Command::Export {
             model,
             ifc,
             glb,
+            svg,
             crs,
-        } => export_cmd(&model, ifc.as_deref(), glb.as_deref(), &crs),
+        } => export_cmd(&model, ifc.as_deref(), glb.as_deref(), svg.as_deref(), &crs),
         Command::Info {
             file,
             classes,
@@ -428,10 +436,11 @@ fn reconstruct_cmd(a: &ReconstructArgs, verbose: bool) -> Result<Model> {
     bar.finish_and_clear();
     std::fs::create_dir_all(&a.out)
         .with_context(|| format!("cannot create {}", a.out.display()))?;
-    let model = out.model;
-    write_file(&a.out.join("model.json"), |w| {
-        w.write_all(model.to_json().as_bytes())
-    })?;
+    // Every output is written from the model as model.json holds it (rounded to 0.1 mm), so
+    // that they agree to the digit.
+    let json = out.model.to_json();
+    let model = Model::from_json(&json).context("the model does not read back")?;
+    write_file(&a.out.join("model.json"), |w| w.write_all(json.as_bytes()))?;
     let svg = spacewise_export::svg::plan(&model, Some(&semantic), 40_000);
     write_file(&a.out.join("plan.svg"), |w| w.write_all(svg.as_bytes()))?;
     write_ifc(&model, &a.out.join("model.ifc"), &a.crs)?;
@@ -656,10 +665,21 @@ fn write_ifc(model: &Model, path: &Path, crs: &str) -> Result<()> {
     write_file(path, |w| w.write_all(text.as_bytes()))
 }
 
-fn export_cmd(model: &Path, ifc: Option<&Path>, glb: Option<&Path>, crs: &str) -> Result<()> {
+fn export_cmd(
+    model: &Path,
+    ifc: Option<&Path>,
+    glb: Option<&Path>,
+    svg: Option<&Path>,
+    crs: &str,
+) -> Result<()> {
     let m = read_model(model)?;
-    if ifc.is_none() && glb.is_none() {
-        bail!("nothing to export: give --ifc FILE and/or --glb FILE");
+    if ifc.is_none() && glb.is_none() && svg.is_none() {
+        bail!("nothing to export: give --ifc FILE, --glb FILE and/or --svg FILE");
+    }
+    if let Some(svg) = svg {
+        let text = spacewise_export::svg::plan(&m, None, 0);
+        write_file(svg, |w| w.write_all(text.as_bytes()))?;
+        println!("wrote {}", svg.display());
     }
     if let Some(ifc) = ifc {
         write_ifc(&m, ifc, crs)?;
@@ -787,7 +807,13 @@ fn demo(out: &Path, seed: u64, verbose: bool) -> Result<()> {
     Ok(())
 }
 
-fn benchmark(out: &Path, count: usize, points: usize, preset: Preset) -> Result<()> {
+fn benchmark(
+    out: &Path,
+    count: usize,
+    first_seed: u64,
+    points: usize,
+    preset: Preset,
+) -> Result<()> {
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let cfg = Config::preset(preset);
     let bar = indicatif::ProgressBar::new(count as u64);
@@ -798,7 +824,7 @@ fn benchmark(out: &Path, count: usize, points: usize, preset: Preset) -> Result<
             1 => Difficulty::Medium,
             _ => Difficulty::Hard,
         };
-        let seed = 100 + k as u64;
+        let seed = first_seed + k as u64;
         let mut o = SynthOptions::for_difficulty(seed, d);
         o.points = points;
         let b = spacewise_synth::generate(&o);

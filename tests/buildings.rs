@@ -104,6 +104,44 @@ fn georeferenced_noisy_storey_with_ceiling_labels() {
 }
 
 #[test]
+fn doors_and_windows_of_a_rotated_georeferenced_storey() {
+    // Held out of the benchmark (seeds 100-111): hard, rotated and georeferenced.
+    for seed in [31, 32] {
+        let o = SynthOptions::for_difficulty(seed, Difficulty::Hard);
+        assert!(o.offset[0] > 690_000.0 && o.rotation_deg.abs() > 1.0);
+        let (r, m) = run(&o, &Config::default());
+        let t = r.table();
+        let windows = m
+            .openings
+            .iter()
+            .filter(|o| o.kind == spacewise_model::OpeningKind::Window)
+            .count();
+        assert!(windows >= 3, "seed {seed}: {windows} windows\n{t}");
+        assert!(r.opening_precision.unwrap() >= 0.9, "seed {seed}\n{t}");
+        assert!(r.opening_recall.unwrap() >= 0.85, "seed {seed}\n{t}");
+        assert!(r.opening_width_error.unwrap() <= 0.05, "seed {seed}\n{t}");
+        assert!(r.opening_sill_error.unwrap() <= 0.05, "seed {seed}\n{t}");
+        // Every door names the spaces it joins, and connectivity lists each door.
+        let doors = m
+            .openings
+            .iter()
+            .filter(|o| o.kind == spacewise_model::OpeningKind::Door)
+            .count();
+        assert_eq!(m.connectivity.len(), doors);
+        assert!(m.connectivity.iter().all(|c| !c.spaces.is_empty()));
+        // Openings lie within their walls.
+        for op in &m.openings {
+            let w = m.wall(&op.wall).unwrap();
+            assert!(
+                op.offset - op.width / 2.0 >= -1e-9
+                    && op.offset + op.width / 2.0 <= w.length() + 1e-9
+            );
+            assert!(op.sill + op.height <= w.height + 1e-9);
+        }
+    }
+}
+
+#[test]
 fn benchmark_average_beats_the_thesis() {
     // Six buildings from easy to hard; the thesis's averages are the bar.
     let mut sum = [0.0; 3];
@@ -144,6 +182,7 @@ fn thesis_preset_follows_table_4_2() {
         assert!(w.height >= 3.0 - 1e-9, "{}", w.height);
     }
     assert!(r.walls_matched * 2 >= r.walls_reference, "{}", r.table());
+    assert!(m.openings.is_empty(), "the thesis finds no openings");
 }
 
 #[test]

@@ -1,6 +1,7 @@
 //! Binary glTF 2.0 (`.glb`) of a model's walls and spaces, for any 3D or web viewer.
 //!
-//! Walls are boxes around their axes (exterior dark grey, interior light grey); spaces are
+//! Walls are boxes around their axes with their doors' and windows' holes (exterior dark grey,
+//! interior light grey); spaces are
 //! translucent prisms over their polygons, one colour each. One node per element, named by its
 //! id. glTF is y-up: model (x, y, z) becomes (x, z, -y), in the same local frame as the IFC
 //! (georeferenced models sit near the origin; see [`crate::ifc::Placement`]).
@@ -179,22 +180,27 @@ pub fn write(m: &Model) -> Vec<u8> {
     for w in &m.walls {
         let (a, b) = (place.local(w.axis[0]), place.local(w.axis[1]));
         let len = geom::dist(a, b).max(1e-9);
-        let n = [
-            -(b[1] - a[1]) / len * w.thickness / 2.0,
-            (b[0] - a[0]) / len * w.thickness / 2.0,
-        ];
-        let poly = vec![
-            [a[0] - n[0], a[1] - n[1]],
-            [b[0] - n[0], b[1] - n[1]],
-            [b[0] + n[0], b[1] + n[1]],
-            [a[0] + n[0], a[1] + n[1]],
-        ];
+        let u = [(b[0] - a[0]) / len, (b[1] - a[1]) / len];
+        let n = [-u[1] * w.thickness / 2.0, u[0] * w.thickness / 2.0];
+        // One box per solid part: the wall with its doors' and windows' holes.
         let mut mesh = Mesh::default();
-        mesh.prism(
-            &poly,
-            w.base_elevation - z0,
-            w.base_elevation - z0 + w.height,
-        );
+        for [s0, s1, h0, h1] in m.wall_pieces(w) {
+            let (p, q) = (
+                [a[0] + u[0] * s0, a[1] + u[1] * s0],
+                [a[0] + u[0] * s1, a[1] + u[1] * s1],
+            );
+            let poly = vec![
+                [p[0] - n[0], p[1] - n[1]],
+                [q[0] - n[0], q[1] - n[1]],
+                [q[0] + n[0], q[1] + n[1]],
+                [p[0] + n[0], p[1] + n[1]],
+            ];
+            let base = w.base_elevation - z0;
+            mesh.prism(&poly, base + h0, base + h1);
+        }
+        if mesh.pos.is_empty() {
+            continue;
+        }
         push(
             &w.id,
             mesh,

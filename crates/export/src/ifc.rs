@@ -13,6 +13,14 @@
 //! thickness and height were obtained). Per space: an `IfcSpace` named by its input label,
 //! extruded from its polygon, with `Qto_SpaceBaseQuantities`. `IfcRelSpaceBoundary` ties each
 //! space to the walls that bound it; `IfcRelConnectsPathElements` keeps joined walls joined.
+//!
+//! Per opening: an `IfcOpeningElement` voiding its wall (`IfcRelVoidsElement`), so the wall's
+//! body shows the hole in every viewer, filled (`IfcRelFillsElement`) by an `IfcDoor` or
+//! `IfcWindow` with its overall width and height and a panel for a body, typed by size
+//! (`IfcDoorType`/`IfcWindowType` "Door 90 x 210 cm"), with `Pset_DoorCommon` or
+//! `Pset_WindowCommon` (IsExternal) and `Qto_DoorBaseQuantities`/`Qto_WindowBaseQuantities`.
+//! Walls carry their net side area and volume; doors are space boundaries of the spaces they
+//! connect.
 
 use crate::step::{e, f, guid, r, reals, refs, s, StepFile, Value};
 use spacewise_model::{geom, Model, OpeningKind, Source, Wall, WallKind};
@@ -501,7 +509,11 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
     );
     let z_of = |z: f64| z - place.origin[2] - elevation;
 
-    // Walls.
+    // Walls, with the side area their openings take.
+    let mut opening_area: BTreeMap<&str, f64> = BTreeMap::new();
+    for o in &m.openings {
+        *opening_area.entry(o.wall.as_str()).or_default() += o.width * o.height;
+    }
     let mut wall_ids: BTreeMap<&str, usize> = BTreeMap::new();
     let mut wall_pl: BTreeMap<&str, usize> = BTreeMap::new();
     let mut groups: BTreeMap<(bool, i64), Vec<(usize, f64)>> = BTreeMap::new();
@@ -557,6 +569,8 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
             ],
             &[id],
         );
+        let net_side =
+            (len * w.height - opening_area.get(w.id.as_str()).copied().unwrap_or(0.0)).max(0.0);
         c.quantities(
             &format!("wall/{}", w.id),
             "Qto_WallBaseQuantities",
@@ -565,11 +579,13 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
                 ("IFCQUANTITYLENGTH", "Width", w.thickness),
                 ("IFCQUANTITYLENGTH", "Height", w.height),
                 ("IFCQUANTITYAREA", "GrossSideArea", len * w.height),
+                ("IFCQUANTITYAREA", "NetSideArea", net_side),
                 (
                     "IFCQUANTITYVOLUME",
                     "GrossVolume",
                     len * w.thickness * w.height,
                 ),
+                ("IFCQUANTITYVOLUME", "NetVolume", net_side * w.thickness),
             ],
             id,
         );
@@ -661,6 +677,8 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
 
     // Openings, with the doors and windows that fill them.
     let mut fillers = Vec::new();
+    let mut filler_types: BTreeMap<(bool, i64, i64), Vec<usize>> = BTreeMap::new();
+    let mut filler_of: BTreeMap<&str, (usize, bool)> = BTreeMap::new();
     for o in &m.openings {
         let (Some(w), Some(&host)) = (
             m.walls.iter().find(|w| w.id == o.wall),
@@ -705,13 +723,23 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
             OpeningKind::Door => ("IFCDOOR", "DOOR"),
             OpeningKind::Window => ("IFCWINDOW", "WINDOW"),
         };
+        // A simple body: a panel in the middle of the wall's thickness.
+        let panel = (PANEL).min(w.thickness);
+        let centre = c.point2([o.width / 2.0, w.thickness / 2.0 + 0.01]);
+        let p2 = c.f.add("IFCAXIS2PLACEMENT2D", vec![r(centre), Value::Null]);
+        let prof = c.f.add(
+            "IFCRECTANGLEPROFILEDEF",
+            vec![e("AREA"), Value::Null, r(p2), f(o.width), f(panel)],
+        );
+        let rep = c.body(prof, o.height);
+        let shape = c.shape(&[rep]);
         // IfcDoor and IfcWindow share their attribute layout in IFC4.
         let filler = c.product(
             entity,
             &format!("filler/{}", o.id),
             &o.id,
             fpl,
-            None,
+            Some(shape),
             vec![
                 Value::Null,
                 f(o.height),
@@ -726,7 +754,73 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
             &format!("opening/{}/fills", o.id),
             vec![r(op), r(filler)],
         );
+        let external = w.kind == WallKind::Exterior;
+        let (pset, qto) = match o.kind {
+            OpeningKind::Door => ("Pset_DoorCommon", "Qto_DoorBaseQuantities"),
+            OpeningKind::Window => ("Pset_WindowCommon", "Qto_WindowBaseQuantities"),
+        };
+        let key = format!("filler/{}", o.id);
+        c.pset(
+            &key,
+            pset,
+            vec![
+                ("IsExternal", typed("IFCBOOLEAN", Value::Bool(external))),
+                ("Reference", typed("IFCIDENTIFIER", s(&o.id))),
+            ],
+            &[filler],
+        );
+        c.quantities(
+            &key,
+            qto,
+            vec![
+                ("IFCQUANTITYLENGTH", "Width", o.width),
+                ("IFCQUANTITYLENGTH", "Height", o.height),
+                ("IFCQUANTITYLENGTH", "Perimeter", 2.0 * (o.width + o.height)),
+                ("IFCQUANTITYAREA", "Area", o.width * o.height),
+            ],
+            filler,
+        );
+        filler_types
+            .entry((
+                o.kind == OpeningKind::Door,
+                (o.width * 100.0).round() as i64,
+                (o.height * 100.0).round() as i64,
+            ))
+            .or_default()
+            .push(filler);
         fillers.push(filler);
+        filler_of.insert(o.id.as_str(), (filler, external));
+    }
+    // Door and window types, one per kind and size ("Door 90 x 210 cm").
+    for ((door, wcm, hcm), ids) in &filler_types {
+        let name = format!("{} {wcm} x {hcm} cm", if *door { "Door" } else { "Window" });
+        let g = c.guid(&format!("type/{name}"));
+        let mut attrs = vec![
+            g,
+            Value::Null,
+            s(&name),
+            Value::Null,
+            Value::Null,
+            Value::Null,
+            Value::Null,
+            Value::Null,
+            Value::Null,
+        ];
+        let entity = if *door {
+            // PredefinedType, OperationType, ParameterTakesPrecedence, UserDefinedOperationType.
+            attrs.extend([e("DOOR"), e("NOTDEFINED"), Value::Null, Value::Null]);
+            "IFCDOORTYPE"
+        } else {
+            // PredefinedType, PartitioningType, ParameterTakesPrecedence, UserDefined...
+            attrs.extend([e("WINDOW"), e("NOTDEFINED"), Value::Null, Value::Null]);
+            "IFCWINDOWTYPE"
+        };
+        let ty = c.f.add(entity, attrs);
+        c.rel(
+            "IFCRELDEFINESBYTYPE",
+            &format!("type/{name}/rel"),
+            vec![refs(ids), r(ty)],
+        );
     }
     let mut contained: Vec<usize> = wall_ids.values().copied().collect();
     contained.sort_unstable();
@@ -822,6 +916,24 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
                 ],
             );
         }
+        // Doors bound the spaces they connect.
+        for o in m.openings.iter().filter(|o| o.spaces.contains(&sp.id)) {
+            if let (OpeningKind::Door, Some(&(door, external))) =
+                (o.kind, filler_of.get(o.id.as_str()))
+            {
+                c.rel(
+                    "IFCRELSPACEBOUNDARY",
+                    &format!("boundary/{}/{}", sp.id, o.id),
+                    vec![
+                        r(id),
+                        r(door),
+                        Value::Null,
+                        e("PHYSICAL"),
+                        e(if external { "EXTERNAL" } else { "INTERNAL" }),
+                    ],
+                );
+            }
+        }
         space_ids.push(id);
     }
     if !space_ids.is_empty() {
@@ -833,6 +945,9 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
     }
     c.f.finish(&opts.file_name, &opts.timestamp, "IFC4")
 }
+
+/// Thickness of a door leaf's or window's body (m).
+const PANEL: f64 = 0.05;
 
 /// How two walls join: the connection type of each (`ATSTART`, `ATEND`, `ATPATH`).
 fn join(a: &Wall, b: &Wall) -> Option<(&'static str, &'static str)> {

@@ -1,5 +1,7 @@
 //! A top view of a model, like the thesis's Figure 4.3: the points lightly, rooms filled and
-//! tagged with their labels and areas, walls drawn with their thickness and ids.
+//! tagged with their labels and areas, walls drawn with their thickness and ids, cut at 1 m as
+//! architects draw plans: doors as gaps with their leaf and swing arc, windows as a thin double
+//! line across the gap.
 
 use spacewise_cloud::{Class, PointCloud};
 use spacewise_model::Model;
@@ -14,6 +16,29 @@ fn esc(s: &str) -> String {
         .replace('<', "&lt;")
         .replace('>', "&gt;")
         .replace('"', "&quot;")
+}
+
+/// Height above a wall's base at which the plan cuts it (m): doors and windows show as gaps.
+const PLAN_CUT: f64 = 1.0;
+
+/// Whether a door's leaf swings to the wall's left (the side of `n`): the side with a space of
+/// the door there.
+fn door_side(m: &Model, o: &spacewise_model::Opening, centre: [f64; 2], n: [f64; 2]) -> bool {
+    let nl = n[0].hypot(n[1]).max(1e-9);
+    let probe = |side: f64| {
+        let d = nl + 0.3;
+        [
+            centre[0] + n[0] / nl * d * side,
+            centre[1] + n[1] / nl * d * side,
+        ]
+    };
+    let inside = |p: [f64; 2]| {
+        m.spaces
+            .iter()
+            .filter(|s| o.spaces.is_empty() || o.spaces.contains(&s.id))
+            .any(|s| spacewise_model::geom::contains(&s.polygon, p))
+    };
+    inside(probe(1.0)) || !inside(probe(-1.0))
 }
 
 /// The SVG document; `cloud` (optional) is drawn thinned to at most `max_points` points.
@@ -98,36 +123,93 @@ pub fn plan(model: &Model, cloud: Option<&PointCloud>, max_points: usize) -> Str
     for wall in &model.walls {
         let (p, q) = (wall.axis[0], wall.axis[1]);
         let len = spacewise_model::geom::dist(p, q).max(1e-9);
-        let n = [
-            -(q[1] - p[1]) / len * wall.thickness / 2.0,
-            (q[0] - p[0]) / len * wall.thickness / 2.0,
-        ];
-        let corners = [
-            [p[0] + n[0], p[1] + n[1]],
-            [q[0] + n[0], q[1] + n[1]],
-            [q[0] - n[0], q[1] - n[1]],
-            [p[0] - n[0], p[1] - n[1]],
-        ];
-        let pts: Vec<String> = corners
-            .iter()
-            .map(|c| {
-                let (x, y) = tx(*c);
-                format!("{x:.1},{y:.1}")
-            })
-            .collect();
+        let u = [(q[0] - p[0]) / len, (q[1] - p[1]) / len];
+        let n = [-u[1] * wall.thickness / 2.0, u[0] * wall.thickness / 2.0];
+        let at = |a: f64, side: f64| [p[0] + u[0] * a + n[0] * side, p[1] + u[1] * a + n[1] * side];
         let fill = if wall.kind == spacewise_model::WallKind::Exterior {
             "#505050"
         } else {
             "#909090"
         };
-        let _ = writeln!(
-            s,
-            r##"<polygon points="{}" fill="{fill}" fill-opacity="0.85"><title>{} t={:.2} h={:.2}</title></polygon>"##,
-            pts.join(" "),
-            esc(&wall.id),
-            wall.thickness,
-            wall.height
-        );
+        // The wall cut at 1 m above its base, as a plan is drawn: doors and windows are gaps.
+        for [a0, a1, z0, z1] in model.wall_pieces(wall) {
+            if z0 > PLAN_CUT || z1 < PLAN_CUT {
+                continue;
+            }
+            let pts: Vec<String> = [at(a0, 1.0), at(a1, 1.0), at(a1, -1.0), at(a0, -1.0)]
+                .iter()
+                .map(|c| {
+                    let (x, y) = tx(*c);
+                    format!("{x:.1},{y:.1}")
+                })
+                .collect();
+            let _ = writeln!(
+                s,
+                r##"<polygon points="{}" fill="{fill}" fill-opacity="0.85"><title>{} t={:.2} h={:.2}</title></polygon>"##,
+                pts.join(" "),
+                esc(&wall.id),
+                wall.thickness,
+                wall.height
+            );
+        }
+        for o in model.openings.iter().filter(|o| o.wall == wall.id) {
+            let (a0, a1) = (
+                (o.offset - o.width / 2.0).max(0.0),
+                (o.offset + o.width / 2.0).min(len),
+            );
+            let title = format!(
+                "<title>{} {} {:.2} x {:.2} m, sill {:.2}</title>",
+                esc(&o.id),
+                match o.kind {
+                    spacewise_model::OpeningKind::Door => "door",
+                    spacewise_model::OpeningKind::Window => "window",
+                },
+                o.width,
+                o.height,
+                o.sill
+            );
+            match o.kind {
+                spacewise_model::OpeningKind::Window => {
+                    // A thin double line across the gap (the glazing), and the jambs.
+                    for side in [-0.25, 0.25] {
+                        let (x0, y0) = tx(at(a0, side));
+                        let (x1, y1) = tx(at(a1, side));
+                        let _ = writeln!(
+                            s,
+                            r##"<line x1="{x0:.1}" y1="{y0:.1}" x2="{x1:.1}" y2="{y1:.1}" stroke="#2060c0" stroke-width="1.2">{title}</line>"##
+                        );
+                    }
+                }
+                spacewise_model::OpeningKind::Door => {
+                    // The leaf, open at 90°, hinged at the opening's start on the side of a
+                    // space, and its swing arc.
+                    let side = if door_side(model, o, at(o.offset, 0.0), n) {
+                        1.0
+                    } else {
+                        -1.0
+                    };
+                    let hinge = at(a0, side);
+                    let nn = [n[0] * side, n[1] * side];
+                    let nl = (nn[0].hypot(nn[1])).max(1e-9);
+                    let w = a1 - a0;
+                    let tip = [hinge[0] + nn[0] / nl * w, hinge[1] + nn[1] / nl * w];
+                    let end = at(a1, side);
+                    let (hx, hy) = tx(hinge);
+                    let (tx_, ty) = tx(tip);
+                    let (ex, ey) = tx(end);
+                    let r = w * scale;
+                    // Sweep from the leaf's tip to the far jamb, turning with the wall.
+                    let cross = (tip[0] - hinge[0]) * (end[1] - hinge[1])
+                        - (tip[1] - hinge[1]) * (end[0] - hinge[0]);
+                    // The plan's y axis points down, which flips the turn.
+                    let sweep = if cross > 0.0 { 0 } else { 1 };
+                    let _ = writeln!(
+                        s,
+                        r##"<g fill="none" stroke="#a03000" stroke-width="1.2">{title}<line x1="{hx:.1}" y1="{hy:.1}" x2="{tx_:.1}" y2="{ty:.1}"/><path d="M {tx_:.1} {ty:.1} A {r:.1} {r:.1} 0 0 {sweep} {ex:.1} {ey:.1}" stroke-dasharray="3 2"/></g>"##
+                    );
+                }
+            }
+        }
         let (mx, my) = tx([(p[0] + q[0]) / 2.0, (p[1] + q[1]) / 2.0]);
         let _ = writeln!(
             s,

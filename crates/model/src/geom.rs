@@ -56,6 +56,62 @@ pub fn contains(poly: &[[f64; 2]], p: [f64; 2]) -> bool {
     inside
 }
 
+/// The solid parts of a wall of length `len` and height `height` around rectangular holes
+/// `(centre, width, bottom, hole height)` along it, as `[a0, a1, z0, z1]` boxes (along the
+/// wall from its start, up from its base): full-height pieces between the holes, and the parts
+/// below and above each. Holes are clipped to the wall; overlapping holes are merged.
+///
+/// ```
+/// use spacewise_model::geom::wall_pieces;
+/// // A 5 m wall, 2.7 m high, with a 1 m door at 2 m.
+/// let p = wall_pieces(5.0, 2.7, &[(2.0, 1.0, 0.0, 2.1)]);
+/// assert_eq!(p, vec![[0.0, 1.5, 0.0, 2.7], [1.5, 2.5, 2.1, 2.7], [2.5, 5.0, 0.0, 2.7]]);
+/// ```
+pub fn wall_pieces(len: f64, height: f64, holes: &[(f64, f64, f64, f64)]) -> Vec<[f64; 4]> {
+    let mut hs: Vec<[f64; 4]> = holes
+        .iter()
+        .map(|&(c, w, z0, h)| {
+            [
+                (c - w / 2.0).max(0.0),
+                (c + w / 2.0).min(len),
+                z0.max(0.0),
+                (z0 + h).min(height),
+            ]
+        })
+        .filter(|h| h[1] > h[0] && h[3] > h[2])
+        .collect();
+    hs.sort_by(|a, b| a[0].total_cmp(&b[0]));
+    let mut merged: Vec<[f64; 4]> = Vec::new();
+    for h in hs {
+        match merged.last_mut() {
+            Some(m) if h[0] < m[1] => {
+                m[1] = m[1].max(h[1]);
+                m[2] = m[2].min(h[2]);
+                m[3] = m[3].max(h[3]);
+            }
+            _ => merged.push(h),
+        }
+    }
+    let mut out = Vec::new();
+    let mut at = 0.0;
+    for h in merged {
+        if h[0] > at {
+            out.push([at, h[0], 0.0, height]);
+        }
+        if h[2] > 0.0 {
+            out.push([h[0], h[1], 0.0, h[2]]);
+        }
+        if h[3] < height {
+            out.push([h[0], h[1], h[3], height]);
+        }
+        at = h[1];
+    }
+    if len > at {
+        out.push([at, len, 0.0, height]);
+    }
+    out
+}
+
 /// A rigid plane frame: local = R(-angle) · (world - origin); world = origin + R(angle) · local.
 ///
 /// The pipeline works in a frame whose axes follow the building's dominant wall directions and

@@ -317,6 +317,17 @@ impl Model {
         self.walls.iter().find(|w| w.id == id)
     }
 
+    /// The solid parts of a wall around its openings (see [`geom::wall_pieces`]).
+    pub fn wall_pieces(&self, w: &Wall) -> Vec<[f64; 4]> {
+        let holes: Vec<(f64, f64, f64, f64)> = self
+            .openings
+            .iter()
+            .filter(|o| o.wall == w.id)
+            .map(|o| (o.offset, o.width, o.sill, o.height))
+            .collect();
+        geom::wall_pieces(w.length(), w.height, &holes)
+    }
+
     /// The door connectivity of the openings: one entry per door, joining its one or two
     /// spaces (a door with one space leads outside), in the openings' order.
     ///

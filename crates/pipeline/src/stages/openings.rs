@@ -920,3 +920,243 @@ fn measure(v: &View, im: &Images, c: &Cand, p: &Params) -> Option<FrameOpening> 
         support: c.support,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{Grid, Rect};
+    use spacewise_model::{Evidence, Source, WallKind};
+
+    /// A horizontal wall along y = 0 from x = 0 to `len`, `t` thick, 2.7 m high.
+    fn wall(len: f64, t: f64, kind: WallKind) -> FrameWall {
+        let sides = match kind {
+            WallKind::Interior => [vec![(0.0, len, 0)], vec![(0.0, len, 1)]],
+            WallKind::Exterior => [vec![(0.0, len, 0)], vec![]],
+        };
+        FrameWall {
+            horizontal: true,
+            c: 0.0,
+            a0: 0.0,
+            a1: len,
+            thickness: t,
+            height: 2.7,
+            base: 0.0,
+            kind,
+            rooms: vec![0, 1],
+            evidence: Evidence {
+                thickness_source: Source::Measured,
+                height_source: Source::Measured,
+                points: 0,
+                residual: 0.0,
+            },
+            sides,
+        }
+    }
+
+    fn cloud(pts: Vec<[f64; 3]>) -> ClassPoints {
+        let xy: Vec<[f64; 2]> = pts.iter().map(|p| [p[0], p[1]]).collect();
+        ClassPoints {
+            grid: Grid::new(&xy, 0.5),
+            xy,
+            z: pts.iter().map(|p| p[2]).collect(),
+        }
+    }
+
+    /// A hole in a face: (x0, x1, z0, z1).
+    type Hole = (f64, f64, f64, f64);
+
+    /// Points every 4 cm on the face at y = `y` from x = 0 to `len`, except in `holes`, with a
+    /// few millimetres of scatter; reveals (points across the thickness) at openings' sides.
+    fn face(y: f64, len: f64, holes: &[Hole], t: f64, out: &mut Vec<[f64; 3]>) {
+        let inside = |x: f64, z: f64| {
+            holes
+                .iter()
+                .any(|h| x > h.0 && x < h.1 && z > h.2 && z < h.3)
+        };
+        let mut k = 0u32;
+        let mut x = 0.01;
+        while x < len {
+            let mut z = 0.01;
+            while z < 2.7 {
+                k = k.wrapping_mul(1_103_515_245).wrapping_add(12_345);
+                let jitter = ((k >> 16) % 7) as f64 * 0.001 - 0.003;
+                if !inside(x, z) {
+                    out.push([x, y + jitter, z]);
+                }
+                z += 0.04;
+            }
+            x += 0.04;
+        }
+        for h in holes {
+            let mut s = -t / 2.0 + 0.02;
+            while s < t / 2.0 - 0.01 {
+                let mut z = h.2;
+                while z < h.3 {
+                    out.push([h.0, s, z]);
+                    out.push([h.1, s, z]);
+                    z += 0.05;
+                }
+                s += 0.03;
+            }
+        }
+    }
+
+    fn rooms() -> Vec<RectPoly> {
+        vec![
+            RectPoly::from_rect(&Rect {
+                x0: 0.0,
+                y0: -4.0,
+                x1: 6.0,
+                y1: -0.1,
+            }),
+            RectPoly::from_rect(&Rect {
+                x0: 0.0,
+                y0: 0.1,
+                x1: 6.0,
+                y1: 4.0,
+            }),
+        ]
+    }
+
+    fn run(
+        w: &FrameWall,
+        walls: Vec<[f64; 3]>,
+        clutter: Vec<[f64; 3]>,
+        floor: Vec<[f64; 3]>,
+    ) -> Found {
+        let el = [Elevation {
+            floor: 0.0,
+            ceiling: 2.7,
+        }; 2];
+        let (walls, clutter, floor, none) =
+            (cloud(walls), cloud(clutter), cloud(floor), cloud(vec![]));
+        find_openings(
+            std::slice::from_ref(w),
+            &rooms(),
+            &el,
+            Clouds {
+                walls: &walls,
+                clutter: &clutter,
+                floor: &floor,
+                openings: &none,
+            },
+            &crate::Config::default().openings,
+        )
+    }
+
+    /// Floor points under a door: the floor runs on through it.
+    fn floor_through(x0: f64, x1: f64) -> Vec<[f64; 3]> {
+        let mut v = Vec::new();
+        let mut x = x0 + 0.02;
+        while x < x1 {
+            for y in [-0.03, 0.0, 0.03] {
+                v.push([x, y, 0.0]);
+            }
+            x += 0.05;
+        }
+        v
+    }
+
+    #[test]
+    fn a_wall_with_a_door_and_a_window() {
+        let t = 0.15;
+        let w = wall(6.0, t, WallKind::Interior);
+        let holes = [(1.55, 2.45, 0.0, 2.1), (3.9, 5.1, 0.9, 2.1)];
+        let mut pts = Vec::new();
+        face(-t / 2.0, 6.0, &holes, t, &mut pts);
+        face(t / 2.0, 6.0, &holes, t, &mut pts);
+        let f = run(&w, pts, vec![], floor_through(1.55, 2.45));
+        assert_eq!(f.openings.len(), 2, "{:#?}", f.openings);
+        let (d, win) = (&f.openings[0], &f.openings[1]);
+        assert_eq!((d.kind, win.kind), (OpeningKind::Door, OpeningKind::Window));
+        assert!(
+            (d.centre - 2.0).abs() < 0.03 && (d.width - 0.9).abs() < 0.04,
+            "{d:?}"
+        );
+        assert!((d.height - 2.1).abs() < 0.05 && d.sill == 0.0, "{d:?}");
+        assert!(
+            (win.centre - 4.5).abs() < 0.03 && (win.width - 1.2).abs() < 0.04,
+            "{win:?}"
+        );
+        assert!(
+            (win.sill - 0.9).abs() < 0.05 && (win.height - 1.2).abs() < 0.06,
+            "{win:?}"
+        );
+        assert_eq!(d.rooms, vec![0, 1]);
+        assert_eq!(d.evidence.faces, 2);
+        assert!(d.evidence.reveal_points > 10 && d.evidence.through_points > 0);
+    }
+
+    #[test]
+    fn a_gap_behind_a_cupboard_is_no_opening() {
+        // An exterior wall seen from its low side; a cupboard 0.5 m deep stands 3 cm in front of
+        // it from x = 2 to 3.2, 2 m high: the face behind it is not seen.
+        let t = 0.3;
+        let w = wall(6.0, t, WallKind::Exterior);
+        let mut pts = Vec::new();
+        // Reveal-like points at its sides, and a floor seen through it, as a door would have:
+        // only the cupboard tells the difference.
+        face(-t / 2.0, 6.0, &[(2.0, 3.2, 0.0, 2.0)], t, &mut pts);
+        let floor = floor_through(2.0, 3.2);
+        let open = run(&w, pts.clone(), vec![], floor.clone());
+        assert_eq!(open.openings.len(), 1, "without the cupboard: a door");
+        let mut cupboard = Vec::new();
+        let mut x = 2.0;
+        while x < 3.2 {
+            let mut z = 0.0;
+            while z < 2.0 {
+                cupboard.push([x, -t / 2.0 - 0.53, z]);
+                z += 0.05;
+            }
+            x += 0.05;
+        }
+        let f = run(&w, pts, cupboard, floor);
+        assert!(f.openings.is_empty(), "{:#?}", f.openings);
+    }
+
+    #[test]
+    fn a_one_face_scan_shadow_is_no_opening() {
+        // Face A misses a door-sized patch that face B shows: a shadow on A.
+        let t = 0.12;
+        let w = wall(6.0, t, WallKind::Interior);
+        let hole = [(2.0, 3.0, 0.0, 2.1)];
+        let mut a = Vec::new();
+        face(-t / 2.0, 6.0, &hole, t, &mut a);
+        let mut both = a.clone();
+        face(t / 2.0, 6.0, &hole, 0.0, &mut both);
+        let f = run(&w, both, vec![], floor_through(2.0, 3.0));
+        assert_eq!(f.openings.len(), 1, "empty on both faces: a door");
+        face(t / 2.0, 6.0, &[], 0.0, &mut a);
+        let f = run(&w, a, vec![], floor_through(2.0, 3.0));
+        assert!(f.openings.is_empty(), "{:#?}", f.openings);
+    }
+
+    #[test]
+    fn a_door_at_a_wall_end_beside_a_junction() {
+        // The door starts 5 cm from where the wall meets the next one.
+        let t = 0.15;
+        let w = wall(6.0, t, WallKind::Interior);
+        let holes = [(0.05, 0.95, 0.0, 2.1)];
+        let mut pts = Vec::new();
+        face(-t / 2.0, 6.0, &holes, t, &mut pts);
+        face(t / 2.0, 6.0, &holes, t, &mut pts);
+        let f = run(&w, pts, vec![], floor_through(0.05, 0.95));
+        assert_eq!(f.openings.len(), 1, "{:#?}", f.openings);
+        let d = &f.openings[0];
+        assert_eq!(d.kind, OpeningKind::Door);
+        assert!(
+            (d.centre - 0.5).abs() < 0.05 && (d.width - 0.9).abs() < 0.08,
+            "{d:?}"
+        );
+        // The opening never reaches past the wall's start.
+        assert!(d.centre - d.width / 2.0 >= 0.0);
+    }
+
+    #[test]
+    fn too_few_points_give_no_image() {
+        let w = wall(6.0, 0.15, WallKind::Interior);
+        let f = run(&w, vec![[1.0, -0.075, 1.0]; 20], vec![], vec![]);
+        assert!(f.openings.is_empty());
+        assert_eq!(f.sparse, vec![0]);
+    }
+}
