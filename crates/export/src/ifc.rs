@@ -237,6 +237,27 @@ impl Ctx {
         v.extend(own);
         self.f.add(entity, v)
     }
+    /// An element type (`IFCWALLTYPE`, ...) named `name`, with its own attributes after the
+    /// nine every IfcElementType has, assigned to `objects`.
+    fn element_type(
+        &mut self,
+        entity: &str,
+        name: &str,
+        own: Vec<Value>,
+        objects: &[usize],
+    ) -> usize {
+        let mut v = vec![self.guid(&format!("type/{name}")), Value::Null, s(name)];
+        v.extend(std::iter::repeat_n(Value::Null, 6));
+        v.extend(own);
+        let ty = self.f.add(entity, v);
+        self.rel(
+            "IFCRELDEFINESBYTYPE",
+            &format!("type/{name}/rel"),
+            vec![refs(objects), r(ty)],
+        );
+        ty
+    }
+
     fn rel(&mut self, kind: &str, what: &str, mut attrs: Vec<Value>) -> usize {
         let mut v = vec![self.guid(what), Value::Null, Value::Null, Value::Null];
         v.append(&mut attrs);
@@ -641,28 +662,8 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
             "IFCMATERIALLAYERSETUSAGE",
             vec![r(set), e("AXIS2"), e("POSITIVE"), f(-t / 2.0), Value::Null],
         );
-        let g = c.guid(&format!("type/{name}"));
-        let ty = c.f.add(
-            "IFCWALLTYPE",
-            vec![
-                g,
-                Value::Null,
-                s(&name),
-                Value::Null,
-                Value::Null,
-                Value::Null,
-                Value::Null,
-                Value::Null,
-                Value::Null,
-                e("STANDARD"),
-            ],
-        );
         let ids: Vec<usize> = walls.iter().map(|w| w.0).collect();
-        c.rel(
-            "IFCRELDEFINESBYTYPE",
-            &format!("type/{name}/rel"),
-            vec![refs(&ids), r(ty)],
-        );
+        let ty = c.element_type("IFCWALLTYPE", &name, vec![e("STANDARD")], &ids);
         c.rel(
             "IFCRELASSOCIATESMATERIAL",
             &format!("type/{name}/mat"),
@@ -794,33 +795,15 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
     // Door and window types, one per kind and size ("Door 90 x 210 cm").
     for ((door, wcm, hcm), ids) in &filler_types {
         let name = format!("{} {wcm} x {hcm} cm", if *door { "Door" } else { "Window" });
-        let g = c.guid(&format!("type/{name}"));
-        let mut attrs = vec![
-            g,
-            Value::Null,
-            s(&name),
-            Value::Null,
-            Value::Null,
-            Value::Null,
-            Value::Null,
-            Value::Null,
-            Value::Null,
-        ];
-        let entity = if *door {
-            // PredefinedType, OperationType, ParameterTakesPrecedence, UserDefinedOperationType.
-            attrs.extend([e("DOOR"), e("NOTDEFINED"), Value::Null, Value::Null]);
-            "IFCDOORTYPE"
+        // PredefinedType, OperationType (doors) or PartitioningType (windows),
+        // ParameterTakesPrecedence, and the user-defined type.
+        let (entity, kind) = if *door {
+            ("IFCDOORTYPE", "DOOR")
         } else {
-            // PredefinedType, PartitioningType, ParameterTakesPrecedence, UserDefined...
-            attrs.extend([e("WINDOW"), e("NOTDEFINED"), Value::Null, Value::Null]);
-            "IFCWINDOWTYPE"
+            ("IFCWINDOWTYPE", "WINDOW")
         };
-        let ty = c.f.add(entity, attrs);
-        c.rel(
-            "IFCRELDEFINESBYTYPE",
-            &format!("type/{name}/rel"),
-            vec![refs(ids), r(ty)],
-        );
+        let own = vec![e(kind), e("NOTDEFINED"), Value::Null, Value::Null];
+        c.element_type(entity, &name, own, ids);
     }
     let mut contained: Vec<usize> = wall_ids.values().copied().collect();
     contained.sort_unstable();

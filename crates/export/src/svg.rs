@@ -77,6 +77,17 @@ pub fn plan(model: &Model, cloud: Option<&PointCloud>, max_points: usize) -> Str
             (hi[1] - p[1] + margin) * scale,
         )
     };
+    // A polygon's `points` attribute.
+    let points = |pts: &[[f64; 2]]| -> String {
+        let v: Vec<String> = pts
+            .iter()
+            .map(|p| {
+                let (x, y) = tx(*p);
+                format!("{x:.1},{y:.1}")
+            })
+            .collect();
+        v.join(" ")
+    };
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -88,18 +99,10 @@ pub fn plan(model: &Model, cloud: Option<&PointCloud>, max_points: usize) -> Str
     );
     s.push_str("<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n");
     for (k, sp) in model.spaces.iter().enumerate() {
-        let pts: Vec<String> = sp
-            .polygon
-            .iter()
-            .map(|p| {
-                let (x, y) = tx(*p);
-                format!("{x:.1},{y:.1}")
-            })
-            .collect();
         let _ = writeln!(
             s,
             r##"<polygon points="{}" fill="{}" stroke="#7090b0" stroke-width="1"/>"##,
-            pts.join(" "),
+            points(&sp.polygon),
             FILLS[k % FILLS.len()]
         );
     }
@@ -136,17 +139,10 @@ pub fn plan(model: &Model, cloud: Option<&PointCloud>, max_points: usize) -> Str
             if z0 > PLAN_CUT || z1 < PLAN_CUT {
                 continue;
             }
-            let pts: Vec<String> = [at(a0, 1.0), at(a1, 1.0), at(a1, -1.0), at(a0, -1.0)]
-                .iter()
-                .map(|c| {
-                    let (x, y) = tx(*c);
-                    format!("{x:.1},{y:.1}")
-                })
-                .collect();
             let _ = writeln!(
                 s,
                 r##"<polygon points="{}" fill="{fill}" fill-opacity="0.85"><title>{} t={:.2} h={:.2}</title></polygon>"##,
-                pts.join(" "),
+                points(&[at(a0, 1.0), at(a1, 1.0), at(a1, -1.0), at(a0, -1.0)]),
                 esc(&wall.id),
                 wall.thickness,
                 wall.height
