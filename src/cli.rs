@@ -45,6 +45,9 @@ enum Command {
         /// Print one JSON object instead of the table.
         #[arg(long)]
         json: bool,
+        /// Also write an HTML report of the model against the reference.
+        #[arg(long, value_name = "FILE")]
+        report: Option<PathBuf>,
     },
     /// Generate buildings from easy to hard, reconstruct and score each: a Table 4.3.
     Benchmark {
@@ -164,6 +167,9 @@ struct ReconstructArgs {
     /// E57: make each scan (scanner position) a space.
     #[arg(long)]
     space_from_scan: bool,
+    /// A reference model.json: report.html then shows the accuracy and each wall's misfit.
+    #[arg(long, value_name = "FILE")]
+    reference: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -245,7 +251,8 @@ pub fn run() -> i32 {
             reference,
             model,
             json,
-        } => eval_cmd(&reference, &model, json),
+            report,
+        } => eval_cmd(&reference, &model, json, report.as_deref()),
         Command::Benchmark {
             out,
             count,
@@ -438,6 +445,7 @@ fn reconstruct_cmd(a: &ReconstructArgs, verbose: bool) -> Result<Model> {
     let glb = spacewise_export::glb::write(&model);
     write_file(&a.out.join("model.glb"), |w| w.write_all(&glb))?;
     let d = &out.diagnostics;
+    write_report(a, &model, &semantic, d, read_s)?;
     if verbose {
         eprintln!("Table 3.4: rooms' initial characteristics");
         eprintln!(
@@ -478,10 +486,53 @@ fn reconstruct_cmd(a: &ReconstructArgs, verbose: bool) -> Result<Model> {
         println!("  warning: {w}");
     }
     println!(
-        "  wrote {}/{{model.json,plan.svg,model.ifc,model.glb}}",
+        "  wrote {}/{{model.json,plan.svg,model.ifc,model.glb,report.html}}",
         a.out.display()
     );
     Ok(model)
+}
+
+/// The folder's name, as a report's title.
+fn title_of(path: &Path) -> String {
+    let dir = path.parent().filter(|p| !p.as_os_str().is_empty());
+    dir.and_then(|p| std::fs::canonicalize(p).ok())
+        .and_then(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
+        .unwrap_or_else(|| "model".into())
+}
+
+/// `report.html` beside the other outputs: the model over the thinned points, the warnings,
+/// the stage timings and, with `--reference`, the accuracy.
+fn write_report(
+    a: &ReconstructArgs,
+    model: &Model,
+    cloud: &PointCloud,
+    d: &spacewise_pipeline::Diagnostics,
+    read_s: f64,
+) -> Result<()> {
+    let path = a.out.join("report.html");
+    let reference = a.reference.as_deref().map(read_model).transpose()?;
+    let scores = reference
+        .as_ref()
+        .map(|r| spacewise_eval::evaluate(r, model, &Default::default()));
+    let mut input = spacewise_report::ReportInput::new(&title_of(&path), model);
+    input.points = spacewise_report::Points::thinned(cloud, spacewise_report::DEFAULT_MAX_POINTS);
+    input.warnings = d.warnings.clone();
+    input.stages = std::iter::once(spacewise_report::Stage {
+        name: "read".into(),
+        seconds: read_s,
+        note: "input files".into(),
+    })
+    .chain(d.stages.iter().map(|s| spacewise_report::Stage {
+        name: s.name.into(),
+        seconds: s.seconds,
+        note: s.note.clone(),
+    }))
+    .collect();
+    if let (Some(model), Some(scores)) = (&reference, &scores) {
+        input.reference = Some(spacewise_report::Reference { model, scores });
+    }
+    let html = spacewise_report::html(&input);
+    write_file(&path, |w| w.write_all(html.as_bytes()))
 }
 
 fn synth_options(a: &SynthArgs) -> Result<SynthOptions> {
@@ -728,12 +779,18 @@ fn read_model(p: &Path) -> Result<Model> {
     Model::from_json(&text).with_context(|| format!("{} is not a spacewise model", p.display()))
 }
 
-fn eval_cmd(reference: &Path, model: &Path, json: bool) -> Result<()> {
-    let r = spacewise_eval::evaluate(
-        &read_model(reference)?,
-        &read_model(model)?,
-        &Default::default(),
-    );
+fn eval_cmd(reference: &Path, model: &Path, json: bool, report: Option<&Path>) -> Result<()> {
+    let (reference, model) = (read_model(reference)?, read_model(model)?);
+    let r = spacewise_eval::evaluate(&reference, &model, &Default::default());
+    if let Some(path) = report {
+        let mut input = spacewise_report::ReportInput::new(&title_of(path), &model);
+        input.reference = Some(spacewise_report::Reference {
+            model: &reference,
+            scores: &r,
+        });
+        let html = spacewise_report::html(&input);
+        write_file(path, |w| w.write_all(html.as_bytes()))?;
+    }
     if json {
         println!("{}", serde_json::to_string_pretty(&r)?);
     } else {
@@ -773,6 +830,7 @@ fn demo(out: &Path, seed: u64, verbose: bool) -> Result<()> {
         crs: "EPSG:25832".into(),
         max_points: 25_000_000,
         space_from_scan: false,
+        reference: Some(input.join("reference.json")),
     };
     let model = reconstruct_cmd(&args, verbose)?;
     let r = spacewise_eval::evaluate(&b.reference, &model, &Default::default());

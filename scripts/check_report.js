@@ -1,0 +1,100 @@
+// Opens a report.html in headless Chromium (Debian's, driven by playwright-core) from file://
+// and checks it as a person would: no console errors, one table row per wall and room, a click
+// on a wall shows its thickness, the 3D view starts, and the screenshots are not blank.
+//
+//   node scripts/check_report.js REPORT.html MODEL.json OUT_DIR
+//
+// Prints one JSON line of what it measured; exits 1 with the reasons when a check fails.
+// Chromium: $SPACEWISE_CHROMIUM or /usr/bin/chromium; playwright-core from .tools/node_modules.
+'use strict';
+const fs = require('fs');
+const path = require('path');
+const root = path.join(__dirname, '..');
+const { chromium } = require(path.join(root, '.tools/node_modules/playwright-core'));
+
+const [report, modelPath, outDir] = process.argv.slice(2);
+if (!report || !modelPath || !outDir) {
+  console.error('usage: node scripts/check_report.js REPORT.html MODEL.json OUT_DIR');
+  process.exit(2);
+}
+const model = JSON.parse(fs.readFileSync(modelPath, 'utf8'));
+const failures = [];
+const check = (ok, what) => { if (!ok) failures.push(what); };
+
+// How much of a screenshot is not background: decoded by the browser itself.
+async function inkShare(page, png) {
+  return page.evaluate(async (b64) => {
+    const img = new Image();
+    img.src = 'data:image/png;base64,' + b64;
+    await img.decode();
+    const c = document.createElement('canvas');
+    c.width = img.width; c.height = img.height;
+    const g = c.getContext('2d');
+    g.drawImage(img, 0, 0);
+    const d = g.getImageData(0, 0, c.width, c.height).data;
+    const first = [d[0], d[1], d[2]];
+    let ink = 0; const colours = new Set();
+    for (let i = 0; i < d.length; i += 4 * 7) {
+      if (Math.abs(d[i] - first[0]) + Math.abs(d[i + 1] - first[1]) + Math.abs(d[i + 2] - first[2]) > 24) ink++;
+      colours.add((d[i] >> 4) << 8 | (d[i + 1] >> 4) << 4 | (d[i + 2] >> 4));
+    }
+    return { ink: ink / (d.length / 28), colours: colours.size };
+  }, png.toString('base64'));
+}
+
+(async () => {
+  const browser = await chromium.launch({
+    executablePath: process.env.SPACEWISE_CHROMIUM || '/usr/bin/chromium',
+    args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
+      '--disable-component-update', '--disable-sync', '--enable-unsafe-swiftshader'],
+  });
+  const page = await browser.newPage({ viewport: { width: 1440, height: 900 } });
+  const errors = [], requests = [];
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  page.on('pageerror', (e) => errors.push(String(e)));
+  page.on('request', (r) => { if (!/^(file|blob|data):/.test(r.url())) requests.push(r.url()); });
+  const url = 'file://' + path.resolve(report);
+  const t0 = Date.now();
+  await page.goto(url);
+  await page.waitForFunction(() => document.documentElement.dataset.ready === 'plan', null, { timeout: 30000 });
+  const openMs = Date.now() - t0;
+  const readyMs = Number(await page.evaluate(() => document.documentElement.dataset.readyMs));
+
+  const rows = await page.evaluate(() => ({
+    walls: document.querySelectorAll('#table-walls tbody tr').length,
+    spaces: document.querySelectorAll('#table-spaces tbody tr').length,
+  }));
+  check(rows.walls === model.walls.length, `walls table has ${rows.walls} rows for ${model.walls.length} walls`);
+  check(rows.spaces === model.spaces.length, `rooms table has ${rows.spaces} rows for ${model.spaces.length} rooms`);
+
+  // Click the first wall on the plan, where it is drawn, as a person would.
+  const wall = model.walls[0];
+  await page.locator(`#plan-svg polygon.wall[data-id="${wall.id}"]`).click();
+  const inspector = await page.locator('#inspector').innerText();
+  const thickness = wall.thickness.toFixed(3) + ' m';
+  check(inspector.includes(wall.id) && inspector.includes(thickness), `clicking ${wall.id} shows ${JSON.stringify(inspector.slice(0, 200))}, not its thickness ${thickness}`);
+  await page.mouse.move(5, 5);
+  const shot = await page.screenshot();
+  fs.writeFileSync(path.join(outDir, 'report.png'), shot);
+  const plan = await page.locator('#plan').screenshot();
+  const planInk = await inkShare(page, plan);
+  check(planInk.ink > 0.05 && planInk.colours > 8, `the plan looks blank: ${JSON.stringify(planInk)}`);
+
+  await page.click('#tab-3d');
+  await page.waitForFunction(() => document.documentElement.dataset.ready3d, null, { timeout: 30000 });
+  const ready3d = await page.evaluate(() => document.documentElement.dataset.ready3d);
+  check(ready3d !== 'failed', 'the 3D view did not start');
+  const view3d = await page.locator('#view3d').screenshot();
+  fs.writeFileSync(path.join(outDir, 'report-3d.png'), view3d);
+  const ink3d = await inkShare(page, view3d);
+  check(ink3d.ink > 0.05 && ink3d.colours > 8, `the 3D view looks blank: ${JSON.stringify(ink3d)}`);
+
+  check(errors.length === 0, `console errors: ${errors.join(' | ')}`);
+  check(requests.length === 0, `network requests: ${requests.join(' ')}`);
+  await browser.close();
+  console.log(JSON.stringify({ openMs, readyMs, ready3dMs: Number(ready3d), rows, planInk, ink3d, bytes: fs.statSync(report).size }));
+  if (failures.length) {
+    console.error(failures.map((f) => 'check_report: ' + f).join('\n'));
+    process.exit(1);
+  }
+})().catch((e) => { console.error('check_report:', e); process.exit(1); });
