@@ -492,12 +492,15 @@ fn reconstruct_cmd(a: &ReconstructArgs, verbose: bool) -> Result<Model> {
     Ok(model)
 }
 
-/// The folder's name, as a report's title.
-fn title_of(path: &Path) -> String {
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty());
-    dir.and_then(|p| std::fs::canonicalize(p).ok())
-        .and_then(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
-        .unwrap_or_else(|| "model".into())
+/// The input files' names, as a report's title (not the output folder's: two runs on one
+/// input give the same report).
+fn title_of(inputs: &[&Option<PathBuf>]) -> String {
+    let names: Vec<String> = inputs
+        .iter()
+        .filter_map(|p| p.as_ref()?.file_name())
+        .map(|n| n.to_string_lossy().into_owned())
+        .collect();
+    names.join(" + ")
 }
 
 /// `report.html` beside the other outputs: the model over the thinned points, the warnings,
@@ -514,7 +517,8 @@ fn write_report(
     let scores = reference
         .as_ref()
         .map(|r| spacewise_eval::evaluate(r, model, &Default::default()));
-    let mut input = spacewise_report::ReportInput::new(&title_of(&path), model);
+    let title = title_of(&[&a.cloud, &a.semantic, &a.spaces]);
+    let mut input = spacewise_report::ReportInput::new(&title, model);
     input.points = spacewise_report::Points::thinned(cloud, spacewise_report::DEFAULT_MAX_POINTS);
     input.warnings = d.warnings.clone();
     input.stages = std::iter::once(spacewise_report::Stage {
@@ -779,11 +783,21 @@ fn read_model(p: &Path) -> Result<Model> {
     Model::from_json(&text).with_context(|| format!("{} is not a spacewise model", p.display()))
 }
 
-fn eval_cmd(reference: &Path, model: &Path, json: bool, report: Option<&Path>) -> Result<()> {
-    let (reference, model) = (read_model(reference)?, read_model(model)?);
+fn eval_cmd(
+    reference_path: &Path,
+    model_path: &Path,
+    json: bool,
+    report: Option<&Path>,
+) -> Result<()> {
+    let (reference, model) = (read_model(reference_path)?, read_model(model_path)?);
     let r = spacewise_eval::evaluate(&reference, &model, &Default::default());
     if let Some(path) = report {
-        let mut input = spacewise_report::ReportInput::new(&title_of(path), &model);
+        let title = format!(
+            "{} against {}",
+            title_of(&[&Some(model_path.to_path_buf())]),
+            title_of(&[&Some(reference_path.to_path_buf())])
+        );
+        let mut input = spacewise_report::ReportInput::new(&title, &model);
         input.reference = Some(spacewise_report::Reference {
             model: &reference,
             scores: &r,

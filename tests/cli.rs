@@ -184,6 +184,20 @@ fn output_is_deterministic() {
         std::fs::read(d.join("x/plan.svg")).unwrap(),
         std::fs::read(d.join("y/plan.svg")).unwrap()
     );
+    // The report too, but for the stage timings (one line of their own).
+    let report = |out: &str| {
+        let text = std::fs::read_to_string(d.join(out).join("report.html")).unwrap();
+        let lines: Vec<&str> = text
+            .lines()
+            .filter(|l| !l.contains("id=\"sw-timings\""))
+            .collect();
+        assert_eq!(text.lines().count(), lines.len() + 1, "one timings line");
+        lines.join("\n")
+    };
+    assert!(
+        report("x") == report("y"),
+        "two reports of one model differ"
+    );
 }
 
 /// Runs a reconstruct that must fail cleanly: exit code 1, the message, no output written.

@@ -37,7 +37,9 @@ impl Points {
         let idx: Vec<usize> = if n <= max {
             (0..n).collect()
         } else {
-            (0..max).map(|k| (k as u128 * n as u128 / max as u128) as usize).collect()
+            (0..max)
+                .map(|k| (k as u128 * n as u128 / max as u128) as usize)
+                .collect()
         };
         Points {
             xyz: idx

@@ -8,7 +8,6 @@
 use crate::data::{mentions, misfits, pack};
 use crate::ReportInput;
 use serde::Serialize;
-use serde_json::Value;
 
 const CSS: &str = include_str!("assets/report.css");
 const JS: &str = include_str!("assets/report.js");
@@ -31,7 +30,8 @@ struct Meta<'a> {
     three: &'static str,
     points: crate::data::PackedPoints,
     warnings: Vec<Warning<'a>>,
-    accuracy: Option<Value>,
+    /// Serialised in the struct's field order, which the page keeps.
+    accuracy: Option<&'a spacewise_eval::Report>,
     misfit: Option<std::collections::BTreeMap<String, crate::Misfit>>,
 }
 
@@ -81,9 +81,7 @@ pub(crate) fn render(input: &ReportInput) -> String {
                 elements: mentions(w, input.model),
             })
             .collect(),
-        accuracy: input
-            .reference
-            .map(|r| serde_json::to_value(r.scores).unwrap_or(Value::Null)),
+        accuracy: input.reference.map(|r| r.scores),
         misfit: input.reference.map(|r| misfits(r.scores)),
     };
     let timings: Vec<Timing> = input
@@ -105,7 +103,7 @@ pub(crate) fn render(input: &ReportInput) -> String {
         "<title>{title} — spacewise report</title>\n<style>\n{CSS}</style>\n</head>\n<body>\n"
     ));
     h.push_str(&format!(
-        "<header><h1><span class=\"brand\">spacewise</span> {title}</h1><div id=\"summary\"></div></header>\n"
+        "<div class=\"screen\">\n<header><h1><span class=\"brand\">spacewise</span> {title}</h1><div id=\"summary\"></div></header>\n"
     ));
     h.push_str(BODY);
     block(
@@ -165,6 +163,7 @@ const BODY: &str = r#"<main>
     </div>
   </div>
   <div id="plan" class="view">
+    <svg id="plan-under" xmlns="http://www.w3.org/2000/svg"></svg>
     <canvas id="plan-points"></canvas>
     <svg id="plan-svg" xmlns="http://www.w3.org/2000/svg"></svg>
     <div id="scalebar"><div></div><span></span></div>
@@ -179,6 +178,7 @@ const BODY: &str = r#"<main>
   <section id="warnings"></section>
 </aside>
 </main>
+</div>
 <div id="tables"></div>
 <footer id="footer"></footer>
 "#;

@@ -57,15 +57,19 @@
   function group3(n) { return String(n).replace(/\B(?=(\d{3})+(?!\d))/g, '\u2009'); }
   function fmt(v, unit) {
     if (typeof v !== 'number') return String(v);
-    if (unit === '%') return (v * 100).toFixed(1);
-    if (unit === 'm²') return v.toFixed(2);
-    if (unit === 'm') return v.toFixed(3);
-    return Number.isInteger(v) ? group3(v) : String(+v.toFixed(4));
+    const t = unit === '%' ? (v * 100).toFixed(1) : unit === 'm²' ? v.toFixed(2) : unit === 'm' ? v.toFixed(3)
+      : Number.isInteger(v) ? group3(v) : String(+v.toFixed(4));
+    return /^-[0.]+$/.test(t) ? t.slice(1) : t; // no "-0.000"
   }
   const withUnit = (v, unit) => fmt(v, unit) + (unit ? (unit === '%' ? ' %' : ' ' + unit) : '');
   const dist = (a, b) => Math.hypot(b[0] - a[0], b[1] - a[1]);
   const isPoint = (v) => Array.isArray(v) && v.length >= 2 && v.length <= 3 && v.every((x) => typeof x === 'number');
   const isPointList = (v) => Array.isArray(v) && v.length > 0 && v.every(isPoint);
+  // Known keys first, in the order a surveyor reads them; any other key after them.
+  const FIRST = ['id', 'source_label', 'type', 'kind', 'thickness', 'length', 'width', 'height', 'area', 'offset', 'sill',
+    'floor_elevation', 'base_elevation', 'reliability', 'wall', 'spaces', 'thickness_source', 'height_source', 'points', 'residual'];
+  const rank = (k) => { const i = FIRST.indexOf(k); return i < 0 ? FIRST.length : i; };
+  const ordered = (entries) => entries.slice().sort((a, b) => rank(a[0]) - rank(b[0]));
   function get(o, path) { for (const k of path) o = o == null ? undefined : o[k]; return o; }
 
   // ---- the elements ----------------------------------------------------------------------
@@ -183,11 +187,16 @@
   })();
 
   // ---- the plan ----------------------------------------------------------------------------
+  // Rooms under the points, walls and openings over them (translucent, so that the wall points
+  // that gave each wall show through it), labels on top.
   const plan = $('plan'), canvas = $('plan-points'), svg = $('plan-svg');
-  const world = sv('g', { id: 'world' });
+  const under = sv('g'), world = sv('g', { id: 'world' });
   const gRooms = sv('g'), gOther = sv('g'), gRef = sv('g'), gWalls = sv('g'), gOpen = sv('g');
   const gLabels = sv('g', { id: 'labels' });
-  world.append(gRooms, gOther, gWalls, gOpen, gRef);
+  under.append(gRooms, gOther);
+  const gHi = sv('g');
+  world.append(gWalls, gOpen, gRef, gHi);
+  $('plan-under').append(under);
   svg.append(world, gLabels);
   const view = { cx: 0, cy: 0, s: 20, w: 1, h: 1 };
   const toScreen = (p) => [(p[0] - view.cx) * view.s + view.w / 2, view.h / 2 - (p[1] - view.cy) * view.s];
@@ -245,7 +254,7 @@
   function paintWalls() {
     for (const [id, node] of wallNodes) {
       const c = wallColour(id);
-      if (c) { node.style.fill = c; node.style.fillOpacity = '0.8'; } else { node.style.fill = ''; node.style.fillOpacity = ''; }
+      if (c) { node.style.fill = c; node.style.fillOpacity = '0.5'; } else { node.style.fill = ''; node.style.fillOpacity = ''; }
     }
     gRooms.style.display = layers.rooms ? '' : 'none';
     gWalls.style.display = layers.walls ? '' : 'none';
@@ -324,15 +333,17 @@
     const W = Math.max(1, Math.round(view.w * dpr)), H = Math.max(1, Math.round(view.h * dpr));
     if (canvas.width !== W || canvas.height !== H) { canvas.width = W; canvas.height = H; }
     const m = [view.s, 0, 0, -view.s, view.w / 2 - view.cx * view.s, view.h / 2 + view.cy * view.s];
-    world.setAttribute('transform', 'matrix(' + m.map((v) => v.toFixed(6)).join(' ') + ')');
-    // Points, blended straight into the pixels: a few milliseconds for 200 000 points.
+    const matrix = 'matrix(' + m.map((v) => v.toFixed(6)).join(' ') + ')';
+    world.setAttribute('transform', matrix);
+    under.setAttribute('transform', matrix);
+    // Points, written straight into the pixels (a few milliseconds for 200 000 points); each
+    // hit on a pixel makes it more opaque.
     const img = ctx.createImageData(W, H), d = img.data;
-    d.fill(255);
     const cols = P.names.map((name) => {
       const c = CLASS_COLOURS[name] || '#777';
       return layers.classes[name] ? [parseInt(c.slice(1, 3), 16), parseInt(c.slice(3, 5), 16), parseInt(c.slice(5, 7), 16)] : null;
     });
-    const alpha = 0.55, size = view.s * dpr > 120 ? 2 : 1;
+    const size = view.s * dpr > 120 ? 2 : 1;
     const sx = view.s * dpr, ox = (view.w / 2 - view.cx * view.s) * dpr, oy = (view.h / 2 + view.cy * view.s) * dpr;
     for (let i = 0; i < P.n; i++) {
       const c = cols[P.cls[i]];
@@ -341,7 +352,7 @@
       if (px < 0 || py < 0 || px >= W - 1 || py >= H - 1) continue;
       for (let dy = 0; dy < size; dy++) for (let dx = 0; dx < size; dx++) {
         const k = ((py + dy) * W + px + dx) * 4;
-        d[k] += (c[0] - d[k]) * alpha; d[k + 1] += (c[1] - d[k + 1]) * alpha; d[k + 2] += (c[2] - d[k + 2]) * alpha;
+        d[k] = c[0]; d[k + 1] = c[1]; d[k + 2] = c[2]; d[k + 3] = Math.min(255, d[k + 3] + 150);
       }
     }
     ctx.putImageData(img, 0, 0);
@@ -490,14 +501,16 @@
 
   // ---- selection and the inspector ----------------------------------------------------------
   let selected = null;
+  // Selected and flagged elements: their rows marked, and their outlines drawn again on top
+  // of everything (rooms lie under the points and walls).
   function mark(ids, cls) {
-    document.querySelectorAll('.' + cls).forEach((n) => n.classList.remove(cls));
+    document.querySelectorAll('.' + cls).forEach((n) => (n.parentNode === gHi ? n.remove() : n.classList.remove(cls)));
     for (const id of ids) {
       const e = elements.get(id);
-      if (e) [...e.nodes, ...e.rows].forEach((n) => n.classList.add(cls));
+      if (!e) continue;
+      e.rows.forEach((n) => n.classList.add(cls));
+      e.nodes.forEach((n) => gHi.append(sv('polygon', { points: n.getAttribute('points'), class: 'hi ' + cls })));
     }
-    // Selected and flagged outlines on top of their neighbours.
-    for (const id of ids) { const e = elements.get(id); if (e) e.nodes.forEach((n) => n.parentNode.append(n)); }
   }
   function select(id, opts) {
     if (id && !elements.has(id)) id = null;
@@ -537,7 +550,7 @@
   function kvTable(obj, derived) {
     const t = h('table', { class: 'kv' });
     const nested = [];
-    for (const [k, v] of [...(derived || []), ...Object.entries(obj)]) {
+    for (const [k, v] of ordered([...(derived || []), ...Object.entries(obj)])) {
       if (k === 'id') continue;
       if (v && typeof v === 'object' && !Array.isArray(v)) { nested.push([k, v]); continue; }
       if (isPointList(v) && v.length > 2) continue; // polygons: listed below
@@ -548,7 +561,7 @@
     for (const [k, v] of nested) {
       out.push(h('h3', { text: human(k) }));
       const sub = h('table', { class: 'kv' });
-      for (const [k2, v2] of Object.entries(v)) sub.append(h('tr', {}, h('th', { text: human(k2) }), h('td', {}, typeof v2 === 'object' && v2 ? JSON.stringify(v2) : value([k, k2], v2))));
+      for (const [k2, v2] of ordered(Object.entries(v))) sub.append(h('tr', {}, h('th', { text: human(k2) }), h('td', {}, typeof v2 === 'object' && v2 ? JSON.stringify(v2) : value([k, k2], v2))));
       out.push(sub);
     }
     return out;
@@ -642,7 +655,7 @@
   function columns(items) {
     const cols = [], seen = new Set();
     const walk = (o, path) => {
-      for (const [k, v] of Object.entries(o)) {
+      for (const [k, v] of ordered(Object.entries(o))) {
         const p = [...path, k];
         if (v && typeof v === 'object' && !Array.isArray(v) && path.length === 0) walk(v, p);
         else { const key = p.join('.'); if (!seen.has(key)) { seen.add(key); cols.push(p); } }
@@ -744,11 +757,19 @@
       figure(a.walls_matched + ' / ' + a.walls_reference, 'reference walls matched (' + a.walls_model + ' in the model)'),
       figure(a.room_iou_mean, 'mean room IoU (' + a.rooms_matched + ' / ' + a.rooms_reference + ' rooms)', '%'),
     ));
-    // Every scalar figure, including ones this page does not know yet.
-    const scalars = Object.entries(a).filter(([, v]) => v === null || typeof v !== 'object');
-    const t = h('table', { class: 'kv' });
-    scalars.forEach(([k, v]) => t.append(h('tr', {}, h('th', { text: human(k) }), h('td', { text: v == null ? '—' : withUnit(v, unitOf([k])) }))));
-    sec.append(h('h3', { text: 'all figures' }), t);
+    // Wall axes within 5, 10 and 20 cm (ISPRS indoor benchmark), as a small matrix.
+    const shown = new Set(['length_error', 'thickness_error', 'height_error', 'walls_matched', 'walls_reference', 'walls_model', 'room_iou_mean', 'rooms_matched', 'rooms_reference']);
+    const bands = ['5cm', '10cm', '20cm'];
+    if (bands.every((b) => typeof a['completeness_' + b] === 'number')) {
+      sec.append(h('h3', { text: 'wall axes: share of length within' }), h('table', { class: 'data', style: 'width:auto' },
+        h('thead', {}, h('tr', {}, h('th', { text: '' }), bands.map((b) => h('th', { class: 'num', text: b.replace('cm', ' cm') })))),
+        h('tbody', {}, ['completeness', 'correctness'].map((k) => h('tr', {}, h('td', { text: k + (k === 'completeness' ? ' (of the reference)' : ' (of the model)') }),
+          bands.map((b) => { shown.add(k + '_' + b); return h('td', { class: 'num', text: withUnit(a[k + '_' + b], '%') }); }))))));
+    }
+    // Every other scalar figure, including ones this page does not know yet.
+    const rest = Object.entries(a).filter(([k, v]) => !shown.has(k) && (v === null || typeof v !== 'object'));
+    sec.append(h('h3', { text: 'other figures' }), h('div', { class: 'figs' }, rest.map(([k, v]) =>
+      h('div', {}, h('span', { class: 'l', text: human(k) }), h('span', { class: 'v', text: v == null ? '—' : withUnit(v, unitOf([k])) })))));
     for (const [k, v] of Object.entries(a)) {
       if (!Array.isArray(v) || !v.length) continue;
       sec.append(h('h3', { text: k === 'walls' ? 'walls: reference against model' : k === 'rooms' ? 'rooms: IoU per reference room' : human(k) }));
@@ -809,19 +830,23 @@
     const chip = (cls, ...kids) => h('span', { class: 'chip ' + (cls || '') }, kids);
     const out = [
       chip('', h('b', { text: (model.spaces || []).length }), ' rooms'),
-      chip('', h('b', { text: walls.length }), ' walls (' + (walls.length - ext) + ' interior, ' + ext + ' exterior)'),
-      chip('', h('b', { text: ops.length }), ' openings (' + doors + ' doors, ' + (ops.length - doors) + ' windows)'),
+      chip('', h('b', { text: walls.length }), ' walls (' + ext + ' exterior)'),
+      chip('', ops.length ? [h('b', { text: ops.length }), ' openings (' + doors + ' doors)'] : 'no openings'),
     ];
-    if (pm.total) out.push(chip('', h('b', { text: group3(pm.count) }), ' of ' + group3(pm.total) + ' points shown'));
+    if (pm.total) out.push(chip('', h('b', { text: group3(pm.count) }), ' / ' + group3(pm.total) + ' points'));
     if (assumed) out.push(chip('warn', h('b', { text: assumed }), ' thickness assumed'));
     const nw = (meta.warnings || []).length;
     out.push(chip(nw ? 'warn' : 'ok', h('b', { text: nw }), ' warnings'));
-    if (timings.length) out.push(chip('', h('b', { text: total.toFixed(2) + ' s' }), ' reconstruction'));
-    if (meta.accuracy) out.push(chip('ok', 'mean |Δ| ', h('b', { text: [meta.accuracy.length_error, meta.accuracy.thickness_error, meta.accuracy.height_error].map((v) => v.toFixed(3)).join(' / ') }), ' m (length / thickness / height)'));
+    if (timings.length) out.push(chip('', h('b', { text: total.toFixed(2) + ' s' })));
+    if (meta.accuracy) {
+      const a = meta.accuracy;
+      out.push(chip('ok', 'mean |Δ| length ', h('b', { text: a.length_error.toFixed(3) }), ' · thickness ', h('b', { text: a.thickness_error.toFixed(3) }), ' · height ', h('b', { text: a.height_error.toFixed(3) }), ' m'));
+    }
     $('summary').replaceChildren(...out);
     const lic = $('three-license');
-    $('footer').replaceChildren(meta.generator || 'spacewise', ' · model schema ', model.schema || '', ' · coordinates in metres, world frame (the plan and 3D work relative to (' + O.join(', ') + ')) · 3D view: three.js ' + (meta.three || ''), ' (',
-      h('details', {}, h('summary', { text: 'MIT licence' }), h('pre', { text: lic ? lic.textContent : '' })), '), embedded; this page loads nothing from the network.');
+    $('footer').replaceChildren(
+      h('div', { text: (meta.generator || 'spacewise') + ' · schema ' + (model.schema || '') + ' · coordinates in metres in the model\'s world frame (drawn relative to ' + O.join(', ') + ') · self-contained: this page loads nothing from the network' }),
+      h('details', {}, h('summary', { text: '3D view: three.js ' + (meta.three || '') + ', embedded under the MIT licence' }), h('pre', { text: lic ? lic.textContent : '' })));
   }
 
   // ---- tabs ---------------------------------------------------------------------------------

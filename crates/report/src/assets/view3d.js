@@ -135,6 +135,7 @@ async function start() {
   }
   new ResizeObserver(resize).observe(host);
 
+  const white = new THREE.Color(0xffffff);
   function paint() {
     const L = SW.layers;
     rooms.visible = L.rooms; walls.visible = L.walls; openings.visible = L.openings;
@@ -142,6 +143,7 @@ async function start() {
     for (const [id, mesh] of wallMeshes) {
       const c = SW.wallColour(id);
       mesh.material.color.set(c || mesh.userData.base);
+      if (c) mesh.material.color.lerp(white, 0.2);
     }
     for (const list of byId.values()) list.forEach((m) => m.material.emissive && m.material.emissive.setHex(0x000000));
     const sel = SW.selected;
