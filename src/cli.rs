@@ -512,6 +512,7 @@ fn write_report(
     d: &spacewise_pipeline::Diagnostics,
     read_s: f64,
 ) -> Result<()> {
+    let t = Instant::now();
     let path = a.out.join("report.html");
     let reference = a.reference.as_deref().map(read_model).transpose()?;
     let scores = reference
@@ -536,7 +537,14 @@ fn write_report(
         input.reference = Some(spacewise_report::Reference { model, scores });
     }
     let html = spacewise_report::html(&input);
-    write_file(&path, |w| w.write_all(html.as_bytes()))
+    write_file(&path, |w| w.write_all(html.as_bytes()))?;
+    tracing::info!(
+        "wrote {} ({} bytes) in {:.1} ms",
+        path.display(),
+        html.len(),
+        t.elapsed().as_secs_f64() * 1e3
+    );
+    Ok(())
 }
 
 fn synth_options(a: &SynthArgs) -> Result<SynthOptions> {

@@ -66,7 +66,7 @@
   const isPoint = (v) => Array.isArray(v) && v.length >= 2 && v.length <= 3 && v.every((x) => typeof x === 'number');
   const isPointList = (v) => Array.isArray(v) && v.length > 0 && v.every(isPoint);
   // Known keys first, in the order a surveyor reads them; any other key after them.
-  const FIRST = ['id', 'source_label', 'type', 'kind', 'thickness', 'length', 'width', 'height', 'area', 'offset', 'sill',
+  const FIRST = ['id', 'door', 'source_label', 'type', 'kind', 'thickness', 'length', 'width', 'height', 'area', 'offset', 'sill',
     'floor_elevation', 'base_elevation', 'reliability', 'wall', 'spaces', 'thickness_source', 'height_source', 'points', 'residual'];
   const rank = (k) => { const i = FIRST.indexOf(k); return i < 0 ? FIRST.length : i; };
   const ordered = (entries) => entries.slice().sort((a, b) => rank(a[0]) - rank(b[0]));
@@ -577,7 +577,7 @@
           h('tr', {}, h('th', { text: 'rooms' }), h('td', { text: n('spaces') })),
           h('tr', {}, h('th', { text: 'walls' }), h('td', { text: n('walls') })),
           h('tr', {}, h('th', { text: 'openings' }), h('td', { text: n('openings') })),
-          h('tr', {}, h('th', { text: 'points shown' }), h('td', { text: group3(pm.count || 0) + ' of ' + group3(pm.total || 0) })),
+          pm.count ? h('tr', {}, h('th', { text: 'points shown' }), h('td', { text: group3(pm.count) + ' of ' + group3(pm.total) + ' (evenly thinned)' })) : null,
           h('tr', {}, h('th', { text: 'local origin' }), h('td', { text: '(' + O.join(', ') + ')' })),
           h('tr', {}, h('th', { text: 'schema' }), h('td', { text: model.schema || '' })),
         ));
@@ -712,8 +712,11 @@
     const box = $('tables');
     const sections = [];
     if (meta.accuracy) sections.push(accuracy());
-    for (const [key, list] of Object.entries(model)) {
-      if (!Array.isArray(list)) continue;
+    // The known lists first, in the order of TITLES; any other list after them.
+    const keys = Object.keys(model).filter((k) => Array.isArray(model[k]));
+    const known = Object.keys(TITLES).filter((k) => keys.includes(k));
+    for (const key of [...known, ...keys.filter((k) => !known.includes(k))]) {
+      const list = model[key];
       const title = TITLES[key] || human(key).replace(/^./, (c) => c.toUpperCase());
       const sec = h('section', { id: 'table-' + key }, h('h2', {}, title, h('span', { class: 'count', text: list.length })));
       if (!list.length) { sec.append(h('p', { class: 'hint', text: 'none' })); sections.push(sec); continue; }
@@ -730,7 +733,7 @@
       }
       sections.push(sec);
     }
-    sections.push(timingTable());
+    if (timings.length) sections.push(timingTable());
     box.replaceChildren(...sections);
   }
   function timingTable() {
