@@ -73,6 +73,17 @@ async function inkShare(page, png) {
   const inspector = await page.locator('#inspector').innerText();
   const thickness = wall.thickness.toFixed(3) + ' m';
   check(inspector.includes(wall.id) && inspector.includes(thickness), `clicking ${wall.id} shows ${JSON.stringify(inspector.slice(0, 200))}, not its thickness ${thickness}`);
+  // A warning that names elements outlines them on the plan when clicked.
+  const named = await page.evaluate(() => JSON.parse(document.getElementById('sw-meta').textContent).warnings.findIndex((w) => w.elements.length));
+  let flagged = null;
+  if (named >= 0) {
+    await page.locator('#warnings li').nth(named).click();
+    flagged = await page.evaluate(() => document.querySelectorAll('#plan-svg .hi.flag').length);
+    check(flagged > 0, 'clicking a warning that names elements outlines none of them');
+    await page.keyboard.press('Escape');
+    await page.click('#zoom-fit');
+    await page.locator(`#plan-svg polygon.wall[data-id="${wall.id}"]`).click();
+  }
   await page.mouse.move(5, 5);
   const shot = await page.screenshot();
   fs.writeFileSync(path.join(outDir, 'report.png'), shot);
@@ -92,7 +103,7 @@ async function inkShare(page, png) {
   check(errors.length === 0, `console errors: ${errors.join(' | ')}`);
   check(requests.length === 0, `network requests: ${requests.join(' ')}`);
   await browser.close();
-  console.log(JSON.stringify({ openMs, readyMs, ready3dMs: Number(ready3d), rows, planInk, ink3d, bytes: fs.statSync(report).size }));
+  console.log(JSON.stringify({ openMs, readyMs, ready3dMs: Number(ready3d), rows, flagged, planInk, ink3d, bytes: fs.statSync(report).size }));
   if (failures.length) {
     console.error(failures.map((f) => 'check_report: ' + f).join('\n'));
     process.exit(1);

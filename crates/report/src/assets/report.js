@@ -859,9 +859,10 @@
     $('tab-3d').classList.toggle('on', is3d);
     $('plan').hidden = is3d;
     $('view3d').hidden = !is3d;
-    document.querySelector('.zoom').style.visibility = is3d ? 'hidden' : '';
+    for (const b of ['zoom-in', 'zoom-out']) $(b).style.visibility = is3d ? 'hidden' : '';
     if (is3d) window.dispatchEvent(new Event('sw-show3d')); else redraw();
   }
+  document.addEventListener('keydown', (ev) => { if (ev.key === 'Escape') { select(null); mark([], 'flag'); } });
   $('tab-plan').onclick = () => tab('plan');
   $('tab-3d').onclick = () => tab('3d');
 

@@ -33,7 +33,10 @@ async function start() {
   const { model, points: P, origin: O, bounds: B } = SW;
   const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
   renderer.setPixelRatio(window.devicePixelRatio || 1);
-  host.replaceChildren(renderer.domElement);
+  const hint = document.createElement('div');
+  hint.className = 'hint3d';
+  hint.textContent = 'drag: orbit · right-drag: pan · scroll: zoom · click: select · Fit: home view';
+  host.replaceChildren(renderer.domElement, hint);
   const scene = new THREE.Scene();
   scene.background = new THREE.Color(0xf4f5f2);
   scene.add(new THREE.HemisphereLight(0xffffff, 0x8a8f96, 2.2));
