@@ -629,23 +629,29 @@
   }
 
   // ---- warnings ----------------------------------------------------------------------------
+  let warnOn = null; // the warning clicked, whose elements stay outlined
+  function unflag() {
+    warnOn = null;
+    $('warnings').querySelectorAll('li.on').forEach((x) => x.classList.remove('on'));
+    mark([], 'flag');
+  }
   function warnings() {
     const box = $('warnings'), ws = meta.warnings || [];
     const title = h('h2', {}, 'Warnings', h('span', { class: 'count', text: ws.length }));
     if (!ws.length) { box.replaceChildren(title, h('p', { class: 'none', text: 'No warnings.' })); return; }
-    let on = null;
     const items = ws.map((w, i) => {
       const li = h('li', { title: w.elements.length ? 'Click to show ' + w.elements.join(', ') + ' on the plan' : '' }, w.text,
         w.elements.length ? h('div', {}, w.elements.map((id, k) => [k ? ' ' : '', link(id)])) : null);
       li.addEventListener('click', () => {
-        if (on === i) { on = null; li.classList.remove('on'); mark([], 'flag'); return; }
-        box.querySelectorAll('li.on').forEach((x) => x.classList.remove('on'));
-        on = i; li.classList.add('on');
+        const again = warnOn === i;
+        unflag();
+        if (again) return;
+        warnOn = i; li.classList.add('on');
         mark(w.elements, 'flag');
         if (w.elements.length) { reveal(w.elements); window.dispatchEvent(new CustomEvent('sw-flag', { detail: w.elements })); }
       });
-      li.addEventListener('mouseenter', () => { if (on === null) mark(w.elements, 'flag'); });
-      li.addEventListener('mouseleave', () => { if (on === null) mark([], 'flag'); });
+      li.addEventListener('mouseenter', () => { if (warnOn === null) mark(w.elements, 'flag'); });
+      li.addEventListener('mouseleave', () => { if (warnOn === null) mark([], 'flag'); });
       return li;
     });
     box.replaceChildren(title, h('ol', {}, items));
@@ -862,7 +868,7 @@
     for (const b of ['zoom-in', 'zoom-out']) $(b).style.visibility = is3d ? 'hidden' : '';
     if (is3d) window.dispatchEvent(new Event('sw-show3d')); else redraw();
   }
-  document.addEventListener('keydown', (ev) => { if (ev.key === 'Escape') { select(null); mark([], 'flag'); } });
+  document.addEventListener('keydown', (ev) => { if (ev.key === 'Escape') { select(null); unflag(); } });
   $('tab-plan').onclick = () => tab('plan');
   $('tab-3d').onclick = () => tab('3d');
 
