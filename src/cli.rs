@@ -45,6 +45,9 @@ enum Command {
         /// Print one JSON object instead of the table.
         #[arg(long)]
         json: bool,
+        /// Also write an HTML report of the model against the reference.
+        #[arg(long, value_name = "FILE")]
+        report: Option<PathBuf>,
     },
     /// Generate buildings from easy to hard, reconstruct and score each: a Table 4.3.
     Benchmark {
@@ -170,6 +173,9 @@ struct ReconstructArgs {
     /// E57: make each scan (scanner position) a space.
     #[arg(long)]
     space_from_scan: bool,
+    /// A reference model.json: report.html then shows the accuracy and each wall's misfit.
+    #[arg(long, value_name = "FILE")]
+    reference: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -251,7 +257,8 @@ pub fn run() -> i32 {
             reference,
             model,
             json,
-        } => eval_cmd(&reference, &model, json),
+            report,
+        } => eval_cmd(&reference, &model, json, report.as_deref()),
         Command::Benchmark {
             out,
             count,
@@ -447,6 +454,7 @@ fn reconstruct_cmd(a: &ReconstructArgs, verbose: bool) -> Result<Model> {
     let glb = spacewise_export::glb::write(&model);
     write_file(&a.out.join("model.glb"), |w| w.write_all(&glb))?;
     let d = &out.diagnostics;
+    write_report(a, &model, &semantic, d, read_s)?;
     if verbose {
         eprintln!("Table 3.4: rooms' initial characteristics");
         eprintln!(
@@ -487,10 +495,65 @@ fn reconstruct_cmd(a: &ReconstructArgs, verbose: bool) -> Result<Model> {
         println!("  warning: {w}");
     }
     println!(
-        "  wrote {}/{{model.json,plan.svg,model.ifc,model.glb}}",
+        "  wrote {}/{{model.json,plan.svg,model.ifc,model.glb,report.html}}",
         a.out.display()
     );
     Ok(model)
+}
+
+/// The input files' names, as a report's title (not the output folder's: two runs on one
+/// input give the same report).
+fn title_of(inputs: &[&Option<PathBuf>]) -> String {
+    let names: Vec<String> = inputs
+        .iter()
+        .filter_map(|p| p.as_ref()?.file_name())
+        .map(|n| n.to_string_lossy().into_owned())
+        .collect();
+    names.join(" + ")
+}
+
+/// `report.html` beside the other outputs: the model over the thinned points, the warnings,
+/// the stage timings and, with `--reference`, the accuracy.
+fn write_report(
+    a: &ReconstructArgs,
+    model: &Model,
+    cloud: &PointCloud,
+    d: &spacewise_pipeline::Diagnostics,
+    read_s: f64,
+) -> Result<()> {
+    let t = Instant::now();
+    let path = a.out.join("report.html");
+    let reference = a.reference.as_deref().map(read_model).transpose()?;
+    let scores = reference
+        .as_ref()
+        .map(|r| spacewise_eval::evaluate(r, model, &Default::default()));
+    let title = title_of(&[&a.cloud, &a.semantic, &a.spaces]);
+    let mut input = spacewise_report::ReportInput::new(&title, model);
+    input.points = spacewise_report::Points::thinned(cloud, spacewise_report::DEFAULT_MAX_POINTS);
+    input.warnings = d.warnings.clone();
+    input.stages = std::iter::once(spacewise_report::Stage {
+        name: "read".into(),
+        seconds: read_s,
+        note: "input files".into(),
+    })
+    .chain(d.stages.iter().map(|s| spacewise_report::Stage {
+        name: s.name.into(),
+        seconds: s.seconds,
+        note: s.note.clone(),
+    }))
+    .collect();
+    if let (Some(model), Some(scores)) = (&reference, &scores) {
+        input.reference = Some(spacewise_report::Reference { model, scores });
+    }
+    let html = spacewise_report::html(&input);
+    write_file(&path, |w| w.write_all(html.as_bytes()))?;
+    tracing::info!(
+        "wrote {} ({} bytes) in {:.1} ms",
+        path.display(),
+        html.len(),
+        t.elapsed().as_secs_f64() * 1e3
+    );
+    Ok(())
 }
 
 fn synth_options(a: &SynthArgs) -> Result<SynthOptions> {
@@ -748,12 +811,28 @@ fn read_model(p: &Path) -> Result<Model> {
     Model::from_json(&text).with_context(|| format!("{} is not a spacewise model", p.display()))
 }
 
-fn eval_cmd(reference: &Path, model: &Path, json: bool) -> Result<()> {
-    let r = spacewise_eval::evaluate(
-        &read_model(reference)?,
-        &read_model(model)?,
-        &Default::default(),
-    );
+fn eval_cmd(
+    reference_path: &Path,
+    model_path: &Path,
+    json: bool,
+    report: Option<&Path>,
+) -> Result<()> {
+    let (reference, model) = (read_model(reference_path)?, read_model(model_path)?);
+    let r = spacewise_eval::evaluate(&reference, &model, &Default::default());
+    if let Some(path) = report {
+        let title = format!(
+            "{} against {}",
+            title_of(&[&Some(model_path.to_path_buf())]),
+            title_of(&[&Some(reference_path.to_path_buf())])
+        );
+        let mut input = spacewise_report::ReportInput::new(&title, &model);
+        input.reference = Some(spacewise_report::Reference {
+            model: &reference,
+            scores: &r,
+        });
+        let html = spacewise_report::html(&input);
+        write_file(path, |w| w.write_all(html.as_bytes()))?;
+    }
     if json {
         println!("{}", serde_json::to_string_pretty(&r)?);
     } else {
@@ -793,6 +872,7 @@ fn demo(out: &Path, seed: u64, verbose: bool) -> Result<()> {
         crs: "EPSG:25832".into(),
         max_points: 25_000_000,
         space_from_scan: false,
+        reference: Some(input.join("reference.json")),
     };
     let model = reconstruct_cmd(&args, verbose)?;
     let r = spacewise_eval::evaluate(&b.reference, &model, &Default::default());
