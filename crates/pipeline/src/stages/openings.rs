@@ -30,6 +30,7 @@ use super::params::{Elevation, FrameWall};
 use crate::config::Openings as Params;
 use crate::geometry::{quantile, Rect, RectPoly};
 use crate::scene::ClassPoints;
+use rayon::prelude::*;
 use spacewise_model::{OpeningEvidence, OpeningKind};
 
 /// A door or window in the building frame.
@@ -168,9 +169,17 @@ pub fn find_openings(
     if !p.enabled {
         return found;
     }
-    for (k, w) in walls.iter().enumerate() {
-        let _span = tracing::debug_span!("wall", id = format!("W{}", k + 1)).entered();
-        match wall_openings(k, w, rooms, elevations, clouds, p) {
+    // Walls are independent: looked at in parallel, collected in order.
+    let per_wall: Vec<Option<Vec<FrameOpening>>> = walls
+        .par_iter()
+        .enumerate()
+        .map(|(k, w)| {
+            let _span = tracing::debug_span!("wall", id = format!("W{}", k + 1)).entered();
+            wall_openings(k, w, rooms, elevations, clouds, p)
+        })
+        .collect();
+    for (k, r) in per_wall.into_iter().enumerate() {
+        match r {
             Some(mut v) => found.openings.append(&mut v),
             None => found.sparse.push(k),
         }
