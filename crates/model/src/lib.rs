@@ -14,6 +14,7 @@
 //! ```
 
 pub mod geom;
+pub mod index;
 
 use serde::{Deserialize, Serialize};
 use std::fmt;

@@ -14,6 +14,7 @@
 //! assert!(b.reference.walls.len() >= 4);
 //! ```
 
+pub mod large;
 pub mod layout;
 pub mod rng;
 pub mod scan;
@@ -191,14 +192,9 @@ pub fn generate(opts: &SynthOptions) -> Building {
         .enumerate()
         .map(|(k, st)| scan::scan_station(&layout, &solids, st, opts, base.fork(k as u64 + 1)))
         .collect();
-    let frame = Frame {
-        origin: [opts.offset[0], opts.offset[1]],
-        angle: opts.rotation_deg.to_radians(),
-    };
+    let frame = frame_of(opts);
     let z0 = opts.offset[2];
-    let labels: Vec<Label> = (0..layout.rooms.len())
-        .map(|k| Label::Int(k as i64 + 1))
-        .collect();
+    let labels = labels_of(&layout);
 
     let mut cloud = PointCloud::default();
     let ids: Vec<u32> = labels
@@ -259,6 +255,39 @@ pub fn generate(opts: &SynthOptions) -> Building {
         adjacency,
         seen_from,
     }
+}
+
+/// The storey's placement: rotation and offset.
+fn frame_of(opts: &SynthOptions) -> Frame {
+    Frame {
+        origin: [opts.offset[0], opts.offset[1]],
+        angle: opts.rotation_deg.to_radians(),
+    }
+}
+
+/// The rooms' labels, 1, 2, ...
+fn labels_of(layout: &Layout) -> Vec<Label> {
+    (0..layout.rooms.len())
+        .map(|k| Label::Int(k as i64 + 1))
+        .collect()
+}
+
+/// The reference model of the building [`generate`] makes for `opts`, without scanning it.
+///
+/// ```
+/// use spacewise_synth::{generate, reference, SynthOptions};
+/// let o = SynthOptions { seed: 3, points: 20_000, ..SynthOptions::default() };
+/// assert_eq!(reference(&o), generate(&o).reference);
+/// ```
+pub fn reference(opts: &SynthOptions) -> Model {
+    let layout = Layout::generate(opts, &mut Rng::new(opts.seed));
+    reference_model(
+        &layout,
+        &labels_of(&layout),
+        &frame_of(opts),
+        opts.offset[2],
+    )
+    .0
 }
 
 fn push_world(cloud: &mut PointCloud, f: &Frame, z0: f64, p: [f64; 3], class: Class, space: u32) {
