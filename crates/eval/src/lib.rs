@@ -14,11 +14,20 @@
 //! - Room IoU per space (matched by label; a missing room scores 0), room counts, adjacency
 //!   precision and recall; openings matched one to one (same type, plan centres within 0.3 m,
 //!   closest first): precision, recall, F1 and mean width, height and sill errors.
+//!
+//! Every search goes through a spatial index ([`SegmentIndex`]), so that scoring costs
+//! O(n log n) in the walls, rooms and openings and memory linear in the models: a model wall is
+//! compared only with the reference walls that can pass the rules (within the offset plus half
+//! its length), a run of axis samples only with the walls within 20 cm of it (no figure looks
+//! farther), an endpoint only with those within its tolerance. The index only leaves out what
+//! could not match, and the rest is looked at in the same order as a search over all of them
+//! would, so the figures are the same to the last bit.
 
 use geo::{Area, BooleanOps};
 use serde::Serialize;
+use spacewise_model::index::{Segment, SegmentIndex};
 use spacewise_model::{Label, Model, Opening, Wall};
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 
 /// Matching tolerances.
 #[derive(Debug, Clone, Copy)]
@@ -140,65 +149,149 @@ fn seg_dist(w: &Wall, p: [f64; 2]) -> f64 {
     da.hypot(c)
 }
 
-/// Samples every 2 cm along a wall axis.
-fn samples(w: &Wall) -> Vec<[f64; 2]> {
-    let len = w.length();
-    let n = ((len / 0.02).ceil() as usize).max(1);
-    let u = dir(w);
-    (0..n)
-        .map(|k| {
-            let t = (k as f64 + 0.5) * len / n as f64;
-            [w.axis[0][0] + u[0] * t, w.axis[0][1] + u[1] * t]
-        })
-        .collect()
+/// Spacing of the samples along a wall axis (m).
+const STEP: f64 = 0.02;
+/// The farthest distance any axis figure looks at (m): completeness and correctness within 5,
+/// 10 and 20 cm, accuracy over the samples within 20 cm.
+const FARTHEST: f64 = 0.2;
+/// Samples looked up in the index together (a run of 0.64 m).
+const RUN: usize = 32;
+/// At most this many samples a wall (335 km at 2 cm): no building comes near it.
+const MAX_SAMPLES: usize = 1 << 24;
+
+fn segments(ws: &[Wall]) -> Vec<Segment> {
+    ws.iter().map(|w| w.axis).collect()
 }
 
-/// For each sample of `from`, the distance to the nearest parallel wall of `to`.
-fn nearest(from: &[Wall], to: &[Wall], max_deg: f64) -> Vec<f64> {
-    let mut out = Vec::new();
+/// The box of a few points.
+fn bounds(pts: impl IntoIterator<Item = [f64; 2]>) -> ([f64; 2], [f64; 2]) {
+    pts.into_iter().fold(
+        ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]),
+        |(lo, hi), p| {
+            (
+                [lo[0].min(p[0]), lo[1].min(p[1])],
+                [hi[0].max(p[0]), hi[1].max(p[1])],
+            )
+        },
+    )
+}
+
+fn grown((lo, hi): ([f64; 2], [f64; 2]), by: f64) -> ([f64; 2], [f64; 2]) {
+    ([lo[0] - by, lo[1] - by], [hi[0] + by, hi[1] + by])
+}
+
+/// What the samples of one set of walls say about their distance to another: how many there
+/// are, how many lie within 5, 10 and 20 cm of a parallel wall, and the sum of the distances
+/// within 20 cm (added in sample order).
+#[derive(Debug, Default)]
+struct AxisFit {
+    samples: usize,
+    within: [usize; 3],
+    close_sum: f64,
+}
+
+impl AxisFit {
+    fn share(&self, k: usize) -> f64 {
+        if self.samples == 0 {
+            0.0
+        } else {
+            self.within[k] as f64 / self.samples as f64
+        }
+    }
+}
+
+/// Samples every 2 cm along each wall of `from` (at the middle of each 2 cm), each with its
+/// distance to the nearest parallel wall of `to`.
+///
+/// Only distances up to [`FARTHEST`] count, so each run of samples is compared with the walls
+/// the index finds within that of it; a sample farther from all of them is farther from every
+/// wall too, and the nearest one within it is among them.
+fn axis_fit(from: &[Wall], to: &[Wall], max_deg: f64) -> AxisFit {
+    let index = SegmentIndex::new(&segments(to), 0.0);
+    let mut fit = AxisFit::default();
+    let mut near = Vec::new();
+    let mut parallel_near: Vec<&Wall> = Vec::new();
+    let mut run: Vec<[f64; 2]> = Vec::with_capacity(RUN);
     for w in from {
-        let cands: Vec<&Wall> = to.iter().filter(|v| parallel(w, v, max_deg)).collect();
-        for p in samples(w) {
-            out.push(
-                cands
+        let len = w.length();
+        let n = ((len / STEP).ceil() as usize).clamp(1, MAX_SAMPLES);
+        let u = dir(w);
+        let mut k0 = 0;
+        while k0 < n {
+            let k1 = (k0 + RUN).min(n);
+            run.clear();
+            run.extend((k0..k1).map(|k| {
+                let t = (k as f64 + 0.5) * len / n as f64;
+                [w.axis[0][0] + u[0] * t, w.axis[0][1] + u[1] * t]
+            }));
+            if len.is_finite() {
+                let (lo, hi) = grown(bounds(run.iter().copied()), FARTHEST);
+                index.near_into(lo, hi, &mut near);
+            } else {
+                // No wall is parallel to one without a direction.
+                near.clear();
+            }
+            parallel_near.clear();
+            parallel_near.extend(
+                near.iter()
+                    .map(|&v| &to[v])
+                    .filter(|v| parallel(w, v, max_deg)),
+            );
+            for &p in &run {
+                let d = parallel_near
                     .iter()
                     .map(|v| seg_dist(v, p))
-                    .fold(f64::INFINITY, f64::min),
-            );
-        }
-    }
-    out
-}
-
-fn share_within(d: &[f64], t: f64) -> f64 {
-    if d.is_empty() {
-        0.0
-    } else {
-        d.iter().filter(|&&v| v <= t).count() as f64 / d.len() as f64
-    }
-}
-
-fn endpoints(ws: &[Wall]) -> Vec<[f64; 2]> {
-    let mut out: Vec<[f64; 2]> = Vec::new();
-    for w in ws {
-        for p in w.axis {
-            if !out
-                .iter()
-                .any(|q| spacewise_model::geom::dist(*q, p) < 0.01)
-            {
-                out.push(p);
+                    .fold(f64::INFINITY, f64::min);
+                fit.samples += 1;
+                for (k, t) in [0.05, 0.10, FARTHEST].into_iter().enumerate() {
+                    if d <= t {
+                        fit.within[k] += 1;
+                    }
+                }
+                if d <= FARTHEST {
+                    fit.close_sum += d;
+                }
             }
+            k0 = k1;
+        }
+    }
+    fit
+}
+
+/// The walls' end points, a point within 1 cm of one already listed left out (in wall order).
+fn endpoints(ws: &[Wall]) -> Vec<[f64; 2]> {
+    const SAME: f64 = 0.01;
+    let pts: Vec<[f64; 2]> = ws.iter().flat_map(|w| w.axis).collect();
+    let index = SegmentIndex::new(&pts.iter().map(|&p| [p, p]).collect::<Vec<_>>(), SAME);
+    let mut kept = vec![false; pts.len()];
+    let mut near = Vec::new();
+    let mut out = Vec::new();
+    for (i, &p) in pts.iter().enumerate() {
+        index.near_into(p, p, &mut near);
+        let seen = near
+            .iter()
+            .any(|&j| j < i && kept[j] && spacewise_model::geom::dist(pts[j], p) < SAME);
+        if !seen {
+            kept[i] = true;
+            out.push(p);
         }
     }
     out
 }
 
+/// The share of `a`'s points with one of `b`'s within `t`.
 fn share_near(a: &[[f64; 2]], b: &[[f64; 2]], t: f64) -> f64 {
     if a.is_empty() {
         return 0.0;
     }
+    let index = SegmentIndex::new(&b.iter().map(|&p| [p, p]).collect::<Vec<_>>(), t);
+    let mut near = Vec::new();
     a.iter()
-        .filter(|p| b.iter().any(|q| spacewise_model::geom::dist(**p, *q) <= t))
+        .filter(|&&p| {
+            index.near_into(p, p, &mut near);
+            near.iter()
+                .any(|&j| spacewise_model::geom::dist(p, b[j]) <= t)
+        })
         .count() as f64
         / a.len() as f64
 }
@@ -237,8 +330,17 @@ fn pair_set(m: &Model) -> BTreeSet<(Label, Label)> {
         .collect()
 }
 
-fn opening_centre(m: &Model, o: &Opening) -> Option<[f64; 2]> {
-    let w = m.walls.iter().find(|w| w.id == o.wall)?;
+/// The first wall of each id, as a search through the walls would find it.
+fn first_wall(m: &Model) -> BTreeMap<&str, &Wall> {
+    let mut out = BTreeMap::new();
+    for w in &m.walls {
+        out.entry(w.id.as_str()).or_insert(w);
+    }
+    out
+}
+
+fn opening_centre(walls: &BTreeMap<&str, &Wall>, o: &Opening) -> Option<[f64; 2]> {
+    let w = walls.get(o.wall.as_str())?;
     let u = dir(w);
     Some([
         w.axis[0][0] + u[0] * o.offset,
@@ -249,24 +351,45 @@ fn opening_centre(m: &Model, o: &Opening) -> Option<[f64; 2]> {
 /// One-to-one matching of openings: same type, plan centres within `max` metres, closest pairs
 /// first. One entry per reference opening.
 fn match_openings(reference: &Model, model: &Model, max: f64) -> Vec<OpeningMatch> {
+    let (rw, mw) = (first_wall(reference), first_wall(model));
     let rc: Vec<Option<[f64; 2]>> = reference
         .openings
         .iter()
-        .map(|o| opening_centre(reference, o))
+        .map(|o| opening_centre(&rw, o))
         .collect();
     let mc: Vec<Option<[f64; 2]>> = model
         .openings
         .iter()
-        .map(|o| opening_centre(model, o))
+        .map(|o| opening_centre(&mw, o))
         .collect();
+    // The model openings with a centre, indexed when `max` is a distance to look within.
+    let placed: Vec<(usize, [f64; 2])> = mc
+        .iter()
+        .enumerate()
+        .filter_map(|(j, c)| c.map(|c| (j, c)))
+        .collect();
+    let index = (max.is_finite() && max >= 0.0).then(|| {
+        SegmentIndex::new(
+            &placed.iter().map(|&(_, c)| [c, c]).collect::<Vec<_>>(),
+            max,
+        )
+    });
+    let mut near = Vec::new();
     let mut pairs = Vec::new();
     for (i, r) in reference.openings.iter().enumerate() {
-        for (j, m) in model.openings.iter().enumerate() {
-            if let (Some(a), Some(b)) = (rc[i], mc[j]) {
-                let d = spacewise_model::geom::dist(a, b);
-                if r.kind == m.kind && d <= max {
-                    pairs.push((d, i, j));
-                }
+        let Some(a) = rc[i] else { continue };
+        match &index {
+            Some(index) => index.near_into(a, a, &mut near),
+            None => {
+                near.clear();
+                near.extend(0..placed.len());
+            }
+        }
+        for &k in &near {
+            let (j, b) = placed[k];
+            let d = spacewise_model::geom::dist(a, b);
+            if r.kind == model.openings[j].kind && d <= max {
+                pairs.push((d, i, j));
             }
         }
     }
@@ -302,6 +425,68 @@ fn match_openings(reference: &Model, model: &Model, max: f64) -> Vec<OpeningMatc
     out
 }
 
+/// The reference wall model wall `m` matches among `candidates` (ascending): parallel, its
+/// midpoint within the offset of the reference axis, overlapping it by the share asked and
+/// most, the closer of equal overlaps (the first of equal ones).
+fn best_reference(
+    m: &Wall,
+    reference: &Model,
+    candidates: impl Iterator<Item = usize>,
+    o: &EvalOptions,
+) -> Option<usize> {
+    let mid = [
+        (m.axis[0][0] + m.axis[1][0]) / 2.0,
+        (m.axis[0][1] + m.axis[1][1]) / 2.0,
+    ];
+    let mut best: Option<(f64, f64, usize)> = None;
+    for ri in candidates {
+        let r = &reference.walls[ri];
+        if !parallel(m, r, o.max_angle_deg) || local(r, mid).1.abs() > o.max_offset {
+            continue;
+        }
+        let (a0, a1) = (local(r, m.axis[0]).0, local(r, m.axis[1]).0);
+        let overlap = a0.max(a1).min(r.length()) - a0.min(a1).max(0.0);
+        if overlap < o.min_overlap * m.length() || overlap <= 0.0 {
+            continue;
+        }
+        let off = local(r, mid).1.abs();
+        if best.is_none_or(|b| overlap > b.0 + 1e-9 || ((overlap - b.0).abs() <= 1e-9 && off < b.1))
+        {
+            best = Some((overlap, off, ri));
+        }
+    }
+    best.map(|b| b.2)
+}
+
+/// Each model wall to its reference wall ([`best_reference`]). The reference walls that can pass lie within the offset plus half the model wall's length
+/// times the sine of the largest angle of it, which is what the index is asked for.
+fn assign_walls(reference: &Model, model: &Model, o: &EvalOptions) -> Vec<Vec<usize>> {
+    let index = SegmentIndex::new(&segments(&reference.walls), 0.0);
+    let deg = o.max_angle_deg.abs();
+    // |sin| of the angle between walls that pass the parallel test (with rounding slack).
+    let sine = if deg < 90.0 {
+        (deg.to_radians().sin() + 1e-6).min(1.0)
+    } else {
+        1.0
+    };
+    let mut assigned: Vec<Vec<usize>> = vec![Vec::new(); reference.walls.len()];
+    let mut near = Vec::new();
+    for (mi, m) in model.walls.iter().enumerate() {
+        let reach = o.max_offset + m.length() / 2.0 * sine;
+        let (lo, hi) = grown(bounds(m.axis), reach.max(0.0));
+        if reach.is_nan() {
+            near.clear();
+            near.extend(0..reference.walls.len());
+        } else {
+            index.near_into(lo, hi, &mut near);
+        }
+        if let Some(ri) = best_reference(m, reference, near.iter().copied(), o) {
+            assigned[ri].push(mi);
+        }
+    }
+    assigned
+}
+
 fn ratio(a: usize, b: usize) -> f64 {
     if b == 0 {
         0.0
@@ -312,34 +497,7 @@ fn ratio(a: usize, b: usize) -> f64 {
 
 /// Scores `model` against `reference`.
 pub fn evaluate(reference: &Model, model: &Model, o: &EvalOptions) -> Report {
-    // Each model wall to its best reference wall.
-    let mut assigned: Vec<Vec<usize>> = vec![Vec::new(); reference.walls.len()];
-    for (mi, m) in model.walls.iter().enumerate() {
-        let mid = [
-            (m.axis[0][0] + m.axis[1][0]) / 2.0,
-            (m.axis[0][1] + m.axis[1][1]) / 2.0,
-        ];
-        let mut best: Option<(f64, f64, usize)> = None;
-        for (ri, r) in reference.walls.iter().enumerate() {
-            if !parallel(m, r, o.max_angle_deg) || local(r, mid).1.abs() > o.max_offset {
-                continue;
-            }
-            let (a0, a1) = (local(r, m.axis[0]).0, local(r, m.axis[1]).0);
-            let overlap = a0.max(a1).min(r.length()) - a0.min(a1).max(0.0);
-            if overlap < o.min_overlap * m.length() || overlap <= 0.0 {
-                continue;
-            }
-            let off = local(r, mid).1.abs();
-            if best.is_none_or(|b| {
-                overlap > b.0 + 1e-9 || ((overlap - b.0).abs() <= 1e-9 && off < b.1)
-            }) {
-                best = Some((overlap, off, ri));
-            }
-        }
-        if let Some((_, _, ri)) = best {
-            assigned[ri].push(mi);
-        }
-    }
+    let assigned = assign_walls(reference, model, o);
     let mut walls = Vec::new();
     for (ri, ms) in assigned.iter().enumerate() {
         if ms.is_empty() {
@@ -375,32 +533,29 @@ pub fn evaluate(reference: &Model, model: &Model, o: &EvalOptions) -> Report {
             walls.iter().map(f).sum::<f64>() / walls.len() as f64
         }
     };
-    let ref_d = nearest(&reference.walls, &model.walls, o.max_angle_deg);
-    let mod_d = nearest(&model.walls, &reference.walls, o.max_angle_deg);
-    let close: Vec<f64> = mod_d.iter().copied().filter(|&d| d <= 0.2).collect();
+    let ref_fit = axis_fit(&reference.walls, &model.walls, o.max_angle_deg);
+    let mod_fit = axis_fit(&model.walls, &reference.walls, o.max_angle_deg);
     let (re, me) = (endpoints(&reference.walls), endpoints(&model.walls));
 
+    // Each label's first model room, as a search through the rooms would find it.
+    let mut by_label: BTreeMap<&Label, &[[f64; 2]]> = BTreeMap::new();
+    for m in &model.spaces {
+        by_label.entry(&m.source_label).or_insert(&m.polygon);
+    }
     let rooms: Vec<RoomScore> = reference
         .spaces
         .iter()
         .map(|s| RoomScore {
             label: s.source_label.clone(),
-            iou: model
-                .spaces
-                .iter()
-                .find(|m| m.source_label == s.source_label)
-                .map_or(0.0, |m| iou(&s.polygon, &m.polygon)),
+            iou: by_label
+                .get(&s.source_label)
+                .map_or(0.0, |m| iou(&s.polygon, m)),
         })
         .collect();
     let matched_rooms = reference
         .spaces
         .iter()
-        .filter(|s| {
-            model
-                .spaces
-                .iter()
-                .any(|m| m.source_label == s.source_label)
-        })
+        .filter(|s| by_label.contains_key(&s.source_label))
         .count();
     let (ra, ma) = (pair_set(reference), pair_set(model));
     let common = ra.intersection(&ma).count();
@@ -431,16 +586,16 @@ pub fn evaluate(reference: &Model, model: &Model, o: &EvalOptions) -> Report {
         walls_matched: walls.len(),
         walls_reference: reference.walls.len(),
         walls_model: model.walls.len(),
-        completeness_5cm: share_within(&ref_d, 0.05),
-        completeness_10cm: share_within(&ref_d, 0.10),
-        completeness_20cm: share_within(&ref_d, 0.20),
-        correctness_5cm: share_within(&mod_d, 0.05),
-        correctness_10cm: share_within(&mod_d, 0.10),
-        correctness_20cm: share_within(&mod_d, 0.20),
-        accuracy: if close.is_empty() {
+        completeness_5cm: ref_fit.share(0),
+        completeness_10cm: ref_fit.share(1),
+        completeness_20cm: ref_fit.share(2),
+        correctness_5cm: mod_fit.share(0),
+        correctness_10cm: mod_fit.share(1),
+        correctness_20cm: mod_fit.share(2),
+        accuracy: if mod_fit.within[2] == 0 {
             0.0
         } else {
-            close.iter().sum::<f64>() / close.len() as f64
+            mod_fit.close_sum / mod_fit.within[2] as f64
         },
         endpoint_precision_10cm: share_near(&me, &re, 0.10),
         endpoint_recall_10cm: share_near(&re, &me, 0.10),
@@ -623,6 +778,95 @@ mod tests {
         assert_eq!(e.walls_matched, 4);
         assert!(e.length_error.abs() < 1e-9);
         assert!((e.completeness_5cm - 31.8 / 32.0).abs() < 0.01);
+    }
+
+    /// The index leaves out no reference wall a model wall could match: walls of every length
+    /// and direction, model walls nearly parallel to one of them (up to 6°, the rule allows 5)
+    /// with their midpoints up to 0.6 m off its axis (the rule allows 0.5), anywhere along it.
+    #[test]
+    fn the_index_leaves_out_no_match() {
+        let mut seed = 11u64;
+        let mut rnd = move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let at = |p: [f64; 2], a: f64, l: f64| [p[0] + l * a.cos(), p[1] + l * a.sin()];
+        for origin in [[0.0, 0.0], [691_000.0, 5_334_000.0]] {
+            let mut reference = Model::default();
+            for k in 0..600 {
+                let p = [origin[0] + rnd() * 30.0, origin[1] + rnd() * 30.0];
+                let len = if k % 10 == 0 {
+                    rnd() * 12.0
+                } else {
+                    0.05 + rnd() * 0.5
+                };
+                reference
+                    .walls
+                    .push(wall("R", p, at(p, rnd() * 6.3, len), 0.2));
+            }
+            let mut model = Model::default();
+            for _ in 0..1500 {
+                let r = &reference.walls[(rnd() * 600.0) as usize];
+                let a = (r.axis[1][1] - r.axis[0][1]).atan2(r.axis[1][0] - r.axis[0][0]);
+                let a = a + (rnd() - 0.5) * 12f64.to_radians();
+                let len = 0.05 + rnd() * (2.5 * r.length() + 0.2);
+                let along = (rnd() * 1.4 - 0.2) * r.length();
+                let off = (rnd() - 0.5) * 1.2;
+                let u = dir(r);
+                let mid = [
+                    r.axis[0][0] + u[0] * along - u[1] * off,
+                    r.axis[0][1] + u[1] * along + u[0] * off,
+                ];
+                let p = at(mid, a, -len / 2.0);
+                model.walls.push(wall("M", p, at(p, a, len), 0.2));
+            }
+            // By hand: a 20 m wall at 4.9° to a reference wall at 45°, its midpoint 0.49 m off
+            // that axis and overlapping it by its last centimetre, where it is 1.34 m away: the
+            // box around it, grown by the offset alone, misses the reference wall.
+            let q = std::f64::consts::FRAC_PI_4;
+            let frame = |along: f64, across: f64| {
+                let (s, c) = q.sin_cos();
+                [
+                    origin[0] + 40.0 + c * along - s * across,
+                    origin[1] + 40.0 + s * along + c * across,
+                ]
+            };
+            reference
+                .walls
+                .push(wall("R45", frame(0.0, 0.0), frame(9.9, 0.0), 0.2));
+            let phi = 4.9f64.to_radians();
+            let mid = [-10.0 * phi.cos() + 0.01, 0.49];
+            model.walls.push(wall(
+                "M45",
+                frame(mid[0] - 10.0 * phi.cos(), mid[1] - 10.0 * phi.sin()),
+                frame(mid[0] + 10.0 * phi.cos(), mid[1] + 10.0 * phi.sin()),
+                0.2,
+            ));
+            for o in [
+                EvalOptions::default(),
+                EvalOptions {
+                    min_overlap: 0.0,
+                    ..EvalOptions::default()
+                },
+            ] {
+                let assigned = assign_walls(&reference, &model, &o);
+                let mut want = vec![Vec::new(); reference.walls.len()];
+                for (mi, m) in model.walls.iter().enumerate() {
+                    let all = 0..reference.walls.len();
+                    if let Some(ri) = best_reference(m, &reference, all, &o) {
+                        want[ri].push(mi);
+                    }
+                }
+                let found: usize = want.iter().map(Vec::len).sum();
+                assert!(found > 300, "the test matches walls: {found}");
+                if o.min_overlap == 0.0 {
+                    assert_eq!(want[600], vec![1500], "the hand-made pair matches");
+                }
+                assert_eq!(assigned, want);
+            }
+        }
     }
 
     #[test]

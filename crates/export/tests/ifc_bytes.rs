@@ -46,17 +46,7 @@ fn models() -> Vec<(&'static str, Model)> {
         ),
         (
             "campus of 2 x 2 buildings of 4 x 3 rooms",
-            campus(&CampusOptions {
-                buildings: [2, 2],
-                building: GridOptions {
-                    nx: 4,
-                    ny: 3,
-                    module: 0.5,
-                    stagger: true,
-                    ..GridOptions::default()
-                },
-                ..CampusOptions::default()
-            }),
+            campus(&CampusOptions::small()),
         ),
     ]
 }

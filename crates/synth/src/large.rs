@@ -87,6 +87,24 @@ impl Default for CampusOptions {
     }
 }
 
+impl CampusOptions {
+    /// A small campus for tests: 2 × 2 buildings of 4 × 3 rooms in 0.5 m panels, staggered,
+    /// each turned its own way, georeferenced (48 rooms, about 900 walls).
+    pub fn small() -> CampusOptions {
+        CampusOptions {
+            buildings: [2, 2],
+            building: GridOptions {
+                nx: 4,
+                ny: 3,
+                module: 0.5,
+                stagger: true,
+                ..GridOptions::default()
+            },
+            ..CampusOptions::default()
+        }
+    }
+}
+
 /// Width of the middle panel of a split room side, which takes its door or window (m).
 const PANEL: f64 = 1.2;
 const EXTERIOR: f64 = 0.3;
@@ -442,17 +460,7 @@ mod tests {
 
     #[test]
     fn models_follow_the_contract() {
-        let o = CampusOptions {
-            buildings: [2, 2],
-            building: GridOptions {
-                nx: 4,
-                ny: 3,
-                module: 0.6,
-                stagger: true,
-                ..GridOptions::default()
-            },
-            ..CampusOptions::default()
-        };
+        let o = CampusOptions::small();
         let m = campus(&o);
         assert_eq!(m, campus(&o), "deterministic");
         let back = Model::from_json(&m.to_json()).unwrap();

@@ -1,0 +1,551 @@
+#![allow(dead_code)]
+//! The evaluator as it was before issue 16 (every wall against every wall, samples against all
+//! parallel walls, endpoints pairwise): the oracle the indexed one is compared with.
+//!
+//! Its original documentation:
+//!
+//! `spacewise eval`: how close a model is to a reference model.
+//!
+//! - The thesis's Table 4.3: mean |Δ length|, |Δ thickness| and |Δ height| over matched walls.
+//!   A model wall matches the reference wall that is parallel (within 5°), close (its midpoint
+//!   within 0.5 m of the reference axis) and overlaps it most (at least 30 % of its length).
+//!   Several model walls matched to one reference wall (a wall split into pieces) count as one:
+//!   their length is the extent they cover along the reference axis, their thickness and height
+//!   the length-weighted means.
+//! - Completeness and correctness of wall axes within 5, 10 and 20 cm (the ISPRS indoor
+//!   modelling benchmark's and the scan-to-BIM challenge's figures): the share of reference
+//!   (model) axis length within that distance of a parallel model (reference) axis, sampled every
+//!   2 cm; accuracy is the mean distance of the model samples within 20 cm.
+//! - Endpoint precision and recall within 10 cm.
+//! - Room IoU per space (matched by label; a missing room scores 0), room counts, adjacency
+//!   precision and recall; openings matched one to one (same type, plan centres within 0.3 m,
+//!   closest first): precision, recall, F1 and mean width, height and sill errors.
+
+use geo::{Area, BooleanOps};
+use serde::Serialize;
+use spacewise_model::{Label, Model, Opening, Wall};
+use std::collections::BTreeSet;
+
+/// Matching tolerances.
+#[derive(Debug, Clone, Copy)]
+pub struct EvalOptions {
+    pub max_angle_deg: f64,
+    pub max_offset: f64,
+    pub min_overlap: f64,
+    /// Openings match when of the same type with plan centres this close (m).
+    pub opening_distance: f64,
+}
+
+impl Default for EvalOptions {
+    fn default() -> Self {
+        EvalOptions {
+            max_angle_deg: 5.0,
+            max_offset: 0.5,
+            min_overlap: 0.3,
+            opening_distance: 0.3,
+        }
+    }
+}
+
+/// One reference wall and what matched it.
+#[derive(Debug, Clone, Serialize)]
+pub struct WallMatch {
+    pub reference: String,
+    pub model: Vec<String>,
+    pub length_error: f64,
+    pub thickness_error: f64,
+    pub height_error: f64,
+}
+
+/// One reference opening and the model opening matched to it.
+#[derive(Debug, Clone, Serialize)]
+pub struct OpeningMatch {
+    pub reference: String,
+    pub model: Option<String>,
+    /// Plan distance of the centres (m).
+    pub distance: f64,
+    pub width_error: f64,
+    pub height_error: f64,
+    pub sill_error: f64,
+}
+
+/// One reference room.
+#[derive(Debug, Clone, Serialize)]
+pub struct RoomScore {
+    pub label: Label,
+    pub iou: f64,
+}
+
+/// All figures; distances in metres, shares in 0..1.
+#[derive(Debug, Clone, Serialize)]
+pub struct Report {
+    pub length_error: f64,
+    pub thickness_error: f64,
+    pub height_error: f64,
+    pub walls_matched: usize,
+    pub walls_reference: usize,
+    pub walls_model: usize,
+    pub completeness_5cm: f64,
+    pub completeness_10cm: f64,
+    pub completeness_20cm: f64,
+    pub correctness_5cm: f64,
+    pub correctness_10cm: f64,
+    pub correctness_20cm: f64,
+    pub accuracy: f64,
+    pub endpoint_precision_10cm: f64,
+    pub endpoint_recall_10cm: f64,
+    pub room_iou_mean: f64,
+    pub rooms_reference: usize,
+    pub rooms_model: usize,
+    pub rooms_matched: usize,
+    pub adjacency_precision: f64,
+    pub adjacency_recall: f64,
+    pub opening_precision: Option<f64>,
+    pub opening_recall: Option<f64>,
+    pub opening_f1: Option<f64>,
+    pub openings_reference: usize,
+    pub openings_model: usize,
+    pub openings_matched: usize,
+    /// Mean |Δ width|, |Δ height| and |Δ sill| (m) over matched openings.
+    pub opening_width_error: Option<f64>,
+    pub opening_height_error: Option<f64>,
+    pub opening_sill_error: Option<f64>,
+    pub openings: Vec<OpeningMatch>,
+    pub walls: Vec<WallMatch>,
+    pub rooms: Vec<RoomScore>,
+}
+
+fn dir(w: &Wall) -> [f64; 2] {
+    let (p, q) = (w.axis[0], w.axis[1]);
+    let l = spacewise_model::geom::dist(p, q).max(1e-12);
+    [(q[0] - p[0]) / l, (q[1] - p[1]) / l]
+}
+
+fn parallel(a: &Wall, b: &Wall, max_deg: f64) -> bool {
+    let (u, v) = (dir(a), dir(b));
+    (u[0] * v[0] + u[1] * v[1]).abs() >= max_deg.to_radians().cos()
+}
+
+/// `p` in the frame of wall `w`: (along from its start, signed distance across).
+fn local(w: &Wall, p: [f64; 2]) -> (f64, f64) {
+    let u = dir(w);
+    let d = [p[0] - w.axis[0][0], p[1] - w.axis[0][1]];
+    (d[0] * u[0] + d[1] * u[1], -d[0] * u[1] + d[1] * u[0])
+}
+
+fn seg_dist(w: &Wall, p: [f64; 2]) -> f64 {
+    let (a, c) = local(w, p);
+    let len = w.length();
+    let da = if a < 0.0 {
+        -a
+    } else if a > len {
+        a - len
+    } else {
+        0.0
+    };
+    da.hypot(c)
+}
+
+/// Samples every 2 cm along a wall axis.
+fn samples(w: &Wall) -> Vec<[f64; 2]> {
+    let len = w.length();
+    let n = ((len / 0.02).ceil() as usize).max(1);
+    let u = dir(w);
+    (0..n)
+        .map(|k| {
+            let t = (k as f64 + 0.5) * len / n as f64;
+            [w.axis[0][0] + u[0] * t, w.axis[0][1] + u[1] * t]
+        })
+        .collect()
+}
+
+/// For each sample of `from`, the distance to the nearest parallel wall of `to`.
+fn nearest(from: &[Wall], to: &[Wall], max_deg: f64) -> Vec<f64> {
+    let mut out = Vec::new();
+    for w in from {
+        let cands: Vec<&Wall> = to.iter().filter(|v| parallel(w, v, max_deg)).collect();
+        for p in samples(w) {
+            out.push(
+                cands
+                    .iter()
+                    .map(|v| seg_dist(v, p))
+                    .fold(f64::INFINITY, f64::min),
+            );
+        }
+    }
+    out
+}
+
+fn share_within(d: &[f64], t: f64) -> f64 {
+    if d.is_empty() {
+        0.0
+    } else {
+        d.iter().filter(|&&v| v <= t).count() as f64 / d.len() as f64
+    }
+}
+
+fn endpoints(ws: &[Wall]) -> Vec<[f64; 2]> {
+    let mut out: Vec<[f64; 2]> = Vec::new();
+    for w in ws {
+        for p in w.axis {
+            if !out
+                .iter()
+                .any(|q| spacewise_model::geom::dist(*q, p) < 0.01)
+            {
+                out.push(p);
+            }
+        }
+    }
+    out
+}
+
+fn share_near(a: &[[f64; 2]], b: &[[f64; 2]], t: f64) -> f64 {
+    if a.is_empty() {
+        return 0.0;
+    }
+    a.iter()
+        .filter(|p| b.iter().any(|q| spacewise_model::geom::dist(**p, *q) <= t))
+        .count() as f64
+        / a.len() as f64
+}
+
+fn polygon(poly: &[[f64; 2]], o: [f64; 2]) -> geo::Polygon<f64> {
+    let ring: Vec<(f64, f64)> = poly.iter().map(|p| (p[0] - o[0], p[1] - o[1])).collect();
+    geo::Polygon::new(geo::LineString::from(ring), vec![])
+}
+
+/// Intersection over union of two polygons.
+pub fn iou(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
+    if a.len() < 3 || b.len() < 3 {
+        return 0.0;
+    }
+    let o = a[0];
+    let (pa, pb) = (polygon(a, o), polygon(b, o));
+    let inter = pa.intersection(&pb).unsigned_area();
+    let union = pa.union(&pb).unsigned_area();
+    if union <= 0.0 {
+        0.0
+    } else {
+        inter / union
+    }
+}
+
+fn pair_set(m: &Model) -> BTreeSet<(Label, Label)> {
+    m.adjacency
+        .iter()
+        .map(|[a, b]| {
+            if a <= b {
+                (a.clone(), b.clone())
+            } else {
+                (b.clone(), a.clone())
+            }
+        })
+        .collect()
+}
+
+fn opening_centre(m: &Model, o: &Opening) -> Option<[f64; 2]> {
+    let w = m.walls.iter().find(|w| w.id == o.wall)?;
+    let u = dir(w);
+    Some([
+        w.axis[0][0] + u[0] * o.offset,
+        w.axis[0][1] + u[1] * o.offset,
+    ])
+}
+
+/// One-to-one matching of openings: same type, plan centres within `max` metres, closest pairs
+/// first. One entry per reference opening.
+fn match_openings(reference: &Model, model: &Model, max: f64) -> Vec<OpeningMatch> {
+    let rc: Vec<Option<[f64; 2]>> = reference
+        .openings
+        .iter()
+        .map(|o| opening_centre(reference, o))
+        .collect();
+    let mc: Vec<Option<[f64; 2]>> = model
+        .openings
+        .iter()
+        .map(|o| opening_centre(model, o))
+        .collect();
+    let mut pairs = Vec::new();
+    for (i, r) in reference.openings.iter().enumerate() {
+        for (j, m) in model.openings.iter().enumerate() {
+            if let (Some(a), Some(b)) = (rc[i], mc[j]) {
+                let d = spacewise_model::geom::dist(a, b);
+                if r.kind == m.kind && d <= max {
+                    pairs.push((d, i, j));
+                }
+            }
+        }
+    }
+    pairs.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+    let mut taken_m = vec![false; model.openings.len()];
+    let mut out: Vec<OpeningMatch> = reference
+        .openings
+        .iter()
+        .map(|r| OpeningMatch {
+            reference: r.id.clone(),
+            model: None,
+            distance: f64::INFINITY,
+            width_error: 0.0,
+            height_error: 0.0,
+            sill_error: 0.0,
+        })
+        .collect();
+    for (d, i, j) in pairs {
+        if out[i].model.is_some() || taken_m[j] {
+            continue;
+        }
+        taken_m[j] = true;
+        let (r, m) = (&reference.openings[i], &model.openings[j]);
+        out[i] = OpeningMatch {
+            reference: r.id.clone(),
+            model: Some(m.id.clone()),
+            distance: d,
+            width_error: (m.width - r.width).abs(),
+            height_error: (m.height - r.height).abs(),
+            sill_error: (m.sill - r.sill).abs(),
+        };
+    }
+    out
+}
+
+fn ratio(a: usize, b: usize) -> f64 {
+    if b == 0 {
+        0.0
+    } else {
+        a as f64 / b as f64
+    }
+}
+
+/// Scores `model` against `reference`.
+pub fn evaluate(reference: &Model, model: &Model, o: &EvalOptions) -> Report {
+    // Each model wall to its best reference wall.
+    let mut assigned: Vec<Vec<usize>> = vec![Vec::new(); reference.walls.len()];
+    for (mi, m) in model.walls.iter().enumerate() {
+        let mid = [
+            (m.axis[0][0] + m.axis[1][0]) / 2.0,
+            (m.axis[0][1] + m.axis[1][1]) / 2.0,
+        ];
+        let mut best: Option<(f64, f64, usize)> = None;
+        for (ri, r) in reference.walls.iter().enumerate() {
+            if !parallel(m, r, o.max_angle_deg) || local(r, mid).1.abs() > o.max_offset {
+                continue;
+            }
+            let (a0, a1) = (local(r, m.axis[0]).0, local(r, m.axis[1]).0);
+            let overlap = a0.max(a1).min(r.length()) - a0.min(a1).max(0.0);
+            if overlap < o.min_overlap * m.length() || overlap <= 0.0 {
+                continue;
+            }
+            let off = local(r, mid).1.abs();
+            if best.is_none_or(|b| {
+                overlap > b.0 + 1e-9 || ((overlap - b.0).abs() <= 1e-9 && off < b.1)
+            }) {
+                best = Some((overlap, off, ri));
+            }
+        }
+        if let Some((_, _, ri)) = best {
+            assigned[ri].push(mi);
+        }
+    }
+    let mut walls = Vec::new();
+    for (ri, ms) in assigned.iter().enumerate() {
+        if ms.is_empty() {
+            continue;
+        }
+        let r = &reference.walls[ri];
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        let (mut tw, mut hw, mut len) = (0.0, 0.0, 0.0);
+        for &mi in ms {
+            let m = &model.walls[mi];
+            for p in m.axis {
+                let a = local(r, p).0;
+                lo = lo.min(a);
+                hi = hi.max(a);
+            }
+            let l = m.length();
+            tw += m.thickness * l;
+            hw += m.height * l;
+            len += l;
+        }
+        walls.push(WallMatch {
+            reference: r.id.clone(),
+            model: ms.iter().map(|&mi| model.walls[mi].id.clone()).collect(),
+            length_error: ((hi - lo) - r.length()).abs(),
+            thickness_error: (tw / len - r.thickness).abs(),
+            height_error: (hw / len - r.height).abs(),
+        });
+    }
+    let mean = |f: &dyn Fn(&WallMatch) -> f64| {
+        if walls.is_empty() {
+            0.0
+        } else {
+            walls.iter().map(f).sum::<f64>() / walls.len() as f64
+        }
+    };
+    let ref_d = nearest(&reference.walls, &model.walls, o.max_angle_deg);
+    let mod_d = nearest(&model.walls, &reference.walls, o.max_angle_deg);
+    let close: Vec<f64> = mod_d.iter().copied().filter(|&d| d <= 0.2).collect();
+    let (re, me) = (endpoints(&reference.walls), endpoints(&model.walls));
+
+    let rooms: Vec<RoomScore> = reference
+        .spaces
+        .iter()
+        .map(|s| RoomScore {
+            label: s.source_label.clone(),
+            iou: model
+                .spaces
+                .iter()
+                .find(|m| m.source_label == s.source_label)
+                .map_or(0.0, |m| iou(&s.polygon, &m.polygon)),
+        })
+        .collect();
+    let matched_rooms = reference
+        .spaces
+        .iter()
+        .filter(|s| {
+            model
+                .spaces
+                .iter()
+                .any(|m| m.source_label == s.source_label)
+        })
+        .count();
+    let (ra, ma) = (pair_set(reference), pair_set(model));
+    let common = ra.intersection(&ma).count();
+    let openings = match_openings(reference, model, o.opening_distance);
+    let tp = openings.iter().filter(|m| m.model.is_some()).count();
+    let (nr, nm) = (reference.openings.len(), model.openings.len());
+    let op = (nm > 0).then(|| ratio(tp, nm));
+    let orc = (nr > 0).then(|| ratio(tp, nr));
+    let f1 = match (op, orc) {
+        (Some(p), Some(r)) if p + r > 0.0 => Some(2.0 * p * r / (p + r)),
+        (Some(_), Some(_)) => Some(0.0),
+        _ => None,
+    };
+    let matched: Vec<&OpeningMatch> = openings.iter().filter(|m| m.model.is_some()).collect();
+    let mean_of = |f: &dyn Fn(&OpeningMatch) -> f64| {
+        (!matched.is_empty())
+            .then(|| matched.iter().map(|m| f(m)).sum::<f64>() / matched.len() as f64)
+    };
+    let (ow, oh, os) = (
+        mean_of(&|m| m.width_error),
+        mean_of(&|m| m.height_error),
+        mean_of(&|m| m.sill_error),
+    );
+    Report {
+        length_error: mean(&|w| w.length_error),
+        thickness_error: mean(&|w| w.thickness_error),
+        height_error: mean(&|w| w.height_error),
+        walls_matched: walls.len(),
+        walls_reference: reference.walls.len(),
+        walls_model: model.walls.len(),
+        completeness_5cm: share_within(&ref_d, 0.05),
+        completeness_10cm: share_within(&ref_d, 0.10),
+        completeness_20cm: share_within(&ref_d, 0.20),
+        correctness_5cm: share_within(&mod_d, 0.05),
+        correctness_10cm: share_within(&mod_d, 0.10),
+        correctness_20cm: share_within(&mod_d, 0.20),
+        accuracy: if close.is_empty() {
+            0.0
+        } else {
+            close.iter().sum::<f64>() / close.len() as f64
+        },
+        endpoint_precision_10cm: share_near(&me, &re, 0.10),
+        endpoint_recall_10cm: share_near(&re, &me, 0.10),
+        room_iou_mean: if rooms.is_empty() {
+            0.0
+        } else {
+            rooms.iter().map(|r| r.iou).sum::<f64>() / rooms.len() as f64
+        },
+        rooms_reference: reference.spaces.len(),
+        rooms_model: model.spaces.len(),
+        rooms_matched: matched_rooms,
+        adjacency_precision: ratio(common, ma.len()),
+        adjacency_recall: ratio(common, ra.len()),
+        opening_precision: op,
+        opening_recall: orc,
+        opening_f1: f1,
+        openings_reference: nr,
+        openings_model: nm,
+        openings_matched: tp,
+        opening_width_error: ow,
+        opening_height_error: oh,
+        opening_sill_error: os,
+        openings,
+        walls,
+        rooms,
+    }
+}
+
+impl Report {
+    /// A plain-text table for people.
+    pub fn table(&self) -> String {
+        let pct = |v: f64| format!("{:5.1} %", v * 100.0);
+        let mut s = String::new();
+        s.push_str("wall parameters (thesis Table 4.3)\n");
+        s.push_str(&format!(
+            "  mean |d length|     {:.3} m\n",
+            self.length_error
+        ));
+        s.push_str(&format!(
+            "  mean |d thickness|  {:.3} m\n",
+            self.thickness_error
+        ));
+        s.push_str(&format!(
+            "  mean |d height|     {:.3} m\n",
+            self.height_error
+        ));
+        s.push_str(&format!(
+            "  walls matched       {} of {} ({} in the model)\n",
+            self.walls_matched, self.walls_reference, self.walls_model
+        ));
+        s.push_str("wall axes            5 cm     10 cm    20 cm\n");
+        s.push_str(&format!(
+            "  completeness     {}  {}  {}\n",
+            pct(self.completeness_5cm),
+            pct(self.completeness_10cm),
+            pct(self.completeness_20cm)
+        ));
+        s.push_str(&format!(
+            "  correctness      {}  {}  {}\n",
+            pct(self.correctness_5cm),
+            pct(self.correctness_10cm),
+            pct(self.correctness_20cm)
+        ));
+        s.push_str(&format!("  accuracy         {:.3} m\n", self.accuracy));
+        s.push_str(&format!(
+            "  endpoints (10 cm) precision {}  recall {}\n",
+            pct(self.endpoint_precision_10cm),
+            pct(self.endpoint_recall_10cm)
+        ));
+        s.push_str(&format!(
+            "rooms                {} of {} matched, mean IoU {:.3}\n",
+            self.rooms_matched, self.rooms_reference, self.room_iou_mean
+        ));
+        s.push_str(&format!(
+            "adjacency            precision {}  recall {}\n",
+            pct(self.adjacency_precision),
+            pct(self.adjacency_recall)
+        ));
+        if self.openings_reference + self.openings_model > 0 {
+            let opt = |v: Option<f64>| v.map_or("   -   ".to_string(), pct);
+            s.push_str(&format!(
+                "openings             {} of {} matched ({} in the model): precision {}  recall {}  F1 {}\n",
+                self.openings_matched,
+                self.openings_reference,
+                self.openings_model,
+                opt(self.opening_precision),
+                opt(self.opening_recall),
+                opt(self.opening_f1)
+            ));
+            if let (Some(w), Some(h), Some(sill)) = (
+                self.opening_width_error,
+                self.opening_height_error,
+                self.opening_sill_error,
+            ) {
+                s.push_str(&format!(
+                    "  mean |d width| {w:.3} m  |d height| {h:.3} m  |d sill| {sill:.3} m\n"
+                ));
+            }
+        }
+        s
+    }
+}
