@@ -23,6 +23,7 @@
 //! connect.
 
 use crate::step::{e, f, guid, r, reals, refs, s, StepFile, Value};
+use spacewise_model::index::{Segment, SegmentIndex};
 use spacewise_model::{geom, Model, OpeningKind, Source, Wall, WallKind};
 use std::collections::BTreeMap;
 
@@ -336,7 +337,7 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
     let place = Placement::of(m);
     let key = guid(&m.to_json());
     let mut c = Ctx {
-        f: StepFile::default(),
+        f: StepFile::new(&opts.file_name, &opts.timestamp, "IFC4"),
         key,
         origin3: 0,
         z: 0,
@@ -680,9 +681,13 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
     let mut fillers = Vec::new();
     let mut filler_types: BTreeMap<(bool, i64, i64), Vec<usize>> = BTreeMap::new();
     let mut filler_of: BTreeMap<&str, (usize, bool)> = BTreeMap::new();
+    let mut first_wall: BTreeMap<&str, &Wall> = BTreeMap::new();
+    for w in &m.walls {
+        first_wall.entry(w.id.as_str()).or_insert(w);
+    }
     for o in &m.openings {
-        let (Some(w), Some(&host)) = (
-            m.walls.iter().find(|w| w.id == o.wall),
+        let (Some(&w), Some(&host)) = (
+            first_wall.get(o.wall.as_str()),
             wall_ids.get(o.wall.as_str()),
         ) else {
             continue;
@@ -815,29 +820,30 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
     );
 
     // Wall joins.
-    for (i, a) in m.walls.iter().enumerate() {
-        for b in m.walls.iter().skip(i + 1) {
-            if let Some((ta, tb)) = join(a, b) {
-                let ga = wall_ids[a.id.as_str()];
-                let gb = wall_ids[b.id.as_str()];
-                c.rel(
-                    "IFCRELCONNECTSPATHELEMENTS",
-                    &format!("join/{}/{}", a.id, b.id),
-                    vec![
-                        Value::Null,
-                        r(ga),
-                        r(gb),
-                        Value::List(vec![]),
-                        Value::List(vec![]),
-                        e(tb),
-                        e(ta),
-                    ],
-                );
-            }
+    for (i, j) in join_candidates(&m.walls) {
+        let (a, b) = (&m.walls[i], &m.walls[j]);
+        if let Some((ta, tb)) = join(a, b) {
+            let ga = wall_ids[a.id.as_str()];
+            let gb = wall_ids[b.id.as_str()];
+            c.rel(
+                "IFCRELCONNECTSPATHELEMENTS",
+                &format!("join/{}/{}", a.id, b.id),
+                vec![
+                    Value::Null,
+                    r(ga),
+                    r(gb),
+                    Value::List(vec![]),
+                    Value::List(vec![]),
+                    e(tb),
+                    e(ta),
+                ],
+            );
         }
     }
 
-    // Spaces.
+    // Spaces, with the walls and openings that name each (in their order, each once).
+    let walls_of = by_space(m.walls.iter().map(|w| &w.spaces));
+    let openings_of = by_space(m.openings.iter().map(|o| &o.spaces));
     let mut space_ids = Vec::new();
     for sp in &m.spaces {
         let pl = c.placement(Some(storey_pl), [0.0, 0.0, z_of(sp.floor_elevation)], None);
@@ -881,7 +887,12 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
             ],
             id,
         );
-        for w in m.walls.iter().filter(|w| w.spaces.contains(&sp.id)) {
+        for w in walls_of
+            .get(sp.id.as_str())
+            .into_iter()
+            .flatten()
+            .map(|&k| &m.walls[k])
+        {
             let ie = if w.kind == WallKind::Exterior {
                 "EXTERNAL"
             } else {
@@ -900,7 +911,12 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
             );
         }
         // Doors bound the spaces they connect.
-        for o in m.openings.iter().filter(|o| o.spaces.contains(&sp.id)) {
+        for o in openings_of
+            .get(sp.id.as_str())
+            .into_iter()
+            .flatten()
+            .map(|&k| &m.openings[k])
+        {
             if let (OpeningKind::Door, Some(&(door, external))) =
                 (o.kind, filler_of.get(o.id.as_str()))
             {
@@ -926,15 +942,55 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
             vec![r(storey), refs(&space_ids)],
         );
     }
-    c.f.finish(&opts.file_name, &opts.timestamp, "IFC4")
+    c.f.finish()
 }
 
 /// Thickness of a door leaf's or window's body (m).
 const PANEL: f64 = 0.05;
 
+/// For each space id, the elements (indices, ascending, each once) whose space list names it.
+fn by_space<'a>(lists: impl Iterator<Item = &'a Vec<String>>) -> BTreeMap<&'a str, Vec<usize>> {
+    let mut out: BTreeMap<&str, Vec<usize>> = BTreeMap::new();
+    for (k, spaces) in lists.enumerate() {
+        for s in spaces {
+            let v = out.entry(s.as_str()).or_default();
+            if v.last() != Some(&k) {
+                v.push(k);
+            }
+        }
+    }
+    out
+}
+
+/// How close (m) an end must come to another wall's end or axis for the two to join.
+const JOIN_TOLERANCE: f64 = 0.01;
+
+/// The pairs of walls `(i, j)`, `i < j`, ascending, that [`join`] may find joined: every pair
+/// with an end of one within [`JOIN_TOLERANCE`] of the other's axis, found through a spatial
+/// index instead of trying every pair (the others cannot join).
+fn join_candidates(walls: &[Wall]) -> Vec<(usize, usize)> {
+    let axes: Vec<Segment> = walls.iter().map(|w| w.axis).collect();
+    let index = SegmentIndex::new(&axes, JOIN_TOLERANCE);
+    let mut pairs = Vec::new();
+    let mut near = Vec::new();
+    for (b, w) in walls.iter().enumerate() {
+        for p in w.axis {
+            index.near_into(p, p, &mut near);
+            pairs.extend(
+                near.iter()
+                    .filter(|&&a| a != b)
+                    .map(|&a| (a.min(b), a.max(b))),
+            );
+        }
+    }
+    pairs.sort_unstable();
+    pairs.dedup();
+    pairs
+}
+
 /// How two walls join: the connection type of each (`ATSTART`, `ATEND`, `ATPATH`).
 fn join(a: &Wall, b: &Wall) -> Option<(&'static str, &'static str)> {
-    let tol = 0.01;
+    let tol = JOIN_TOLERANCE;
     let end = |w: &Wall, p: [f64; 2]| -> Option<&'static str> {
         if geom::dist(w.axis[0], p) <= tol {
             Some("ATSTART")
@@ -1042,6 +1098,78 @@ mod tests {
             !t.contains("691000.5"),
             "no large coordinates in the geometry"
         );
+    }
+
+    /// The index finds every join trying all pairs finds: walls ending on others' ends and
+    /// paths (and just beyond the tolerance), of length 0, repeated, with a coordinate that is
+    /// not a number, near the origin and georeferenced.
+    #[test]
+    fn joins_are_those_of_all_pairs() {
+        let mut seed = 5u64;
+        let mut rnd = move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for origin in [[0.0, 0.0], [691_000.0, 5_334_000.0]] {
+            let mut walls: Vec<Wall> = Vec::new();
+            for k in 0..700 {
+                let p = if k > 10 && rnd() < 0.6 {
+                    // Start at or near another wall's end or somewhere along it.
+                    let w: &Wall = &walls[(rnd() * walls.len() as f64) as usize];
+                    let t = if rnd() < 0.5 {
+                        (rnd() < 0.5) as u8 as f64
+                    } else {
+                        rnd()
+                    };
+                    let d = [0.0, 0.005, 0.0099, 0.0101, 0.02][(rnd() * 5.0) as usize];
+                    let a = rnd() * 6.3;
+                    [
+                        w.axis[0][0] + (w.axis[1][0] - w.axis[0][0]) * t + d * a.cos(),
+                        w.axis[0][1] + (w.axis[1][1] - w.axis[0][1]) * t + d * a.sin(),
+                    ]
+                } else {
+                    [origin[0] + rnd() * 40.0, origin[1] + rnd() * 40.0]
+                };
+                let a = if rnd() < 0.7 {
+                    (rnd() * 4.0).floor() * std::f64::consts::FRAC_PI_2
+                } else {
+                    rnd() * 6.3
+                };
+                let len = if k % 50 == 0 { 0.0 } else { rnd() * 8.0 };
+                let q = [p[0] + len * a.cos(), p[1] + len * a.sin()];
+                walls.push(Wall {
+                    id: format!("W{k}"),
+                    axis: if rnd() < 0.5 { [p, q] } else { [q, p] },
+                    thickness: 0.2,
+                    height: 3.0,
+                    base_elevation: 0.0,
+                    kind: WallKind::Interior,
+                    spaces: vec![],
+                    evidence: None,
+                });
+            }
+            walls.push(walls[3].clone());
+            let mut odd = walls[20].clone();
+            odd.axis[1][0] = f64::NAN;
+            walls.push(odd);
+            let mut all = Vec::new();
+            for i in 0..walls.len() {
+                for j in i + 1..walls.len() {
+                    if let Some(t) = join(&walls[i], &walls[j]) {
+                        all.push((i, j, t));
+                    }
+                }
+            }
+            let indexed: Vec<_> = join_candidates(&walls)
+                .into_iter()
+                .filter_map(|(i, j)| join(&walls[i], &walls[j]).map(|t| (i, j, t)))
+                .collect();
+            assert!(all.len() > 300, "the test joins walls: {}", all.len());
+            assert!(all.iter().any(|j| j.2 .0 == "ATPATH" || j.2 .1 == "ATPATH"));
+            assert_eq!(indexed, all);
+        }
     }
 
     #[test]

@@ -141,48 +141,52 @@ fn encode(v: &Value, out: &mut String) {
     }
 }
 
-/// The entities of a file, numbered from 1 in the order they are added.
-#[derive(Debug, Default)]
+/// A file being written: its header, then its entities, numbered from 1 in the order they are
+/// added, each encoded as it comes into one text, so that the file takes its own size in memory
+/// and nothing more.
+#[derive(Debug)]
 pub struct StepFile {
-    lines: Vec<String>,
+    text: String,
+    count: usize,
 }
 
 impl StepFile {
-    /// Adds an entity; returns its number.
-    pub fn add(&mut self, kind: &str, attrs: Vec<Value>) -> usize {
-        let id = self.lines.len() + 1;
-        let mut line = format!("#{id}={kind}(");
-        for (k, a) in attrs.iter().enumerate() {
-            if k > 0 {
-                line.push(',');
-            }
-            encode(a, &mut line);
-        }
-        line.push_str(");");
-        self.lines.push(line);
-        id
-    }
-
-    /// The whole file, with a header naming the file, a timestamp and the schema.
-    pub fn finish(&self, name: &str, timestamp: &str, schema: &str) -> String {
-        let mut out = String::new();
-        out.push_str("ISO-10303-21;\nHEADER;\n");
-        out.push_str("FILE_DESCRIPTION(('ViewDefinition [ReferenceView_V1.2]'),'2;1');\n");
+    /// A file whose header names the file, a timestamp and the schema.
+    pub fn new(name: &str, timestamp: &str, schema: &str) -> StepFile {
+        let mut text = String::new();
+        text.push_str("ISO-10303-21;\nHEADER;\n");
+        text.push_str("FILE_DESCRIPTION(('ViewDefinition [ReferenceView_V1.2]'),'2;1');\n");
         let _ = writeln!(
-            out,
+            text,
             "FILE_NAME({},{},(''),(''),{},{},'');",
             string(name),
             string(timestamp),
             string(concat!("spacewise ", env!("CARGO_PKG_VERSION"))),
             string("spacewise")
         );
-        let _ = writeln!(out, "FILE_SCHEMA(({}));\nENDSEC;\nDATA;", string(schema));
-        for l in &self.lines {
-            out.push_str(l);
-            out.push('\n');
+        let _ = writeln!(text, "FILE_SCHEMA(({}));\nENDSEC;\nDATA;", string(schema));
+        StepFile { text, count: 0 }
+    }
+
+    /// Adds an entity; returns its number.
+    pub fn add(&mut self, kind: &str, attrs: Vec<Value>) -> usize {
+        self.count += 1;
+        let id = self.count;
+        let _ = write!(self.text, "#{id}={kind}(");
+        for (k, a) in attrs.iter().enumerate() {
+            if k > 0 {
+                self.text.push(',');
+            }
+            encode(a, &mut self.text);
         }
-        out.push_str("ENDSEC;\nEND-ISO-10303-21;\n");
-        out
+        self.text.push_str(");\n");
+        id
+    }
+
+    /// The whole file.
+    pub fn finish(mut self) -> String {
+        self.text.push_str("ENDSEC;\nEND-ISO-10303-21;\n");
+        self.text
     }
 }
 
@@ -226,7 +230,7 @@ mod tests {
 
     #[test]
     fn entities_are_numbered_and_encoded() {
-        let mut f = StepFile::default();
+        let mut f = StepFile::new("m.ifc", "1970-01-01T00:00:00", "IFC4");
         let a = f.add("IFCCARTESIANPOINT", vec![reals(&[0.0, 1.5, -2.0])]);
         let b = f.add(
             "IFCX",
@@ -240,7 +244,7 @@ mod tests {
             ],
         );
         assert_eq!((a, b), (1, 2));
-        let text = f.finish("m.ifc", "1970-01-01T00:00:00", "IFC4");
+        let text = f.finish();
         assert!(
             text.contains("#1=IFCCARTESIANPOINT((0.,1.5,-2.));"),
             "{text}"
