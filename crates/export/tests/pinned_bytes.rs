@@ -1,7 +1,7 @@
-//! The IFC writer's bytes for a few models, pinned: the digests were taken from the writer as
-//! it was before its joins, space boundaries and openings were indexed (issue 16), so any change
-//! of output, however small, fails here. A change meant to alter the file updates the digests
-//! (the failure prints the new ones).
+//! The writers' bytes for a few models, pinned: the digests were taken from the IFC, glTF and SVG
+//! writers as they were before their searches were indexed (issue 16), so any change of output,
+//! however small, fails here. A change meant to alter a file updates the digests (the failure
+//! prints the new ones).
 
 use spacewise_export::ifc::{write, IfcOptions};
 use spacewise_model::Model;
@@ -64,19 +64,53 @@ fn ifc_bytes_are_those_of_the_writer_before_indexing() {
         timestamp: "2026-12-14T00:00:00".into(),
         ..IfcOptions::default()
     };
-    let mut got = Vec::new();
-    for (name, m) in models() {
-        let t = write(&m, &opts);
-        assert!(
-            t.contains("IFCRELCONNECTSPATHELEMENTS"),
-            "{name}: has joins"
-        );
-        assert!(t.contains("IFCRELSPACEBOUNDARY"), "{name}: has boundaries");
-        got.push((t.len(), fnv(t.as_bytes())));
-    }
+    let (got, listing) = digests(|m| {
+        let t = write(m, &opts);
+        assert!(t.contains("IFCRELCONNECTSPATHELEMENTS"), "has joins");
+        assert!(t.contains("IFCRELSPACEBOUNDARY"), "has boundaries");
+        t.into_bytes()
+    });
+    assert_eq!(got, want, "new digests:\n{listing}");
+}
+
+/// The digests of one writer's output for [`models`], with a listing to paste when they change.
+fn digests(write: impl Fn(&Model) -> Vec<u8>) -> (Vec<(usize, u64)>, String) {
+    let got: Vec<(usize, u64)> = models()
+        .iter()
+        .map(|(_, m)| {
+            let b = write(m);
+            (b.len(), fnv(&b))
+        })
+        .collect();
     let listing: Vec<String> = got
         .iter()
         .map(|(n, h)| format!("({n}, {h:#018x}),"))
         .collect();
-    assert_eq!(got, want, "new digests:\n{}", listing.join("\n"));
+    (got, listing.join("\n"))
+}
+
+#[test]
+fn glb_bytes_are_those_of_the_writer_before_indexing() {
+    let want: [(usize, u64); 5] = [
+        (79400, 0x14b4c4f0d996cdbe),
+        (51388, 0x5de91eccebf9e941),
+        (85080, 0xa2de77076859b589),
+        (867636, 0xf6c3b5086263806c),
+        (1653960, 0xf65ac9054400364b),
+    ];
+    let (got, listing) = digests(spacewise_export::glb::write);
+    assert_eq!(got, want, "new digests:\n{listing}");
+}
+
+#[test]
+fn svg_bytes_are_those_of_the_writer_before_indexing() {
+    let want: [(usize, u64); 5] = [
+        (16604, 0xf2118d7909142ef4),
+        (10360, 0x38370a60f69cb8cb),
+        (17584, 0x58691072a897abbc),
+        (157194, 0x3a42caa744439488),
+        (302591, 0x89073e5c877180b8),
+    ];
+    let (got, listing) = digests(|m| spacewise_export::svg::plan(m, None, 0).into_bytes());
+    assert_eq!(got, want, "new digests:\n{listing}");
 }
