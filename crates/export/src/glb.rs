@@ -118,6 +118,38 @@ pub fn triangulate(poly: &[[f64; 2]]) -> Vec<[usize; 3]> {
     out
 }
 
+/// Compact JSON of a value, as `serde_json` writes it, onto `out`.
+fn write_json(out: &mut Vec<u8>, v: &serde_json::Value) {
+    // Writing into a Vec fails on nothing, and a Value has only string keys.
+    serde_json::to_writer(out, v).expect("json");
+}
+
+/// A JSON array written element by element, so that a large model's document never sits in
+/// memory as a tree of values (several hundred bytes an element) but as its text.
+#[derive(Default)]
+struct Array {
+    text: Vec<u8>,
+    len: usize,
+}
+
+impl Array {
+    /// Appends an element; returns its index.
+    fn push(&mut self, v: serde_json::Value) -> usize {
+        self.text.push(if self.len == 0 { b'[' } else { b',' });
+        write_json(&mut self.text, &v);
+        self.len += 1;
+        self.len - 1
+    }
+
+    fn finish_into(self, out: &mut Vec<u8>) {
+        if self.len == 0 {
+            out.push(b'[');
+        }
+        out.extend_from_slice(&self.text);
+        out.push(b']');
+    }
+}
+
 fn pad(v: &mut Vec<u8>, with: u8) {
     while !v.len().is_multiple_of(4) {
         v.push(with);
@@ -128,10 +160,10 @@ fn pad(v: &mut Vec<u8>, with: u8) {
 pub fn write(m: &Model) -> Vec<u8> {
     let place = Placement::of(m);
     let mut bin: Vec<u8> = Vec::new();
-    let mut accessors = Vec::new();
-    let mut views = Vec::new();
-    let mut meshes = Vec::new();
-    let mut nodes = Vec::new();
+    let mut accessors = Array::default();
+    let mut views = Array::default();
+    let mut meshes = Array::default();
+    let mut nodes = Array::default();
     let mut materials = vec![
         serde_json::json!({"name": "exterior wall", "pbrMetallicRoughness": {"baseColorFactor": [0.35, 0.35, 0.37, 1.0], "metallicFactor": 0.0, "roughnessFactor": 0.9}}),
         serde_json::json!({"name": "interior wall", "pbrMetallicRoughness": {"baseColorFactor": [0.72, 0.72, 0.72, 1.0], "metallicFactor": 0.0, "roughnessFactor": 0.9}}),
@@ -145,8 +177,7 @@ pub fn write(m: &Model) -> Vec<u8> {
             let offset = bin.len();
             bin.extend_from_slice(bytes);
             pad(&mut bin, 0);
-            views.push(serde_json::json!({"buffer": 0, "byteOffset": offset, "byteLength": bytes.len(), "target": target}));
-            views.len() - 1
+            views.push(serde_json::json!({"buffer": 0, "byteOffset": offset, "byteLength": bytes.len(), "target": target}))
         };
         let pos: Vec<u8> = mesh
             .pos
@@ -169,14 +200,15 @@ pub fn write(m: &Model) -> Vec<u8> {
         let vp = add_view(&pos, 34962);
         let vn = add_view(&nrm, 34962);
         let vi = add_view(&idx, 34963);
-        let a = accessors.len();
+        let a = accessors.len;
         accessors.push(serde_json::json!({"bufferView": vp, "componentType": 5126, "count": mesh.pos.len(), "type": "VEC3", "min": lo, "max": hi}));
         accessors.push(serde_json::json!({"bufferView": vn, "componentType": 5126, "count": mesh.nrm.len(), "type": "VEC3"}));
         accessors.push(serde_json::json!({"bufferView": vi, "componentType": 5125, "count": mesh.idx.len(), "type": "SCALAR"}));
-        meshes.push(serde_json::json!({"name": name, "primitives": [{"attributes": {"POSITION": a, "NORMAL": a + 1}, "indices": a + 2, "material": material}]}));
-        nodes.push(serde_json::json!({"name": name, "mesh": meshes.len() - 1}));
+        let mesh = meshes.push(serde_json::json!({"name": name, "primitives": [{"attributes": {"POSITION": a, "NORMAL": a + 1}, "indices": a + 2, "material": material}]}));
+        nodes.push(serde_json::json!({"name": name, "mesh": mesh}));
     };
     let z0 = place.origin[2];
+    let openings = m.openings_by_wall();
     for w in &m.walls {
         let (a, b) = (place.local(w.axis[0]), place.local(w.axis[1]));
         let len = geom::dist(a, b).max(1e-9);
@@ -184,7 +216,8 @@ pub fn write(m: &Model) -> Vec<u8> {
         let n = [-u[1] * w.thickness / 2.0, u[0] * w.thickness / 2.0];
         // One box per solid part: the wall with its doors' and windows' holes.
         let mut mesh = Mesh::default();
-        for [s0, s1, h0, h1] in m.wall_pieces(w) {
+        let own = openings.get(w.id.as_str()).map_or(&[][..], |v| &v[..]);
+        for [s0, s1, h0, h1] in w.pieces(own) {
             let (p, q) = (
                 [a[0] + u[0] * s0, a[1] + u[1] * s0],
                 [a[0] + u[0] * s1, a[1] + u[1] * s1],
@@ -217,15 +250,30 @@ pub fn write(m: &Model) -> Vec<u8> {
         );
         push(&s.id, mesh, 2 + k % SPACE_COLOURS.len());
     }
-    let doc = serde_json::json!({
-        "asset": {"version": "2.0", "generator": concat!("spacewise ", env!("CARGO_PKG_VERSION"))},
-        "scene": 0,
-        "scenes": [{"nodes": (0..nodes.len()).collect::<Vec<_>>()}],
-        "nodes": nodes, "meshes": meshes, "materials": materials,
-        "accessors": accessors, "bufferViews": views,
-        "buffers": [{"byteLength": bin.len()}],
-    });
-    let mut json = serde_json::to_vec(&doc).expect("json");
+    // The document's keys in the order serde_json writes a map's (sorted), the large arrays
+    // as they were written.
+    let scenes = serde_json::json!([{"nodes": (0..nodes.len).collect::<Vec<_>>()}]);
+    let mut json = Vec::new();
+    json.extend_from_slice(b"{\"accessors\":");
+    accessors.finish_into(&mut json);
+    json.extend_from_slice(b",\"asset\":");
+    write_json(
+        &mut json,
+        &serde_json::json!({"version": "2.0", "generator": concat!("spacewise ", env!("CARGO_PKG_VERSION"))}),
+    );
+    json.extend_from_slice(b",\"bufferViews\":");
+    views.finish_into(&mut json);
+    json.extend_from_slice(b",\"buffers\":");
+    write_json(&mut json, &serde_json::json!([{"byteLength": bin.len()}]));
+    json.extend_from_slice(b",\"materials\":");
+    write_json(&mut json, &serde_json::Value::from(materials));
+    json.extend_from_slice(b",\"meshes\":");
+    meshes.finish_into(&mut json);
+    json.extend_from_slice(b",\"nodes\":");
+    nodes.finish_into(&mut json);
+    json.extend_from_slice(b",\"scene\":0,\"scenes\":");
+    write_json(&mut json, &scenes);
+    json.push(b'}');
     pad(&mut json, b' ');
     let total = 12 + 8 + json.len() + 8 + bin.len();
     let mut out = Vec::with_capacity(total);

@@ -4,7 +4,8 @@
 //! line across the gap.
 
 use spacewise_cloud::{Class, PointCloud};
-use spacewise_model::Model;
+use spacewise_model::{Model, Space};
+use std::collections::BTreeMap;
 use std::fmt::Write;
 
 const FILLS: [&str; 8] = [
@@ -22,8 +23,14 @@ fn esc(s: &str) -> String {
 const PLAN_CUT: f64 = 1.0;
 
 /// Whether a door's leaf swings to the wall's left (the side of `n`): the side with a space of
-/// the door there.
-fn door_side(m: &Model, o: &spacewise_model::Opening, centre: [f64; 2], n: [f64; 2]) -> bool {
+/// the door there (`spaces`: the model's spaces by id; a door naming none looks in them all).
+fn door_side(
+    m: &Model,
+    spaces: &BTreeMap<&str, Vec<&Space>>,
+    o: &spacewise_model::Opening,
+    centre: [f64; 2],
+    n: [f64; 2],
+) -> bool {
     let nl = n[0].hypot(n[1]).max(1e-9);
     let probe = |side: f64| {
         let d = nl + 0.3;
@@ -33,10 +40,17 @@ fn door_side(m: &Model, o: &spacewise_model::Opening, centre: [f64; 2], n: [f64;
         ]
     };
     let inside = |p: [f64; 2]| {
-        m.spaces
-            .iter()
-            .filter(|s| o.spaces.is_empty() || o.spaces.contains(&s.id))
-            .any(|s| spacewise_model::geom::contains(&s.polygon, p))
+        if o.spaces.is_empty() {
+            m.spaces
+                .iter()
+                .any(|s| spacewise_model::geom::contains(&s.polygon, p))
+        } else {
+            o.spaces
+                .iter()
+                .filter_map(|id| spaces.get(id.as_str()))
+                .flatten()
+                .any(|s| spacewise_model::geom::contains(&s.polygon, p))
+        }
     };
     inside(probe(1.0)) || !inside(probe(-1.0))
 }
@@ -123,7 +137,13 @@ pub fn plan(model: &Model, cloud: Option<&PointCloud>, max_points: usize) -> Str
         }
         s.push_str("</g>\n");
     }
+    let openings = model.openings_by_wall();
+    let mut spaces: BTreeMap<&str, Vec<&Space>> = BTreeMap::new();
+    for sp in &model.spaces {
+        spaces.entry(sp.id.as_str()).or_default().push(sp);
+    }
     for wall in &model.walls {
+        let own = openings.get(wall.id.as_str()).map_or(&[][..], |v| &v[..]);
         let (p, q) = (wall.axis[0], wall.axis[1]);
         let len = spacewise_model::geom::dist(p, q).max(1e-9);
         let u = [(q[0] - p[0]) / len, (q[1] - p[1]) / len];
@@ -135,7 +155,7 @@ pub fn plan(model: &Model, cloud: Option<&PointCloud>, max_points: usize) -> Str
             "#909090"
         };
         // The wall cut at 1 m above its base, as a plan is drawn: doors and windows are gaps.
-        for [a0, a1, z0, z1] in model.wall_pieces(wall) {
+        for [a0, a1, z0, z1] in wall.pieces(own) {
             if z0 > PLAN_CUT || z1 < PLAN_CUT {
                 continue;
             }
@@ -148,7 +168,7 @@ pub fn plan(model: &Model, cloud: Option<&PointCloud>, max_points: usize) -> Str
                 wall.height
             );
         }
-        for o in model.openings.iter().filter(|o| o.wall == wall.id) {
+        for &o in own {
             let (a0, a1) = (
                 (o.offset - o.width / 2.0).max(0.0),
                 (o.offset + o.width / 2.0).min(len),
@@ -179,7 +199,7 @@ pub fn plan(model: &Model, cloud: Option<&PointCloud>, max_points: usize) -> Str
                 spacewise_model::OpeningKind::Door => {
                     // The leaf, open at 90°, hinged at the opening's start on the side of a
                     // space, and its swing arc.
-                    let side = if door_side(model, o, at(o.offset, 0.0), n) {
+                    let side = if door_side(model, &spaces, o, at(o.offset, 0.0), n) {
                         1.0
                     } else {
                         -1.0

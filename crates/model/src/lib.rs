@@ -17,6 +17,7 @@ pub mod geom;
 pub mod index;
 
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::fmt;
 
 /// The schema tag written into every `model.json`.
@@ -175,6 +176,15 @@ impl Wall {
     pub fn length(&self) -> f64 {
         geom::dist(self.axis[0], self.axis[1])
     }
+
+    /// The solid parts of this wall around `openings` (its own; see [`geom::wall_pieces`]).
+    pub fn pieces(&self, openings: &[&Opening]) -> Vec<[f64; 4]> {
+        let holes: Vec<(f64, f64, f64, f64)> = openings
+            .iter()
+            .map(|o| (o.offset, o.width, o.sill, o.height))
+            .collect();
+        geom::wall_pieces(self.length(), self.height, &holes)
+    }
 }
 
 /// A door or window in a wall, by its position along the wall axis.
@@ -318,15 +328,31 @@ impl Model {
         self.walls.iter().find(|w| w.id == id)
     }
 
-    /// The solid parts of a wall around its openings (see [`geom::wall_pieces`]).
+    /// The solid parts of a wall around its openings (see [`geom::wall_pieces`]). Looks through
+    /// every opening: for all walls, [`Model::openings_by_wall`] and [`Wall::pieces`].
     pub fn wall_pieces(&self, w: &Wall) -> Vec<[f64; 4]> {
-        let holes: Vec<(f64, f64, f64, f64)> = self
-            .openings
-            .iter()
-            .filter(|o| o.wall == w.id)
-            .map(|o| (o.offset, o.width, o.sill, o.height))
-            .collect();
-        geom::wall_pieces(w.length(), w.height, &holes)
+        let own: Vec<&Opening> = self.openings.iter().filter(|o| o.wall == w.id).collect();
+        w.pieces(&own)
+    }
+
+    /// Each wall's openings by wall id, in the openings' order, gathered in one pass.
+    ///
+    /// ```
+    /// use spacewise_model::{Model, Opening, OpeningKind};
+    /// let mut m = Model::default();
+    /// let door = |id: &str, wall: &str| Opening { id: id.into(), wall: wall.into(),
+    ///     kind: OpeningKind::Door, offset: 1.0, width: 0.9, height: 2.1, sill: 0.0,
+    ///     spaces: vec![], evidence: None };
+    /// m.openings = vec![door("O1", "W2"), door("O2", "W1"), door("O3", "W2")];
+    /// let by = m.openings_by_wall();
+    /// assert_eq!(by["W2"].iter().map(|o| o.id.as_str()).collect::<Vec<_>>(), ["O1", "O3"]);
+    /// ```
+    pub fn openings_by_wall(&self) -> BTreeMap<&str, Vec<&Opening>> {
+        let mut out: BTreeMap<&str, Vec<&Opening>> = BTreeMap::new();
+        for o in &self.openings {
+            out.entry(o.wall.as_str()).or_default().push(o);
+        }
+        out
     }
 
     /// The door connectivity of the openings: one entry per door, joining its one or two
