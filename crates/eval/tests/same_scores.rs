@@ -1,10 +1,14 @@
 //! `evaluate` gives the same figures, to the last bit, as the evaluator before issue 16 did, on
 //! generated models scored against perturbed copies of themselves: walls moved, turned, split,
 //! dropped, added beside others and renamed, rooms moved, relabelled and dropped, openings moved
-//! across the 0.3 m threshold, retyped and sent to missing walls.
-
-#[path = "same_scores/old.rs"]
-mod old;
+//! across the 0.3 m threshold, retyped and sent to missing walls; under the default tolerances
+//! and two other sets.
+//!
+//! The old evaluator (every wall against every wall) was run beside the new one on these 90
+//! pairs and gave the same reports (commit 8c71f75, `tests/same_scores/old.rs`: 81 s a run in
+//! release, too slow to keep); the digests below are those reports', so that any change of a
+//! figure fails here. A change meant to alter the figures updates them (the failure prints the
+//! new ones).
 
 use spacewise_model::{Label, Model, OpeningKind, Wall};
 use spacewise_synth::large::{campus, grid, CampusOptions, GridOptions};
@@ -213,48 +217,63 @@ fn options() -> Vec<(f64, f64, f64, f64)> {
     ]
 }
 
+/// FNV-1a, 64 bits.
+fn fnv(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+        (h ^ *b as u64).wrapping_mul(0x0000_0100_0000_01B3)
+    })
+}
+
 #[test]
 fn scores_are_those_of_the_evaluator_before_indexing() {
-    let mut checked = 0;
+    let want: [u64; 30] = [
+        0x49d2e8a2e282dc50,
+        0x9e899905e23107e7,
+        0x83235533bbb12c20,
+        0x076d45255d976498,
+        0x98871b9d2c0548e3,
+        0x6e1cb46e4fc1ecf3,
+        0xe83efb6453ec9822,
+        0xd65b28599e9219b1,
+        0xd82a79b00cced844,
+        0x94914e49b73052de,
+        0x558b8b584f163e15,
+        0x709ed1c17a1d70e7,
+        0x9487d48d568c1c45,
+        0x7958ea7d7ab18ef6,
+        0x3dfdeb9da921db5a,
+        0xa8f2f1659ee87ca4,
+        0x85f427c50acdc37d,
+        0xe26aa3c145256744,
+        0xf8a1df61b6a29fb8,
+        0x5b73a1c7c1e5c3ab,
+        0xb3bb7522258ac648,
+        0x2761296000ea7426,
+        0x9a870eb0b38b08a1,
+        0xcd12f458b62c7bbb,
+        0x61d8a62fed484ce9,
+        0x3851944069ef626a,
+        0x4640c55bf7a688b9,
+        0xa369c1e46b5f8d3c,
+        0x77c2b7bb24e69664,
+        0x493edddd5d02273b,
+    ];
+    let mut got = Vec::new();
     for (name, reference, model) in cases() {
+        let mut text = String::new();
         for (angle, offset, overlap, opening) in options() {
-            let new = spacewise_eval::evaluate(
-                &reference,
-                &model,
-                &spacewise_eval::EvalOptions {
-                    max_angle_deg: angle,
-                    max_offset: offset,
-                    min_overlap: overlap,
-                    opening_distance: opening,
-                },
-            );
-            let old = old::evaluate(
-                &reference,
-                &model,
-                &old::EvalOptions {
-                    max_angle_deg: angle,
-                    max_offset: offset,
-                    min_overlap: overlap,
-                    opening_distance: opening,
-                },
-            );
-            let (a, b) = (
-                serde_json::to_value(&new).unwrap(),
-                serde_json::to_value(&old).unwrap(),
-            );
-            if serde_json::to_string(&new).unwrap() != serde_json::to_string(&old).unwrap() {
-                let fields: Vec<&String> = a
-                    .as_object()
-                    .unwrap()
-                    .iter()
-                    .filter(|(k, v)| b.get(k.as_str()) != Some(v))
-                    .map(|(k, _)| k)
-                    .collect();
-                panic!("{name}, options {angle} {offset} {overlap} {opening}: {fields:?} differ");
-            }
-            assert!(new.walls_matched > 0, "{name}: something matched");
-            checked += 1;
+            let o = spacewise_eval::EvalOptions {
+                max_angle_deg: angle,
+                max_offset: offset,
+                min_overlap: overlap,
+                opening_distance: opening,
+            };
+            let r = spacewise_eval::evaluate(&reference, &model, &o);
+            assert!(r.walls_matched > 0, "{name}: something matched");
+            text.push_str(&serde_json::to_string(&r).unwrap());
         }
+        got.push(fnv(text.as_bytes()));
     }
-    assert_eq!(checked, 90);
+    let listing: Vec<String> = got.iter().map(|h| format!("{h:#018x},")).collect();
+    assert_eq!(got, want, "new digests:\n{}", listing.join("\n"));
 }
