@@ -1,0 +1,113 @@
+//! `spacewise benchmark`: generate buildings from easy to hard, reconstruct and score each, and
+//! write the table (a Table 4.3) as `benchmark.md`.
+
+use super::output::write_file;
+use super::preset::PresetArg;
+use anyhow::{Context, Result};
+use clap::Args;
+use spacewise_pipeline::{Config, Input, Preset};
+use spacewise_synth::{Difficulty, SynthOptions};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// The arguments of `spacewise benchmark`.
+#[derive(Args)]
+pub struct BenchmarkArgs {
+    #[arg(long, default_value = "out/benchmark")]
+    out: PathBuf,
+    #[arg(long, default_value_t = 12)]
+    count: usize,
+    #[arg(long, default_value_t = 400_000)]
+    points: usize,
+    #[arg(long, value_enum, default_value_t = PresetArg::Default)]
+    preset: PresetArg,
+}
+
+/// Runs `spacewise benchmark`.
+pub fn run(a: &BenchmarkArgs) -> Result<()> {
+    benchmark(&a.out, a.count, a.points, a.preset.into())
+}
+
+fn benchmark(out: &Path, count: usize, points: usize, preset: Preset) -> Result<()> {
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let cfg = Config::preset(preset);
+    let bar = indicatif::ProgressBar::new(count as u64);
+    let mut rows = Vec::new();
+    for k in 0..count {
+        let d = match k * 3 / count.max(1) {
+            0 => Difficulty::Easy,
+            1 => Difficulty::Medium,
+            _ => Difficulty::Hard,
+        };
+        let seed = 100 + k as u64;
+        let mut o = SynthOptions::for_difficulty(seed, d);
+        o.points = points;
+        let b = spacewise_synth::generate(&o);
+        let t = Instant::now();
+        let rec = spacewise_pipeline::reconstruct(
+            &Input {
+                semantic: &b.cloud,
+                spaces: None,
+                adjacency: Some(&b.adjacency),
+            },
+            &cfg,
+        )
+        .with_context(|| format!("building {seed} ({d:?})"))?;
+        let secs = t.elapsed().as_secs_f64();
+        let r = spacewise_eval::evaluate(&b.reference, &rec.model, &Default::default());
+        let dir = out.join(format!("b{seed}"));
+        std::fs::create_dir_all(&dir)?;
+        write_file(&dir.join("model.json"), |w| {
+            w.write_all(rec.model.to_json().as_bytes())
+        })?;
+        write_file(&dir.join("reference.json"), |w| {
+            w.write_all(b.reference.to_json().as_bytes())
+        })?;
+        rows.push((
+            seed,
+            d,
+            b.cloud.len(),
+            b.reference.spaces.len(),
+            o.rotation_deg,
+            o.offset[0] != 0.0,
+            secs,
+            r,
+        ));
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    let mut md = String::new();
+    md.push_str("| building | difficulty | points | rooms | rotation | georef | δ length (m) | δ thickness (m) | δ height (m) | walls matched | completeness 10 cm | correctness 10 cm | room IoU | time (s) |\n");
+    md.push_str("|---|---|---:|---:|---:|:-:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    let n = rows.len().max(1) as f64;
+    let mut avg = [0.0; 7];
+    for (seed, d, pts, rooms, rot, geo, secs, r) in &rows {
+        md.push_str(&format!(
+            "| b{seed} | {d:?} | {pts} | {rooms} | {rot:.1}° | {} | {:.3} | {:.3} | {:.3} | {}/{} | {:.3} | {:.3} | {:.3} | {secs:.3} |\n",
+            if *geo { "yes" } else { "no" },
+            r.length_error, r.thickness_error, r.height_error, r.walls_matched, r.walls_reference, r.completeness_10cm, r.correctness_10cm, r.room_iou_mean
+        ));
+        for (k, v) in [
+            r.length_error,
+            r.thickness_error,
+            r.height_error,
+            r.completeness_10cm,
+            r.correctness_10cm,
+            r.room_iou_mean,
+            *secs,
+        ]
+        .iter()
+        .enumerate()
+        {
+            avg[k] += v / n;
+        }
+    }
+    md.push_str(&format!(
+        "| **average** | | | | | | **{:.3}** | **{:.3}** | **{:.3}** | | **{:.3}** | **{:.3}** | **{:.3}** | **{:.3}** |\n",
+        avg[0], avg[1], avg[2], avg[3], avg[4], avg[5], avg[6]
+    ));
+    md.push_str("| thesis Table 4.3 average | | | | | | 0.13 | 0.08 | 0.07 | | | | | 10–22 |\n");
+    write_file(&out.join("benchmark.md"), |w| w.write_all(md.as_bytes()))?;
+    print!("{md}");
+    Ok(())
+}

@@ -1,0 +1,35 @@
+//! Reading inputs: clouds (with a spinner and a log line), class maps and `model.json` files.
+
+use anyhow::{Context, Result};
+use spacewise_cloud::{ClassMap, PointCloud, ReadOptions};
+use spacewise_model::Model;
+use std::path::Path;
+
+/// Reads one cloud with its options, showing a spinner while it reads.
+pub fn read_cloud(path: &Path, opts: &ReadOptions, classes: &ClassMap) -> Result<PointCloud> {
+    let bar = indicatif::ProgressBar::new_spinner();
+    bar.set_message(format!("reading {}", path.display()));
+    bar.enable_steady_tick(std::time::Duration::from_millis(200));
+    let mut cloud = PointCloud::default();
+    let r = spacewise_cloud::read_path(path, opts, classes, &mut cloud);
+    bar.finish_and_clear();
+    r?;
+    tracing::info!("read {} points from {}", cloud.len(), path.display());
+    Ok(cloud)
+}
+
+/// The class map of `--classes` (or the config file's `[input] classes`); the thesis's codes
+/// without one.
+pub fn class_map(spec: Option<&str>) -> Result<ClassMap> {
+    Ok(match spec {
+        Some(s) => ClassMap::parse(s).map_err(|e| anyhow::anyhow!("class map: {e}"))?,
+        None => ClassMap::thesis(),
+    })
+}
+
+/// Reads a `model.json`.
+pub fn read_model(p: &Path) -> Result<Model> {
+    let text =
+        std::fs::read_to_string(p).with_context(|| format!("cannot read {}", p.display()))?;
+    Model::from_json(&text).with_context(|| format!("{} is not a spacewise model", p.display()))
+}

@@ -1,0 +1,70 @@
+//! The `spacewise` command line: one module per subcommand (its clap arguments and its `run`),
+//! and the pieces they share: [`logging`] (the `-v` log), [`report`] (errors and exit codes),
+//! [`input`] (reading clouds and models), [`output`] (writing files) and [`preset`].
+
+mod benchmark;
+mod config;
+mod demo;
+mod eval;
+mod export;
+mod info;
+mod input;
+mod logging;
+mod output;
+mod preset;
+mod reconstruct;
+mod report;
+mod synth;
+
+use clap::{Parser, Subcommand};
+
+#[derive(Parser)]
+#[command(
+    name = "spacewise",
+    version,
+    about = "Parametric building models (JSON, SVG, IFC) from space-wise segmented indoor point clouds"
+)]
+struct Cli {
+    /// More log output (-v: stages and Table 3.4, -vv: debug).
+    #[arg(short, long, action = clap::ArgAction::Count, global = true)]
+    verbose: u8,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Generate the built-in sample building, reconstruct it and write every output.
+    Demo(demo::DemoArgs),
+    /// Reconstruct a parametric model from a segmented point cloud.
+    Reconstruct(Box<reconstruct::ReconstructArgs>),
+    /// Simulate a laser scan of a generated building, with its reference model.
+    Synth(Box<synth::SynthArgs>),
+    /// Score a model.json against a reference model.json.
+    Eval(eval::EvalArgs),
+    /// Generate buildings from easy to hard, reconstruct and score each: a Table 4.3.
+    Benchmark(benchmark::BenchmarkArgs),
+    /// Write a model.json again as IFC (and glTF), without the cloud.
+    Export(export::ExportArgs),
+    /// Count, bound and histogram a cloud (the read-only baseline for timing).
+    Info(info::InfoArgs),
+    /// Print the configuration (every threshold, as TOML) of a preset.
+    Config(config::ConfigArgs),
+}
+
+/// Runs the command line; returns the exit code.
+pub fn run() -> i32 {
+    let cli = Cli::parse();
+    logging::init(cli.verbose);
+    let verbose = cli.verbose > 0;
+    report::exit_code(match &cli.command {
+        Command::Demo(a) => demo::run(a, verbose),
+        Command::Reconstruct(a) => reconstruct::run(a, verbose).map(|_| ()),
+        Command::Synth(a) => synth::run(a),
+        Command::Eval(a) => eval::run(a),
+        Command::Benchmark(a) => benchmark::run(a),
+        Command::Export(a) => export::run(a),
+        Command::Info(a) => info::run(a),
+        Command::Config(a) => config::run(a),
+    })
+}

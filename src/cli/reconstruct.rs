@@ -1,0 +1,261 @@
+//! `spacewise reconstruct`: read a segmented cloud (one combined file, or the thesis's semantic
+//! and space-wise pair), run the pipeline, write `model.json`, `plan.svg`, `model.ifc` and
+//! `model.glb`, and report the stages.
+
+use super::input::{class_map, read_cloud};
+use super::output::{write_file, write_ifc};
+use super::preset::PresetArg;
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use spacewise_cloud::{adjacency, ReadOptions, Role};
+use spacewise_model::Model;
+use spacewise_pipeline::{Config, Input};
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// The arguments of `spacewise reconstruct`.
+#[derive(Args)]
+pub struct ReconstructArgs {
+    /// One cloud carrying class and space per point.
+    #[arg(long, conflicts_with_all = ["semantic", "spaces"])]
+    pub cloud: Option<PathBuf>,
+    /// The semantic cloud (x y z class).
+    #[arg(long, requires = "spaces")]
+    pub semantic: Option<PathBuf>,
+    /// The space-wise floor or ceiling cloud (x y z space).
+    #[arg(long, requires = "semantic")]
+    pub spaces: Option<PathBuf>,
+    /// Adjacency matrix (CSV like thesis Table 3.3, or JSON pairs); derived when absent.
+    #[arg(long)]
+    pub adjacency: Option<PathBuf>,
+    /// Output folder for model.json and plan.svg.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Parameter set: default (measures) or thesis (Table 4.2 exactly).
+    #[arg(long, value_enum, default_value_t = PresetArg::Default)]
+    pub preset: PresetArg,
+    /// A TOML file of parameters (see `spacewise config`), applied over the preset.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Set one parameter, e.g. --set refine.cell=1.5 (repeatable).
+    #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Class codes, e.g. wall=3,floor=1,ceiling=0,clutter=2 (the thesis's codes by default).
+    #[arg(long)]
+    pub classes: Option<String>,
+    /// Column layout of text clouds, e.g. x,y,z,r,g,b,class.
+    #[arg(long)]
+    pub columns: Option<String>,
+    /// Name of the class field (PLY property or text column).
+    #[arg(long)]
+    pub class_field: Option<String>,
+    /// Name of the space field (PLY property or text column).
+    #[arg(long)]
+    pub space_field: Option<String>,
+    /// Placement step d1 (m).
+    #[arg(long)]
+    pub d1: Option<f64>,
+    /// Placement step d2 (m).
+    #[arg(long)]
+    pub d2: Option<f64>,
+    /// Allowable reliability ratio (0..1).
+    #[arg(long)]
+    pub reliability: Option<f64>,
+    /// Common edge tolerance (m).
+    #[arg(long)]
+    pub edge_tolerance: Option<f64>,
+    /// Refinement cell size (m).
+    #[arg(long)]
+    pub refine_cell: Option<f64>,
+    /// Name of the projected CRS written into the IFC of georeferenced models.
+    #[arg(long, default_value = "EPSG:25832")]
+    pub crs: String,
+    /// Keep at most about this many points of a LAS/LAZ or binary PLY file while reading it
+    /// (every k-th point), so that huge clouds stay in bounded memory.
+    #[arg(long, default_value_t = 25_000_000)]
+    pub max_points: usize,
+    /// E57: make each scan (scanner position) a space.
+    #[arg(long)]
+    pub space_from_scan: bool,
+}
+
+/// How input files are read, from the `[input]` section of a config file; flags win.
+#[derive(Default)]
+struct InputSettings {
+    classes: Option<String>,
+    columns: Option<String>,
+    class_field: Option<String>,
+    space_field: Option<String>,
+}
+
+fn build_config(a: &ReconstructArgs) -> Result<(Config, InputSettings)> {
+    let mut cfg = Config::preset(a.preset.into());
+    let mut input = InputSettings::default();
+    if let Some(p) = &a.config {
+        let text =
+            std::fs::read_to_string(p).with_context(|| format!("cannot read {}", p.display()))?;
+        let doc: toml::Table =
+            toml::from_str(&text).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+        for (section, v) in doc {
+            let Some(t) = v.as_table() else {
+                bail!("{}: {section} is not a [section]", p.display())
+            };
+            if section == "input" {
+                for (k, val) in t {
+                    let text = val.as_str().map(str::to_string).ok_or_else(|| {
+                        anyhow::anyhow!("{}: input.{k} must be a string", p.display())
+                    })?;
+                    match k.as_str() {
+                        "classes" => input.classes = Some(text),
+                        "columns" => input.columns = Some(text),
+                        "class_field" => input.class_field = Some(text),
+                        "space_field" => input.space_field = Some(text),
+                        _ => bail!("{}: [input] has no key {k:?} (classes, columns, class_field, space_field)", p.display()),
+                    }
+                }
+                continue;
+            }
+            for (k, val) in t {
+                cfg.set(&format!("{section}.{k}={val}"))
+                    .map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+            }
+        }
+    }
+    for (v, key) in [
+        (a.d1, "placement.d1"),
+        (a.d2, "placement.d2"),
+        (a.reliability, "placement.reliability"),
+        (a.edge_tolerance, "merge.edge_tolerance"),
+        (a.refine_cell, "refine.cell"),
+    ] {
+        if let Some(v) = v {
+            cfg.set(&format!("{key}={v}")).map_err(anyhow::Error::msg)?;
+        }
+    }
+    for s in &a.set {
+        cfg.set(s).map_err(anyhow::Error::msg)?;
+    }
+    for (flag, setting) in [
+        (&a.classes, &mut input.classes),
+        (&a.columns, &mut input.columns),
+        (&a.class_field, &mut input.class_field),
+        (&a.space_field, &mut input.space_field),
+    ] {
+        if flag.is_some() {
+            *setting = flag.clone();
+        }
+    }
+    cfg.validate().map_err(anyhow::Error::msg)?;
+    Ok((cfg, input))
+}
+
+/// Runs `spacewise reconstruct`; returns the model written (the demo scores it).
+pub fn run(a: &ReconstructArgs, verbose: bool) -> Result<Model> {
+    let (cfg, input) = build_config(a)?;
+    let classes = class_map(input.classes.as_deref())?;
+    let t0 = Instant::now();
+    let opts = |role| ReadOptions {
+        role,
+        max_points: Some(a.max_points),
+        space_from_scan: a.space_from_scan,
+        columns: input.columns.clone(),
+        class_field: input.class_field.clone(),
+        space_field: input.space_field.clone(),
+    };
+    let (semantic, spaces) = match (&a.cloud, &a.semantic, &a.spaces) {
+        (Some(c), _, _) => (read_cloud(c, &opts(Role::Combined), &classes)?, None),
+        (None, Some(s), Some(p)) => {
+            let sem = read_cloud(s, &opts(Role::Semantic), &classes)?;
+            let mut so = opts(Role::Spaces);
+            so.columns = None;
+            (sem, Some(read_cloud(p, &so, &classes)?))
+        }
+        _ => bail!("give --cloud FILE, or --semantic FILE and --spaces FILE"),
+    };
+    let adj = match &a.adjacency {
+        Some(p) => Some(adjacency::read_path(p)?),
+        None => None,
+    };
+    let read_s = t0.elapsed().as_secs_f64();
+    let points = semantic.len() + spaces.as_ref().map_or(0, |s| s.len());
+    // A bar over the stages for large inputs (hidden when stderr is not a terminal).
+    let bar = if points > 1_000_000 {
+        indicatif::ProgressBar::new(spacewise_pipeline::STAGES.len() as u64)
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} stages, last: {msg}")
+            .unwrap(),
+    );
+    let out = spacewise_pipeline::reconstruct_with(
+        &Input {
+            semantic: &semantic,
+            spaces: spaces.as_ref(),
+            adjacency: adj.as_ref(),
+        },
+        &cfg,
+        &mut |stage| {
+            bar.set_message(stage);
+            bar.inc(1);
+        },
+    )
+    .context("reconstruction failed")?;
+    bar.finish_and_clear();
+    std::fs::create_dir_all(&a.out)
+        .with_context(|| format!("cannot create {}", a.out.display()))?;
+    let model = out.model;
+    write_file(&a.out.join("model.json"), |w| {
+        w.write_all(model.to_json().as_bytes())
+    })?;
+    let svg = spacewise_export::svg::plan(&model, Some(&semantic), 40_000);
+    write_file(&a.out.join("plan.svg"), |w| w.write_all(svg.as_bytes()))?;
+    write_ifc(&model, &a.out.join("model.ifc"), &a.crs)?;
+    let glb = spacewise_export::glb::write(&model);
+    write_file(&a.out.join("model.glb"), |w| w.write_all(&glb))?;
+    let d = &out.diagnostics;
+    if verbose {
+        eprintln!("Table 3.4: rooms' initial characteristics");
+        eprintln!(
+            "{:>10} {:>8} {:>8} {:>28} {:>10} {:>9}",
+            "room", "width", "length", "bottom left (x, y)", "adjacent", "points"
+        );
+        for r in &d.characteristics {
+            eprintln!(
+                "{:>10} {:>8.2} {:>8.2} {:>28} {:>10} {:>9}",
+                r.label.to_string(),
+                r.width,
+                r.length,
+                format!("({:.2}, {:.2})", r.bottom_left[0], r.bottom_left[1]),
+                r.neighbours,
+                r.points
+            );
+        }
+    }
+    let interior = model
+        .walls
+        .iter()
+        .filter(|w| w.kind == spacewise_model::WallKind::Interior)
+        .count();
+    println!(
+        "spacewise: {} spaces, {} walls ({} interior, {} exterior) from {} points in {:.2} s (reading {:.2} s)",
+        model.spaces.len(),
+        model.walls.len(),
+        interior,
+        model.walls.len() - interior,
+        points,
+        t0.elapsed().as_secs_f64(),
+        read_s
+    );
+    for s in &d.stages {
+        println!("  {:<16} {:>8.1} ms  {}", s.name, s.seconds * 1e3, s.note);
+    }
+    for w in &d.warnings {
+        println!("  warning: {w}");
+    }
+    println!(
+        "  wrote {}/{{model.json,plan.svg,model.ifc,model.glb}}",
+        a.out.display()
+    );
+    Ok(model)
+}

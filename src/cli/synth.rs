@@ -1,0 +1,226 @@
+//! `spacewise synth`: simulate a labelled scan of a generated building and write it in every
+//! format the readers take, with its adjacency matrix and reference model.
+
+use super::output::write_file;
+use anyhow::{bail, Context, Result};
+use clap::{Args, ValueEnum};
+use spacewise_cloud::{adjacency, text::WriteLayout, ClassMap};
+use spacewise_synth::{Difficulty, LabelsOn, LayoutKind, SynthOptions};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// The arguments of `spacewise synth`.
+#[derive(Args)]
+pub struct SynthArgs {
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    #[arg(long)]
+    out: PathBuf,
+    #[arg(long, value_enum, default_value_t = DifficultyArg::Medium)]
+    difficulty: DifficultyArg,
+    #[arg(long)]
+    points: Option<usize>,
+    #[arg(long, value_enum)]
+    layout: Option<LayoutArg>,
+    #[arg(long)]
+    rooms: Option<usize>,
+    /// Rotation of the storey, degrees.
+    #[arg(long, allow_hyphen_values = true)]
+    rotation: Option<f64>,
+    /// Offset X,Y,Z of the storey (georeferenced coordinates).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    offset: Option<Vec<f64>>,
+    #[arg(long, value_enum)]
+    labels_on: Option<LabelsArg>,
+    /// Range noise (m).
+    #[arg(long)]
+    noise: Option<f64>,
+    /// Cloud formats to write: txt (semantic.txt, spaces.txt, cloud.txt), ply, las, laz, pcd, e57, s3dis.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "txt,ply,las,laz,pcd,e57,s3dis"
+    )]
+    formats: Vec<String>,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum DifficultyArg {
+    Easy,
+    Medium,
+    Hard,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum LayoutArg {
+    Auto,
+    Offices,
+    Split,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum LabelsArg {
+    Floor,
+    Ceiling,
+    Both,
+}
+
+fn synth_options(a: &SynthArgs) -> Result<SynthOptions> {
+    let d = match a.difficulty {
+        DifficultyArg::Easy => Difficulty::Easy,
+        DifficultyArg::Medium => Difficulty::Medium,
+        DifficultyArg::Hard => Difficulty::Hard,
+    };
+    let mut o = SynthOptions::for_difficulty(a.seed, d);
+    if let Some(p) = a.points {
+        o.points = p;
+    }
+    if let Some(l) = a.layout {
+        o.layout = match l {
+            LayoutArg::Auto => LayoutKind::Auto,
+            LayoutArg::Offices => LayoutKind::Offices,
+            LayoutArg::Split => LayoutKind::Split,
+        };
+    }
+    if let Some(r) = a.rooms {
+        o.rooms = r;
+    }
+    if let Some(r) = a.rotation {
+        o.rotation_deg = r;
+    }
+    if let Some(v) = &a.offset {
+        let [x, y, z] = v[..] else {
+            bail!("--offset takes X,Y,Z (three numbers), not {v:?}")
+        };
+        o.offset = [x, y, z];
+    }
+    if let Some(l) = a.labels_on {
+        o.labels_on = match l {
+            LabelsArg::Floor => LabelsOn::Floor,
+            LabelsArg::Ceiling => LabelsOn::Ceiling,
+            LabelsArg::Both => LabelsOn::Both,
+        };
+    }
+    if let Some(n) = a.noise {
+        o.noise = n;
+    }
+    Ok(o)
+}
+
+/// Writes a generated building in every format the readers take, with its adjacency and reference.
+pub fn write_building(b: &spacewise_synth::Building, out: &Path, formats: &[String]) -> Result<()> {
+    for f in formats {
+        if !["txt", "ply", "las", "laz", "pcd", "e57", "s3dis"].contains(&f.as_str()) {
+            bail!("--formats: unknown format {f:?} (txt, ply, las, laz, pcd, e57, s3dis)");
+        }
+    }
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let classes = ClassMap::thesis();
+    let want = |f: &str| formats.iter().any(|x| x == f);
+    if want("txt") {
+        for (name, layout) in [
+            ("semantic.txt", WriteLayout::Semantic),
+            ("spaces.txt", WriteLayout::Spaces),
+            ("cloud.txt", WriteLayout::Combined),
+        ] {
+            write_file(&out.join(name), |w| {
+                spacewise_cloud::text::write(w, &b.cloud, &classes, layout)
+            })?;
+        }
+    }
+    if want("ply") {
+        write_file(&out.join("cloud.ply"), |w| {
+            spacewise_cloud::ply::write(w, &b.cloud, &classes)
+        })?;
+    }
+    for (f, compress) in [("las", false), ("laz", true)] {
+        if want(f) {
+            write_file(&out.join(format!("cloud.{f}")), |w| {
+                spacewise_cloud::las::write(w, &b.cloud, &classes, compress)
+            })?;
+        }
+    }
+    if want("pcd") {
+        write_file(&out.join("cloud.pcd"), |w| {
+            spacewise_cloud::pcd::write(w, &b.cloud, &classes)
+        })?;
+    }
+    if want("e57") {
+        // One scan per room's stations, named like the S3DIS rooms.
+        let names: Vec<String> = b
+            .reference
+            .spaces
+            .iter()
+            .map(|s| format!("room_{}", s.source_label))
+            .collect();
+        write_file(&out.join("cloud.e57"), |w| {
+            spacewise_cloud::e57::write(w, &b.cloud, &classes, &b.seen_from, &names)
+        })?;
+    }
+    if want("s3dis") {
+        write_s3dis(b, &out.join("s3dis").join("Area_1"))?;
+    }
+    write_file(&out.join("adjacency.csv"), |w| {
+        adjacency::write_csv(w, &b.adjacency, |l| format!("Room {l}"))
+    })?;
+    write_file(&out.join("reference.json"), |w| {
+        w.write_all(b.reference.to_json().as_bytes())
+    })?;
+    let svg = spacewise_export::svg::plan(&b.reference, Some(&b.cloud), 40_000);
+    write_file(&out.join("reference.svg"), |w| w.write_all(svg.as_bytes()))?;
+    Ok(())
+}
+
+/// The S3DIS layout: `<room>/Annotations/<class>_1.txt` (`x y z r g b`), each point in the room
+/// whose station saw it.
+fn write_s3dis(b: &spacewise_synth::Building, area: &Path) -> Result<()> {
+    use std::fmt::Write as _;
+    let names: Vec<String> = b
+        .reference
+        .spaces
+        .iter()
+        .map(|s| format!("room_{}", s.source_label))
+        .collect();
+    let mut files: std::collections::BTreeMap<(usize, &'static str), String> = Default::default();
+    for i in 0..b.cloud.len() {
+        let room = b.seen_from[i] as usize;
+        let class = match b.cloud.class[i] {
+            spacewise_cloud::Class::Clutter => "clutter",
+            c => c.name(),
+        };
+        let t = files.entry((room, class)).or_default();
+        let _ = writeln!(
+            t,
+            "{:.4} {:.4} {:.4} 128 128 128",
+            b.cloud.x[i], b.cloud.y[i], b.cloud.z[i]
+        );
+    }
+    for ((room, class), text) in files {
+        let dir = area.join(&names[room]).join("Annotations");
+        std::fs::create_dir_all(&dir)
+            .with_context(|| format!("cannot create {}", dir.display()))?;
+        write_file(&dir.join(format!("{class}_1.txt")), |w| {
+            w.write_all(text.as_bytes())
+        })?;
+    }
+    Ok(())
+}
+
+/// Runs `spacewise synth`.
+pub fn run(a: &SynthArgs) -> Result<()> {
+    let t = Instant::now();
+    let b = spacewise_synth::generate(&synth_options(a)?);
+    let gen = t.elapsed().as_secs_f64();
+    write_building(&b, &a.out, &a.formats)?;
+    println!(
+        "spacewise synth: {} points, {} spaces, {} walls, {} openings in {:.2} s; wrote {} ({}, adjacency.csv, reference.json)",
+        b.cloud.len(),
+        b.reference.spaces.len(),
+        b.reference.walls.len(),
+        b.reference.openings.len(),
+        gen,
+        a.out.display(),
+        a.formats.join(", ")
+    );
+    Ok(())
+}
