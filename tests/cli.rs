@@ -186,6 +186,13 @@ fn output_is_deterministic() {
     );
 }
 
+/// Writes `text` to `dir/name`; returns the path.
+fn write(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.to_str().unwrap().to_string()
+}
+
 /// Runs a reconstruct that must fail cleanly: exit code 1, the message, no output written.
 fn fails(args: &[&str], out: &Path, message: &str) {
     let mut a = vec!["reconstruct"];
@@ -203,11 +210,7 @@ fn fails(args: &[&str], out: &Path, message: &str) {
 fn bad_input_is_a_clear_error() {
     let d = tmp("bad");
     let out = d.join("out");
-    let f = |name: &str, text: &str| {
-        let p = d.join(name);
-        std::fs::write(&p, text).unwrap();
-        p.to_str().unwrap().to_string()
-    };
+    let f = |name: &str, text: &str| write(&d, name, text);
     let good_sem = f("sem.txt", "x y z class\n0 0 0 3\n1 0 0 3\n");
     let good_sp = f("sp.txt", "0.5 0.5 0 1\n");
     fails(
@@ -309,4 +312,134 @@ fn thesis_preset_and_config_file() {
     )
     .unwrap();
     assert!(m.walls.iter().all(|w| w.height >= 3.0 - 1e-9));
+}
+
+/// Runs `sh -c SCRIPT` with `$B` the binary and `$D` the folder `dir`; returns the exit code
+/// and stderr.
+fn shell(script: &str, dir: &Path) -> (Option<i32>, String) {
+    let o = Command::new("sh")
+        .arg("-c")
+        .arg(script)
+        .env("B", env!("CARGO_BIN_EXE_spacewise"))
+        .env("D", dir)
+        .output()
+        .expect("runs sh");
+    (o.status.code(), stderr(&o))
+}
+
+#[test]
+fn a_closed_pipe_is_quiet_and_a_full_disk_is_an_error() {
+    let d = tmp("print");
+    synth(&d, "3", &["--formats", "ply"]);
+    let ply = d.join("cloud.ply");
+    // `set -o pipefail` is not POSIX: the command's own status is echoed through a file.
+    for script in [
+        "\"$B\" config | true; echo $? > \"$D/rc\"".to_string(),
+        "( \"$B\" config; echo $? > \"$D/rc\" ) | head -c 1 > /dev/null".to_string(),
+        format!(
+            "( \"$B\" info {}; echo $? > \"$D/rc\" ) | head -1 > /dev/null",
+            ply.display()
+        ),
+        "( \"$B\" eval --help > /dev/null; \"$B\" config; echo $? > \"$D/rc\" ) | true".to_string(),
+    ] {
+        let (_, e) = shell(&script, &d);
+        let rc = std::fs::read_to_string(d.join("rc")).unwrap();
+        assert_eq!(rc.trim(), "0", "{script}: {e}");
+        assert!(e.is_empty(), "{script}: {e}");
+    }
+    for cmd in ["config", &format!("info {}", ply.display())] {
+        let (code, e) = shell(&format!("\"$B\" {cmd} > /dev/full"), &d);
+        assert_eq!(code, Some(1), "{cmd}: {e}");
+        assert_eq!(
+            e.trim(),
+            "error: cannot write to stdout: No space left on device (os error 28)",
+            "{cmd}"
+        );
+    }
+}
+
+#[test]
+fn errors_are_one_line_name_the_input_and_show_causes_under_v() {
+    let d = tmp("messages");
+    let f = |name: &str, text: &str| write(&d, name, text);
+    let walls = f("nowall.txt", "0 0 0 1\n1 1 0 1\n");
+    let sp = f("sp.txt", "0.5 0.5 0 1\n");
+    let out = d.join("out");
+    let o = run(&[
+        "reconstruct",
+        "--semantic",
+        &walls,
+        "--spaces",
+        &sp,
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        stderr(&o),
+        format!(
+            "error: {walls}: the cloud has no wall points: check the class codes (--classes wall=N,...)\n"
+        )
+    );
+    // No space labels: the space-wise file is named.
+    let nolabel = f("nolabel.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nproperty int class\nproperty int space\nend_header\n0 0 0 3 -1\n1 0 0 3 -1\n");
+    let o = run(&[
+        "reconstruct",
+        "--cloud",
+        &nolabel,
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        stderr(&o).starts_with(&format!("error: {nolabel}: no point carries a space label")),
+        "{}",
+        stderr(&o)
+    );
+    // A TOML error is one line with its line number, not the library's drawing.
+    let toml = f("bad.toml", "[placement]\nd1 = \n");
+    let o = run(&[
+        "reconstruct",
+        "--cloud",
+        &nolabel,
+        "--config",
+        &toml,
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let e = stderr(&o);
+    assert!(e.starts_with(&format!("error: {toml}:2: ")), "{e}");
+    assert_eq!(e.lines().count(), 1, "{e}");
+    // A missing file: one line by default, the cause on a line of its own under -v.
+    let missing = d.join("missing.json");
+    let args = [
+        "eval",
+        "--reference",
+        missing.to_str().unwrap(),
+        "--model",
+        missing.to_str().unwrap(),
+    ];
+    let e = stderr(&run(&args));
+    assert_eq!(
+        e,
+        format!(
+            "error: cannot read {}: No such file or directory (os error 2)\n",
+            missing.display()
+        )
+    );
+    let mut v = args.to_vec();
+    v.push("-v");
+    let e = stderr(&run(&v));
+    assert_eq!(
+        e,
+        format!(
+            "error: cannot read {}\n  caused by: No such file or directory (os error 2)\n",
+            missing.display()
+        )
+    );
+    // No Rust debug formatting: a bad --offset says what it wanted.
+    let o = run(&["synth", "--offset", "1,2", "--out", out.to_str().unwrap()]);
+    assert_eq!(
+        stderr(&o),
+        "error: --offset takes X,Y,Z (three numbers), not 2 numbers\n"
+    );
+    assert!(!out.exists(), "nothing written");
 }

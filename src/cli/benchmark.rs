@@ -3,6 +3,7 @@
 
 use super::output::write_file;
 use super::preset::PresetArg;
+use super::print::out;
 use anyhow::{Context, Result};
 use clap::Args;
 use spacewise_pipeline::{Config, Input, Preset};
@@ -52,7 +53,7 @@ fn benchmark(out: &Path, count: usize, points: usize, preset: Preset) -> Result<
             },
             &cfg,
         )
-        .with_context(|| format!("building {seed} ({d:?})"))?;
+        .with_context(|| format!("building {seed} ({})", name(d)))?;
         let secs = t.elapsed().as_secs_f64();
         let r = spacewise_eval::evaluate(&b.reference, &rec.model, &Default::default());
         let dir = out.join(format!("b{seed}"));
@@ -83,7 +84,8 @@ fn benchmark(out: &Path, count: usize, points: usize, preset: Preset) -> Result<
     let mut avg = [0.0; 7];
     for (seed, d, pts, rooms, rot, geo, secs, r) in &rows {
         md.push_str(&format!(
-            "| b{seed} | {d:?} | {pts} | {rooms} | {rot:.1}° | {} | {:.3} | {:.3} | {:.3} | {}/{} | {:.3} | {:.3} | {:.3} | {secs:.3} |\n",
+            "| b{seed} | {} | {pts} | {rooms} | {rot:.1}° | {} | {:.3} | {:.3} | {:.3} | {}/{} | {:.3} | {:.3} | {:.3} | {secs:.3} |\n",
+            name(*d),
             if *geo { "yes" } else { "no" },
             r.length_error, r.thickness_error, r.height_error, r.walls_matched, r.walls_reference, r.completeness_10cm, r.correctness_10cm, r.room_iou_mean
         ));
@@ -108,6 +110,15 @@ fn benchmark(out: &Path, count: usize, points: usize, preset: Preset) -> Result<
     ));
     md.push_str("| thesis Table 4.3 average | | | | | | 0.13 | 0.08 | 0.07 | | | | | 10–22 |\n");
     write_file(&out.join("benchmark.md"), |w| w.write_all(md.as_bytes()))?;
-    print!("{md}");
+    out!("{md}");
     Ok(())
+}
+
+/// A difficulty as the table names it.
+fn name(d: Difficulty) -> &'static str {
+    match d {
+        Difficulty::Easy => "Easy",
+        Difficulty::Medium => "Medium",
+        Difficulty::Hard => "Hard",
+    }
 }

@@ -1,6 +1,7 @@
 //! `spacewise config`: print every threshold of a preset as TOML.
 
 use super::preset::PresetArg;
+use super::print::out;
 use anyhow::Result;
 use clap::Args;
 use spacewise_pipeline::Config;
@@ -14,6 +15,6 @@ pub struct ConfigArgs {
 
 /// Runs `spacewise config`.
 pub fn run(a: &ConfigArgs) -> Result<()> {
-    print!("{}", Config::preset(a.preset.into()).to_toml());
+    out!("{}", Config::preset(a.preset.into()).to_toml());
     Ok(())
 }

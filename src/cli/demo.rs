@@ -3,6 +3,7 @@
 
 use super::output::write_file;
 use super::preset::PresetArg;
+use super::print::{out, outln};
 use super::reconstruct::ReconstructArgs;
 use super::synth::write_building;
 use anyhow::Result;
@@ -25,7 +26,7 @@ pub fn run(a: &DemoArgs, verbose: bool) -> Result<()> {
     let input = out.join("input");
     let b = spacewise_synth::generate(&SynthOptions::for_difficulty(seed, Difficulty::Medium));
     write_building(&b, &input, &["txt".into(), "ply".into()])?;
-    println!(
+    outln!(
         "sample building (seed {seed}): {} points, {} rooms, written to {}",
         b.cloud.len(),
         b.reference.spaces.len(),
@@ -56,12 +57,12 @@ pub fn run(a: &DemoArgs, verbose: bool) -> Result<()> {
     let model = super::reconstruct::run(&args, verbose)?;
     let r = spacewise_eval::evaluate(&b.reference, &model, &Default::default());
     write_file(&out.join("accuracy.json"), |w| {
-        w.write_all(serde_json::to_string_pretty(&r).unwrap().as_bytes())
+        w.write_all(serde_json::to_string_pretty(&r)?.as_bytes())
     })?;
-    println!(
+    outln!(
         "accuracy against the generator's reference ({}):",
         out.join("accuracy.json").display()
     );
-    print!("{}", r.table());
+    out!("{}", r.table());
     Ok(())
 }

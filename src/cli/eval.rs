@@ -1,6 +1,7 @@
 //! `spacewise eval`: score a `model.json` against a reference `model.json` (Table 4.3 figures).
 
 use super::input::read_model;
+use super::print::{out, outln};
 use anyhow::Result;
 use clap::Args;
 use std::path::PathBuf;
@@ -25,9 +26,9 @@ pub fn run(a: &EvalArgs) -> Result<()> {
         &Default::default(),
     );
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&r)?);
+        outln!("{}", serde_json::to_string_pretty(&r)?);
     } else {
-        print!("{}", r.table());
+        out!("{}", r.table());
     }
     Ok(())
 }

@@ -2,6 +2,7 @@
 
 use super::input::read_model;
 use super::output::{write_file, write_ifc};
+use super::print::outln;
 use anyhow::{bail, Result};
 use clap::Args;
 use std::path::PathBuf;
@@ -28,12 +29,12 @@ pub fn run(a: &ExportArgs) -> Result<()> {
     }
     if let Some(ifc) = &a.ifc {
         write_ifc(&m, ifc, &a.crs)?;
-        println!("wrote {}", ifc.display());
+        outln!("wrote {}", ifc.display());
     }
     if let Some(glb) = &a.glb {
         let bytes = spacewise_export::glb::write(&m);
         write_file(glb, |w| w.write_all(&bytes))?;
-        println!("wrote {}", glb.display());
+        outln!("wrote {}", glb.display());
     }
     Ok(())
 }

@@ -1,6 +1,7 @@
 //! `spacewise info`: count, bound and histogram a cloud (the read-only baseline for timing).
 
 use super::input::{class_map, read_cloud};
+use super::print::outln;
 use anyhow::Result;
 use clap::Args;
 use spacewise_cloud::{ReadOptions, Role};
@@ -35,29 +36,39 @@ pub fn run(a: &InfoArgs) -> Result<()> {
     };
     let c = read_cloud(file, &opts, &classes)?;
     let secs = t.elapsed().as_secs_f64();
-    println!(
+    outln!(
         "{}: {} points read in {:.2} s",
         file.display(),
         c.len(),
         secs
     );
     if let Some([lo, hi]) = c.bounds() {
-        println!(
+        outln!(
             "  bounds x {:.3} .. {:.3}  y {:.3} .. {:.3}  z {:.3} .. {:.3}",
-            lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]
+            lo[0],
+            hi[0],
+            lo[1],
+            hi[1],
+            lo[2],
+            hi[2]
         );
     }
-    println!("  classes:");
+    outln!("  classes:");
     for (k, n) in c.class_histogram() {
-        println!("    {:<8} {n}", k.name());
+        outln!("    {:<8} {n}", k.name());
     }
     if !c.unknown_codes.is_empty() {
-        println!("  codes not in the class map: {:?}", c.unknown_codes);
+        let codes: Vec<String> = c
+            .unknown_codes
+            .iter()
+            .map(|(k, n)| format!("{k} ({n} points)"))
+            .collect();
+        outln!("  codes not in the class map: {}", codes.join(", "));
     }
     let spaces = c.space_histogram();
-    println!("  spaces: {}", spaces.len());
+    outln!("  spaces: {}", spaces.len());
     for (k, n) in spaces {
-        println!("    {:<12} {n}", c.labels.get(k).to_string());
+        outln!("    {:<12} {n}", c.labels.get(k).to_string());
     }
     Ok(())
 }

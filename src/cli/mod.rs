@@ -1,6 +1,7 @@
 //! The `spacewise` command line: one module per subcommand (its clap arguments and its `run`),
 //! and the pieces they share: [`logging`] (the `-v` log), [`report`] (errors and exit codes),
-//! [`input`] (reading clouds and models), [`output`] (writing files) and [`preset`].
+//! [`input`] (reading clouds and models), [`output`] (writing files), [`print`] (stdout and
+//! stderr without panics) and [`preset`].
 
 mod benchmark;
 mod config;
@@ -12,6 +13,7 @@ mod input;
 mod logging;
 mod output;
 mod preset;
+mod print;
 mod reconstruct;
 mod report;
 mod synth;
@@ -57,7 +59,7 @@ pub fn run() -> i32 {
     let cli = Cli::parse();
     logging::init(cli.verbose);
     let verbose = cli.verbose > 0;
-    report::exit_code(match &cli.command {
+    let r = match &cli.command {
         Command::Demo(a) => demo::run(a, verbose),
         Command::Reconstruct(a) => reconstruct::run(a, verbose).map(|_| ()),
         Command::Synth(a) => synth::run(a),
@@ -66,5 +68,6 @@ pub fn run() -> i32 {
         Command::Export(a) => export::run(a),
         Command::Info(a) => info::run(a),
         Command::Config(a) => config::run(a),
-    })
+    };
+    report::exit_code(r, verbose)
 }

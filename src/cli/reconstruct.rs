@@ -5,12 +5,13 @@
 use super::input::{class_map, read_cloud};
 use super::output::{write_file, write_ifc};
 use super::preset::PresetArg;
+use super::print::{errln, outln};
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use spacewise_cloud::{adjacency, ReadOptions, Role};
 use spacewise_model::Model;
-use spacewise_pipeline::{Config, Input};
-use std::path::PathBuf;
+use spacewise_pipeline::{Config, Input, PipelineError};
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// The arguments of `spacewise reconstruct`.
@@ -94,8 +95,7 @@ fn build_config(a: &ReconstructArgs) -> Result<(Config, InputSettings)> {
     if let Some(p) = &a.config {
         let text =
             std::fs::read_to_string(p).with_context(|| format!("cannot read {}", p.display()))?;
-        let doc: toml::Table =
-            toml::from_str(&text).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+        let doc: toml::Table = toml::from_str(&text).map_err(|e| toml_error(p, &text, &e))?;
         for (section, v) in doc {
             let Some(t) = v.as_table() else {
                 bail!("{}: {section} is not a [section]", p.display())
@@ -110,7 +110,7 @@ fn build_config(a: &ReconstructArgs) -> Result<(Config, InputSettings)> {
                         "columns" => input.columns = Some(text),
                         "class_field" => input.class_field = Some(text),
                         "space_field" => input.space_field = Some(text),
-                        _ => bail!("{}: [input] has no key {k:?} (classes, columns, class_field, space_field)", p.display()),
+                        _ => bail!("{}: [input] has no key \"{k}\" (classes, columns, class_field, space_field)", p.display()),
                     }
                 }
                 continue;
@@ -147,6 +147,39 @@ fn build_config(a: &ReconstructArgs) -> Result<(Config, InputSettings)> {
     }
     cfg.validate().map_err(anyhow::Error::msg)?;
     Ok((cfg, input))
+}
+
+/// A TOML syntax error as `FILE:LINE: message` on one line (the library's message spans
+/// several, with a drawing of the line).
+fn toml_error(p: &Path, text: &str, e: &toml::de::Error) -> anyhow::Error {
+    match e.span() {
+        Some(span) => {
+            let end = span.start.min(text.len());
+            let line = 1 + text.as_bytes()[..end]
+                .iter()
+                .filter(|&&b| b == b'\n')
+                .count();
+            anyhow::anyhow!("{}:{line}: {}", p.display(), e.message().trim())
+        }
+        None => anyhow::anyhow!("{}: {}", p.display(), e.message().trim()),
+    }
+}
+
+/// The input file a pipeline error comes from: the wall points are the semantic cloud's, the
+/// space labels the space-wise cloud's (or, for both, the one `--cloud`).
+fn failed_input<'a>(
+    e: &PipelineError,
+    a: &'a ReconstructArgs,
+    semantic_empty: bool,
+) -> Option<&'a Path> {
+    let semantic = a.cloud.as_deref().or(a.semantic.as_deref());
+    let spaces = a.cloud.as_deref().or(a.spaces.as_deref());
+    match e {
+        PipelineError::NoWalls => semantic,
+        PipelineError::Empty(_) if semantic_empty => semantic,
+        PipelineError::Empty(_) | PipelineError::NoRooms { .. } => spaces,
+        _ => None,
+    }
 }
 
 /// Runs `spacewise reconstruct`; returns the model written (the demo scores it).
@@ -200,7 +233,10 @@ pub fn run(a: &ReconstructArgs, verbose: bool) -> Result<Model> {
             bar.inc(1);
         },
     )
-    .context("reconstruction failed")?;
+    .map_err(|e| match failed_input(&e, a, semantic.is_empty()) {
+        Some(file) => anyhow::anyhow!("{}: {e}", file.display()),
+        None => e.into(),
+    })?;
     bar.finish_and_clear();
     std::fs::create_dir_all(&a.out)
         .with_context(|| format!("cannot create {}", a.out.display()))?;
@@ -215,13 +251,18 @@ pub fn run(a: &ReconstructArgs, verbose: bool) -> Result<Model> {
     write_file(&a.out.join("model.glb"), |w| w.write_all(&glb))?;
     let d = &out.diagnostics;
     if verbose {
-        eprintln!("Table 3.4: rooms' initial characteristics");
-        eprintln!(
+        errln!("Table 3.4: rooms' initial characteristics");
+        errln!(
             "{:>10} {:>8} {:>8} {:>28} {:>10} {:>9}",
-            "room", "width", "length", "bottom left (x, y)", "adjacent", "points"
+            "room",
+            "width",
+            "length",
+            "bottom left (x, y)",
+            "adjacent",
+            "points"
         );
         for r in &d.characteristics {
-            eprintln!(
+            errln!(
                 "{:>10} {:>8.2} {:>8.2} {:>28} {:>10} {:>9}",
                 r.label.to_string(),
                 r.width,
@@ -237,7 +278,7 @@ pub fn run(a: &ReconstructArgs, verbose: bool) -> Result<Model> {
         .iter()
         .filter(|w| w.kind == spacewise_model::WallKind::Interior)
         .count();
-    println!(
+    outln!(
         "spacewise: {} spaces, {} walls ({} interior, {} exterior) from {} points in {:.2} s (reading {:.2} s)",
         model.spaces.len(),
         model.walls.len(),
@@ -248,12 +289,12 @@ pub fn run(a: &ReconstructArgs, verbose: bool) -> Result<Model> {
         read_s
     );
     for s in &d.stages {
-        println!("  {:<16} {:>8.1} ms  {}", s.name, s.seconds * 1e3, s.note);
+        outln!("  {:<16} {:>8.1} ms  {}", s.name, s.seconds * 1e3, s.note);
     }
     for w in &d.warnings {
-        println!("  warning: {w}");
+        outln!("  warning: {w}");
     }
-    println!(
+    outln!(
         "  wrote {}/{{model.json,plan.svg,model.ifc,model.glb}}",
         a.out.display()
     );

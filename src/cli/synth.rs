@@ -2,6 +2,7 @@
 //! format the readers take, with its adjacency matrix and reference model.
 
 use super::output::write_file;
+use super::print::outln;
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use spacewise_cloud::{adjacency, text::WriteLayout, ClassMap};
@@ -90,7 +91,10 @@ fn synth_options(a: &SynthArgs) -> Result<SynthOptions> {
     }
     if let Some(v) = &a.offset {
         let [x, y, z] = v[..] else {
-            bail!("--offset takes X,Y,Z (three numbers), not {v:?}")
+            bail!(
+                "--offset takes X,Y,Z (three numbers), not {} numbers",
+                v.len()
+            )
         };
         o.offset = [x, y, z];
     }
@@ -111,7 +115,7 @@ fn synth_options(a: &SynthArgs) -> Result<SynthOptions> {
 pub fn write_building(b: &spacewise_synth::Building, out: &Path, formats: &[String]) -> Result<()> {
     for f in formats {
         if !["txt", "ply", "las", "laz", "pcd", "e57", "s3dis"].contains(&f.as_str()) {
-            bail!("--formats: unknown format {f:?} (txt, ply, las, laz, pcd, e57, s3dis)");
+            bail!("--formats: unknown format \"{f}\" (txt, ply, las, laz, pcd, e57, s3dis)");
         }
     }
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
@@ -212,7 +216,7 @@ pub fn run(a: &SynthArgs) -> Result<()> {
     let b = spacewise_synth::generate(&synth_options(a)?);
     let gen = t.elapsed().as_secs_f64();
     write_building(&b, &a.out, &a.formats)?;
-    println!(
+    outln!(
         "spacewise synth: {} points, {} spaces, {} walls, {} openings in {:.2} s; wrote {} ({}, adjacency.csv, reference.json)",
         b.cloud.len(),
         b.reference.spaces.len(),
