@@ -123,8 +123,10 @@ fn pad(v: &mut Vec<u8>, with: u8) {
     }
 }
 
-/// The `.glb` bytes of a model.
+/// The `.glb` bytes of a model, [sanitized](crate::sanitize) first.
 pub fn write(m: &Model) -> Vec<u8> {
+    let clean = crate::sanitize::sanitize(m);
+    let m = &clean.model;
     let place = Placement::of(m);
     let mut bin: Vec<u8> = Vec::new();
     let mut accessors = Vec::new();
@@ -211,7 +213,8 @@ pub fn write(m: &Model) -> Vec<u8> {
         );
         push(&s.id, mesh, 2 + k % SPACE_COLOURS.len());
     }
-    let doc = serde_json::json!({
+    let nodes_empty = nodes.is_empty();
+    let mut doc = serde_json::json!({
         "asset": {"version": "2.0", "generator": concat!("spacewise ", env!("CARGO_PKG_VERSION"))},
         "scene": 0,
         "scenes": [{"nodes": (0..nodes.len()).collect::<Vec<_>>()}],
@@ -219,9 +222,26 @@ pub fn write(m: &Model) -> Vec<u8> {
         "accessors": accessors, "bufferViews": views,
         "buffers": [{"byteLength": bin.len()}],
     });
+    // glTF allows no empty array and no empty buffer: an empty model is a scene without nodes.
+    if nodes_empty {
+        if let Some(o) = doc.as_object_mut() {
+            for k in [
+                "nodes",
+                "meshes",
+                "materials",
+                "accessors",
+                "bufferViews",
+                "buffers",
+            ] {
+                o.remove(k);
+            }
+            o.insert("scenes".into(), serde_json::json!([{}]));
+        }
+    }
     let mut json = serde_json::to_vec(&doc).expect("json");
     pad(&mut json, b' ');
-    let total = 12 + 8 + json.len() + 8 + bin.len();
+    let bin_chunk = if bin.is_empty() { 0 } else { 8 + bin.len() };
+    let total = 12 + 8 + json.len() + bin_chunk;
     let mut out = Vec::with_capacity(total);
     out.extend_from_slice(b"glTF");
     out.extend_from_slice(&2u32.to_le_bytes());
@@ -229,9 +249,11 @@ pub fn write(m: &Model) -> Vec<u8> {
     out.extend_from_slice(&(json.len() as u32).to_le_bytes());
     out.extend_from_slice(b"JSON");
     out.extend_from_slice(&json);
-    out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"BIN\0");
-    out.extend_from_slice(&bin);
+    if !bin.is_empty() {
+        out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
+        out.extend_from_slice(b"BIN\0");
+        out.extend_from_slice(&bin);
+    }
     out
 }
 

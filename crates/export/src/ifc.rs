@@ -302,8 +302,10 @@ fn source(v: Source) -> &'static str {
     }
 }
 
-/// The IFC4 file of a model.
+/// The IFC4 file of a model, [sanitized](crate::sanitize) first.
 pub fn write(m: &Model, opts: &IfcOptions) -> String {
+    let clean = crate::sanitize::sanitize(m);
+    let m = &clean.model;
     let place = Placement::of(m);
     let key = guid(&m.to_json());
     let mut c = Ctx {
@@ -731,11 +733,14 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
     let mut contained: Vec<usize> = wall_ids.values().copied().collect();
     contained.sort_unstable();
     contained.extend(fillers);
-    c.rel(
-        "IFCRELCONTAINEDINSPATIALSTRUCTURE",
-        "contained",
-        vec![refs(&contained), r(storey)],
-    );
+    // RelatedElements is a SET [1:?]: a model without walls contains nothing.
+    if !contained.is_empty() {
+        c.rel(
+            "IFCRELCONTAINEDINSPATIALSTRUCTURE",
+            "contained",
+            vec![refs(&contained), r(storey)],
+        );
+    }
 
     // Wall joins.
     for (i, a) in m.walls.iter().enumerate() {

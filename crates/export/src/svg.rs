@@ -23,6 +23,8 @@ fn esc(s: &str) -> String {
 /// assert!(svg.starts_with("<svg"));
 /// ```
 pub fn plan(model: &Model, cloud: Option<&PointCloud>, max_points: usize) -> String {
+    let clean = crate::sanitize::sanitize(model);
+    let model = &clean.model;
     let mut lo = [f64::INFINITY; 2];
     let mut hi = [f64::NEG_INFINITY; 2];
     let mut grow = |p: [f64; 2]| {
@@ -87,6 +89,9 @@ pub fn plan(model: &Model, cloud: Option<&PointCloud>, max_points: usize) -> Str
                 Class::Floor | Class::Ceiling => continue,
                 _ => "#a06020",
             };
+            if !(c.x[i].is_finite() && c.y[i].is_finite()) {
+                continue;
+            }
             let (x, y) = tx([c.x[i], c.y[i]]);
             let _ = writeln!(
                 s,
