@@ -1,11 +1,12 @@
 //! `spacewise benchmark`: generate buildings from easy to hard, reconstruct and score each, and
 //! write the table (a Table 4.3) as `benchmark.md`.
 
-use super::output::write_file;
+use super::output::{self, write_file, WriteArgs};
 use super::preset::PresetArg;
 use super::print::out;
 use anyhow::{Context, Result};
 use clap::Args;
+use spacewise_export::outputs::OutputDir;
 use spacewise_pipeline::{Config, Input, Preset};
 use spacewise_synth::{Difficulty, SynthOptions};
 use std::path::{Path, PathBuf};
@@ -22,15 +23,31 @@ pub struct BenchmarkArgs {
     points: usize,
     #[arg(long, value_enum, default_value_t = PresetArg::Default)]
     preset: PresetArg,
+    #[command(flatten)]
+    write: WriteArgs,
+}
+
+/// What the benchmark writes into `--out`: `benchmark.md` and one folder per building (`b100`,
+/// ...); a run with fewer buildings removes the folders of the others.
+fn owned(name: &str) -> bool {
+    name == "benchmark.md"
+        || name
+            .strip_prefix('b')
+            .is_some_and(|n| !n.is_empty() && n.bytes().all(|c| c.is_ascii_digit()))
 }
 
 /// Runs `spacewise benchmark`.
 pub fn run(a: &BenchmarkArgs) -> Result<()> {
-    benchmark(&a.out, a.count, a.points, a.preset.into())
+    let tx = output::begin(&a.out, Box::new(owned), &a.write)?;
+    let md = benchmark(&tx, a.count, a.points, a.preset.into())?;
+    tx.commit()?;
+    out!("{md}");
+    Ok(())
 }
 
-fn benchmark(out: &Path, count: usize, points: usize, preset: Preset) -> Result<()> {
-    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+/// Runs the benchmark, writing each building's models and the table into `tx`; returns the
+/// table.
+fn benchmark(tx: &OutputDir, count: usize, points: usize, preset: Preset) -> Result<String> {
     let cfg = Config::preset(preset);
     let bar = indicatif::ProgressBar::new(count as u64);
     let mut rows = Vec::new();
@@ -56,14 +73,9 @@ fn benchmark(out: &Path, count: usize, points: usize, preset: Preset) -> Result<
         .with_context(|| format!("building {seed} ({})", name(d)))?;
         let secs = t.elapsed().as_secs_f64();
         let r = spacewise_eval::evaluate(&b.reference, &rec.model, &Default::default());
-        let dir = out.join(format!("b{seed}"));
-        std::fs::create_dir_all(&dir)?;
-        write_file(&dir.join("model.json"), |w| {
-            w.write_all(rec.model.to_json().as_bytes())
-        })?;
-        write_file(&dir.join("reference.json"), |w| {
-            w.write_all(b.reference.to_json().as_bytes())
-        })?;
+        let dir = Path::new(&format!("b{seed}")).to_path_buf();
+        output::model_json(tx, dir.join("model.json"), &rec.model)?;
+        output::model_json(tx, dir.join("reference.json"), &b.reference)?;
         rows.push((
             seed,
             d,
@@ -109,9 +121,8 @@ fn benchmark(out: &Path, count: usize, points: usize, preset: Preset) -> Result<
         avg[0], avg[1], avg[2], avg[3], avg[4], avg[5], avg[6]
     ));
     md.push_str("| thesis Table 4.3 average | | | | | | 0.13 | 0.08 | 0.07 | | | | | 10–22 |\n");
-    write_file(&out.join("benchmark.md"), |w| w.write_all(md.as_bytes()))?;
-    out!("{md}");
-    Ok(())
+    write_file(tx, "benchmark.md", |w| w.write_all(md.as_bytes()))?;
+    Ok(md)
 }
 
 /// A difficulty as the table names it.

@@ -1,7 +1,8 @@
 //! The `spacewise` command line: one module per subcommand (its clap arguments and its `run`),
 //! and the pieces they share: [`logging`] (the `-v` log), [`report`] (errors and exit codes),
-//! [`input`] (reading clouds and models), [`output`] (writing files), [`print`] (stdout and
-//! stderr without panics) and [`preset`].
+//! [`input`] (reading clouds and models), [`output`] (writing files as one transaction),
+//! [`signals`] (SIGINT and SIGTERM leave no trace), [`print`] (stdout and stderr without
+//! panics) and [`preset`].
 
 mod benchmark;
 mod config;
@@ -16,6 +17,7 @@ mod preset;
 mod print;
 mod reconstruct;
 mod report;
+mod signals;
 mod synth;
 
 use clap::{Parser, Subcommand};
@@ -57,11 +59,12 @@ enum Command {
 /// Runs the command line; returns the exit code.
 pub fn run() -> i32 {
     let cli = Cli::parse();
+    signals::install();
     logging::init(cli.verbose);
     let verbose = cli.verbose > 0;
     let r = match &cli.command {
         Command::Demo(a) => demo::run(a, verbose),
-        Command::Reconstruct(a) => reconstruct::run(a, verbose).map(|_| ()),
+        Command::Reconstruct(a) => reconstruct::run(a, verbose),
         Command::Synth(a) => synth::run(a),
         Command::Eval(a) => eval::run(a),
         Command::Benchmark(a) => benchmark::run(a),

@@ -1,28 +1,96 @@
-//! Writing outputs: every file the binary writes goes through [`write_file`].
+//! Writing outputs. Every command that writes files does it through one transaction of
+//! `spacewise_export::outputs`: [`begin`] locks the output folder (saying so on stderr when it
+//! waits for another run) and checks what it would replace, the files are staged, and
+//! `commit` puts the whole set in place, so that the folder holds the run's set or the one
+//! before it, never a mixture, and a failed or interrupted run leaves nothing behind.
 
-use anyhow::{Context, Result};
+use super::print::errln;
+use anyhow::Result;
+use clap::Args;
+use spacewise_cloud::PointCloud;
+use spacewise_export::outputs::{Options, OutputDir, Owned};
 use spacewise_model::Model;
 use std::path::Path;
+use std::time::Duration;
 
-/// Writes `path` whole or not at all (through `spacewise_export::atomic`), naming it on error.
-pub fn write_file(
-    path: &Path,
-    f: impl FnOnce(&mut dyn std::io::Write) -> std::io::Result<()>,
-) -> Result<()> {
-    spacewise_export::atomic::write(path, f)
-        .with_context(|| format!("cannot write {}", path.display()))
+/// The flags of every command that writes files.
+#[derive(Args, Clone, Default)]
+pub struct WriteArgs {
+    /// Replace a symbolic link at an output path by the new file (its target is left alone);
+    /// without this such a path is an error.
+    #[arg(long)]
+    pub replace_symlinks: bool,
 }
 
-/// Writes `model` as IFC4 to `path`, georeferenced models with the projected CRS `crs`.
-pub fn write_ifc(model: &Model, path: &Path, crs: &str) -> Result<()> {
+/// Test-only: milliseconds to sleep after creating each output file, so that tests can
+/// interrupt a run while it writes.
+const SLOW_WRITES: &str = "SPACEWISE_TEST_SLOW_WRITES";
+
+/// The transaction options of the flags (and of `SPACEWISE_TEST_SLOW_WRITES`).
+pub fn options(w: &WriteArgs) -> Options {
+    Options {
+        replace_symlinks: w.replace_symlinks,
+        slow_writes: std::env::var(SLOW_WRITES)
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .map(Duration::from_millis),
+        on_wait: Some(|p| {
+            errln!(
+                "spacewise: waiting for another run writing {} to finish",
+                p.display()
+            )
+        }),
+    }
+}
+
+/// Begins writing into the folder `out`, whose entries `owned` names are this command's.
+pub fn begin(out: &Path, owned: Owned, w: &WriteArgs) -> Result<OutputDir> {
+    Ok(OutputDir::begin(out, owned, &options(w))?)
+}
+
+/// Writes the file `rel` of the folder through `f`.
+pub fn write_file(
+    tx: &OutputDir,
+    rel: impl AsRef<Path>,
+    f: impl FnOnce(&mut dyn std::io::Write) -> std::io::Result<()>,
+) -> Result<()> {
+    Ok(tx.write(rel, f)?)
+}
+
+/// Writes the model's files (`model.json`, `plan.svg` over `cloud`, `model.ifc`, `model.glb`)
+/// from the sanitized model; returns the sanitizer's repairs, to be reported as warnings.
+pub fn model_files(
+    tx: &OutputDir,
+    model: &Model,
+    cloud: Option<&PointCloud>,
+    crs: &str,
+) -> Result<Vec<String>> {
+    let clean = spacewise_export::sanitize::sanitize(model);
+    let m = &clean.model;
+    write_file(tx, "model.json", |w| w.write_all(m.to_json().as_bytes()))?;
+    let svg = spacewise_export::svg::plan(m, cloud, 40_000);
+    write_file(tx, "plan.svg", |w| w.write_all(svg.as_bytes()))?;
+    let ifc = ifc_text(m, "model.ifc", crs);
+    write_file(tx, "model.ifc", |w| w.write_all(ifc.as_bytes()))?;
+    let glb = spacewise_export::glb::write(m);
+    write_file(tx, "model.glb", |w| w.write_all(&glb))?;
+    Ok(clean.repairs)
+}
+
+/// Writes `model` (sanitized) as the `model.json` file `rel`; returns the sanitizer's repairs.
+pub fn model_json(tx: &OutputDir, rel: impl AsRef<Path>, model: &Model) -> Result<Vec<String>> {
+    let clean = spacewise_export::sanitize::sanitize(model);
+    write_file(tx, rel, |w| w.write_all(clean.model.to_json().as_bytes()))?;
+    Ok(clean.repairs)
+}
+
+/// The IFC4 text of `model`, named `file_name` in its header, georeferenced models with the
+/// projected CRS `crs`.
+pub fn ifc_text(model: &Model, file_name: &str, crs: &str) -> String {
     let opts = spacewise_export::ifc::IfcOptions {
         crs_name: crs.to_string(),
-        file_name: path
-            .file_name()
-            .map(|n| n.to_string_lossy().to_string())
-            .unwrap_or_default(),
+        file_name: file_name.to_string(),
         ..Default::default()
     };
-    let text = spacewise_export::ifc::write(model, &opts);
-    write_file(path, |w| w.write_all(text.as_bytes()))
+    spacewise_export::ifc::write(model, &opts)
 }

@@ -3,7 +3,7 @@
 //! `model.glb`, and report the stages.
 
 use super::input::{class_map, read_cloud};
-use super::output::{write_file, write_ifc};
+use super::output::{self, WriteArgs};
 use super::preset::PresetArg;
 use super::print::{errln, outln};
 use anyhow::{bail, Context, Result};
@@ -78,6 +78,8 @@ pub struct ReconstructArgs {
     /// E57: make each scan (scanner position) a space.
     #[arg(long)]
     pub space_from_scan: bool,
+    #[command(flatten)]
+    pub write: WriteArgs,
 }
 
 /// How input files are read, from the `[input]` section of a config file; flags win.
@@ -182,8 +184,32 @@ fn failed_input<'a>(
     }
 }
 
-/// Runs `spacewise reconstruct`; returns the model written (the demo scores it).
-pub fn run(a: &ReconstructArgs, verbose: bool) -> Result<Model> {
+/// The files `reconstruct` writes into `--out`: the set it replaces.
+pub const FILES: [&str; 4] = ["model.json", "plan.svg", "model.ifc", "model.glb"];
+
+/// Runs `spacewise reconstruct`: the folder is locked and checked first, the files are written
+/// into it as one unit once the model is made, and the report is printed after.
+pub fn run(a: &ReconstructArgs, verbose: bool) -> Result<()> {
+    let tx = output::begin(&a.out, Box::new(|n| FILES.contains(&n)), &a.write)?;
+    let r = reconstruct(a)?;
+    let repairs = output::model_files(&tx, &r.model, Some(&r.semantic), &a.crs)?;
+    tx.commit()?;
+    r.report(&a.out, &repairs, verbose)
+}
+
+/// What a reconstruction made, and what its report needs.
+pub struct Reconstruction {
+    pub model: Model,
+    pub diagnostics: spacewise_pipeline::Diagnostics,
+    /// The semantic (or combined) cloud, drawn in the plan.
+    pub semantic: spacewise_cloud::PointCloud,
+    points: usize,
+    started: Instant,
+    read_s: f64,
+}
+
+/// Reads the inputs of `a` and runs the pipeline on them.
+pub fn reconstruct(a: &ReconstructArgs) -> Result<Reconstruction> {
     let (cfg, input) = build_config(a)?;
     let classes = class_map(input.classes.as_deref())?;
     let t0 = Instant::now();
@@ -238,65 +264,66 @@ pub fn run(a: &ReconstructArgs, verbose: bool) -> Result<Model> {
         None => e.into(),
     })?;
     bar.finish_and_clear();
-    std::fs::create_dir_all(&a.out)
-        .with_context(|| format!("cannot create {}", a.out.display()))?;
-    let model = out.model;
-    write_file(&a.out.join("model.json"), |w| {
-        w.write_all(model.to_json().as_bytes())
-    })?;
-    let svg = spacewise_export::svg::plan(&model, Some(&semantic), 40_000);
-    write_file(&a.out.join("plan.svg"), |w| w.write_all(svg.as_bytes()))?;
-    write_ifc(&model, &a.out.join("model.ifc"), &a.crs)?;
-    let glb = spacewise_export::glb::write(&model);
-    write_file(&a.out.join("model.glb"), |w| w.write_all(&glb))?;
-    let d = &out.diagnostics;
-    if verbose {
-        errln!("Table 3.4: rooms' initial characteristics");
-        errln!(
-            "{:>10} {:>8} {:>8} {:>28} {:>10} {:>9}",
-            "room",
-            "width",
-            "length",
-            "bottom left (x, y)",
-            "adjacent",
-            "points"
-        );
-        for r in &d.characteristics {
-            errln!(
-                "{:>10} {:>8.2} {:>8.2} {:>28} {:>10} {:>9}",
-                r.label.to_string(),
-                r.width,
-                r.length,
-                format!("({:.2}, {:.2})", r.bottom_left[0], r.bottom_left[1]),
-                r.neighbours,
-                r.points
-            );
-        }
-    }
-    let interior = model
-        .walls
-        .iter()
-        .filter(|w| w.kind == spacewise_model::WallKind::Interior)
-        .count();
-    outln!(
-        "spacewise: {} spaces, {} walls ({} interior, {} exterior) from {} points in {:.2} s (reading {:.2} s)",
-        model.spaces.len(),
-        model.walls.len(),
-        interior,
-        model.walls.len() - interior,
+    Ok(Reconstruction {
+        model: out.model,
+        diagnostics: out.diagnostics,
+        semantic,
         points,
-        t0.elapsed().as_secs_f64(),
-        read_s
-    );
-    for s in &d.stages {
-        outln!("  {:<16} {:>8.1} ms  {}", s.name, s.seconds * 1e3, s.note);
+        started: t0,
+        read_s,
+    })
+}
+
+impl Reconstruction {
+    /// Prints the report: Table 3.4 on stderr under `-v`, then the counts, the stages, the
+    /// warnings (the pipeline's, then the writers' `repairs`) and what was written into `out`.
+    pub fn report(&self, out: &Path, repairs: &[String], verbose: bool) -> Result<()> {
+        let (model, d) = (&self.model, &self.diagnostics);
+        if verbose {
+            errln!("Table 3.4: rooms' initial characteristics");
+            errln!(
+                "{:>10} {:>8} {:>8} {:>28} {:>10} {:>9}",
+                "room",
+                "width",
+                "length",
+                "bottom left (x, y)",
+                "adjacent",
+                "points"
+            );
+            for r in &d.characteristics {
+                errln!(
+                    "{:>10} {:>8.2} {:>8.2} {:>28} {:>10} {:>9}",
+                    r.label.to_string(),
+                    r.width,
+                    r.length,
+                    format!("({:.2}, {:.2})", r.bottom_left[0], r.bottom_left[1]),
+                    r.neighbours,
+                    r.points
+                );
+            }
+        }
+        let interior = model
+            .walls
+            .iter()
+            .filter(|w| w.kind == spacewise_model::WallKind::Interior)
+            .count();
+        outln!(
+            "spacewise: {} spaces, {} walls ({} interior, {} exterior) from {} points in {:.2} s (reading {:.2} s)",
+            model.spaces.len(),
+            model.walls.len(),
+            interior,
+            model.walls.len() - interior,
+            self.points,
+            self.started.elapsed().as_secs_f64(),
+            self.read_s
+        );
+        for s in &d.stages {
+            outln!("  {:<16} {:>8.1} ms  {}", s.name, s.seconds * 1e3, s.note);
+        }
+        for w in d.warnings.iter().chain(repairs) {
+            outln!("  warning: {w}");
+        }
+        outln!("  wrote {}/{{{}}}", out.display(), FILES.join(","));
+        Ok(())
     }
-    for w in &d.warnings {
-        outln!("  warning: {w}");
-    }
-    outln!(
-        "  wrote {}/{{model.json,plan.svg,model.ifc,model.glb}}",
-        a.out.display()
-    );
-    Ok(model)
 }

@@ -1,11 +1,12 @@
 //! `spacewise synth`: simulate a labelled scan of a generated building and write it in every
 //! format the readers take, with its adjacency matrix and reference model.
 
-use super::output::write_file;
+use super::output::{self, write_file, WriteArgs};
 use super::print::outln;
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
 use spacewise_cloud::{adjacency, text::WriteLayout, ClassMap};
+use spacewise_export::outputs::OutputDir;
 use spacewise_synth::{Difficulty, LabelsOn, LayoutKind, SynthOptions};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -43,6 +44,8 @@ pub struct SynthArgs {
         default_value = "txt,ply,las,laz,pcd,e57,s3dis"
     )]
     formats: Vec<String>,
+    #[command(flatten)]
+    write: WriteArgs,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -112,13 +115,36 @@ fn synth_options(a: &SynthArgs) -> Result<SynthOptions> {
 }
 
 /// Writes a generated building in every format the readers take, with its adjacency and reference.
-pub fn write_building(b: &spacewise_synth::Building, out: &Path, formats: &[String]) -> Result<()> {
+/// The entries `synth` writes into `--out` (all formats): the set it replaces.
+pub const FILES: [&str; 12] = [
+    "semantic.txt",
+    "spaces.txt",
+    "cloud.txt",
+    "cloud.ply",
+    "cloud.las",
+    "cloud.laz",
+    "cloud.pcd",
+    "cloud.e57",
+    "s3dis",
+    "adjacency.csv",
+    "reference.json",
+    "reference.svg",
+];
+
+/// Writes a generated building into the folder `out` of the transaction `tx` (a path relative
+/// to it: `""`, or the demo's `input`) in every format asked for, with its adjacency and
+/// reference; returns the sanitizer's repairs of the reference.
+pub fn write_building(
+    tx: &OutputDir,
+    out: &Path,
+    b: &spacewise_synth::Building,
+    formats: &[String],
+) -> Result<Vec<String>> {
     for f in formats {
         if !["txt", "ply", "las", "laz", "pcd", "e57", "s3dis"].contains(&f.as_str()) {
             bail!("--formats: unknown format \"{f}\" (txt, ply, las, laz, pcd, e57, s3dis)");
         }
     }
-    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let classes = ClassMap::thesis();
     let want = |f: &str| formats.iter().any(|x| x == f);
     if want("txt") {
@@ -127,25 +153,25 @@ pub fn write_building(b: &spacewise_synth::Building, out: &Path, formats: &[Stri
             ("spaces.txt", WriteLayout::Spaces),
             ("cloud.txt", WriteLayout::Combined),
         ] {
-            write_file(&out.join(name), |w| {
+            write_file(tx, out.join(name), |w| {
                 spacewise_cloud::text::write(w, &b.cloud, &classes, layout)
             })?;
         }
     }
     if want("ply") {
-        write_file(&out.join("cloud.ply"), |w| {
+        write_file(tx, out.join("cloud.ply"), |w| {
             spacewise_cloud::ply::write(w, &b.cloud, &classes)
         })?;
     }
     for (f, compress) in [("las", false), ("laz", true)] {
         if want(f) {
-            write_file(&out.join(format!("cloud.{f}")), |w| {
+            write_file(tx, out.join(format!("cloud.{f}")), |w| {
                 spacewise_cloud::las::write(w, &b.cloud, &classes, compress)
             })?;
         }
     }
     if want("pcd") {
-        write_file(&out.join("cloud.pcd"), |w| {
+        write_file(tx, out.join("cloud.pcd"), |w| {
             spacewise_cloud::pcd::write(w, &b.cloud, &classes)
         })?;
     }
@@ -157,27 +183,30 @@ pub fn write_building(b: &spacewise_synth::Building, out: &Path, formats: &[Stri
             .iter()
             .map(|s| format!("room_{}", s.source_label))
             .collect();
-        write_file(&out.join("cloud.e57"), |w| {
+        write_file(tx, out.join("cloud.e57"), |w| {
             spacewise_cloud::e57::write(w, &b.cloud, &classes, &b.seen_from, &names)
         })?;
     }
     if want("s3dis") {
-        write_s3dis(b, &out.join("s3dis").join("Area_1"))?;
+        write_s3dis(tx, &out.join("s3dis").join("Area_1"), b)?;
     }
-    write_file(&out.join("adjacency.csv"), |w| {
+    write_file(tx, out.join("adjacency.csv"), |w| {
         adjacency::write_csv(w, &b.adjacency, |l| format!("Room {l}"))
     })?;
-    write_file(&out.join("reference.json"), |w| {
-        w.write_all(b.reference.to_json().as_bytes())
+    let reference = spacewise_export::sanitize::sanitize(&b.reference);
+    write_file(tx, out.join("reference.json"), |w| {
+        w.write_all(reference.model.to_json().as_bytes())
     })?;
-    let svg = spacewise_export::svg::plan(&b.reference, Some(&b.cloud), 40_000);
-    write_file(&out.join("reference.svg"), |w| w.write_all(svg.as_bytes()))?;
-    Ok(())
+    let svg = spacewise_export::svg::plan(&reference.model, Some(&b.cloud), 40_000);
+    write_file(tx, out.join("reference.svg"), |w| {
+        w.write_all(svg.as_bytes())
+    })?;
+    Ok(reference.repairs)
 }
 
 /// The S3DIS layout: `<room>/Annotations/<class>_1.txt` (`x y z r g b`), each point in the room
 /// whose station saw it.
-fn write_s3dis(b: &spacewise_synth::Building, area: &Path) -> Result<()> {
+fn write_s3dis(tx: &OutputDir, area: &Path, b: &spacewise_synth::Building) -> Result<()> {
     use std::fmt::Write as _;
     let names: Vec<String> = b
         .reference
@@ -201,9 +230,7 @@ fn write_s3dis(b: &spacewise_synth::Building, area: &Path) -> Result<()> {
     }
     for ((room, class), text) in files {
         let dir = area.join(&names[room]).join("Annotations");
-        std::fs::create_dir_all(&dir)
-            .with_context(|| format!("cannot create {}", dir.display()))?;
-        write_file(&dir.join(format!("{class}_1.txt")), |w| {
+        write_file(tx, dir.join(format!("{class}_1.txt")), |w| {
             w.write_all(text.as_bytes())
         })?;
     }
@@ -215,7 +242,9 @@ pub fn run(a: &SynthArgs) -> Result<()> {
     let t = Instant::now();
     let b = spacewise_synth::generate(&synth_options(a)?);
     let gen = t.elapsed().as_secs_f64();
-    write_building(&b, &a.out, &a.formats)?;
+    let tx = output::begin(&a.out, Box::new(|n| FILES.contains(&n)), &a.write)?;
+    let repairs = write_building(&tx, Path::new(""), &b, &a.formats)?;
+    tx.commit()?;
     outln!(
         "spacewise synth: {} points, {} spaces, {} walls, {} openings in {:.2} s; wrote {} ({}, adjacency.csv, reference.json)",
         b.cloud.len(),
@@ -226,5 +255,8 @@ pub fn run(a: &SynthArgs) -> Result<()> {
         a.out.display(),
         a.formats.join(", ")
     );
+    for r in &repairs {
+        outln!("  warning: reference: {r}");
+    }
     Ok(())
 }

@@ -1,11 +1,12 @@
 //! Writers for a [`spacewise_model::Model`]: IFC4 ([`ifc`], over the small STEP writer
 //! [`step`]), binary glTF ([`glb`]), the SVG floor plan ([`svg`]), each through [`sanitize`] so
-//! that no file holds a NaN or a degenerate element; and [`atomic`], which every file writer of
-//! the project goes through so that no output is ever half written.
+//! that no file holds a NaN or a degenerate element; and [`outputs`], the transaction every
+//! command's files go through, so that an output folder holds a run's whole set or the one
+//! before it, never a mixture and never half a file.
 
-pub mod atomic;
 pub mod glb;
 pub mod ifc;
+pub mod outputs;
 pub mod sanitize;
 pub mod step;
 pub mod svg;
