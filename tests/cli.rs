@@ -347,6 +347,11 @@ fn a_closed_pipe_is_quiet_and_a_full_disk_is_an_error() {
         assert_eq!(rc.trim(), "0", "{script}: {e}");
         assert!(e.is_empty(), "{script}: {e}");
     }
+    let full = std::fs::metadata("/dev/full").unwrap();
+    assert!(
+        std::os::unix::fs::FileTypeExt::is_char_device(&full.file_type()),
+        "/dev/full is not the full device on this machine (something replaced it): restore it with `mknod -m 666 /dev/full c 1 7`"
+    );
     for cmd in ["config", &format!("info {}", ply.display())] {
         let (code, e) = shell(&format!("\"$B\" {cmd} > /dev/full"), &d);
         assert_eq!(code, Some(1), "{cmd}: {e}");

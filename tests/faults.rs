@@ -429,10 +429,27 @@ fn what_is_not_a_writable_regular_file_is_refused() {
         assert_eq!(o.status.code(), Some(1), "{e}");
         assert!(e.contains(what), "expected {what:?} in {e:?}");
     };
-    refused(
-        export(Path::new("/dev/full"), &[]),
-        "/dev/full: is a character device, not a regular file",
-    );
+    // A device node of the test's own (a copy of /dev/null), so that a binary that does replace
+    // devices destroys nothing of the machine's.
+    let dev = d.join("device.ifc");
+    let c = std::ffi::CString::new(dev.to_str().unwrap()).unwrap();
+    // SAFETY: `c` is a valid NUL-terminated path.
+    if unsafe { libc::mknod(c.as_ptr(), libc::S_IFCHR | 0o666, libc::makedev(1, 3)) } == 0 {
+        refused(
+            export(&dev, &[]),
+            "device.ifc: is a character device, not a regular file",
+        );
+        let m = std::fs::symlink_metadata(&dev).unwrap();
+        assert!(std::os::unix::fs::FileTypeExt::is_char_device(
+            &m.file_type()
+        ));
+    } else {
+        eprintln!("\n!!!!!!!! mknod failed (not root?): the device refusal NOT tested !!!!!!!!\n");
+        assert!(
+            std::env::var("CI").is_err(),
+            "CI must test the device refusal"
+        );
+    }
     let fifo = d.join("fifo.ifc");
     let c = std::ffi::CString::new(fifo.to_str().unwrap()).unwrap();
     // SAFETY: `c` is a valid NUL-terminated path.

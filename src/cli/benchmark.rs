@@ -121,8 +121,68 @@ fn benchmark(tx: &OutputDir, count: usize, points: usize, preset: Preset) -> Res
         avg[0], avg[1], avg[2], avg[3], avg[4], avg[5], avg[6]
     ));
     md.push_str("| thesis Table 4.3 average | | | | | | 0.13 | 0.08 | 0.07 | | | | | 10–22 |\n");
+    md.push('\n');
+    md.push_str(&openings_table(
+        &rows.iter().map(|r| (r.0, r.1, &r.7)).collect::<Vec<_>>(),
+    ));
     write_file(tx, "benchmark.md", |w| w.write_all(md.as_bytes()))?;
     Ok(md)
+}
+
+/// Doors and windows per building and per difficulty (pooled: matched over found and over
+/// reference openings; errors over the matched ones).
+fn openings_table(rows: &[(u64, Difficulty, &spacewise_eval::Report)]) -> String {
+    let mut md = String::new();
+    md.push_str("| building | difficulty | openings | found | matched | precision | recall | F1 | δ width (m) | δ height (m) | δ sill (m) |\n");
+    md.push_str("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    let opt = |v: Option<f64>| v.map_or("–".to_string(), |v| format!("{v:.3}"));
+    let mut line = |name: String, d: String, rs: &[&spacewise_eval::Report], bold: bool| {
+        let (nr, nm, tp): (usize, usize, usize) = rs.iter().fold((0, 0, 0), |a, r| {
+            (
+                a.0 + r.openings_reference,
+                a.1 + r.openings_model,
+                a.2 + r.openings_matched,
+            )
+        });
+        let p = (nm > 0).then(|| tp as f64 / nm as f64);
+        let rc = (nr > 0).then(|| tp as f64 / nr as f64);
+        let f1 = match (p, rc) {
+            (Some(p), Some(r)) if p + r > 0.0 => Some(2.0 * p * r / (p + r)),
+            _ => None,
+        };
+        let err = |f: fn(&spacewise_eval::OpeningMatch) -> f64| {
+            let m: Vec<f64> = rs
+                .iter()
+                .flat_map(|r| r.openings.iter())
+                .filter(|o| o.model.is_some())
+                .map(f)
+                .collect();
+            (!m.is_empty()).then(|| m.iter().sum::<f64>() / m.len() as f64)
+        };
+        let b = |s: String| if bold { format!("**{s}**") } else { s };
+        md.push_str(&format!(
+            "| {name} | {d} | {nr} | {nm} | {tp} | {} | {} | {} | {} | {} | {} |\n",
+            b(opt(p)),
+            b(opt(rc)),
+            b(opt(f1)),
+            b(opt(err(|o| o.width_error))),
+            b(opt(err(|o| o.height_error))),
+            b(opt(err(|o| o.sill_error))),
+        ));
+    };
+    for (seed, d, r) in rows {
+        line(format!("b{seed}"), name(*d).to_string(), &[*r], false);
+    }
+    for d in [Difficulty::Easy, Difficulty::Medium, Difficulty::Hard] {
+        let rs: Vec<&spacewise_eval::Report> =
+            rows.iter().filter(|r| r.1 == d).map(|r| r.2).collect();
+        if !rs.is_empty() {
+            line(format!("**{}**", name(d)), String::new(), &rs, true);
+        }
+    }
+    let all: Vec<&spacewise_eval::Report> = rows.iter().map(|r| r.2).collect();
+    line("**all**".into(), String::new(), &all, true);
+    md
 }
 
 /// A difficulty as the table names it.

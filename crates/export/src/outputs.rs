@@ -38,8 +38,11 @@
 //! replaced, its target is left alone) or read-only is an error naming the path, found before
 //! anything is written. So is a read-only output folder.
 //!
-//! Not kept across an exchange: the output folder's extended attributes and ACLs (its mode and,
-//! for root, its owner are).
+//! An output folder given as a symbolic link to a folder is followed: the folder it points to is
+//! the one written. Not kept across an exchange: the output folder's extended attributes and
+//! ACLs (its mode and, for root, its owner are), and its inode: another process whose working
+//! directory is the output folder (a shell `cd`ed into it) is left in the retired folder, which
+//! is gone (spacewise's own working directory is detected and committed by renames instead).
 
 use std::collections::BTreeMap;
 use std::fs::{self, File};
