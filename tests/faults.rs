@@ -12,7 +12,29 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::Instant;
 
-const FILES: [&str; 4] = ["model.json", "plan.svg", "model.ifc", "model.glb"];
+const FILES: [&str; 5] = [
+    "model.json",
+    "plan.svg",
+    "model.ifc",
+    "model.glb",
+    "report.html",
+];
+
+/// A file of a set as compared: `report.html` without its line of stage timings (the only part
+/// of a run's files that differs between two runs on one input).
+fn read_file(path: impl AsRef<Path>) -> Option<Vec<u8>> {
+    let path = path.as_ref();
+    let bytes = std::fs::read(path).ok()?;
+    if !path.ends_with("report.html") {
+        return Some(bytes);
+    }
+    let text = String::from_utf8_lossy(&bytes);
+    let kept: Vec<&str> = text
+        .lines()
+        .filter(|l| !l.contains("id=\"sw-timings\""))
+        .collect();
+    Some(kept.join("\n").into_bytes())
+}
 
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_spacewise"))
@@ -66,7 +88,7 @@ impl Sets {
                 k,
                 FILES
                     .iter()
-                    .map(|f| std::fs::read(r.join(f)).unwrap())
+                    .map(|f| read_file(r.join(f)).unwrap())
                     .collect(),
             );
         }
@@ -86,7 +108,7 @@ impl Sets {
         let fd = std::os::fd::AsRawFd::as_raw_fd(&dir);
         let read: Vec<Option<Vec<u8>>> = FILES
             .iter()
-            .map(|f| std::fs::read(format!("/proc/self/fd/{fd}/{f}")).ok())
+            .map(|f| read_file(format!("/proc/self/fd/{fd}/{f}")))
             .collect();
         if read.iter().all(Option::is_none) {
             return Some('-');

@@ -19,6 +19,9 @@ pub struct BenchmarkArgs {
     out: PathBuf,
     #[arg(long, default_value_t = 12)]
     count: usize,
+    /// Seed of the first building (the benchmark's are 100 on; others are held out).
+    #[arg(long, default_value_t = 100)]
+    first_seed: u64,
     #[arg(long, default_value_t = 400_000)]
     points: usize,
     #[arg(long, value_enum, default_value_t = PresetArg::Default)]
@@ -39,7 +42,7 @@ fn owned(name: &str) -> bool {
 /// Runs `spacewise benchmark`.
 pub fn run(a: &BenchmarkArgs) -> Result<()> {
     let tx = output::begin(&a.out, Box::new(owned), &a.write)?;
-    let md = benchmark(&tx, a.count, a.points, a.preset.into())?;
+    let md = benchmark(&tx, a.count, a.first_seed, a.points, a.preset.into())?;
     tx.commit()?;
     out!("{md}");
     Ok(())
@@ -47,7 +50,13 @@ pub fn run(a: &BenchmarkArgs) -> Result<()> {
 
 /// Runs the benchmark, writing each building's models and the table into `tx`; returns the
 /// table.
-fn benchmark(tx: &OutputDir, count: usize, points: usize, preset: Preset) -> Result<String> {
+fn benchmark(
+    tx: &OutputDir,
+    count: usize,
+    first_seed: u64,
+    points: usize,
+    preset: Preset,
+) -> Result<String> {
     let cfg = Config::preset(preset);
     let bar = indicatif::ProgressBar::new(count as u64);
     let mut rows = Vec::new();
@@ -57,7 +66,7 @@ fn benchmark(tx: &OutputDir, count: usize, points: usize, preset: Preset) -> Res
             1 => Difficulty::Medium,
             _ => Difficulty::Hard,
         };
-        let seed = 100 + k as u64;
+        let seed = first_seed + k as u64;
         let mut o = SynthOptions::for_difficulty(seed, d);
         o.points = points;
         let b = spacewise_synth::generate(&o);

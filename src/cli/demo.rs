@@ -57,15 +57,11 @@ pub fn run(a: &DemoArgs, verbose: bool) -> Result<()> {
         crs: "EPSG:25832".into(),
         max_points: 25_000_000,
         space_from_scan: false,
+        reference: Some(tx.staged(input.join("reference.json"))),
         write: a.write.clone(),
     };
-    let r = reconstruct::reconstruct(&args)?;
-    repairs.extend(output::model_files(
-        &tx,
-        &r.model,
-        Some(&r.semantic),
-        &args.crs,
-    )?);
+    let mut r = reconstruct::reconstruct(&args)?;
+    repairs.extend(r.write(&tx, &args)?);
     let acc = spacewise_eval::evaluate(&b.reference, &r.model, &Default::default());
     let json = serde_json::to_string_pretty(&acc)?;
     write_file(&tx, "accuracy.json", |w| w.write_all(json.as_bytes()))?;

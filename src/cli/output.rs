@@ -5,12 +5,13 @@
 //! before it, never a mixture, and a failed or interrupted run leaves nothing behind.
 
 use super::print::errln;
-use anyhow::Result;
+use anyhow::{bail, Context, Result};
 use clap::Args;
 use spacewise_cloud::PointCloud;
 use spacewise_export::outputs::{Options, OutputDir, Owned};
 use spacewise_model::Model;
-use std::path::Path;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 /// The flags of every command that writes files.
@@ -58,23 +59,61 @@ pub fn write_file(
 }
 
 /// Writes the model's files (`model.json`, `plan.svg` over `cloud`, `model.ifc`, `model.glb`)
-/// from the sanitized model; returns the sanitizer's repairs, to be reported as warnings.
+/// from the sanitized model as `model.json` holds it (rounded to 0.1 mm, so that every file
+/// agrees with it to the digit). Returns that model and the sanitizer's repairs, to be reported
+/// as warnings.
 pub fn model_files(
     tx: &OutputDir,
     model: &Model,
     cloud: Option<&PointCloud>,
     crs: &str,
-) -> Result<Vec<String>> {
+) -> Result<(Model, Vec<String>)> {
     let clean = spacewise_export::sanitize::sanitize(model);
-    let m = &clean.model;
-    write_file(tx, "model.json", |w| w.write_all(m.to_json().as_bytes()))?;
-    let svg = spacewise_export::svg::plan(m, cloud, 40_000);
+    let json = clean.model.to_json();
+    let m = Model::from_json(&json).context("the model does not read back")?;
+    write_file(tx, "model.json", |w| w.write_all(json.as_bytes()))?;
+    let svg = spacewise_export::svg::plan(&m, cloud, 40_000);
     write_file(tx, "plan.svg", |w| w.write_all(svg.as_bytes()))?;
-    let ifc = ifc_text(m, "model.ifc", crs);
+    let ifc = ifc_text(&m, "model.ifc", crs);
     write_file(tx, "model.ifc", |w| w.write_all(ifc.as_bytes()))?;
-    let glb = spacewise_export::glb::write(m);
+    let glb = spacewise_export::glb::write(&m);
     write_file(tx, "model.glb", |w| w.write_all(&glb))?;
-    Ok(clean.repairs)
+    Ok((m, clean.repairs))
+}
+
+/// Writes single files (`export --ifc`, `eval --report`) beside whatever their folders hold:
+/// one transaction per folder, begun in the folders' order (two runs never wait on each other
+/// crosswise), committed together at the end (in sequence: files in two folders are not one
+/// unit).
+pub fn write_files(files: &[(&Path, Vec<u8>)], w: &WriteArgs) -> Result<()> {
+    let mut by_dir: BTreeMap<PathBuf, Vec<(String, &[u8])>> = BTreeMap::new();
+    for (path, bytes) in files {
+        let Some(name) = path.file_name().map(|n| n.to_string_lossy().into_owned()) else {
+            bail!("{}: is not a file name", path.display());
+        };
+        let dir = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        let names = by_dir.entry(std::path::absolute(&dir)?).or_default();
+        if names.iter().any(|(n, _)| *n == name) {
+            bail!("{}: given twice", path.display());
+        }
+        names.push((name, bytes));
+    }
+    let mut txs = Vec::new();
+    for (dir, files) in &by_dir {
+        let names: Vec<String> = files.iter().map(|(n, _)| n.clone()).collect();
+        let tx = OutputDir::files(dir, &names, &options(w))?;
+        for (name, bytes) in files {
+            write_file(&tx, name, |w| w.write_all(bytes))?;
+        }
+        txs.push(tx);
+    }
+    for tx in txs {
+        tx.commit()?;
+    }
+    Ok(())
 }
 
 /// Writes `model` (sanitized) as the `model.json` file `rel`; returns the sanitizer's repairs.

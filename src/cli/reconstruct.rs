@@ -1,14 +1,15 @@
 //! `spacewise reconstruct`: read a segmented cloud (one combined file, or the thesis's semantic
-//! and space-wise pair), run the pipeline, write `model.json`, `plan.svg`, `model.ifc` and
-//! `model.glb`, and report the stages.
+//! and space-wise pair), run the pipeline, write `model.json`, `plan.svg`, `model.ifc`,
+//! `model.glb` and `report.html`, and report the stages.
 
-use super::input::{class_map, read_cloud};
+use super::input::{class_map, read_cloud, read_model};
 use super::output::{self, WriteArgs};
 use super::preset::PresetArg;
 use super::print::{errln, outln};
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use spacewise_cloud::{adjacency, ReadOptions, Role};
+use spacewise_export::outputs::OutputDir;
 use spacewise_model::Model;
 use spacewise_pipeline::{Config, Input, PipelineError};
 use std::path::{Path, PathBuf};
@@ -78,6 +79,9 @@ pub struct ReconstructArgs {
     /// E57: make each scan (scanner position) a space.
     #[arg(long)]
     pub space_from_scan: bool,
+    /// A reference model.json: report.html then shows the accuracy and each wall's misfit.
+    #[arg(long, value_name = "FILE")]
+    pub reference: Option<PathBuf>,
     #[command(flatten)]
     pub write: WriteArgs,
 }
@@ -185,16 +189,33 @@ fn failed_input<'a>(
 }
 
 /// The files `reconstruct` writes into `--out`: the set it replaces.
-pub const FILES: [&str; 4] = ["model.json", "plan.svg", "model.ifc", "model.glb"];
+pub const FILES: [&str; 5] = [
+    "model.json",
+    "plan.svg",
+    "model.ifc",
+    "model.glb",
+    "report.html",
+];
 
 /// Runs `spacewise reconstruct`: the folder is locked and checked first, the files are written
 /// into it as one unit once the model is made, and the report is printed after.
 pub fn run(a: &ReconstructArgs, verbose: bool) -> Result<()> {
     let tx = output::begin(&a.out, Box::new(|n| FILES.contains(&n)), &a.write)?;
-    let r = reconstruct(a)?;
-    let repairs = output::model_files(&tx, &r.model, Some(&r.semantic), &a.crs)?;
+    let mut r = reconstruct(a)?;
+    let repairs = r.write(&tx, a)?;
     tx.commit()?;
     r.report(&a.out, &repairs, verbose)
+}
+
+/// The input files' names, as a report's title (not the output folder's: two runs on one
+/// input give the same report).
+pub fn title_of(inputs: &[&Option<PathBuf>]) -> String {
+    let names: Vec<String> = inputs
+        .iter()
+        .filter_map(|p| p.as_ref()?.file_name())
+        .map(|n| n.to_string_lossy().into_owned())
+        .collect();
+    names.join(" + ")
 }
 
 /// What a reconstruction made, and what its report needs.
@@ -275,6 +296,54 @@ pub fn reconstruct(a: &ReconstructArgs) -> Result<Reconstruction> {
 }
 
 impl Reconstruction {
+    /// Writes the model's files and `report.html` into `tx`; the model becomes the one
+    /// `model.json` holds. Returns the sanitizer's repairs.
+    pub fn write(&mut self, tx: &OutputDir, a: &ReconstructArgs) -> Result<Vec<String>> {
+        let (model, repairs) = output::model_files(tx, &self.model, Some(&self.semantic), &a.crs)?;
+        self.model = model;
+        self.write_report(tx, a, &repairs)?;
+        Ok(repairs)
+    }
+
+    /// `report.html` beside the other outputs: the model over the thinned points, the warnings,
+    /// the stage timings and, with `--reference`, the accuracy.
+    fn write_report(&self, tx: &OutputDir, a: &ReconstructArgs, repairs: &[String]) -> Result<()> {
+        let t = Instant::now();
+        let (model, d) = (&self.model, &self.diagnostics);
+        let reference = a.reference.as_deref().map(read_model).transpose()?;
+        let scores = reference
+            .as_ref()
+            .map(|r| spacewise_eval::evaluate(r, model, &Default::default()));
+        let title = title_of(&[&a.cloud, &a.semantic, &a.spaces]);
+        let mut input = spacewise_report::ReportInput::new(&title, model);
+        input.points =
+            spacewise_report::Points::thinned(&self.semantic, spacewise_report::DEFAULT_MAX_POINTS);
+        input.warnings = d.warnings.iter().chain(repairs).cloned().collect();
+        input.stages = std::iter::once(spacewise_report::Stage {
+            name: "read".into(),
+            seconds: self.read_s,
+            note: "input files".into(),
+        })
+        .chain(d.stages.iter().map(|s| spacewise_report::Stage {
+            name: s.name.into(),
+            seconds: s.seconds,
+            note: s.note.clone(),
+        }))
+        .collect();
+        if let (Some(model), Some(scores)) = (&reference, &scores) {
+            input.reference = Some(spacewise_report::Reference { model, scores });
+        }
+        let html = spacewise_report::html(&input);
+        output::write_file(tx, "report.html", |w| w.write_all(html.as_bytes()))?;
+        tracing::info!(
+            "wrote {} ({} bytes) in {:.1} ms",
+            tx.final_path("report.html").display(),
+            html.len(),
+            t.elapsed().as_secs_f64() * 1e3
+        );
+        Ok(())
+    }
+
     /// Prints the report: Table 3.4 on stderr under `-v`, then the counts, the stages, the
     /// warnings (the pipeline's, then the writers' `repairs`) and what was written into `out`.
     pub fn report(&self, out: &Path, repairs: &[String], verbose: bool) -> Result<()> {
