@@ -43,7 +43,7 @@ pub mod stages;
 
 pub use config::{AdjustMode, CellTest, Config, Preset};
 
-use geometry::RectPoly;
+use geometry::{LinePoly, RectPoly};
 use spacewise_cloud::{Adjacency, PointCloud};
 use spacewise_model::{Label, Model, Opening, Space, Wall};
 use stages::*;
@@ -472,6 +472,10 @@ pub fn reconstruct_with(
         }
     };
 
+    let polys: Vec<LinePoly> = polys
+        .iter()
+        .map(|p| LinePoly::from_rectpoly(p, 0.0))
+        .collect();
     let t = Instant::now();
     let (faces, shared) = merge::merge_walls_with_adjacency(&polys, &cfg.merge);
     report(
@@ -564,12 +568,17 @@ pub fn reconstruct_with(
     })
 }
 
-/// Walls in the order of their ids: horizontal first, interior before exterior, then by
+/// Walls in the order of their ids: by direction (x first), interior before exterior, then by
 /// position.
 fn order_walls(mut walls: Vec<params::FrameWall>) -> Vec<params::FrameWall> {
     walls.sort_by(|a, b| {
-        (b.horizontal, a.kind == spacewise_model::WallKind::Exterior)
-            .cmp(&(a.horizontal, b.kind == spacewise_model::WallKind::Exterior))
+        a.dir
+            .theta
+            .total_cmp(&b.dir.theta)
+            .then(
+                (a.kind == spacewise_model::WallKind::Exterior)
+                    .cmp(&(b.kind == spacewise_model::WallKind::Exterior)),
+            )
             .then(a.c.total_cmp(&b.c))
             .then(a.a0.total_cmp(&b.a0))
     });
@@ -579,7 +588,7 @@ fn order_walls(mut walls: Vec<params::FrameWall>) -> Vec<params::FrameWall> {
 #[allow(clippy::too_many_arguments)]
 fn build_model(
     scene: &scene::Scene,
-    polys: &[RectPoly],
+    polys: &[LinePoly],
     placed: &[placement::Placed],
     elev: &[params::Elevation],
     walls: Vec<params::FrameWall>,
@@ -624,7 +633,7 @@ fn build_model(
         .into_iter()
         .enumerate()
         .map(|(k, w)| {
-            let [p0, p1] = geometry::axis_points(w.horizontal, w.c, w.a0, w.a1);
+            let (p0, p1) = (w.dir.point(w.a0, w.c), w.dir.point(w.a1, w.c));
             Wall {
                 id: format!("W{}", k + 1),
                 axis: [f.to_world(p0), f.to_world(p1)],

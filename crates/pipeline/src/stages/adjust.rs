@@ -66,7 +66,7 @@ pub fn snap(
                 inward: r.min(0.45 * depth_behind(poly, k)),
                 min_support: cfg.adjust.min_support,
             };
-            if let Some(f) = find_face(&e, room, walls, &search) {
+            if let Some(f) = find_face(&e.into(), room, walls, &search) {
                 poly.c[k] = f.coord;
                 faces[k] = Some(f);
             }

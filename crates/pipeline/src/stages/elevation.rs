@@ -5,7 +5,7 @@
 //! median floor and a 2.7 m ceiling, with a warning.
 
 use super::params::Elevation;
-use crate::geometry::{quantile, Rect, RectPoly};
+use crate::geometry::{quantile, LinePoly, Rect};
 use crate::scene::ClassPoints;
 
 fn inside_z(pts: &ClassPoints, poly: &[[f64; 2]], r: &Rect) -> Vec<f64> {
@@ -21,7 +21,7 @@ fn inside_z(pts: &ClassPoints, poly: &[[f64; 2]], r: &Rect) -> Vec<f64> {
 
 /// Elevations of every room; `warn` receives what had to be assumed.
 pub fn elevations(
-    polys: &[RectPoly],
+    polys: &[LinePoly],
     floor: &ClassPoints,
     ceiling: &ClassPoints,
     walls: &ClassPoints,

@@ -14,7 +14,7 @@
 //! refined by the mean of the points within 15 mm. Without a supported peak the floor's (or
 //! ceiling's) edge is taken: the 99.5 % quantile of the room's labelled points in the band.
 
-use crate::geometry::{quantile, Edge, Grid, Rect};
+use crate::geometry::{quantile, Grid, LineEdge, Rect};
 use crate::scene::ClassPoints;
 
 /// Points of one room with an index.
@@ -34,7 +34,7 @@ impl RoomPoints {
 /// A measured face.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Face {
-    /// The face's coordinate (y for horizontal edges).
+    /// The face's offset across the edge's direction.
     pub coord: f64,
     /// Wall points that defined it (0 when the floor's edge was used).
     pub points: usize,
@@ -44,22 +44,20 @@ pub struct Face {
     pub support: f64,
 }
 
-fn band(e: &Edge, a0: f64, a1: f64, s0: f64, s1: f64) -> Rect {
-    Rect::band(
-        e.horizontal,
-        a0,
-        a1,
-        e.c + e.outward * s0,
-        e.c + e.outward * s1,
-    )
+/// The frame's box around the band `a0..a1` along the edge, `s0..s1` outward from it.
+fn band(e: &LineEdge, a0: f64, a1: f64, s0: f64, s1: f64) -> Rect {
+    e.dir
+        .band(a0, a1, e.c + e.outward * s0, e.c + e.outward * s1)
 }
 
-fn along_and_across(e: &Edge, p: [f64; 2]) -> (f64, f64) {
-    if e.horizontal {
-        (p[0], (p[1] - e.c) * e.outward)
-    } else {
-        (p[1], (p[0] - e.c) * e.outward)
-    }
+/// A point as (along the edge, distance outward from it).
+fn along_and_across(e: &LineEdge, p: [f64; 2]) -> (f64, f64) {
+    (e.dir.along(p), (e.dir.across(p) - e.c) * e.outward)
+}
+
+/// Whether a point at (along, outward) lies in the band.
+fn in_band(q: (f64, f64), a0: f64, a1: f64, lo: f64, hi: f64) -> bool {
+    q.0 >= a0 && q.0 <= a1 && q.1 >= lo && q.1 <= hi
 }
 
 /// How far a face search may go.
@@ -75,7 +73,7 @@ pub struct Search {
 
 /// The face behind edge `e`, or `None` when neither wall points nor the room's points tell.
 pub fn find_face(
-    e: &Edge,
+    e: &LineEdge,
     room: &RoomPoints,
     walls: &ClassPoints,
     search: &Search,
@@ -93,8 +91,11 @@ pub fn find_face(
     walls.grid.for_each_in(&wb, |i| {
         let p = walls.xy[i];
         if wb.contains(p) {
-            ws.push(along_and_across(e, p));
-            zs.push(walls.z[i]);
+            let q = along_and_across(e, p);
+            if in_band(q, a0, a1, lo, hi) {
+                ws.push(q);
+                zs.push(walls.z[i]);
+            }
         }
     });
     let top = quantile(&mut zs.clone(), 0.98).unwrap_or(0.0) - 0.3;
@@ -162,7 +163,10 @@ pub fn find_face(
     room.grid.for_each_in(&b, |i| {
         let p = room.pts[i];
         if b.contains(p) {
-            s.push(along_and_across(e, p).1);
+            let q = along_and_across(e, p);
+            if in_band(q, a0, a1, lo, hi) {
+                s.push(q.1);
+            }
         }
     });
     if s.len() < 10 {
@@ -216,7 +220,7 @@ mod tests {
             inward: 1.2,
             min_support: 0.3,
         };
-        let f = find_face(&poly.edge(1), &room, &walls, &search).unwrap();
+        let f = find_face(&poly.edge(1).into(), &room, &walls, &search).unwrap();
         assert!((f.coord - 4.0).abs() < 0.002, "{f:?}");
         assert!(f.points > 100 && f.residual < 0.003 && f.support > 0.9);
         // From an edge stretched 1 m too far (a leak), the innermost face is still found.
@@ -226,7 +230,7 @@ mod tests {
             x1: 5.0,
             y1: 3.0,
         });
-        let f = find_face(&wide.edge(1), &room, &walls, &search).unwrap();
+        let f = find_face(&wide.edge(1).into(), &room, &walls, &search).unwrap();
         assert!((f.coord - 4.0).abs() < 0.002, "{f:?}");
         // A short mislabelled cabinet front at x = 3.5 covers a third of the edge: not a wall.
         // A mislabelled cabinet front at x = 3.5, 2 m high, along the whole edge: walls reach
@@ -244,7 +248,7 @@ mod tests {
             xy: wxy,
             z: wz,
         };
-        let f = find_face(&wide.edge(1), &room, &cab, &search).unwrap();
+        let f = find_face(&wide.edge(1).into(), &room, &cab, &search).unwrap();
         assert!((f.coord - 4.0).abs() < 0.002, "{f:?}");
     }
 }

@@ -10,13 +10,14 @@
 //! merged into one wall, as a corridor wall that runs past several offices is one wall.
 
 use crate::config::Merge as Params;
-use crate::geometry::{Edge, RectPoly};
+use crate::geometry::{Dir, LineEdge, LinePoly};
 use spacewise_model::WallKind;
 
-/// A wall before its parameters: which faces bound it and where it runs.
+/// A wall before its parameters: which faces bound it and where it runs, in the coordinates of
+/// its direction (`lo`, `hi` across, `a0`, `a1` along).
 #[derive(Debug, Clone, PartialEq)]
 pub struct WallFaces {
-    pub horizontal: bool,
+    pub dir: Dir,
     pub kind: WallKind,
     /// Interior: the faces on the low and high side. Exterior: both are the one face.
     pub lo: f64,
@@ -62,29 +63,71 @@ fn subtract(iv: (f64, f64), covered: &[(f64, f64)]) -> Vec<(f64, f64)> {
 }
 
 /// Pairs the room edges into interior and exterior wall pieces, then merges collinear pieces.
-pub fn merge_walls(polys: &[RectPoly], p: &Params) -> Vec<WallFaces> {
+pub fn merge_walls(polys: &[LinePoly], p: &Params) -> Vec<WallFaces> {
     merge_walls_with_adjacency(polys, p).0
+}
+
+/// Edges within this angle (radians) of each other are one direction: those of rooms of
+/// different frames that face each other across a wall.
+const SAME_DIRECTION: f64 = 0.02;
+
+/// Every room's edges, each expressed in its direction class's [`Dir`] (the first edge's
+/// direction of the class, so rooms of one frame keep their exact coordinates).
+fn classed_edges(polys: &[LinePoly]) -> Vec<(usize, LineEdge)> {
+    let mut classes: Vec<Dir> = Vec::new();
+    let mut out = Vec::new();
+    for (r, poly) in polys.iter().enumerate() {
+        for e in poly.edges() {
+            if e.a1 - e.a0 <= 1e-6 {
+                continue;
+            }
+            let d = match classes
+                .iter()
+                .find(|c| c.angle_to(&e.dir) <= SAME_DIRECTION)
+            {
+                Some(&d) => d,
+                None => {
+                    classes.push(e.dir);
+                    e.dir
+                }
+            };
+            if d == e.dir {
+                out.push((r, e));
+                continue;
+            }
+            // Re-expressed in the class's direction: the mid-point's offset, the ends' extent.
+            let (p0, p1) = (e.dir.point(e.a0, e.c), e.dir.point(e.a1, e.c));
+            let (s0, s1) = (d.along(p0), d.along(p1));
+            let flip = d.n[0] * e.dir.n[0] + d.n[1] * e.dir.n[1] < 0.0;
+            out.push((
+                r,
+                LineEdge {
+                    dir: d,
+                    c: d.across([(p0[0] + p1[0]) / 2.0, (p0[1] + p1[1]) / 2.0]),
+                    a0: s0.min(s1),
+                    a1: s0.max(s1),
+                    outward: if flip { -e.outward } else { e.outward },
+                },
+            ));
+        }
+    }
+    out
 }
 
 /// [`merge_walls`], also returning the pairs of rooms found to share a wall.
 pub fn merge_walls_with_adjacency(
-    polys: &[RectPoly],
+    polys: &[LinePoly],
     p: &Params,
 ) -> (Vec<WallFaces>, std::collections::BTreeSet<(usize, usize)>) {
     let mut adjacency = std::collections::BTreeSet::new();
-    let edges: Vec<(usize, Edge)> = polys
-        .iter()
-        .enumerate()
-        .flat_map(|(r, poly)| poly.edges().into_iter().map(move |e| (r, e)))
-        .filter(|(_, e)| e.a1 - e.a0 > 1e-6)
-        .collect();
+    let edges = classed_edges(polys);
     let mut pairs = Vec::new();
     for (i, (ra, a)) in edges.iter().enumerate() {
         if a.outward < 0.0 {
             continue;
         }
         for (j, (rb, b)) in edges.iter().enumerate() {
-            if rb == ra || b.outward > 0.0 || b.horizontal != a.horizontal {
+            if rb == ra || b.outward > 0.0 || b.dir != a.dir {
                 continue;
             }
             let gap = b.c - a.c;
@@ -110,7 +153,7 @@ pub fn merge_walls_with_adjacency(
                 rooms.sort_unstable();
                 adjacency.insert((rooms[0], rooms[1]));
                 pieces.push(WallFaces {
-                    horizontal: a.horizontal,
+                    dir: a.dir,
                     kind: WallKind::Interior,
                     lo: a.c,
                     hi: b.c,
@@ -142,7 +185,7 @@ pub fn merge_walls_with_adjacency(
             }
             let side = vec![(s0, s1, *r)];
             pieces.push(WallFaces {
-                horizontal: e.horizontal,
+                dir: e.dir,
                 kind: WallKind::Exterior,
                 lo: e.c,
                 hi: e.c,
@@ -163,15 +206,20 @@ pub fn merge_walls_with_adjacency(
 
 fn merge_collinear(mut pieces: Vec<WallFaces>, p: &Params) -> Vec<WallFaces> {
     pieces.sort_by(|x, y| {
-        (x.horizontal, x.kind == WallKind::Exterior, x.outward as i32)
-            .cmp(&(y.horizontal, y.kind == WallKind::Exterior, y.outward as i32))
+        x.dir
+            .theta
+            .total_cmp(&y.dir.theta)
+            .then(
+                (x.kind == WallKind::Exterior, x.outward as i32)
+                    .cmp(&(y.kind == WallKind::Exterior, y.outward as i32)),
+            )
             .then(x.a0.total_cmp(&y.a0))
             .then(x.lo.total_cmp(&y.lo))
     });
     let mut out: Vec<WallFaces> = Vec::new();
     for w in pieces {
         let hit = out.iter_mut().rev().find(|o| {
-            o.horizontal == w.horizontal
+            o.dir == w.dir
                 && o.kind == w.kind
                 && o.outward == w.outward
                 && (o.lo - w.lo).abs() <= p.collinear_tolerance
@@ -203,10 +251,10 @@ fn merge_collinear(mut pieces: Vec<WallFaces>, p: &Params) -> Vec<WallFaces> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::Rect;
+    use crate::geometry::{Rect, RectPoly};
 
-    fn rp(x0: f64, y0: f64, x1: f64, y1: f64) -> RectPoly {
-        RectPoly::from_rect(&Rect { x0, y0, x1, y1 })
+    fn rp(x0: f64, y0: f64, x1: f64, y1: f64) -> LinePoly {
+        LinePoly::from_rectpoly(&RectPoly::from_rect(&Rect { x0, y0, x1, y1 }), 0.0)
     }
 
     #[test]
@@ -220,7 +268,7 @@ mod tests {
         let w = merge_walls(&polys, &crate::Config::default().merge);
         let interior: Vec<&WallFaces> = w.iter().filter(|w| w.kind == WallKind::Interior).collect();
         assert_eq!(interior.len(), 2, "{w:#?}");
-        let corridor = interior.iter().find(|w| w.horizontal).unwrap();
+        let corridor = interior.iter().find(|w| w.dir == Dir::H).unwrap();
         let near = |a: f64, b: f64| (a - b).abs() < 1e-9;
         assert!(
             near(corridor.lo, 3.0)
@@ -230,7 +278,7 @@ mod tests {
             "{corridor:?}"
         );
         assert_eq!(corridor.rooms, vec![0, 1, 2]);
-        let ab = interior.iter().find(|w| !w.horizontal).unwrap();
+        let ab = interior.iter().find(|w| w.dir == Dir::V).unwrap();
         assert!(near(ab.lo, 4.0) && near(ab.hi, 4.1), "{ab:?}");
         // Exterior: bottom (one wall past both offices), top, left (two faces: offices and
         // corridor, collinear), right likewise.
@@ -238,7 +286,7 @@ mod tests {
         assert_eq!(ext.len(), 4, "{ext:#?}");
         let bottom = ext
             .iter()
-            .find(|w| w.horizontal && w.outward < 0.0)
+            .find(|w| w.dir == Dir::H && w.outward < 0.0)
             .unwrap();
         assert_eq!((bottom.a0, bottom.a1), (0.0, 8.0));
     }

@@ -28,7 +28,7 @@
 
 use super::params::{Elevation, FrameWall};
 use crate::config::Openings as Params;
-use crate::geometry::{quantile, Rect, RectPoly};
+use crate::geometry::{quantile, LinePoly};
 use crate::scene::ClassPoints;
 use rayon::prelude::*;
 use spacewise_model::{OpeningEvidence, OpeningKind};
@@ -39,7 +39,7 @@ pub struct FrameOpening {
     /// Index of its wall in the list given to [`find_openings`].
     pub wall: usize,
     pub kind: OpeningKind,
-    /// Centre along the wall (the frame's x for horizontal walls, y for vertical ones).
+    /// Centre along the wall (the along coordinate of its direction).
     pub centre: f64,
     pub width: f64,
     /// Bottom above the wall's base.
@@ -71,24 +71,18 @@ pub struct Found {
     pub sparse: Vec<usize>,
 }
 
-/// Position of a plan point in a wall's own terms: (along the wall, across from its axis).
-fn wall_coords(w: &FrameWall, p: [f64; 2]) -> (f64, f64) {
-    if w.horizontal {
-        (p[0], p[1] - w.c)
-    } else {
-        (p[1], p[0] - w.c)
-    }
-}
-
-/// The wall's points of one cloud within `reach` of its axis, as (along, across, z).
+/// The wall's points of one cloud within `reach` of its axis, as (along the wall, across from
+/// its axis, z).
 fn gather(w: &FrameWall, pts: &ClassPoints, a0: f64, a1: f64, reach: f64) -> Vec<[f64; 3]> {
-    let b = Rect::band(w.horizontal, a0, a1, w.c - reach, w.c + reach);
+    let b = w.dir.band(a0, a1, w.c - reach, w.c + reach);
     let mut out = Vec::new();
     pts.grid.for_each_in(&b, |i| {
         let p = pts.xy[i];
         if b.contains(p) {
-            let (a, c) = wall_coords(w, p);
-            out.push([a, c, pts.z[i]]);
+            let (a, c) = (w.dir.along(p), w.dir.across(p) - w.c);
+            if a >= a0 && a <= a1 && c.abs() <= reach {
+                out.push([a, c, pts.z[i]]);
+            }
         }
     });
     out
@@ -140,13 +134,10 @@ fn face_of(w: &FrameWall, s: usize) -> (f64, f64) {
 }
 
 /// How deep the room behind side `s` of the wall reaches, from the face.
-fn room_depth(w: &FrameWall, s: usize, poly: &RectPoly) -> f64 {
-    let b = poly.bbox();
-    let (lo, hi) = if w.horizontal {
-        (b.y0, b.y1)
-    } else {
-        (b.x0, b.x1)
-    };
+fn room_depth(w: &FrameWall, s: usize, poly: &LinePoly) -> f64 {
+    let across: Vec<f64> = poly.vertices().iter().map(|&v| w.dir.across(v)).collect();
+    let lo = across.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = across.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let (f, dir) = face_of(w, s);
     let face = w.c + f;
     if dir > 0.0 {
@@ -160,7 +151,7 @@ fn room_depth(w: &FrameWall, s: usize, poly: &RectPoly) -> f64 {
 /// floors and ceilings, by room index as in [`FrameWall::sides`].
 pub fn find_openings(
     walls: &[FrameWall],
-    rooms: &[RectPoly],
+    rooms: &[LinePoly],
     elevations: &[Elevation],
     clouds: Clouds,
     p: &Params,
@@ -228,7 +219,7 @@ impl<'a> View<'a> {
     fn new(
         index: usize,
         w: &'a FrameWall,
-        rooms: &[RectPoly],
+        rooms: &[LinePoly],
         el: &'a [Elevation],
         clouds: Clouds,
         p: &Params,
@@ -551,7 +542,7 @@ impl<'a> View<'a> {
 fn wall_openings(
     index: usize,
     w: &FrameWall,
-    rooms: &[RectPoly],
+    rooms: &[LinePoly],
     el: &[Elevation],
     clouds: Clouds,
     p: &Params,
@@ -933,7 +924,7 @@ fn measure(v: &View, im: &Images, c: &Cand, p: &Params) -> Option<FrameOpening> 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::{Grid, Rect};
+    use crate::geometry::{Dir, Grid, Rect, RectPoly};
     use spacewise_model::{Evidence, Source, WallKind};
 
     /// A horizontal wall along y = 0 from x = 0 to `len`, `t` thick, 2.7 m high.
@@ -943,7 +934,7 @@ mod tests {
             WallKind::Exterior => [vec![(0.0, len, 0)], vec![]],
         };
         FrameWall {
-            horizontal: true,
+            dir: Dir::H,
             c: 0.0,
             a0: 0.0,
             a1: len,
@@ -1010,21 +1001,21 @@ mod tests {
         }
     }
 
-    fn rooms() -> Vec<RectPoly> {
-        vec![
-            RectPoly::from_rect(&Rect {
-                x0: 0.0,
-                y0: -4.0,
-                x1: 6.0,
-                y1: -0.1,
-            }),
-            RectPoly::from_rect(&Rect {
-                x0: 0.0,
-                y0: 0.1,
-                x1: 6.0,
-                y1: 4.0,
-            }),
-        ]
+    fn rooms() -> Vec<LinePoly> {
+        [(-4.0, -0.1), (0.1, 4.0)]
+            .iter()
+            .map(|&(y0, y1)| {
+                LinePoly::from_rectpoly(
+                    &RectPoly::from_rect(&Rect {
+                        x0: 0.0,
+                        y0,
+                        x1: 6.0,
+                        y1,
+                    }),
+                    0.0,
+                )
+            })
+            .collect()
     }
 
     fn run(

@@ -18,7 +18,7 @@
 
 use super::merge::WallFaces;
 use crate::config::{quantise, Config};
-use crate::geometry::Rect;
+use crate::geometry::Dir;
 use crate::scene::ClassPoints;
 use spacewise_model::{Evidence, Source, WallKind};
 
@@ -29,11 +29,12 @@ pub struct Elevation {
     pub ceiling: f64,
 }
 
-/// A wall with its parameters, in the building frame.
+/// A wall with its parameters, in the building frame: its axis is the line
+/// `dir.across(p) = c` from `along = a0` to `a1`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FrameWall {
-    pub horizontal: bool,
-    /// The axis's fixed coordinate.
+    pub dir: Dir,
+    /// The axis's offset across its direction.
     pub c: f64,
     pub a0: f64,
     pub a1: f64,
@@ -48,22 +49,18 @@ pub struct FrameWall {
     pub sides: [Vec<(f64, f64, usize)>; 2],
 }
 
-/// Wall points in a box, as (distance across from `c`, z).
-fn across(
-    walls: &ClassPoints,
-    horizontal: bool,
-    a0: f64,
-    a1: f64,
-    c: f64,
-    half: f64,
-) -> Vec<(f64, f64)> {
-    let b = Rect::band(horizontal, a0, a1, c - half, c + half);
+/// Wall points in the band `a0..a1` along `dir`, within `half` of the line at `c` across, as
+/// (distance across from `c`, z).
+fn across(walls: &ClassPoints, dir: Dir, a0: f64, a1: f64, c: f64, half: f64) -> Vec<(f64, f64)> {
+    let b = dir.band(a0, a1, c - half, c + half);
     let mut out = Vec::new();
     walls.grid.for_each_in(&b, |i| {
         let p = walls.xy[i];
         if b.contains(p) {
-            let d = if horizontal { p[1] - c } else { p[0] - c };
-            out.push((d, walls.z[i]));
+            let (a, d) = (dir.along(p), dir.across(p) - c);
+            if a >= a0 && a <= a1 && d.abs() <= half {
+                out.push((d, walls.z[i]));
+            }
         }
     });
     out
@@ -77,7 +74,7 @@ fn trimmed(a0: f64, a1: f64) -> (f64, f64) {
 /// Thesis 3.3.3: twice the mean distance of the box's wall points to the centre line.
 fn thesis_thickness(walls: &ClassPoints, w: &WallFaces, c: f64, half: f64) -> Option<(f64, usize)> {
     let (a0, a1) = trimmed(w.a0, w.a1);
-    let pts = across(walls, w.horizontal, a0, a1, c, half);
+    let pts = across(walls, w.dir, a0, a1, c, half);
     if pts.len() < 10 {
         return None;
     }
@@ -94,7 +91,7 @@ fn reveal_depth(walls: &ClassPoints, w: &WallFaces, max: f64) -> Option<(f64, us
     let face = w.lo;
     let pts = across(
         walls,
-        w.horizontal,
+        w.dir,
         a0,
         a1,
         face + w.outward * (max - 0.1) / 2.0,
@@ -168,7 +165,7 @@ pub fn wall_parameters(
                     let t = quantise(t, wc.thickness_step, wc.interior_min, wc.interior_max);
                     let fit = across(
                         walls,
-                        w.horizontal,
+                        w.dir,
                         trimmed(w.a0, w.a1).0,
                         trimmed(w.a0, w.a1).1,
                         mid,
@@ -196,7 +193,7 @@ pub fn wall_parameters(
             };
             let (base, height, hsrc) = height_of(w, c, thickness, elevations, walls, cfg);
             FrameWall {
-                horizontal: w.horizontal,
+                dir: w.dir,
                 c,
                 a0: w.a0,
                 a1: w.a1,
@@ -254,7 +251,7 @@ fn height_of(
     let (a0, a1) = trimmed(w.a0, w.a1);
     let pts = across(
         walls,
-        w.horizontal,
+        w.dir,
         a0,
         a1,
         c,
@@ -278,7 +275,11 @@ fn height_of(
     (lo, (h * 1e6).round() / 1e6, Source::Measured)
 }
 
-/// Moves each wall end to the axis of the perpendicular wall whose face it meets.
+/// Walls meeting at less than this angle (radians) are not joined: they run on side by side.
+const MIN_JOIN_ANGLE: f64 = 0.17;
+
+/// Moves each wall end to the axis of the wall whose face it meets, at any angle: the end goes
+/// to where the two axes cross.
 fn join_ends(walls: &mut [FrameWall], tol: f64) {
     let snapshot: Vec<FrameWall> = walls.to_vec();
     for w in walls.iter_mut() {
@@ -286,15 +287,21 @@ fn join_ends(walls: &mut [FrameWall], tol: f64) {
             let (a, dir) = if end == 0 { (w.a0, -1.0) } else { (w.a1, 1.0) };
             let mut best: Option<(f64, f64)> = None;
             for v in &snapshot {
-                if v.horizontal == w.horizontal {
+                if v.dir.angle_to(&w.dir) < MIN_JOIN_ANGLE {
                     continue;
                 }
-                let near = v.c - dir * v.thickness / 2.0;
+                // s: where v's axis crosses w's axis, along w; t: along v.
+                let Some((s, t)) = w.dir.meet(w.c, &v.dir, v.c) else {
+                    continue;
+                };
+                let sin = v.dir.angle_to(&w.dir).sin();
+                // v's face towards w's body, measured along w's axis.
+                let near = s - dir * v.thickness / 2.0 / sin;
                 let miss = (near - a).abs();
-                let reach = w.thickness / 2.0 + tol;
-                let covers = w.c >= v.a0 - reach && w.c <= v.a1 + reach;
+                let reach = w.thickness / 2.0 / sin + tol;
+                let covers = t >= v.a0 - reach && t <= v.a1 + reach;
                 if miss <= tol && covers && best.is_none_or(|b| miss < b.0) {
-                    best = Some((miss, v.c));
+                    best = Some((miss, s));
                 }
             }
             if let Some((_, c)) = best {
@@ -324,12 +331,13 @@ mod tests {
     #[test]
     fn walls_join_axis_to_axis() {
         // One room 4 x 3 with exterior walls of 0.3 (assumed) on all sides.
-        let poly = crate::geometry::RectPoly::from_rect(&Rect {
+        let poly = crate::geometry::RectPoly::from_rect(&crate::geometry::Rect {
             x0: 0.0,
             y0: 0.0,
             x1: 4.0,
             y1: 3.0,
         });
+        let poly = crate::geometry::LinePoly::from_rectpoly(&poly, 0.0);
         let faces = super::super::merge::merge_walls(&[poly], &crate::Config::default().merge);
         let el = [Elevation {
             floor: 0.0,
@@ -342,7 +350,7 @@ mod tests {
             assert_eq!(wall.height, 2.7);
             assert_eq!(wall.evidence.thickness_source, Source::Assumed);
             let len = wall.a1 - wall.a0;
-            let expect = if wall.horizontal { 4.3 } else { 3.3 };
+            let expect = if wall.dir == Dir::H { 4.3 } else { 3.3 };
             assert!((len - expect).abs() < 1e-9, "{wall:?}");
         }
     }
@@ -363,7 +371,7 @@ mod tests {
         let grid = Grid::new(&xy, 0.5);
         let walls = ClassPoints { xy, z, grid };
         let faces = vec![WallFaces {
-            horizontal: false,
+            dir: Dir::V,
             kind: WallKind::Interior,
             lo: 4.0,
             hi: 4.0,

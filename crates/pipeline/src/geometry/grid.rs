@@ -1,0 +1,175 @@
+//! A uniform grid over points for fast box queries, and flood fills over grids of cells.
+
+use super::Rect;
+use std::collections::VecDeque;
+
+/// A uniform grid over points for fast box queries.
+#[derive(Debug, Clone)]
+pub struct Grid {
+    cell: f64,
+    x0: f64,
+    y0: f64,
+    nx: usize,
+    ny: usize,
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl Grid {
+    /// Indexes `pts` in cells of `cell` metres.
+    pub fn new(pts: &[[f64; 2]], cell: f64) -> Grid {
+        let (mut x0, mut y0, mut x1, mut y1) = (
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        );
+        for p in pts {
+            x0 = x0.min(p[0]);
+            y0 = y0.min(p[1]);
+            x1 = x1.max(p[0]);
+            y1 = y1.max(p[1]);
+        }
+        if pts.is_empty() {
+            (x0, y0, x1, y1) = (0.0, 0.0, 0.0, 0.0);
+        }
+        let nx = (((x1 - x0) / cell) as usize + 1).min(1 << 14);
+        let ny = (((y1 - y0) / cell) as usize + 1).min(1 << 14);
+        let cell_of = |p: &[f64; 2]| -> usize {
+            let i = (((p[0] - x0) / cell) as usize).min(nx - 1);
+            let j = (((p[1] - y0) / cell) as usize).min(ny - 1);
+            j * nx + i
+        };
+        let mut count = vec![0u32; nx * ny + 1];
+        for p in pts {
+            count[cell_of(p) + 1] += 1;
+        }
+        for k in 1..count.len() {
+            count[k] += count[k - 1];
+        }
+        let mut fill = count.clone();
+        let mut items = vec![0u32; pts.len()];
+        for (i, p) in pts.iter().enumerate() {
+            let c = cell_of(p);
+            items[fill[c] as usize] = i as u32;
+            fill[c] += 1;
+        }
+        Grid {
+            cell,
+            x0,
+            y0,
+            nx,
+            ny,
+            start: count,
+            items,
+        }
+    }
+
+    /// Calls `f` with the index of every point in cells touching the box (a superset of it).
+    pub fn for_each_in(&self, r: &Rect, mut f: impl FnMut(usize)) {
+        if self.items.is_empty() {
+            return;
+        }
+        let ci = |v: f64, o: f64, n: usize| -> Option<usize> {
+            let k = ((v - o) / self.cell).floor();
+            if k < 0.0 {
+                Some(0)
+            } else if k as usize >= n {
+                Some(n - 1)
+            } else {
+                Some(k as usize)
+            }
+        };
+        if r.x1 < self.x0 || r.y1 < self.y0 {
+            return;
+        }
+        let (i0, i1) = (
+            ci(r.x0, self.x0, self.nx).unwrap(),
+            ci(r.x1, self.x0, self.nx).unwrap(),
+        );
+        let (j0, j1) = (
+            ci(r.y0, self.y0, self.ny).unwrap(),
+            ci(r.y1, self.y0, self.ny).unwrap(),
+        );
+        for j in j0..=j1 {
+            let row = j * self.nx;
+            let (s, e) = (
+                self.start[row + i0] as usize,
+                self.start[row + i1 + 1] as usize,
+            );
+            for &it in &self.items[s..e] {
+                f(it as usize);
+            }
+        }
+    }
+}
+
+/// The 4-neighbours of cell `k` of an `nx` × `ny` row-major grid.
+pub fn neighbours4(k: usize, nx: usize, ny: usize) -> impl Iterator<Item = usize> {
+    let (i, j) = (k % nx, k / nx);
+    [
+        (i > 0).then(|| k - 1),
+        (i + 1 < nx).then(|| k + 1),
+        (j > 0).then(|| k - nx),
+        (j + 1 < ny).then(|| k + nx),
+    ]
+    .into_iter()
+    .flatten()
+}
+
+/// The largest 4-connected group of `true` cells of an `nx` × `ny` grid (row-major).
+pub fn largest_component(keep: &[bool], nx: usize, ny: usize) -> Option<Vec<bool>> {
+    let mut label = vec![usize::MAX; nx * ny];
+    let mut best: Option<(usize, usize)> = None;
+    let mut sizes = Vec::new();
+    for s in 0..nx * ny {
+        if !keep[s] || label[s] != usize::MAX {
+            continue;
+        }
+        let id = sizes.len();
+        let mut q = VecDeque::from([s]);
+        label[s] = id;
+        let mut n = 0;
+        while let Some(k) = q.pop_front() {
+            n += 1;
+            for m in neighbours4(k, nx, ny) {
+                if keep[m] && label[m] == usize::MAX {
+                    label[m] = id;
+                    q.push_back(m);
+                }
+            }
+        }
+        sizes.push(n);
+        if best.is_none_or(|b| n > b.1) {
+            best = Some((id, n));
+        }
+    }
+    let (id, _) = best?;
+    Some(label.iter().map(|&l| l == id).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grid_finds_points_in_a_box() {
+        let pts: Vec<[f64; 2]> = (0..100).map(|i| [i as f64 * 0.1, (i % 7) as f64]).collect();
+        let g = Grid::new(&pts, 0.5);
+        let r = Rect {
+            x0: 2.0,
+            y0: 0.0,
+            x1: 3.0,
+            y1: 6.0,
+        };
+        let mut found = Vec::new();
+        g.for_each_in(&r, |i| {
+            if r.contains(pts[i]) {
+                found.push(i)
+            }
+        });
+        found.sort();
+        let expect: Vec<usize> = (0..100).filter(|i| r.contains(pts[*i])).collect();
+        assert_eq!(found, expect);
+    }
+}
