@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 pub struct Config {
     pub prepare: Prepare,
     pub orientation: Orientation,
+    pub directions: Directions,
     pub characteristics: Characteristics,
     pub placement: Placement,
     pub adjust: Adjust,
@@ -40,6 +41,25 @@ pub struct Orientation {
     pub auto: bool,
     /// Fixed rotation of the building's axes from the input's x axis, degrees counter-clockwise.
     pub angle_deg: f64,
+}
+
+/// The storey's other wall directions (wings, diagonal walls) and each room's frame.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Directions {
+    /// Look for directions besides the main frame; the thesis preset does not.
+    pub enabled: bool,
+    /// Cell size (m) in which wall points vote for their line's direction.
+    pub cell: f64,
+    /// A cell votes when its points' principal axis holds at least this share of their spread
+    /// ((λ1 - λ2) / λ1 of their covariance).
+    pub linearity: f64,
+    /// A direction needs at least this share of all votes ...
+    pub min_share: f64,
+    /// ... and at least this angle (degrees) from the main frame and stronger directions.
+    pub min_angle: f64,
+    /// A room takes the frame of the wall cells within this distance (m) of its points.
+    pub reach: f64,
 }
 
 /// Room initial characteristics (thesis 3.1.4).
@@ -228,6 +248,14 @@ impl Default for Config {
                 auto: true,
                 angle_deg: 0.0,
             },
+            directions: Directions {
+                enabled: true,
+                cell: 0.25,
+                linearity: 0.9,
+                min_share: 0.03,
+                min_angle: 5.0,
+                reach: 0.5,
+            },
             characteristics: Characteristics {
                 min_points: 50,
                 wall_cell: 0.05,
@@ -306,7 +334,8 @@ macro_rules! impl_default_from_config {
         }
     )*};
 }
-impl_default_from_config!(Prepare => prepare, Orientation => orientation, Characteristics => characteristics,
+impl_default_from_config!(Prepare => prepare, Orientation => orientation,
+    Directions => directions, Characteristics => characteristics,
     Placement => placement, Adjust => adjust, Merge => merge, Refine => refine, Walls => walls,
     Openings => openings);
 
@@ -352,6 +381,10 @@ impl Config {
             orientation: Orientation {
                 auto: false,
                 angle_deg: 0.0,
+            },
+            directions: Directions {
+                enabled: false,
+                ..d.directions
             },
             characteristics: Characteristics {
                 min_points: 1,
@@ -428,7 +461,7 @@ impl Config {
         let sec = doc
             .get_mut(section)
             .and_then(|s| s.as_table_mut())
-            .ok_or_else(|| format!("--set: no section {section:?} (sections: prepare, orientation, characteristics, placement, adjust, merge, refine, walls, openings)"))?;
+            .ok_or_else(|| format!("--set: no section {section:?} (sections: prepare, orientation, directions, characteristics, placement, adjust, merge, refine, walls, openings)"))?;
         let old = sec
             .get(field)
             .ok_or_else(|| format!("--set: section {section} has no key {field:?}"))?

@@ -20,7 +20,8 @@ pub struct ClassPoints {
 }
 
 impl ClassPoints {
-    fn new(xy: Vec<[f64; 2]>, z: Vec<f64>) -> Self {
+    /// The points, indexed in 0.5 m cells.
+    pub fn new(xy: Vec<[f64; 2]>, z: Vec<f64>) -> Self {
         let grid = Grid::new(&xy, 0.5);
         ClassPoints { xy, z, grid }
     }
