@@ -38,9 +38,12 @@ struct Vote {
     centre: [f64; 2],
 }
 
+/// Wall point indices by cell.
+type Cells = BTreeMap<(i64, i64), Vec<usize>>;
+
 /// The votes of the wall cells.
-fn votes(walls: &[[f64; 2]], p: &Params) -> (Vec<Vote>, BTreeMap<(i64, i64), Vec<usize>>) {
-    let mut cells: BTreeMap<(i64, i64), Vec<usize>> = BTreeMap::new();
+fn votes(walls: &[[f64; 2]], p: &Params) -> (Vec<Vote>, Cells) {
+    let mut cells: Cells = BTreeMap::new();
     for (i, q) in walls.iter().enumerate() {
         let k = (
             (q[0] / p.cell).floor() as i64,
