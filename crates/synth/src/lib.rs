@@ -186,10 +186,22 @@ pub fn generate(opts: &SynthOptions) -> Building {
     let mut solids = scan::wall_solids(&layout);
     solids.extend(furniture);
     let base = rng.fork(1);
+    let mut heights: Vec<f64> = layout.rooms.iter().map(|r| r.height).collect();
+    heights.sort_by(|a, b| a.total_cmp(b));
+    heights.dedup();
     let hits: Vec<Vec<scan::Hit>> = stations
         .par_iter()
         .enumerate()
-        .map(|(k, st)| scan::scan_station(&layout, &solids, st, opts, base.fork(k as u64 + 1)))
+        .map(|(k, st)| {
+            scan::scan_station(
+                &layout,
+                &heights,
+                &solids,
+                st,
+                opts,
+                base.fork(k as u64 + 1),
+            )
+        })
         .collect();
     let frame = Frame {
         origin: [opts.offset[0], opts.offset[1]],

@@ -24,12 +24,72 @@ pub enum Surface {
     },
 }
 
-/// A solid box.
+/// A solid box: axis-aligned, or in the plan frame `turn` (its x along `u` from `o`, its y
+/// along `u` turned counter-clockwise), `min` and `max` then in that frame.
 #[derive(Debug, Clone, Copy)]
 pub struct Solid {
     pub min: [f64; 3],
     pub max: [f64; 3],
     pub surface: Surface,
+    pub turn: Option<Turn>,
+}
+
+/// A plan frame: origin and unit x axis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Turn {
+    pub o: [f64; 2],
+    pub u: [f64; 2],
+}
+
+impl Turn {
+    /// A point of the plan in this frame.
+    pub fn local(&self, p: [f64; 2]) -> [f64; 2] {
+        let d = [p[0] - self.o[0], p[1] - self.o[1]];
+        [
+            d[0] * self.u[0] + d[1] * self.u[1],
+            -d[0] * self.u[1] + d[1] * self.u[0],
+        ]
+    }
+
+    /// A direction of the plan in this frame.
+    pub fn local_dir(&self, d: [f64; 2]) -> [f64; 2] {
+        [
+            d[0] * self.u[0] + d[1] * self.u[1],
+            -d[0] * self.u[1] + d[1] * self.u[0],
+        ]
+    }
+}
+
+impl Solid {
+    /// An axis-aligned box.
+    pub fn aligned(min: [f64; 3], max: [f64; 3], surface: Surface) -> Solid {
+        Solid {
+            min,
+            max,
+            surface,
+            turn: None,
+        }
+    }
+}
+
+/// What the scanner needs of a floor plan besides its solids: where the floor is, and the
+/// room (with its ceiling height) above a plan point.
+pub trait Plan: Sync {
+    fn on_floor(&self, p: [f64; 2]) -> bool;
+    fn room_at(&self, p: [f64; 2]) -> Option<usize>;
+    fn room_height(&self, room: usize) -> f64;
+}
+
+impl Plan for Layout {
+    fn on_floor(&self, p: [f64; 2]) -> bool {
+        self.outline.contains(p)
+    }
+    fn room_at(&self, p: [f64; 2]) -> Option<usize> {
+        Layout::room_at(self, p)
+    }
+    fn room_height(&self, room: usize) -> f64 {
+        self.rooms[room].height
+    }
 }
 
 /// One simulated return.
@@ -71,11 +131,7 @@ pub fn wall_solids(l: &Layout) -> Vec<Solid> {
             } else {
                 ([b.x0, a0, z0], [b.x1, a1, z1])
             };
-            out.push(Solid {
-                min,
-                max,
-                surface: Surface::Wall,
-            });
+            out.push(Solid::aligned(min, max, Surface::Wall));
         };
         let mut at = lo;
         for o in ops {
@@ -263,29 +319,25 @@ pub fn furnish(l: &Layout, opts: &SynthOptions, rng: &mut Rng) -> (Vec<Station>,
                     if fits && doors_clear && windows_clear && free && mine.iter().all(clear) {
                         let f = Surface::Furniture { near_wall: cabinet };
                         if cabinet {
-                            furniture.push(Solid {
-                                min: [b.x0, b.y0, 0.0],
-                                max: [b.x1, b.y1, h],
-                                surface: f,
-                            });
+                            furniture.push(Solid::aligned([b.x0, b.y0, 0.0], [b.x1, b.y1, h], f));
                         } else {
                             // A table: a top and four legs, so the floor beneath stays visible.
-                            furniture.push(Solid {
-                                min: [b.x0, b.y0, h - 0.04],
-                                max: [b.x1, b.y1, h],
-                                surface: f,
-                            });
+                            furniture.push(Solid::aligned(
+                                [b.x0, b.y0, h - 0.04],
+                                [b.x1, b.y1, h],
+                                f,
+                            ));
                             for (lx, ly) in [
                                 (b.x0, b.y0),
                                 (b.x1 - 0.05, b.y0),
                                 (b.x0, b.y1 - 0.05),
                                 (b.x1 - 0.05, b.y1 - 0.05),
                             ] {
-                                furniture.push(Solid {
-                                    min: [lx, ly, 0.0],
-                                    max: [lx + 0.05, ly + 0.05, h - 0.04],
-                                    surface: f,
-                                });
+                                furniture.push(Solid::aligned(
+                                    [lx, ly, 0.0],
+                                    [lx + 0.05, ly + 0.05, h - 0.04],
+                                    f,
+                                ));
                             }
                         }
                         break;
@@ -295,6 +347,21 @@ pub fn furnish(l: &Layout, opts: &SynthOptions, rng: &mut Rng) -> (Vec<Station>,
         }
     }
     (stations, furniture)
+}
+
+/// Ray against a solid: entry distance and the cosine of the incidence on the face hit.
+fn ray_solid(o: [f64; 3], d: [f64; 3], inv: [f64; 3], b: &Solid) -> Option<(f64, f64)> {
+    match &b.turn {
+        None => ray_box(o, inv, b).map(|(t, axis)| (t, d[axis].abs())),
+        Some(f) => {
+            let lo = f.local([o[0], o[1]]);
+            let ld = f.local_dir([d[0], d[1]]);
+            let lo = [lo[0], lo[1], o[2]];
+            let ld = [ld[0], ld[1], d[2]];
+            let linv = [1.0 / ld[0], 1.0 / ld[1], 1.0 / ld[2]];
+            ray_box(lo, linv, b).map(|(t, axis)| (t, ld[axis].abs()))
+        }
+    }
 }
 
 /// Ray against box (slab test): entry distance and the axis of the face hit.
@@ -326,18 +393,15 @@ fn ray_box(o: [f64; 3], inv: [f64; 3], b: &Solid) -> Option<(f64, usize)> {
     (t0 > 1e-9).then_some((t0, axis))
 }
 
-/// Casts the rays of one station.
+/// Casts the rays of one station; `heights` are the plan's distinct ceiling heights.
 pub fn scan_station(
-    l: &Layout,
+    l: &dyn Plan,
+    heights: &[f64],
     solids: &[Solid],
     st: &Station,
     opts: &SynthOptions,
     mut rng: Rng,
 ) -> Vec<Hit> {
-    let outline = l.outline;
-    let mut heights: Vec<f64> = l.rooms.iter().map(|r| r.height).collect();
-    heights.sort_by(|a, b| a.total_cmp(b));
-    heights.dedup();
     let mut out = Vec::with_capacity(st.rays);
     for _ in 0..st.rays {
         // Uniform on the sphere, without the cone below the tripod.
@@ -354,22 +418,22 @@ pub fn scan_station(
             }
         };
         for b in solids {
-            if let Some((t, axis)) = ray_box(o, inv, b) {
-                consider(t, b.surface, d[axis].abs());
+            if let Some((t, cos)) = ray_solid(o, d, inv, b) {
+                consider(t, b.surface, cos);
             }
         }
         if d[2] < 0.0 {
             let t = -o[2] / d[2];
             let p = [o[0] + t * d[0], o[1] + t * d[1]];
-            if outline.contains(p) {
+            if l.on_floor(p) {
                 consider(t, Surface::Floor, -d[2]);
             }
         } else if d[2] > 0.0 {
-            for &h in &heights {
+            for &h in heights {
                 let t = (h - o[2]) / d[2];
                 let p = [o[0] + t * d[0], o[1] + t * d[1]];
                 if let Some(room) = l.room_at(p) {
-                    if (l.rooms[room].height - h).abs() < 1e-9 {
+                    if (l.room_height(room) - h).abs() < 1e-9 {
                         consider(t, Surface::Ceiling, d[2]);
                         break;
                     }
