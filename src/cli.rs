@@ -224,6 +224,7 @@ enum LayoutArg {
     Auto,
     Offices,
     Split,
+    Angled,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -571,6 +572,7 @@ fn synth_options(a: &SynthArgs) -> Result<SynthOptions> {
             LayoutArg::Auto => LayoutKind::Auto,
             LayoutArg::Offices => LayoutKind::Offices,
             LayoutArg::Split => LayoutKind::Split,
+            LayoutArg::Angled => LayoutKind::Angled,
         };
     }
     if let Some(r) = a.rooms {

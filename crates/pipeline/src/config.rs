@@ -17,6 +17,7 @@ pub struct Config {
     pub adjust: Adjust,
     pub merge: Merge,
     pub refine: Refine,
+    pub cuts: Cuts,
     pub walls: Walls,
     pub openings: Openings,
 }
@@ -184,6 +185,30 @@ pub struct Walls {
     pub height_step: f64,
 }
 
+/// Walls of other directions cutting a room's outline (see `stages/cuts.rs`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Cuts {
+    /// Look for them; the thesis preset does not.
+    pub enabled: bool,
+    /// Wall points this far (m) inside an outline's edges are not its own walls'.
+    pub margin: f64,
+    /// Only wall points within this height (m) below the room's ceiling count: walls reach it.
+    pub top_band: f64,
+    /// Fewest such points for a cut.
+    pub min_points: usize,
+    /// A direction within this angle (degrees) of a storey direction takes it.
+    pub snap_angle: f64,
+    /// Least length (m) along the cut that its face's points cover.
+    pub min_length: f64,
+    /// Largest share of the room's labelled points a cut may leave outside.
+    pub max_loss: f64,
+    /// Least area (m²) a cut takes off.
+    pub min_area: f64,
+    /// Most cuts per room.
+    pub max_cuts: usize,
+}
+
 /// Finding doors and windows in the wall points (see `stages/openings.rs`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -288,6 +313,17 @@ impl Default for Config {
                 min_coverage: 0.15,
                 min_notch: 1.5,
             },
+            cuts: Cuts {
+                enabled: true,
+                margin: 0.15,
+                top_band: 0.5,
+                min_points: 30,
+                snap_angle: 2.0,
+                min_length: 0.8,
+                max_loss: 0.03,
+                min_area: 0.3,
+                max_cuts: 3,
+            },
             walls: Walls {
                 thickness_from_faces: true,
                 interior_min: 0.0,
@@ -336,7 +372,8 @@ macro_rules! impl_default_from_config {
 }
 impl_default_from_config!(Prepare => prepare, Orientation => orientation,
     Directions => directions, Characteristics => characteristics,
-    Placement => placement, Adjust => adjust, Merge => merge, Refine => refine, Walls => walls,
+    Placement => placement, Adjust => adjust, Merge => merge, Refine => refine, Cuts => cuts,
+    Walls => walls,
     Openings => openings);
 
 /// Named parameter sets.
@@ -412,6 +449,10 @@ impl Config {
                 min_coverage: 0.3,
                 min_notch: 0.0,
             },
+            cuts: Cuts {
+                enabled: false,
+                ..d.cuts
+            },
             walls: Walls {
                 thickness_from_faces: false,
                 interior_min: 0.30,
@@ -461,7 +502,7 @@ impl Config {
         let sec = doc
             .get_mut(section)
             .and_then(|s| s.as_table_mut())
-            .ok_or_else(|| format!("--set: no section {section:?} (sections: prepare, orientation, directions, characteristics, placement, adjust, merge, refine, walls, openings)"))?;
+            .ok_or_else(|| format!("--set: no section {section:?} (sections: prepare, orientation, directions, characteristics, placement, adjust, merge, refine, cuts, walls, openings)"))?;
         let old = sec
             .get(field)
             .ok_or_else(|| format!("--set: section {section} has no key {field:?}"))?

@@ -69,9 +69,9 @@ pub(crate) fn stages(cfg: &Config) -> Vec<Stage> {
         ]),
     }
     v.extend([
-        ("cuts", cuts_stage as fn(&mut Run) -> _),
+        ("elevation", elevation_stage as fn(&mut Run) -> _),
+        ("cuts", cuts_stage),
         ("merge", merge_stage),
-        ("elevation", elevation_stage),
         ("params", params_stage),
         ("openings", openings_stage),
     ]);
@@ -516,8 +516,27 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
 
 /// Stage "cuts": walls of other directions that cut a room (a diagonal corner, a wing's joint).
 fn cuts_stage(run: &mut Run) -> Result<String, PipelineError> {
-    let _ = &run.outlines;
-    Ok("none".into())
+    let rooms: Vec<Vec<[f64; 2]>> = run
+        .stats
+        .iter()
+        .enumerate()
+        .map(|(k, s)| {
+            let a = run.frames[run.room_frame[k]];
+            s.points.iter().map(|&p| turn(p, a)).collect()
+        })
+        .collect();
+    let ceilings: Vec<f64> = run.elev.iter().map(|e| e.ceiling).collect();
+    let (outlines, n) = cuts::cut_rooms(
+        &run.outlines,
+        &rooms,
+        &ceilings,
+        &run.scene.walls,
+        &run.frames,
+        &run.room_frame,
+        &run.cfg.cuts,
+    );
+    run.outlines = outlines;
+    Ok(format!("{n} cuts"))
 }
 
 /// Stage "merge" (thesis 3.3.1).

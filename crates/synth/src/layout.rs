@@ -197,7 +197,7 @@ impl Layout {
         let mut corridor = None;
         let (w, d);
         match kind {
-            LayoutKind::Offices | LayoutKind::Auto => {
+            LayoutKind::Offices | LayoutKind::Auto | LayoutKind::Angled => {
                 w = rng.range(16.0, 26.0) * s;
                 d = rng.range(10.0, 14.0) * s.sqrt();
                 let cw = rng.range(1.6, 2.4);

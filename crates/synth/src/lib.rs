@@ -14,6 +14,7 @@
 //! assert!(b.reference.walls.len() >= 4);
 //! ```
 
+pub mod angled;
 pub mod layout;
 pub mod rng;
 pub mod scan;
@@ -35,6 +36,9 @@ pub enum LayoutKind {
     Offices,
     /// A recursively split plan, with L-shaped rooms.
     Split,
+    /// A main block with a wing at 30–45°, an angled corridor and diagonal walls
+    /// ([`angled`]).
+    Angled,
 }
 
 /// Which points carry the space label.
@@ -181,26 +185,62 @@ pub struct Building {
 /// Generates the building of `opts` (deterministic per seed and options).
 pub fn generate(opts: &SynthOptions) -> Building {
     let mut rng = Rng::new(opts.seed);
+    if opts.layout == LayoutKind::Angled {
+        let plan = angled::AngledPlan::generate(opts, &mut rng);
+        let (stations, furniture) = plan.furnish(opts, &mut rng);
+        let mut solids = plan.wall_solids();
+        solids.extend(furniture);
+        let heights: Vec<f64> = plan.rooms.iter().map(|r| r.height).collect();
+        return scan_building(
+            &plan,
+            &heights,
+            &solids,
+            &stations,
+            plan.bbox(),
+            opts,
+            rng,
+            |labels, frame, z0| plan.reference(labels, frame, z0),
+        );
+    }
     let layout = Layout::generate(opts, &mut rng);
     let (stations, furniture) = scan::furnish(&layout, opts, &mut rng);
     let mut solids = scan::wall_solids(&layout);
     solids.extend(furniture);
+    let heights: Vec<f64> = layout.rooms.iter().map(|r| r.height).collect();
+    scan_building(
+        &layout,
+        &heights,
+        &solids,
+        &stations,
+        layout.outline,
+        opts,
+        rng,
+        |labels, frame, z0| reference_model(&layout, labels, frame, z0),
+    )
+}
+
+/// Scans a furnished plan from its stations and labels the points; `reference` gives the
+/// model the scan is scored against.
+#[allow(clippy::too_many_arguments)]
+fn scan_building(
+    plan: &dyn scan::Plan,
+    room_heights: &[f64],
+    solids: &[scan::Solid],
+    stations: &[scan::Station],
+    bbox: spacewise_pipeline::geometry::Rect,
+    opts: &SynthOptions,
+    rng: Rng,
+    reference: impl FnOnce(&[Label], &Frame, f64) -> (Model, Adjacency),
+) -> Building {
     let base = rng.fork(1);
-    let mut heights: Vec<f64> = layout.rooms.iter().map(|r| r.height).collect();
+    let mut heights = room_heights.to_vec();
     heights.sort_by(|a, b| a.total_cmp(b));
     heights.dedup();
     let hits: Vec<Vec<scan::Hit>> = stations
         .par_iter()
         .enumerate()
         .map(|(k, st)| {
-            scan::scan_station(
-                &layout,
-                &heights,
-                &solids,
-                st,
-                opts,
-                base.fork(k as u64 + 1),
-            )
+            scan::scan_station(plan, &heights, solids, st, opts, base.fork(k as u64 + 1))
         })
         .collect();
     let frame = Frame {
@@ -208,7 +248,7 @@ pub fn generate(opts: &SynthOptions) -> Building {
         angle: opts.rotation_deg.to_radians(),
     };
     let z0 = opts.offset[2];
-    let labels: Vec<Label> = (0..layout.rooms.len())
+    let labels: Vec<Label> = (0..room_heights.len())
         .map(|k| Label::Int(k as i64 + 1))
         .collect();
 
@@ -219,8 +259,7 @@ pub fn generate(opts: &SynthOptions) -> Building {
         .collect();
     let mut seen_from = Vec::new();
     let mut lr = rng.fork(2);
-    let bbox = layout.outline;
-    let top = layout.rooms.iter().map(|r| r.height).fold(0.0, f64::max);
+    let top = room_heights.iter().copied().fold(0.0, f64::max);
     for h in hits.iter().flatten() {
         let class = match h.surface {
             Surface::Wall if lr.chance(opts.mislabel) => Class::Clutter,
@@ -264,7 +303,7 @@ pub fn generate(opts: &SynthOptions) -> Building {
         push_world(&mut cloud, &frame, z0, p, class, space);
         seen_from.push(h.room as u32);
     }
-    let (reference, adjacency) = reference_model(&layout, &labels, &frame, z0);
+    let (reference, adjacency) = reference(&labels, &frame, z0);
     Building {
         cloud,
         reference,
