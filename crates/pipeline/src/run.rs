@@ -445,8 +445,26 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
     let mut refined = 0;
     let candidates = std::mem::take(&mut run.candidates);
     let mut outlines = Vec::with_capacity(candidates.len());
+    // Every room's points in each frame, for where a room's neighbours begin.
+    let neighbours: Vec<face::Neighbours> = run
+        .frames
+        .iter()
+        .map(|&fa| {
+            let pts: Vec<Vec<[f64; 2]>> = run
+                .stats
+                .iter()
+                .enumerate()
+                .map(|(k, s)| {
+                    let d = run.frames[run.room_frame[k]] - fa;
+                    s.points.iter().map(|&p| turn(p, d)).collect()
+                })
+                .collect();
+            face::Neighbours::new(&pts)
+        })
+        .collect();
     for (k, cand) in candidates.into_iter().enumerate() {
         let walls = run.walls_in(run.room_frame[k]);
+        let others = Some((&neighbours[run.room_frame[k]], k));
         let room = face::RoomPoints::new(run.stats[k].points.clone());
         let label = &run.scene.labels[k];
         let b = run.rects[k];
@@ -455,7 +473,8 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
             let on_box = |c: f64| [b.x0, b.x1, b.y0, b.y1].iter().any(|v| (v - c).abs() < 1e-9);
             let inner: Vec<usize> = (0..p.c.len()).filter(|&e| !on_box(p.c[e])).collect();
             let all: Vec<usize> = (0..p.c.len()).collect();
-            let faces = adjust::snap(&mut p, &all, &room, walls, cfg.adjust.snap_range, cfg);
+            let faces =
+                adjust::snap(&mut p, &all, &room, walls, others, cfg.adjust.snap_range, cfg);
             // A notch is real only where a wall bounds it.
             match inner
                 .iter()
@@ -488,6 +507,7 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
                     &[0, 1, 2, 3],
                     &room,
                     walls,
+                    others,
                     cfg.adjust.snap_range,
                     cfg,
                 );

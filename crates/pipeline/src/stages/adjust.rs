@@ -5,7 +5,7 @@
 //! edge moves to the inner face of its wall as measured by [`super::face::find_face`], so rooms
 //! are net spaces and the walls lie in the gaps between them.
 
-use super::face::{find_face, Face, RoomPoints, Search};
+use super::face::{find_face, Face, Neighbours, RoomPoints, Search};
 use crate::config::Config;
 use crate::geometry::{Rect, RectPoly};
 use crate::scene::ClassPoints;
@@ -49,24 +49,33 @@ pub fn midpoint(rects: &mut [Rect], neighbours: &[Vec<usize>], tolerance: f64) {
 /// Snaps the chosen edges of `poly` to their wall faces: two passes with `range` (the second
 /// sees the first's corrected neighbours), then a fine pass.
 /// Returns the faces found, by edge.
+///
+/// With `others` (every room's points, and this room's index), an edge never moves outward
+/// past where the next room's floor begins: a wall further out bounds that room, not this one
+/// (a room shaped by a wall of another direction, whose box reaches past it).
 pub fn snap(
     poly: &mut RectPoly,
     edges: &[usize],
     room: &RoomPoints,
     walls: &ClassPoints,
+    others: Option<(&Neighbours, usize)>,
     range: f64,
     cfg: &Config,
 ) -> Vec<Option<Face>> {
     let mut faces = vec![None; poly.c.len()];
     for r in [range, range, 0.1f64.min(range)] {
         for &k in edges {
-            let e = poly.edge(k);
+            let e = poly.edge(k).into();
+            let outward = match others {
+                Some((n, own)) => n.begins(&e, own, r).map_or(r, |b| b.min(r)),
+                None => r,
+            };
             let search = Search {
-                outward: r,
+                outward,
                 inward: r.min(0.45 * depth_behind(poly, k)),
                 min_support: cfg.adjust.min_support,
             };
-            if let Some(f) = find_face(&e.into(), room, walls, &search) {
+            if let Some(f) = find_face(&e, room, walls, &search) {
                 poly.c[k] = f.coord;
                 faces[k] = Some(f);
             }

@@ -170,7 +170,7 @@ fn best_cut(
             continue;
         };
         let lost = area - cut.area();
-        if lost < p.min_area || lost > 0.6 * area {
+        if lost < p.min_area || lost > 0.7 * area {
             continue;
         }
         if best.as_ref().is_none_or(|b| support > b.0) {

@@ -31,6 +31,53 @@ impl RoomPoints {
     }
 }
 
+/// Every room's labelled points, with their room: where the next room's floor begins.
+#[derive(Debug, Clone)]
+pub struct Neighbours {
+    pub xy: Vec<[f64; 2]>,
+    pub room: Vec<u32>,
+    pub grid: Grid,
+}
+
+impl Neighbours {
+    pub fn new(rooms: &[Vec<[f64; 2]>]) -> Neighbours {
+        let xy: Vec<[f64; 2]> = rooms.iter().flatten().copied().collect();
+        let room = rooms
+            .iter()
+            .enumerate()
+            .flat_map(|(r, pts)| std::iter::repeat_n(r as u32, pts.len()))
+            .collect();
+        let grid = Grid::new(&xy, 0.5);
+        Neighbours { xy, room, grid }
+    }
+
+    /// How far outward from edge `e` of room `own` another room's floor begins (within
+    /// `max`): the near boundary (5 % quantile) of the other rooms' points beyond the edge,
+    /// when at least 20 lie there.
+    pub fn begins(&self, e: &LineEdge, own: usize, max: f64) -> Option<f64> {
+        let len = e.a1 - e.a0;
+        let m = 0.3f64.min(0.25 * len);
+        let (a0, a1) = (e.a0 + m, e.a1 - m);
+        if a1 - a0 < 0.05 {
+            return None;
+        }
+        let b = band(e, a0, a1, 0.0, max);
+        let mut d = Vec::new();
+        self.grid.for_each_in(&b, |i| {
+            if self.room[i] as usize != own {
+                let q = along_and_across(e, self.xy[i]);
+                if in_band(q, a0, a1, 0.0, max) {
+                    d.push(q.1);
+                }
+            }
+        });
+        if d.len() < 20 {
+            return None;
+        }
+        quantile(&mut d, 0.05)
+    }
+}
+
 /// A measured face.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Face {
