@@ -69,9 +69,9 @@ pub(crate) fn stages(cfg: &Config) -> Vec<Stage> {
         ]),
     }
     v.extend([
-        ("cuts", cuts_stage as fn(&mut Run) -> _),
+        ("elevation", elevation_stage as fn(&mut Run) -> _),
+        ("cuts", cuts_stage),
         ("merge", merge_stage),
-        ("elevation", elevation_stage),
         ("params", params_stage),
         ("openings", openings_stage),
     ]);
@@ -445,8 +445,26 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
     let mut refined = 0;
     let candidates = std::mem::take(&mut run.candidates);
     let mut outlines = Vec::with_capacity(candidates.len());
+    // Every room's points in each frame, for where a room's neighbours begin.
+    let neighbours: Vec<face::Neighbours> = run
+        .frames
+        .iter()
+        .map(|&fa| {
+            let pts: Vec<Vec<[f64; 2]>> = run
+                .stats
+                .iter()
+                .enumerate()
+                .map(|(k, s)| {
+                    let d = run.frames[run.room_frame[k]] - fa;
+                    s.points.iter().map(|&p| turn(p, d)).collect()
+                })
+                .collect();
+            face::Neighbours::new(&pts)
+        })
+        .collect();
     for (k, cand) in candidates.into_iter().enumerate() {
         let walls = run.walls_in(run.room_frame[k]);
+        let others = Some((&neighbours[run.room_frame[k]], k));
         let room = face::RoomPoints::new(run.stats[k].points.clone());
         let label = &run.scene.labels[k];
         let b = run.rects[k];
@@ -455,7 +473,8 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
             let on_box = |c: f64| [b.x0, b.x1, b.y0, b.y1].iter().any(|v| (v - c).abs() < 1e-9);
             let inner: Vec<usize> = (0..p.c.len()).filter(|&e| !on_box(p.c[e])).collect();
             let all: Vec<usize> = (0..p.c.len()).collect();
-            let faces = adjust::snap(&mut p, &all, &room, walls, cfg.adjust.snap_range, cfg);
+            let faces =
+                adjust::snap(&mut p, &all, &room, walls, others, cfg.adjust.snap_range, cfg);
             // A notch is real only where a wall bounds it.
             match inner
                 .iter()
@@ -488,6 +507,7 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
                     &[0, 1, 2, 3],
                     &room,
                     walls,
+                    others,
                     cfg.adjust.snap_range,
                     cfg,
                 );
@@ -516,8 +536,27 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
 
 /// Stage "cuts": walls of other directions that cut a room (a diagonal corner, a wing's joint).
 fn cuts_stage(run: &mut Run) -> Result<String, PipelineError> {
-    let _ = &run.outlines;
-    Ok("none".into())
+    let rooms: Vec<Vec<[f64; 2]>> = run
+        .stats
+        .iter()
+        .enumerate()
+        .map(|(k, s)| {
+            let a = run.frames[run.room_frame[k]];
+            s.points.iter().map(|&p| turn(p, a)).collect()
+        })
+        .collect();
+    let ceilings: Vec<f64> = run.elev.iter().map(|e| e.ceiling).collect();
+    let (outlines, n) = cuts::cut_rooms(
+        &run.outlines,
+        &rooms,
+        &ceilings,
+        &run.scene.walls,
+        &run.frames,
+        &run.room_frame,
+        &run.cfg.cuts,
+    );
+    run.outlines = outlines;
+    Ok(format!("{n} cuts"))
 }
 
 /// Stage "merge" (thesis 3.3.1).
