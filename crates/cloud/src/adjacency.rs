@@ -1,14 +1,19 @@
 //! Space adjacency: the thesis's matrix (Table 3.3) as CSV, or JSON pairs.
 //!
 //! CSV: a header row of space labels (its first cell is a caption such as `Rooms`), then one row
-//! per space beginning with its label; `1` (any non-zero number) marks adjacency. Labels may be
+//! per space beginning with its label; `1` marks adjacency and `0` its absence (any other entry,
+//! such as `nan`, `-1`, `0.5` or `2`, is an error naming its row and column). Labels may be
 //! numbers (`9`) or names (`Room 1`). Separators: comma, semicolon or tab. JSON: `[[9, 14], ...]`
-//! or `{"pairs": [[9, 14], ...]}`.
+//! or `{"pairs": [[9, 14], ...]}`. Files over [`MAX_BYTES`] are refused, and the matrix is
+//! kept as its pairs, so no header sizes an allocation.
 
 use crate::CloudError;
 use spacewise_model::Label;
-use std::collections::BTreeSet;
+use std::collections::{BTreeSet, HashMap};
 use std::path::Path;
+
+/// The largest adjacency file read (64 MiB: a matrix of some 5 000 spaces).
+pub const MAX_BYTES: u64 = 64 << 20;
 
 /// Adjacency between labelled spaces, symmetric, without self-pairs.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -50,9 +55,27 @@ impl Adjacency {
 
 /// Reads an adjacency file (CSV matrix or JSON pairs, by content).
 pub fn read_path(path: &Path) -> Result<Adjacency, CloudError> {
-    let text = std::fs::read_to_string(path).map_err(|e| CloudError::Open {
+    let len = crate::guard::file_len(path)?;
+    if len > MAX_BYTES {
+        return Err(CloudError::Format {
+            path: path.to_path_buf(),
+            message: format!(
+                "the file has {len} bytes; an adjacency matrix or pair list has at most {MAX_BYTES}: is this the right file?"
+            ),
+        });
+    }
+    let bytes = std::fs::read(path).map_err(|e| CloudError::Open {
         path: path.to_path_buf(),
         source: e,
+    })?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let bytes = e.as_bytes();
+        CloudError::Parse {
+            path: path.to_path_buf(),
+            line: bytes[..at].iter().filter(|&&b| b == b'\n').count() + 1,
+            message: "the line is not UTF-8 text: the file is damaged or binary".into(),
+        }
     })?;
     if text.trim_start().starts_with('[') || text.trim_start().starts_with('{') {
         parse_json(&text, path)
@@ -87,13 +110,34 @@ pub fn parse_json(text: &str, path: &Path) -> Result<Adjacency, CloudError> {
         _ => return Err(fmt("expected an array of pairs".into())),
     };
     let mut adj = Adjacency::default();
+    let mut index: HashMap<Label, usize> = HashMap::new();
     for (k, p) in list.iter().enumerate() {
         let pair = p
             .as_array()
             .filter(|a| a.len() == 2)
             .and_then(|a| Some((label_of_json(&a[0])?, label_of_json(&a[1])?)))
-            .ok_or_else(|| fmt(format!("pair {} is not [label, label]: {p}", k + 1)))?;
-        adj.add(pair.0, pair.1);
+            .ok_or_else(|| {
+                let mut shown = p.to_string();
+                if shown.len() > 80 {
+                    let cut = (0..=80)
+                        .rev()
+                        .find(|&i| shown.is_char_boundary(i))
+                        .unwrap_or(0);
+                    shown.truncate(cut);
+                    shown.push_str("...");
+                }
+                fmt(format!("pair {} is not [label, label]: {shown}", k + 1))
+            })?;
+        let mut at = |l: Label| {
+            *index.entry(l.clone()).or_insert_with(|| {
+                adj.labels.push(l);
+                adj.labels.len() - 1
+            })
+        };
+        let (i, j) = (at(pair.0), at(pair.1));
+        if i != j {
+            adj.pairs.insert((i.min(j), i.max(j)));
+        }
     }
     Ok(adj)
 }
@@ -130,7 +174,18 @@ pub fn parse_csv(text: &str, path: &Path) -> Result<Adjacency, CloudError> {
     }
     let cols: Vec<Label> = head[1..].iter().map(|c| Label::parse(c)).collect();
     let n = cols.len();
-    let mut m = vec![vec![false; n]; n];
+    let mut index: HashMap<&Label, usize> = HashMap::new();
+    for (j, l) in cols.iter().enumerate() {
+        if index.insert(l, j).is_some() {
+            return Err(CloudError::Parse {
+                path: path.to_path_buf(),
+                line: hline + 1,
+                message: format!("the header row names space \"{l}\" twice"),
+            });
+        }
+    }
+    // The matrix as its set of ones, so that a long header row allocates nothing.
+    let mut ones: BTreeSet<(usize, usize)> = BTreeSet::new();
     let mut seen = vec![false; n];
     let mut count = 0;
     for (ln, line) in rows {
@@ -147,24 +202,29 @@ pub fn parse_csv(text: &str, path: &Path) -> Result<Adjacency, CloudError> {
             )));
         }
         let label = Label::parse(&c[0]);
-        let i = cols.iter().position(|l| *l == label).ok_or_else(|| {
+        let i = *index.get(&label).ok_or_else(|| {
             err(format!(
-                "row label {label:?} is not among the column labels"
+                "row label \"{label}\" is not among the column labels"
             ))
         })?;
         if seen[i] {
-            return Err(err(format!("space {label} has two rows")));
+            return Err(err(format!("space \"{label}\" has two rows")));
         }
         seen[i] = true;
         count += 1;
         for (j, v) in c[1..].iter().enumerate() {
-            let x: f64 = v.parse().map_err(|_| {
-                err(format!(
-                    "entry {v:?} for {label} / {} is not 0 or 1",
-                    cols[j]
-                ))
-            })?;
-            m[i][j] = x != 0.0;
+            match v.parse::<f64>() {
+                Ok(x) if x == 1.0 => {
+                    ones.insert((i, j));
+                }
+                Ok(x) if x == 0.0 => {}
+                _ => {
+                    return Err(err(format!(
+                        "entry {v:?} for \"{label}\" / \"{}\" is not 0 or 1",
+                        cols[j]
+                    )))
+                }
+            }
         }
     }
     if count != n {
@@ -178,20 +238,20 @@ pub fn parse_csv(text: &str, path: &Path) -> Result<Adjacency, CloudError> {
         labels: cols.clone(),
         ..Default::default()
     };
-    for i in 0..n {
-        for j in (i + 1)..n {
-            if m[i][j] != m[j][i] {
-                adj.warnings.push(format!(
-                    "{}: the matrix is not symmetric at {} / {}; treating them as adjacent",
-                    path.display(),
-                    cols[i],
-                    cols[j]
-                ));
-            }
-            if m[i][j] || m[j][i] {
-                adj.pairs.insert((i, j));
-            }
+    for &(i, j) in &ones {
+        if i == j {
+            continue;
         }
+        let (a, b) = (i.min(j), i.max(j));
+        if !ones.contains(&(j, i)) {
+            adj.warnings.push(format!(
+                "{}: the matrix is not symmetric at {} / {}; treating them as adjacent",
+                path.display(),
+                cols[a],
+                cols[b]
+            ));
+        }
+        adj.pairs.insert((a, b));
     }
     Ok(adj)
 }
@@ -252,6 +312,36 @@ mod tests {
         assert!(e.to_string().contains("a.csv:3"), "{e}");
         let e = parse_csv("R;1;2\n1;0;x\n2;1;0\n", Path::new("a.csv")).unwrap_err();
         assert!(e.to_string().contains("\"x\""), "{e}");
+    }
+
+    /// Issue 14: cells `nan`, `-1`, `0.5` and `2` all counted as adjacent.
+    #[test]
+    fn cells_other_than_0_and_1_are_errors() {
+        for cell in ["nan", "-1", "0.5", "2", "inf", ""] {
+            let t = format!("R,1,2\n1,0,{cell}\n2,1,0\n");
+            let e = parse_csv(&t, Path::new("a.csv")).unwrap_err();
+            assert!(e.to_string().starts_with("a.csv:2: entry"), "{cell}: {e}");
+        }
+        let a = parse_csv("R,1,2\n1,0,1.0\n2,1,0\n", Path::new("a.csv")).unwrap();
+        assert_eq!(a.pairs.len(), 1);
+    }
+
+    /// Issue 14: `row label Text("Room 1")` leaked Rust's debug formatting.
+    #[test]
+    fn labels_in_messages_are_written_as_given() {
+        let e = parse_csv("R,Room 1\nRoom 2,0\n", Path::new("a.csv")).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "a.csv:2: row label \"Room 2\" is not among the column labels"
+        );
+    }
+
+    /// Issue 14: an n x n matrix was allocated from the header row before any row was read.
+    #[test]
+    fn a_huge_header_row_allocates_nothing() {
+        let head: String = (0..200_000).map(|k| format!(",{k}")).collect();
+        let e = parse_csv(&format!("R{head}\n0,1\n"), Path::new("a.csv")).unwrap_err();
+        assert!(e.to_string().contains("not square"), "{e}");
     }
 
     #[test]

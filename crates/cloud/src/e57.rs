@@ -2,6 +2,11 @@
 //! (`--space-from-scan`: the thesis's data sets were split into spaces by scanner placement);
 //! an integer attribute named `class` (or `classification`, `label`) is the class where present,
 //! and one named `space` (or `room`) the space.
+//!
+//! Before the `e57` crate sees a file, [`check`] reads its 48-byte header and checks the page
+//! size (1024 bytes, as the standard fixes it) and the XML section against the file's size, so
+//! that no header field sizes an allocation; past `max_points` every k-th point of each scan
+//! is kept (from the scans' record counts).
 
 use crate::{Class, ClassMap, CloudError, PointCloud, ReadOptions, Role, NO_SPACE};
 use e57::{Extension, Record, RecordDataType, RecordName, RecordValue};
@@ -29,6 +34,43 @@ fn named(r: &Record) -> Option<String> {
     }
 }
 
+/// Checks an E57 file's header against its size (see the module docs).
+pub fn check(path: &Path) -> Result<(), CloudError> {
+    use std::io::Read;
+    let bad = |m: String| CloudError::Format {
+        path: path.to_path_buf(),
+        message: m,
+    };
+    let len = crate::guard::file_len(path)?;
+    let mut h = [0u8; 48];
+    std::fs::File::open(path)
+        .and_then(|mut f| f.read_exact(&mut h))
+        .map_err(|_| bad("not an E57 file: shorter than its 48-byte header".into()))?;
+    if &h[0..8] != b"ASTM-E57" {
+        return Err(bad("not an E57 file: no ASTM-E57 signature".into()));
+    }
+    let u64_at = |k: usize| u64::from_le_bytes(h[k..k + 8].try_into().unwrap_or_default());
+    let (physical, xml_at, xml_len, page) = (u64_at(16), u64_at(24), u64_at(32), u64_at(40));
+    if page != 1024 {
+        return Err(bad(format!(
+            "the page size is {page} bytes; E57 pages are 1024: the header is damaged"
+        )));
+    }
+    if physical > len || physical % 1024 != 0 {
+        return Err(bad(format!(
+            "the header gives a length of {physical} bytes, the file has {len}: it is truncated or damaged"
+        )));
+    }
+    // The XML's logical bytes take 1020 of every 1024 physical ones.
+    let xml_end = xml_at.saturating_add(xml_len.saturating_mul(1024) / 1020);
+    if xml_at >= physical || xml_end > physical {
+        return Err(bad(format!(
+            "the XML section ({xml_len} bytes at byte {xml_at}) lies outside the file's {physical} bytes"
+        )));
+    }
+    Ok(())
+}
+
 /// Reads every scan of an E57 file into `cloud`.
 pub fn read_path(
     path: &Path,
@@ -40,9 +82,14 @@ pub fn read_path(
         path: path.to_path_buf(),
         message: m,
     };
+    check(path)?;
     let mut reader = e57::E57Reader::from_file(path)
         .map_err(|e| fmt(format!("not a readable E57 file: {e}")))?;
-    for (scan, pc) in reader.pointclouds().iter().enumerate() {
+    let clouds = reader.pointclouds();
+    let total = clouds.iter().fold(0u64, |a, p| a.saturating_add(p.records));
+    let stride = crate::guard::stride(total, opts.max_points) as usize;
+    let mut seen = 0usize;
+    for (scan, pc) in clouds.iter().enumerate() {
         let proto = &pc.prototype;
         let pos = |n: RecordName| proto.iter().position(|r| r.name == n);
         let (ix, iy, iz) = match (
@@ -106,6 +153,10 @@ pub fn read_path(
                 line: k + 1,
                 message: format!("scan {}, point {}: {e}", scan + 1, k + 1),
             })?;
+            seen += 1;
+            if (seen - 1) % stride != 0 {
+                continue;
+            }
             let mut q = [
                 value(&p[ix], &proto[ix].data_type),
                 value(&p[iy], &proto[iy].data_type),
@@ -306,6 +357,24 @@ mod tests {
             scans.labels.get(scans.space[2]),
             &Label::Text("room_b".into())
         );
+        // Issue 14: header fields sized allocations (the page buffer).
+        let mut bad = bytes.clone();
+        bad[40..48].copy_from_slice(&(1u64 << 40).to_le_bytes());
+        std::fs::write(&p, &bad).unwrap();
+        let e = read_path(
+            &p,
+            &ReadOptions::new(Role::Combined),
+            &ClassMap::thesis(),
+            &mut PointCloud::default(),
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("page size"), "{e}");
+        let mut thin = ReadOptions::new(Role::Combined);
+        thin.max_points = Some(1);
+        std::fs::write(&p, &bytes).unwrap();
+        let mut one = PointCloud::default();
+        read_path(&p, &thin, &ClassMap::thesis(), &mut one).unwrap();
+        assert_eq!(one.len(), 1, "max_points thins E57 too");
         std::fs::write(&p, &bytes[..bytes.len() / 2]).unwrap();
         assert!(read_path(
             &p,

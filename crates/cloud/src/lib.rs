@@ -21,6 +21,7 @@ pub mod adjacency;
 pub mod class;
 pub mod e57;
 pub mod error;
+pub mod guard;
 #[cfg(feature = "laz")]
 pub mod las;
 pub mod pcd;
@@ -57,8 +58,9 @@ pub struct ReadOptions {
     pub class_field: Option<String>,
     /// Name of the space property/column, when it is not one of the usual names.
     pub space_field: Option<String>,
-    /// Keep at most about this many points, every k-th one as the file goes (LAS/LAZ and PLY,
-    /// whose headers give the count), so that a huge file never has to fit in memory whole.
+    /// Keep at most about this many points, every k-th one as the file streams (every reader:
+    /// from the header's count where it has one, else by halving as it goes, see
+    /// [`guard::Thinner`]), so that a huge file never has to fit in memory whole.
     pub max_points: Option<usize>,
     /// E57: each scan is a space (named after the scan).
     pub space_from_scan: bool,
@@ -78,7 +80,21 @@ impl ReadOptions {
 }
 
 /// Reads a cloud file, choosing the format by magic bytes and extension.
+///
+/// No input makes it panic: header counts are checked against the file's size before
+/// anything is allocated for them, lines are bounded, and a panic inside a decoder crate
+/// (`las`, `laz`, `e57`) is caught here and returned as an error naming the file. After an
+/// error `cloud` may hold part of the file.
 pub fn read_path(
+    path: &Path,
+    opts: &ReadOptions,
+    classes: &ClassMap,
+    cloud: &mut PointCloud,
+) -> Result<(), CloudError> {
+    guard::catch(path, || read_any(path, opts, classes, cloud))
+}
+
+fn read_any(
     path: &Path,
     opts: &ReadOptions,
     classes: &ClassMap,
@@ -92,7 +108,7 @@ pub fn read_path(
     }
     if path.is_dir() {
         if s3dis::is_area(path) {
-            return s3dis::read_area(path, cloud);
+            return s3dis::read_area(path, opts.max_points, cloud);
         }
         return Err(CloudError::Format {
             path: path.to_path_buf(),
@@ -138,6 +154,7 @@ pub fn read_path(
         }
         t.class_field = opts.class_field.clone();
         t.space_field = opts.space_field.clone();
+        t.max_points = opts.max_points;
         text::read_path(path, &t, classes, cloud)
     }
 }

@@ -1,9 +1,14 @@
 //! PCD (Point Cloud Library) clouds: `ascii`, `binary` and `binary_compressed` (LZF) data, with
 //! a class field (`label`, `class`, `classification`, `semantic`) and a space field (`space`,
 //! `room`, `space_id`, `room_id`); and a binary writer.
+//!
+//! The file streams: header lines are bounded, `POINTS` times the record size is checked
+//! against the file's size (with overflow checks) before anything is allocated, and past
+//! `max_points` every k-th point is kept.
 
+use crate::guard;
 use crate::{ClassMap, CloudError, PointCloud, ReadOptions, Role, NO_SPACE};
-use std::io::Write;
+use std::io::{BufRead, Read, Write};
 use std::path::Path;
 
 const CLASS_NAMES: &[&str] = &["class", "label", "classification", "semantic"];
@@ -88,37 +93,53 @@ pub fn lzf_decompress(input: &[u8], out_len: usize) -> Result<Vec<u8>, String> {
     Ok(out)
 }
 
-/// Reads a PCD file into `cloud`.
-pub fn read_path(
-    path: &Path,
-    opts: &ReadOptions,
-    classes: &ClassMap,
-    cloud: &mut PointCloud,
-) -> Result<(), CloudError> {
-    let bytes = std::fs::read(path).map_err(|e| CloudError::Open {
-        path: path.to_path_buf(),
-        source: e,
-    })?;
+/// Largest ratio of decompressed to compressed bytes LZF can reach (a 3-byte back reference
+/// copies at most 264 bytes): a header claiming more is damaged.
+const LZF_MAX_RATIO: u64 = 88;
+
+/// The header's fields and counts, checked.
+struct Header {
+    fields: Vec<Field>,
+    points: u64,
+    data: String,
+    lines: usize,
+    bytes: u64,
+}
+
+fn numbers<T: std::str::FromStr>(
+    rest: &[String],
+    key: &str,
+    at: &dyn Fn(String) -> CloudError,
+) -> Result<Vec<T>, CloudError> {
+    rest.iter()
+        .map(|v| {
+            v.parse()
+                .map_err(|_| at(format!("{key} value {v:?} is not a whole number")))
+        })
+        .collect()
+}
+
+fn read_header<R: BufRead>(r: &mut R, path: &Path) -> Result<Header, CloudError> {
     let fmt = |m: String| CloudError::Format {
         path: path.to_path_buf(),
         message: m,
     };
-    // Header: lines until DATA.
-    let mut fields: Vec<Field> = Vec::new();
-    let (mut sizes, mut types, mut counts) = (Vec::new(), Vec::new(), Vec::new());
-    let mut points: Option<usize> = None;
+    let mut names: Vec<String> = Vec::new();
+    let (mut sizes, mut types, mut counts): (Vec<usize>, Vec<u8>, Vec<usize>) =
+        (Vec::new(), Vec::new(), Vec::new());
+    let mut points: Option<u64> = None;
     let mut data = None;
-    let mut at = 0;
-    let mut line_no = 0;
-    while at < bytes.len() {
-        let end = bytes[at..]
-            .iter()
-            .position(|&b| b == b'\n')
-            .map(|k| at + k + 1)
-            .unwrap_or(bytes.len());
-        let line = String::from_utf8_lossy(&bytes[at..end]).trim().to_string();
-        at = end;
-        line_no += 1;
+    let mut buf = Vec::new();
+    let (mut lines, mut bytes) = (0, 0u64);
+    while guard::read_line(r, &mut buf, path, lines + 1)? {
+        lines += 1;
+        bytes += buf.len() as u64;
+        let line = guard::text(&buf).trim();
+        let at = |m: String| CloudError::Parse {
+            path: path.to_path_buf(),
+            line: lines,
+            message: m,
+        };
         if line.is_empty() || line.starts_with('#') {
             continue;
         }
@@ -126,64 +147,48 @@ pub fn read_path(
         let key = t.next().unwrap_or("").to_ascii_uppercase();
         let rest: Vec<String> = t.map(str::to_string).collect();
         match key.as_str() {
-            "FIELDS" => {
-                fields = rest
-                    .iter()
-                    .map(|n| Field {
-                        name: n.clone(),
-                        size: 4,
-                        kind: b'F',
-                        count: 1,
-                    })
-                    .collect()
-            }
-            "SIZE" => {
-                sizes = rest
-                    .iter()
-                    .map(|v| v.parse::<usize>().unwrap_or(0))
-                    .collect()
-            }
+            "FIELDS" => names = rest,
+            "SIZE" => sizes = numbers(&rest, "SIZE", &at)?,
             "TYPE" => {
                 types = rest
                     .iter()
                     .map(|v| v.bytes().next().unwrap_or(b'?'))
                     .collect()
             }
-            "COUNT" => {
-                counts = rest
-                    .iter()
-                    .map(|v| v.parse::<usize>().unwrap_or(1))
-                    .collect()
+            "COUNT" => counts = numbers(&rest, "COUNT", &at)?,
+            "POINTS" => {
+                let v = rest.first().map(String::as_str).unwrap_or("");
+                points = Some(
+                    v.parse()
+                        .map_err(|_| at(format!("POINTS value {v:?} is not a whole number")))?,
+                )
             }
-            "POINTS" => points = rest.first().and_then(|v| v.parse().ok()),
             "DATA" => {
                 data = rest.first().cloned();
                 break;
             }
             "VERSION" | "WIDTH" | "HEIGHT" | "VIEWPOINT" => {}
-            _ => {
-                return Err(CloudError::Parse {
-                    path: path.to_path_buf(),
-                    line: line_no,
-                    message: format!("unexpected PCD header line {line:?}"),
-                })
-            }
+            _ => return Err(at(format!("unexpected PCD header line {line:?}"))),
         }
     }
     let data = data.ok_or_else(|| fmt("the PCD header has no DATA line".into()))?;
-    let n = points.ok_or_else(|| fmt("the PCD header has no POINTS line".into()))?;
-    if sizes.len() != fields.len() || types.len() != fields.len() {
+    let points = points.ok_or_else(|| fmt("the PCD header has no POINTS line".into()))?;
+    if sizes.len() != names.len() || types.len() != names.len() {
         return Err(fmt(format!(
             "FIELDS has {} names but SIZE {} and TYPE {}",
-            fields.len(),
+            names.len(),
             sizes.len(),
             types.len()
         )));
     }
-    for (k, f) in fields.iter_mut().enumerate() {
-        f.size = sizes[k];
-        f.kind = types[k];
-        f.count = counts.get(k).copied().unwrap_or(1).max(1);
+    let mut fields = Vec::new();
+    for (k, name) in names.into_iter().enumerate() {
+        let f = Field {
+            name,
+            size: sizes[k],
+            kind: types[k],
+            count: counts.get(k).copied().unwrap_or(1),
+        };
         if !matches!(
             (f.kind, f.size),
             (b'F', 4 | 8) | (b'U' | b'I', 1 | 2 | 4 | 8)
@@ -193,7 +198,39 @@ pub fn read_path(
                 f.name, f.kind as char, f.size
             )));
         }
+        if f.count == 0 || f.count > 1 << 20 {
+            return Err(fmt(format!(
+                "field {} has COUNT {}: it must be from 1 to 1048576",
+                f.name, f.count
+            )));
+        }
+        fields.push(f);
     }
+    Ok(Header {
+        fields,
+        points,
+        data,
+        lines,
+        bytes,
+    })
+}
+
+/// Reads a PCD file into `cloud`, streaming it (`binary_compressed` data, column-major, is
+/// decompressed whole, within [`LZF_MAX_RATIO`] of its compressed size).
+pub fn read_path(
+    path: &Path,
+    opts: &ReadOptions,
+    classes: &ClassMap,
+    cloud: &mut PointCloud,
+) -> Result<(), CloudError> {
+    let (mut r, file_len) = guard::open(path)?;
+    let fmt = |m: String| CloudError::Format {
+        path: path.to_path_buf(),
+        message: m,
+    };
+    let h = read_header(&mut r, path)?;
+    let fields = &h.fields;
+    let n = h.points;
     let names = fields
         .iter()
         .map(|f| f.name.as_str())
@@ -248,73 +285,87 @@ pub fn read_path(
         }
     }
     // Each point's values, field by field (first element of each field).
-    let push = |vals: &[f64], k: usize, cloud: &mut PointCloud| -> Result<(), CloudError> {
-        let p = [vals[ix[0]], vals[ix[1]], vals[ix[2]]];
-        if p.iter().any(|v| !v.is_finite()) {
-            return Err(CloudError::Parse {
-                path: path.to_path_buf(),
-                line: k + 1,
-                message: format!("point {}: coordinates {p:?} are not finite", k + 1),
-            });
-        }
-        let c = match class {
-            Some(i) => cloud.class_of_code(classes, vals[i] as i64),
-            None => crate::Class::Other,
-        };
-        let s = space.map_or(NO_SPACE, |i| cloud.space_of_value(vals[i]));
-        cloud.push(p, c, s);
-        Ok(())
-    };
-    let rec: usize = fields.iter().map(|f| f.size * f.count).sum();
-    let body = &bytes[at..];
-    let mut vals = vec![0.0; fields.len()];
-    match data.as_str() {
-        "ascii" => {
-            let text = String::from_utf8_lossy(body);
-            let mut k = 0;
-            for (ln, line) in text.lines().enumerate() {
-                if line.trim().is_empty() {
-                    continue;
-                }
-                if k == n {
-                    break;
-                }
-                let toks: Vec<&str> = line.split_whitespace().collect();
-                let mut t = 0;
-                for (fi, f) in fields.iter().enumerate() {
-                    let tok = toks.get(t).ok_or_else(|| CloudError::Parse {
-                        path: path.to_path_buf(),
-                        line: line_no + ln + 1,
-                        message: format!(
-                            "expected {} values",
-                            fields.iter().map(|f| f.count).sum::<usize>()
-                        ),
-                    })?;
-                    vals[fi] = tok.parse().map_err(|_| CloudError::Parse {
-                        path: path.to_path_buf(),
-                        line: line_no + ln + 1,
-                        message: format!("{} value {tok:?} is not a number", f.name),
-                    })?;
-                    t += f.count;
-                }
-                push(&vals, k, cloud)?;
-                k += 1;
-            }
-            if k < n {
-                return Err(fmt(format!("the file ends after {k} of {n} points")));
-            }
-        }
-        "binary" => {
-            if body.len() < n * rec {
+    let push =
+        |vals: &[f64], k: u64, line: usize, cloud: &mut PointCloud| -> Result<(), CloudError> {
+            let p = [vals[ix[0]], vals[ix[1]], vals[ix[2]]];
+            if p.iter().any(|v| !v.is_finite()) {
                 return Err(CloudError::Parse {
                     path: path.to_path_buf(),
-                    line: body.len() / rec.max(1) + 1,
+                    line,
                     message: format!(
-                        "the file ends after {} of {n} points",
-                        body.len() / rec.max(1)
+                        "point {}: coordinates ({}, {}, {}) are not finite",
+                        k + 1,
+                        p[0],
+                        p[1],
+                        p[2]
                     ),
                 });
             }
+            let c = match class {
+                Some(i) => cloud.class_of_code(classes, vals[i] as i64),
+                None => crate::Class::Other,
+            };
+            let s = space.map_or(NO_SPACE, |i| cloud.space_of_value(vals[i]));
+            cloud.push(p, c, s);
+            Ok(())
+        };
+    // Every field's size times its count, in bytes per point.
+    let rec = fields.iter().try_fold(0u64, |acc, f| {
+        guard::mul(f.size as u64, f.count as u64, path, "field size").map(|b| acc.saturating_add(b))
+    })?;
+    let body = file_len.saturating_sub(h.bytes);
+    let data_bytes = guard::mul(n, rec, path, "point data size")?;
+    let stride = guard::stride(n, opts.max_points);
+    let mut vals = vec![0.0; fields.len()];
+    match h.data.as_str() {
+        "ascii" => {
+            if n > body / 2 {
+                return Err(guard::short(path, format!("{n} point lines"), body));
+            }
+            let values: usize = fields.iter().map(|f| f.count).sum();
+            let mut k = 0;
+            let mut line = h.lines;
+            let mut buf = Vec::new();
+            while k < n {
+                if !guard::read_line(&mut r, &mut buf, path, line + 1)? {
+                    return Err(fmt(format!("the file ends after {k} of {n} points")));
+                }
+                line += 1;
+                let text = guard::text(&buf);
+                if text.trim().is_empty() {
+                    continue;
+                }
+                let toks: Vec<&str> = text.split_whitespace().collect();
+                let at = |message: String| CloudError::Parse {
+                    path: path.to_path_buf(),
+                    line,
+                    message,
+                };
+                let mut t = 0;
+                for (fi, f) in fields.iter().enumerate() {
+                    let tok = toks.get(t).ok_or_else(|| {
+                        at(format!("expected {values} values, found {}", toks.len()))
+                    })?;
+                    vals[fi] = tok
+                        .parse()
+                        .map_err(|_| at(format!("{} value {tok:?} is not a number", f.name)))?;
+                    t += f.count;
+                }
+                if k.is_multiple_of(stride) {
+                    push(&vals, k, line, cloud)?;
+                }
+                k += 1;
+            }
+        }
+        "binary" => {
+            if data_bytes > body {
+                return Err(guard::short(
+                    path,
+                    format!("{n} points of {rec} bytes"),
+                    body,
+                ));
+            }
+            let rec = rec as usize;
             let offsets: Vec<usize> = fields
                 .iter()
                 .scan(0, |o, f| {
@@ -323,38 +374,58 @@ pub fn read_path(
                     Some(a)
                 })
                 .collect();
-            for k in 0..n {
-                let r = &body[k * rec..];
-                for (fi, f) in fields.iter().enumerate() {
-                    vals[fi] = f.decode(&r[offsets[fi]..]);
+            let chunk = ((4usize << 20) / rec.max(1)).max(1) as u64;
+            let mut buf = vec![0u8; chunk as usize * rec];
+            let mut done = 0u64;
+            while done < n {
+                let m = (n - done).min(chunk);
+                let bytes = &mut buf[..m as usize * rec];
+                guard::read_records(&mut r, bytes, rec, done, n, "points", path)?;
+                for (j, b) in bytes.chunks_exact(rec.max(1)).enumerate() {
+                    let k = done + j as u64;
+                    if !k.is_multiple_of(stride) {
+                        continue;
+                    }
+                    for (fi, f) in fields.iter().enumerate() {
+                        vals[fi] = f.decode(&b[offsets[fi]..]);
+                    }
+                    push(&vals, k, k as usize + 1, cloud)?;
                 }
-                push(&vals, k, cloud)?;
+                done += m;
             }
         }
         "binary_compressed" => {
-            if body.len() < 8 {
-                return Err(fmt("the compressed data has no size header".into()));
-            }
-            let csize = u32::from_le_bytes(body[0..4].try_into().unwrap()) as usize;
-            let usize_ = u32::from_le_bytes(body[4..8].try_into().unwrap()) as usize;
-            if body.len() < 8 + csize || usize_ != n * rec {
+            let mut sizes = [0u8; 8];
+            r.read_exact(&mut sizes)
+                .map_err(|_| fmt("the compressed data has no size header".into()))?;
+            let csize = u32::from_le_bytes(sizes[0..4].try_into().unwrap_or_default()) as u64;
+            let usize_ = u32::from_le_bytes(sizes[4..8].try_into().unwrap_or_default()) as u64;
+            if csize > body.saturating_sub(8)
+                || usize_ != data_bytes
+                || usize_ > csize.saturating_mul(LZF_MAX_RATIO)
+            {
                 return Err(fmt(format!(
-                    "compressed sizes {csize}/{usize_} do not fit {n} points of {rec} bytes"
+                    "compressed sizes {csize}/{usize_} do not fit {n} points of {rec} bytes in {body} bytes of data"
                 )));
             }
-            let raw = lzf_decompress(&body[8..8 + csize], usize_).map_err(fmt)?;
+            let mut packed = vec![0u8; csize as usize];
+            r.read_exact(&mut packed).map_err(|_| {
+                guard::short(path, format!("{csize} bytes of compressed data"), body)
+            })?;
+            let raw = lzf_decompress(&packed, usize_ as usize).map_err(fmt)?;
+            drop(packed);
             // Column-major: all values of a field, then the next field.
             let mut starts = Vec::new();
             let mut o = 0;
-            for f in &fields {
+            for f in fields {
                 starts.push(o);
-                o += f.size * f.count * n;
+                o += f.size * f.count * n as usize;
             }
-            for k in 0..n {
+            for k in (0..n).step_by(stride as usize) {
                 for (fi, f) in fields.iter().enumerate() {
-                    vals[fi] = f.decode(&raw[starts[fi] + k * f.size * f.count..]);
+                    vals[fi] = f.decode(&raw[starts[fi] + k as usize * f.size * f.count..]);
                 }
-                push(&vals, k, cloud)?;
+                push(&vals, k, k as usize + 1, cloud)?;
             }
         }
         other => {
@@ -432,7 +503,65 @@ mod tests {
             &mut PointCloud::default(),
         )
         .unwrap_err();
-        assert!(e.to_string().contains("ends after 1 of 2 points"), "{e}");
+        assert!(
+            e.to_string().contains("announces 2 points of 32 bytes"),
+            "{e}"
+        );
+    }
+
+    fn read_bytes(name: &str, b: &[u8], max: Option<usize>) -> Result<PointCloud, CloudError> {
+        let mut o = ReadOptions::new(Role::Semantic);
+        o.max_points = max;
+        let mut c = PointCloud::default();
+        read_path(&tmp(name, b), &o, &ClassMap::thesis(), &mut c)?;
+        Ok(c)
+    }
+
+    /// Issue 14: `POINTS` and `COUNT` arithmetic overflowed; binary_compressed sizes drove a
+    /// 4 GB allocation.
+    #[test]
+    fn absurd_header_counts_are_errors_before_any_allocation() {
+        let head = |points: &str, count: &str, data: &str| {
+            format!("FIELDS x y z label\nSIZE 8 8 8 4\nTYPE F F F U\nCOUNT 1 1 {count} 1\nPOINTS {points}\nDATA {data}\n").into_bytes()
+        };
+        let e =
+            read_bytes("o1.pcd", &head("18446744073709551615", "1", "binary"), None).unwrap_err();
+        assert!(e.to_string().contains("overflows"), "{e}");
+        let e = read_bytes(
+            "o2.pcd",
+            &head("1000", "18446744073709551615", "binary"),
+            None,
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("COUNT"), "{e}");
+        let e = read_bytes("o3.pcd", &head("100000000", "1", "binary"), None).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("announces 100000000 points of 28 bytes"),
+            "{e}"
+        );
+        let mut z = head("100000", "1", "binary_compressed");
+        z.extend_from_slice(&16u32.to_le_bytes());
+        z.extend_from_slice(&2_800_000u32.to_le_bytes());
+        z.extend_from_slice(&[0u8; 16]);
+        let e = read_bytes("o4.pcd", &z, None).unwrap_err();
+        assert!(e.to_string().contains("compressed sizes"), "{e}");
+        let e = read_bytes("o5.pcd", &head("nan", "1", "ascii"), None).unwrap_err();
+        assert!(e.to_string().contains("POINTS value \"nan\""), "{e}");
+    }
+
+    /// Issue 14: the whole PCD file was loaded whatever `--max-points` said.
+    #[test]
+    fn max_points_thins_while_streaming() {
+        let mut c = PointCloud::default();
+        for i in 0..1000 {
+            c.push([i as f64, 0.0, 0.0], Class::Wall, NO_SPACE);
+        }
+        let mut bytes = Vec::new();
+        write(&mut bytes, &c, &ClassMap::thesis()).unwrap();
+        let back = read_bytes("thin.pcd", &bytes, Some(100)).unwrap();
+        assert_eq!(back.len(), 100);
+        assert_eq!(back.x[1], 10.0);
     }
 
     #[test]

@@ -4,9 +4,10 @@
 //! `classification`, `semantic`, `scalar_class`, `scalar_label`), the space from another
 //! (`space`, `room`, `space_id`, `room_id`, `scalar_space`); a negative space means "no space".
 
+use crate::guard;
 use crate::{ClassMap, CloudError, PointCloud, ReadOptions, Role, NO_SPACE};
 use rayon::prelude::*;
-use std::io::{BufRead, BufReader, Read, Write};
+use std::io::{BufRead, Read, Write};
 use std::path::Path;
 
 const CLASS_NAMES: &[&str] = &[
@@ -102,41 +103,47 @@ impl Scalar {
 }
 
 /// An element of the header: name, count, properties (`None` for list properties).
-type Element = (String, usize, Vec<(String, Option<Scalar>)>);
+type Element = (String, u64, Vec<(String, Option<Scalar>)>);
 
 struct Header {
     encoding: Encoding,
-    vertices: usize,
+    vertices: u64,
     props: Vec<(String, Scalar)>,
     /// Bytes of fixed-size elements before the vertex element (binary only).
-    skip_bytes: usize,
+    skip_bytes: u64,
     /// Lines of elements before the vertex element (ASCII only).
-    skip_lines: usize,
+    skip_lines: u64,
+    /// Lines and bytes of the header itself.
+    lines: usize,
+    bytes: u64,
 }
 
-fn read_header<R: BufRead>(r: &mut R, path: &Path) -> Result<(Header, usize), CloudError> {
+fn read_header<R: BufRead>(r: &mut R, path: &Path) -> Result<Header, CloudError> {
     let fmt = |m: String| CloudError::Format {
         path: path.to_path_buf(),
         message: m,
     };
-    let mut line = String::new();
+    let mut buf = Vec::new();
     let mut encoding = None;
     let mut elements: Vec<Element> = Vec::new();
     let mut lines = 0;
+    let mut bytes = 0u64;
     loop {
-        line.clear();
-        let n = r.read_line(&mut line).map_err(|e| CloudError::Io {
-            path: path.to_path_buf(),
-            source: e,
-        })?;
-        lines += 1;
-        if n == 0 {
-            return Err(fmt("the PLY header has no end_header line".into()));
-        }
-        if lines > 10_000 {
+        if lines >= 10_000 {
             return Err(fmt("the PLY header is longer than 10 000 lines".into()));
         }
+        if !guard::read_line(r, &mut buf, path, lines + 1)? {
+            return Err(fmt("the PLY header has no end_header line".into()));
+        }
+        lines += 1;
+        bytes += buf.len() as u64;
+        let line = guard::text(&buf);
         let toks: Vec<&str> = line.split_whitespace().collect();
+        let at = |m: String| CloudError::Parse {
+            path: path.to_path_buf(),
+            line: lines,
+            message: m,
+        };
         match toks.as_slice() {
             ["ply"] | [] => {}
             ["comment", ..] | ["obj_info", ..] => {}
@@ -145,36 +152,36 @@ fn read_header<R: BufRead>(r: &mut R, path: &Path) -> Result<(Header, usize), Cl
                     "ascii" => Encoding::Ascii,
                     "binary_little_endian" => Encoding::Little,
                     "binary_big_endian" => Encoding::Big,
-                    other => return Err(fmt(format!("unknown PLY format {other:?}"))),
+                    other => return Err(at(format!("unknown PLY format {other:?}"))),
                 })
             }
             ["element", name, count] => {
-                let c: usize = count
+                let c: u64 = count
                     .parse()
-                    .map_err(|_| fmt(format!("element count {count:?} is not a number")))?;
+                    .map_err(|_| at(format!("element count {count:?} is not a number")))?;
                 elements.push((name.to_string(), c, Vec::new()));
             }
-            ["property", "list", ..] => {
+            ["property", "list", _, _, name] => {
                 let e = elements
                     .last_mut()
-                    .ok_or_else(|| fmt("a property before any element".into()))?;
-                e.2.push((toks.last().unwrap().to_string(), None));
+                    .ok_or_else(|| at("a property before any element".into()))?;
+                e.2.push((name.to_string(), None));
             }
             ["property", ty, name] => {
                 let e = elements
                     .last_mut()
-                    .ok_or_else(|| fmt("a property before any element".into()))?;
+                    .ok_or_else(|| at("a property before any element".into()))?;
                 let s = Scalar::parse(ty)
-                    .ok_or_else(|| fmt(format!("unknown property type {ty:?} of {name}")))?;
+                    .ok_or_else(|| at(format!("unknown property type {ty:?} of {name}")))?;
                 e.2.push((name.to_string(), Some(s)));
             }
             ["end_header"] => break,
-            _ => return Err(fmt(format!("unexpected header line {:?}", line.trim()))),
+            _ => return Err(at(format!("unexpected header line {:?}", line.trim()))),
         }
     }
     let encoding = encoding.ok_or_else(|| fmt("the PLY header has no format line".into()))?;
-    let mut skip_bytes = 0;
-    let mut skip_lines = 0;
+    let mut skip_bytes = 0u64;
+    let mut skip_lines = 0u64;
     for (name, count, props) in elements {
         if name == "vertex" {
             let mut out = Vec::new();
@@ -183,28 +190,30 @@ fn read_header<R: BufRead>(r: &mut R, path: &Path) -> Result<(Header, usize), Cl
                     s.ok_or_else(|| fmt(format!("vertex list property {n:?} is not supported")))?;
                 out.push((n, s));
             }
-            return Ok((
-                Header {
-                    encoding,
-                    vertices: count,
-                    props: out,
-                    skip_bytes,
-                    skip_lines,
-                },
+            return Ok(Header {
+                encoding,
+                vertices: count,
+                props: out,
+                skip_bytes,
+                skip_lines,
                 lines,
-            ));
+                bytes,
+            });
         }
         if props.iter().any(|p| p.1.is_none()) && encoding != Encoding::Ascii {
             return Err(fmt(format!(
                 "element {name:?} with list properties comes before the vertices"
             )));
         }
-        skip_bytes += count
-            * props
-                .iter()
-                .map(|p| p.1.map_or(0, Scalar::size))
-                .sum::<usize>();
-        skip_lines += count;
+        let size: u64 = props
+            .iter()
+            .map(|p| p.1.map_or(0, |s| s.size() as u64))
+            .sum();
+        let b = guard::mul(count, size, path, &format!("size of element {name:?}"))?;
+        skip_bytes = skip_bytes
+            .checked_add(b)
+            .ok_or_else(|| fmt("the elements before the vertices overflow in size".into()))?;
+        skip_lines = skip_lines.saturating_add(count);
     }
     Err(fmt("the PLY file has no vertex element".into()))
 }
@@ -228,12 +237,8 @@ pub fn read_path(
     classes: &ClassMap,
     cloud: &mut PointCloud,
 ) -> Result<(), CloudError> {
-    let f = std::fs::File::open(path).map_err(|e| CloudError::Open {
-        path: path.to_path_buf(),
-        source: e,
-    })?;
-    let mut r = BufReader::with_capacity(1 << 20, f);
-    let (h, header_lines) = read_header(&mut r, path)?;
+    let (mut r, file_len) = guard::open(path)?;
+    let h = read_header(&mut r, path)?;
     let names = || {
         h.props
             .iter()
@@ -282,12 +287,31 @@ pub fn read_path(
         });
     }
     let fields = Fields { ix, class, space };
+    let stride = guard::stride(h.vertices, opts.max_points);
+    let body = file_len.saturating_sub(h.bytes);
     match h.encoding {
-        Encoding::Ascii => read_ascii(r, path, &h, header_lines, &fields, classes, cloud),
+        Encoding::Ascii => {
+            // Every element line holds at least one value and its line end.
+            if h.vertices.saturating_add(h.skip_lines) > body / 2 {
+                return Err(guard::short(
+                    path,
+                    format!("{} vertex lines", h.vertices),
+                    body,
+                ));
+            }
+            read_ascii(r, path, &h, &fields, classes, cloud, stride)
+        }
         enc => {
-            let stride = opts
-                .max_points
-                .map_or(1, |m| h.vertices.div_ceil(m.max(1)).max(1));
+            let rec: u64 = h.props.iter().map(|p| p.1.size() as u64).sum();
+            let need = guard::mul(h.vertices, rec, path, "size of the vertex data")?
+                .saturating_add(h.skip_bytes);
+            if need > body {
+                return Err(guard::short(
+                    path,
+                    format!("{} vertices of {rec} bytes", h.vertices),
+                    body,
+                ));
+            }
             read_binary(r, path, &h, enc, &fields, classes, cloud, stride)
         }
     }
@@ -299,21 +323,38 @@ struct Fields {
     space: Option<usize>,
 }
 
+impl Fields {
+    /// The property indices a record is decoded for: x, y, z, then class and space if any.
+    fn wanted(&self) -> Vec<usize> {
+        self.ix
+            .iter()
+            .copied()
+            .chain(self.class)
+            .chain(self.space)
+            .collect()
+    }
+}
+
+/// Pushes one record: `vals` holds x, y, z, then the class and the space where `f` has them.
 fn push_record(
     vals: &[f64],
     f: &Fields,
     classes: &ClassMap,
     cloud: &mut PointCloud,
 ) -> Result<(), String> {
-    let p = [vals[f.ix[0]], vals[f.ix[1]], vals[f.ix[2]]];
+    let p = [vals[0], vals[1], vals[2]];
     if p.iter().any(|v| !v.is_finite()) {
-        return Err(format!("coordinates {p:?} are not finite"));
+        return Err(format!(
+            "coordinates ({}, {}, {}) are not finite",
+            p[0], p[1], p[2]
+        ));
     }
     let class = match f.class {
-        Some(i) => cloud.class_of_code(classes, vals[i] as i64),
+        Some(_) => cloud.class_of_code(classes, vals[3] as i64),
         None => crate::Class::Other,
     };
-    let space = f.space.map_or(NO_SPACE, |i| cloud.space_of_value(vals[i]));
+    let k = 3 + f.class.is_some() as usize;
+    let space = f.space.map_or(NO_SPACE, |_| cloud.space_of_value(vals[k]));
     cloud.push(p, class, space);
     Ok(())
 }
@@ -327,19 +368,13 @@ fn read_binary<R: Read>(
     f: &Fields,
     classes: &ClassMap,
     cloud: &mut PointCloud,
-    stride: usize,
+    stride: u64,
 ) -> Result<(), CloudError> {
     let io = |e| CloudError::Io {
         path: path.to_path_buf(),
         source: e,
     };
-    let mut skip = vec![0u8; h.skip_bytes.min(1 << 20)];
-    let mut left = h.skip_bytes;
-    while left > 0 {
-        let n = left.min(skip.len());
-        r.read_exact(&mut skip[..n]).map_err(io)?;
-        left -= n;
-    }
+    std::io::copy(&mut r.by_ref().take(h.skip_bytes), &mut std::io::sink()).map_err(io)?;
     let offsets: Vec<usize> = h
         .props
         .iter()
@@ -353,46 +388,34 @@ fn read_binary<R: Read>(
     if rec == 0 {
         return Ok(());
     }
-    const CHUNK: usize = 1 << 16;
-    let mut buf = vec![0u8; CHUNK * rec];
-    let mut done = 0;
-    cloud.x.reserve(h.vertices.min(1 << 28));
+    let wanted = f.wanted();
+    // Chunks of about 4 MiB, whatever the record size.
+    let chunk = ((4usize << 20) / rec).max(1) as u64;
+    let mut buf = vec![0u8; chunk as usize * rec];
+    let mut done = 0u64;
+    cloud.x.reserve((h.vertices / stride).min(1 << 26) as usize);
     while done < h.vertices {
-        let n = (h.vertices - done).min(CHUNK);
-        let bytes = &mut buf[..n * rec];
-        let mut got = 0;
-        while got < bytes.len() {
-            let k = r.read(&mut bytes[got..]).map_err(io)?;
-            if k == 0 {
-                return Err(CloudError::Parse {
-                    path: path.to_path_buf(),
-                    line: done + got / rec + 1,
-                    message: format!(
-                        "the file ends after {} of {} vertices",
-                        done + got / rec,
-                        h.vertices
-                    ),
-                });
-            }
-            got += k;
-        }
+        let n = (h.vertices - done).min(chunk);
+        let bytes = &mut buf[..n as usize * rec];
+        guard::read_records(&mut r, bytes, rec, done, h.vertices, "vertices", path)?;
+        let (offsets, wanted) = (&offsets, &wanted);
         let decoded: Vec<f64> = bytes
             .par_chunks(rec)
             .flat_map_iter(|b| {
-                h.props
+                wanted
                     .iter()
-                    .zip(&offsets)
-                    .map(move |(p, o)| p.1.decode(&b[*o..], enc))
+                    .map(move |&i| h.props[i].1.decode(&b[offsets[i]..], enc))
             })
             .collect();
-        for (k, vals) in decoded.chunks(h.props.len()).enumerate() {
-            if !(done + k).is_multiple_of(stride) {
+        for (k, vals) in decoded.chunks(wanted.len()).enumerate() {
+            let at = done + k as u64;
+            if !at.is_multiple_of(stride) {
                 continue;
             }
             push_record(vals, f, classes, cloud).map_err(|m| CloudError::Parse {
                 path: path.to_path_buf(),
-                line: done + k + 1,
-                message: format!("vertex {}: {m}", done + k + 1),
+                line: at as usize + 1,
+                message: format!("vertex {}: {m}", at + 1),
             })?;
         }
         done += n;
@@ -401,21 +424,29 @@ fn read_binary<R: Read>(
 }
 
 fn read_ascii<R: BufRead>(
-    r: R,
+    mut r: R,
     path: &Path,
     h: &Header,
-    header_lines: usize,
     f: &Fields,
     classes: &ClassMap,
     cloud: &mut PointCloud,
+    stride: u64,
 ) -> Result<(), CloudError> {
-    let mut lines = r.lines();
-    let mut line_no = header_lines;
+    let mut line_no = h.lines;
+    let mut buf = Vec::new();
     for _ in 0..h.skip_lines {
-        lines.next();
+        if !guard::read_line(&mut r, &mut buf, path, line_no + 1)? {
+            return Err(CloudError::Parse {
+                path: path.to_path_buf(),
+                line: line_no + 1,
+                message: "the file ends inside the elements before the vertices".into(),
+            });
+        }
         line_no += 1;
     }
+    let wanted = f.wanted();
     let mut vals = vec![0.0; h.props.len()];
+    let mut picked = vec![0.0; wanted.len()];
     for k in 0..h.vertices {
         line_no += 1;
         let err = |m: String| CloudError::Parse {
@@ -423,19 +454,13 @@ fn read_ascii<R: BufRead>(
             line: line_no,
             message: m,
         };
-        let line = match lines.next() {
-            Some(l) => l.map_err(|e| CloudError::Io {
-                path: path.to_path_buf(),
-                source: e,
-            })?,
-            None => {
-                return Err(err(format!(
-                    "the file ends after {k} of {} vertices",
-                    h.vertices
-                )))
-            }
-        };
-        let mut toks = line.split_whitespace();
+        if !guard::read_line(&mut r, &mut buf, path, line_no)? {
+            return Err(err(format!(
+                "the file ends after {k} of {} vertices",
+                h.vertices
+            )));
+        }
+        let mut toks = guard::text(&buf).split_whitespace();
         for (i, v) in vals.iter_mut().enumerate() {
             let t = toks
                 .next()
@@ -444,7 +469,13 @@ fn read_ascii<R: BufRead>(
                 .parse()
                 .map_err(|_| err(format!("{} value {t:?} is not a number", h.props[i].0)))?;
         }
-        push_record(&vals, f, classes, cloud).map_err(err)?;
+        if !k.is_multiple_of(stride) {
+            continue;
+        }
+        for (slot, &i) in picked.iter_mut().zip(&wanted) {
+            *slot = vals[i];
+        }
+        push_record(&picked, f, classes, cloud).map_err(err)?;
     }
     Ok(())
 }
@@ -503,7 +534,50 @@ mod tests {
             &mut PointCloud::default(),
         )
         .unwrap_err();
-        assert!(e.to_string().contains("ends after 1 of 2 vertices"), "{e}");
+        assert!(
+            e.to_string().contains("announces 2 vertices of 32 bytes"),
+            "{e}"
+        );
+    }
+
+    fn read_bytes(name: &str, b: &[u8]) -> Result<PointCloud, CloudError> {
+        let mut c = PointCloud::default();
+        read_path(
+            &tmp(name, b),
+            &ReadOptions::new(Role::Semantic),
+            &ClassMap::thesis(),
+            &mut c,
+        )?;
+        Ok(c)
+    }
+
+    /// Issue 14: an ASCII element before `vertex` with a huge count skipped lines past the end
+    /// of the file for ever.
+    #[test]
+    fn a_huge_element_before_the_vertices_is_an_error_not_a_hang() {
+        let a = b"ply\nformat ascii 1.0\nelement camera 1000000000000\nproperty float f\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nproperty uchar class\nend_header\n1\n0 0 0 3\n";
+        let e = read_bytes("skip.ply", a).unwrap_err();
+        assert!(e.to_string().contains("announces"), "{e}");
+        let a = b"ply\nformat ascii 1.0\nelement camera 3\nproperty float f\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nproperty uchar class\nend_header\n1 2 3 4 5 6 7\n";
+        let e = read_bytes("skip2.ply", a).unwrap_err();
+        assert!(e.to_string().contains("ends inside the elements"), "{e}");
+    }
+
+    /// Issue 14: ~10 000 properties made a 5 GB buffer from a 250 KB header; a huge vertex
+    /// count was trusted.
+    #[test]
+    fn many_properties_and_huge_counts_stay_bounded() {
+        let mut h = String::from("ply\nformat binary_little_endian 1.0\nelement vertex 2\n");
+        for k in 0..9000 {
+            h.push_str(&format!("property double p{k}\n"));
+        }
+        h.push_str("property double x\nproperty double y\nproperty double z\nproperty int class\nend_header\n");
+        let mut b = h.into_bytes();
+        b.extend(std::iter::repeat_n(0u8, 2 * (9003 * 8 + 4)));
+        assert_eq!(read_bytes("props.ply", &b).unwrap().len(), 2);
+        let big = b"ply\nformat binary_little_endian 1.0\nelement vertex 18446744073709551615\nproperty double x\nproperty double y\nproperty double z\nproperty int class\nend_header\n";
+        let e = read_bytes("count.ply", big).unwrap_err();
+        assert!(e.to_string().contains("overflows"), "{e}");
     }
 
     #[test]

@@ -59,6 +59,9 @@ pub struct PointCloud {
     pub labels: Labels,
     /// Class codes found in the input that the class map does not know, with their counts.
     pub unknown_codes: BTreeMap<String, usize>,
+    /// What the reader skipped or mended (a file it could not use, ...), one sentence each
+    /// naming the file; the pipeline passes them on as warnings.
+    pub warnings: Vec<String>,
 }
 
 impl PointCloud {
@@ -77,6 +80,24 @@ impl PointCloud {
         self.z.push(p[2]);
         self.class.push(class);
         self.space.push(space);
+    }
+
+    /// Drops every second point from index `start` on (those at odd offsets from it), for
+    /// thinning a stream as it is read ([`crate::guard::Thinner`]).
+    pub fn keep_every_other(&mut self, start: usize) {
+        fn halve<T: Copy>(v: &mut Vec<T>, start: usize) {
+            let mut k = start;
+            for i in (start..v.len()).step_by(2) {
+                v[k] = v[i];
+                k += 1;
+            }
+            v.truncate(k);
+        }
+        halve(&mut self.x, start);
+        halve(&mut self.y, start);
+        halve(&mut self.z, start);
+        halve(&mut self.class, start);
+        halve(&mut self.space, start);
     }
 
     /// Number of points per class.

@@ -4,12 +4,15 @@
 //! column such as `class`/`label`/`classification`/`segmentation index`, a space column such as
 //! `space`/`room`/`space_id`). Without one, the role decides: `x y z class` for a semantic cloud,
 //! `x y z space` for a space-wise cloud and `x y z class space` for a combined one. Lines starting
-//! with `#`, `//` or `%` are comments. Lines are parsed in parallel, a batch at a time.
+//! with `#`, `//` or `%` are comments. Lines are parsed in parallel, a batch at a time; a line
+//! longer than [`crate::guard::MAX_LINE`] or not UTF-8 is an error naming it, and past
+//! `max_points` the points are thinned evenly as the file streams.
 
+use crate::guard::{self, Thinner};
 use crate::{class::Class, ClassMap, CloudError, PointCloud, Role, NO_SPACE};
 use rayon::prelude::*;
 use spacewise_model::Label;
-use std::io::{BufRead, BufReader};
+use std::io::BufRead;
 use std::path::Path;
 
 /// One column of a text layout.
@@ -24,6 +27,20 @@ pub enum Column {
     Skip,
 }
 
+impl Column {
+    /// The column's name as a header writes it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Column::X => "x",
+            Column::Y => "y",
+            Column::Z => "z",
+            Column::Class => "class",
+            Column::Space => "space",
+            Column::Skip => "(skipped)",
+        }
+    }
+}
+
 /// Options of the text reader.
 #[derive(Debug, Clone)]
 pub struct TextOptions {
@@ -32,6 +49,9 @@ pub struct TextOptions {
     pub columns: Option<Vec<Column>>,
     pub class_field: Option<String>,
     pub space_field: Option<String>,
+    /// Keep at most about this many points (every k-th, as the file streams; see
+    /// [`crate::guard::Thinner`]).
+    pub max_points: Option<usize>,
 }
 
 impl TextOptions {
@@ -41,6 +61,7 @@ impl TextOptions {
             columns: None,
             class_field: None,
             space_field: None,
+            max_points: None,
         }
     }
 }
@@ -151,17 +172,8 @@ pub fn read_path(
     classes: &ClassMap,
     cloud: &mut PointCloud,
 ) -> Result<(), CloudError> {
-    let file = std::fs::File::open(path).map_err(|e| CloudError::Open {
-        path: path.to_path_buf(),
-        source: e,
-    })?;
-    read(
-        BufReader::with_capacity(1 << 20, file),
-        path,
-        opts,
-        classes,
-        cloud,
-    )
+    let (r, _) = guard::open(path)?;
+    read(r, path, opts, classes, cloud)
 }
 
 /// Reads text held in memory; `name` stands for the file in messages.
@@ -206,38 +218,44 @@ pub fn read<R: BufRead>(
     cloud: &mut PointCloud,
 ) -> Result<(), CloudError> {
     const BATCH: usize = 1 << 16;
-    let io_err = |e| CloudError::Io {
-        path: path.to_path_buf(),
-        source: e,
-    };
+    const BATCH_BYTES: usize = 16 << 20;
     let mut layout: Option<Layout> = None;
     let mut batch: Vec<(usize, String)> = Vec::with_capacity(BATCH);
+    let mut bytes = 0;
     let mut line_no = 0usize;
-    let mut buf = String::new();
+    let mut buf = Vec::new();
+    let mut thin = Thinner::new(opts.max_points);
+    let start = cloud.len();
     loop {
-        buf.clear();
-        let n = reader.read_line(&mut buf).map_err(io_err)?;
-        if n == 0 {
+        if !guard::read_line(&mut reader, &mut buf, path, line_no + 1)? {
             break;
         }
         line_no += 1;
-        if is_comment(&buf) {
+        let line = guard::text(&buf);
+        if is_comment(line) {
             continue;
         }
         if layout.is_none() {
-            let (l, header) = detect_layout(&buf, line_no, path, opts)?;
+            let (l, header) = detect_layout(line, line_no, path, opts)?;
             layout = Some(l);
             if header {
                 continue;
             }
         }
-        batch.push((line_no, buf.trim_end().to_string()));
-        if batch.len() == BATCH {
-            flush(&mut batch, layout.as_ref().unwrap(), path, classes, cloud)?;
+        let line = line.trim_end().to_string();
+        bytes += line.len();
+        batch.push((line_no, line));
+        if batch.len() == BATCH || bytes >= BATCH_BYTES {
+            if let Some(l) = &layout {
+                flush(&mut batch, l, path, classes, cloud, &mut thin)?;
+            }
+            thin.trim(cloud, start);
+            bytes = 0;
         }
     }
     if let Some(l) = &layout {
-        flush(&mut batch, l, path, classes, cloud)?;
+        flush(&mut batch, l, path, classes, cloud, &mut thin)?;
+        thin.trim(cloud, start);
     }
     Ok(())
 }
@@ -376,10 +394,14 @@ fn parse_row(
     };
     let toks = split(line, l.delim);
     if toks.len() < l.width {
+        let names: Vec<&str> = l.cols[..l.width.min(l.cols.len())]
+            .iter()
+            .map(|c| c.name())
+            .collect();
         return Err(err(format!(
-            "expected at least {} columns ({:?}), found {}",
+            "expected at least {} columns ({}), found {}",
             l.width,
-            &l.cols[..l.width.min(l.cols.len())],
+            names.join(" "),
             toks.len()
         )));
     }
@@ -439,6 +461,7 @@ fn flush(
     path: &Path,
     classes: &ClassMap,
     cloud: &mut PointCloud,
+    thin: &mut Thinner,
 ) -> Result<(), CloudError> {
     let path = path.to_path_buf();
     let rows: Vec<Result<Row, CloudError>> = batch
@@ -448,6 +471,9 @@ fn flush(
     cloud.x.reserve(rows.len());
     for (row, (_, line)) in rows.into_iter().zip(batch.iter()) {
         let row = row?;
+        if !thin.keep() {
+            continue;
+        }
         if row.unknown_code {
             let tok = split(line, l.delim)[l.class.unwrap()].to_string();
             cloud.note_unknown(&tok);
@@ -523,6 +549,53 @@ mod tests {
         );
         let e = read("1 2 3 banana\n", Role::Semantic).unwrap_err();
         assert!(e.to_string().contains("banana"));
+    }
+
+    /// Issue 14: non-UTF-8 text gave no line number; a 2 GB line asked for 4 GB.
+    #[test]
+    fn non_utf8_and_huge_lines_name_their_line() {
+        let mut c = PointCloud::default();
+        let o = TextOptions::new(Role::Semantic);
+        let e = super::read(
+            &b"1 2 3 3\n1 2 3 \xe9\n"[..],
+            Path::new("t.txt"),
+            &o,
+            &ClassMap::thesis(),
+            &mut c,
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("t.txt:2: byte 7 of the line is not UTF-8"),
+            "{e}"
+        );
+        let mut big = b"1 2 3 3\n".to_vec();
+        big.extend(std::iter::repeat_n(b' ', crate::guard::MAX_LINE + 1));
+        let e = super::read(
+            &big[..],
+            Path::new("t.txt"),
+            &o,
+            &ClassMap::thesis(),
+            &mut c,
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string().starts_with("t.txt:2: the line is longer"),
+            "{e}"
+        );
+    }
+
+    /// Issue 14: the text reader loaded every point whatever `--max-points` said.
+    #[test]
+    fn max_points_thins_while_streaming() {
+        let text: String = (0..10_000).map(|i| format!("{i} 0 0 3\n")).collect();
+        let mut o = TextOptions::new(Role::Semantic);
+        o.max_points = Some(1000);
+        let mut c = PointCloud::default();
+        read_str(&text, "t.txt", &o, &ClassMap::thesis(), &mut c).unwrap();
+        assert!((500..=1000).contains(&c.len()), "{}", c.len());
+        let k = c.x[1] - c.x[0];
+        assert!(k >= 10.0 && c.x.windows(2).all(|w| w[1] - w[0] == k));
     }
 
     #[test]

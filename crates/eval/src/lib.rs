@@ -183,12 +183,62 @@ fn polygon(poly: &[[f64; 2]], o: [f64; 2]) -> geo::Polygon<f64> {
     geo::Polygon::new(geo::LineString::from(ring), vec![])
 }
 
+/// Largest distance (m) from `a`'s first vertex at which [`iou`] hands coordinates to `geo`:
+/// its integer overlay panics on extreme values and loses all precision long before.
+const MAX_IOU_REACH: f64 = 1e9;
+
+/// The bounding box `[x0, y0, x1, y1]` of a polygon.
+fn bbox(p: &[[f64; 2]]) -> [f64; 4] {
+    p.iter().fold(
+        [
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        ],
+        |b, q| {
+            [
+                b[0].min(q[0]),
+                b[1].min(q[1]),
+                b[2].max(q[0]),
+                b[3].max(q[1]),
+            ]
+        },
+    )
+}
+
 /// Intersection over union of two polygons.
+///
+/// Polygons with fewer than three vertices, with a coordinate that is not finite or farther
+/// than 1e9 m from `a`'s first vertex, or whose bounding boxes do not overlap score 0, and
+/// `geo` never sees them.
+///
+/// ```
+/// use spacewise_eval::iou;
+/// let a = [[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0]];
+/// assert!((iou(&a, &a) - 1.0).abs() < 1e-9);
+/// assert_eq!(iou(&a, &[[0.0, 0.0], [f64::NAN, 0.0], [1.0, 1.0]]), 0.0);
+/// assert_eq!(iou(&a, &[[0.0, 0.0], [1e300, 0.0], [1e300, 1e300]]), 0.0);
+/// ```
 pub fn iou(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
     if a.len() < 3 || b.len() < 3 {
         return 0.0;
     }
     let o = a[0];
+    let sane = |p: &[[f64; 2]]| {
+        p.iter().all(|q| {
+            q.iter().all(|v| v.is_finite())
+                && (q[0] - o[0]).abs() <= MAX_IOU_REACH
+                && (q[1] - o[1]).abs() <= MAX_IOU_REACH
+        })
+    };
+    if !sane(a) || !sane(b) {
+        return 0.0;
+    }
+    let (ba, bb) = (bbox(a), bbox(b));
+    if ba[2] <= bb[0] || bb[2] <= ba[0] || ba[3] <= bb[1] || bb[3] <= ba[1] {
+        return 0.0;
+    }
     let (pa, pb) = (polygon(a, o), polygon(b, o));
     let inter = pa.intersection(&pb).unsigned_area();
     let union = pa.union(&pb).unsigned_area();
@@ -543,5 +593,18 @@ mod tests {
             (iou(&g, &g) - 1.0).abs() < 1e-9,
             "georeferenced polygons keep precision"
         );
+    }
+
+    /// Issue 14: `geo`'s integer overlay panicked on extreme coordinates.
+    #[test]
+    fn iou_never_hands_absurd_coordinates_to_geo() {
+        let a = vec![[0.0, 0.0], [4.0, 0.0], [4.0, 3.0], [0.0, 3.0]];
+        for v in [1e300, f64::INFINITY, f64::NAN, -1e20, f64::MAX] {
+            let b = vec![[0.0, 0.0], [v, 0.0], [v, v], [0.0, 3.0]];
+            assert_eq!(iou(&a, &b), 0.0, "{v}");
+            assert_eq!(iou(&b, &a), 0.0, "{v}");
+        }
+        let far: Vec<[f64; 2]> = a.iter().map(|p| [p[0] + 100.0, p[1]]).collect();
+        assert_eq!(iou(&a, &far), 0.0);
     }
 }

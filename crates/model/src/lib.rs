@@ -267,6 +267,14 @@ impl Default for Model {
     }
 }
 
+/// The largest absolute coordinate or elevation (m) a model may hold: beyond any projected
+/// CRS, and far enough from `f64`'s limits that areas, lengths and rounding stay finite.
+pub const MAX_COORDINATE: f64 = 1e9;
+
+/// The largest size (m) of one element: a wall's length, thickness or height, a space's
+/// extent, an opening's size or offset. No building has a wall 10 km long.
+pub const MAX_SIZE: f64 = 1e4;
+
 /// Why a `model.json` could not be read.
 #[derive(Debug, thiserror::Error)]
 pub enum ModelError {
@@ -276,6 +284,14 @@ pub enum ModelError {
     Schema { found: String },
     #[error("units {0:?} are not supported: only metres (\"m\")")]
     Units(String),
+    /// A value no building has; `at` names it as a path into the JSON (`walls[3].thickness`).
+    #[error("{at} (id {id:?}) is {value}: {rule}")]
+    Value {
+        at: String,
+        id: String,
+        value: f64,
+        rule: &'static str,
+    },
 }
 
 impl Model {
@@ -304,7 +320,141 @@ impl Model {
         if m.units != "m" {
             return Err(ModelError::Units(m.units));
         }
+        m.validate()?;
         Ok(m)
+    }
+
+    /// Checks that every number is finite, every coordinate within [`MAX_COORDINATE`] and
+    /// every size from 0 to [`MAX_SIZE`] (wall axes and space polygons spanning at most that),
+    /// so that no writer or score meets a value that overflows.
+    ///
+    /// ```
+    /// use spacewise_model::Model;
+    /// let t = r#"{"walls": [{"id": "W1", "axis": [[0, 0], [4, 0]], "thickness": -0.2, "height": 3}]}"#;
+    /// let e = Model::from_json(t).unwrap_err();
+    /// assert_eq!(e.to_string(), "walls[0].thickness (id \"W1\") is -0.2: sizes are from 0 to 10000 m");
+    /// ```
+    pub fn validate(&self) -> Result<(), ModelError> {
+        const COORD: &str = "coordinates are finite and at most 1e9 m from zero";
+        const SIZE: &str = "sizes are from 0 to 10000 m";
+        const SPAN: &str = "an element spans at most 10000 m";
+        const SHARE: &str = "a share is from 0 to 1";
+        let check = |at: String, id: &str, v: f64, ok: bool, rule| {
+            if ok {
+                Ok(())
+            } else {
+                Err(ModelError::Value {
+                    at,
+                    id: id.to_string(),
+                    value: v,
+                    rule,
+                })
+            }
+        };
+        let coord = |v: f64| v.is_finite() && v.abs() <= MAX_COORDINATE;
+        let size = |v: f64| v.is_finite() && (0.0..=MAX_SIZE).contains(&v);
+        let span = |pts: &[[f64; 2]]| {
+            let lo = pts
+                .iter()
+                .fold([f64::INFINITY; 2], |a, p| [a[0].min(p[0]), a[1].min(p[1])]);
+            let hi = pts.iter().fold([f64::NEG_INFINITY; 2], |a, p| {
+                [a[0].max(p[0]), a[1].max(p[1])]
+            });
+            (hi[0] - lo[0]).max(hi[1] - lo[1])
+        };
+        for (k, s) in self.spaces.iter().enumerate() {
+            let at = |f: &str| format!("spaces[{k}].{f}");
+            for (i, p) in s.polygon.iter().enumerate() {
+                for (c, v) in p.iter().enumerate() {
+                    check(
+                        at(&format!("polygon[{i}][{c}]")),
+                        &s.id,
+                        *v,
+                        coord(*v),
+                        COORD,
+                    )?;
+                }
+            }
+            let w = span(&s.polygon);
+            check(
+                at("polygon"),
+                &s.id,
+                w,
+                s.polygon.is_empty() || w <= MAX_SIZE,
+                SPAN,
+            )?;
+            check(
+                at("floor_elevation"),
+                &s.id,
+                s.floor_elevation,
+                coord(s.floor_elevation),
+                COORD,
+            )?;
+            check(at("height"), &s.id, s.height, size(s.height), SIZE)?;
+            check(
+                at("area"),
+                &s.id,
+                s.area,
+                s.area.is_finite() && s.area >= 0.0,
+                SIZE,
+            )?;
+            check(
+                at("reliability"),
+                &s.id,
+                s.reliability,
+                (0.0..=1.0).contains(&s.reliability),
+                SHARE,
+            )?;
+        }
+        for (k, w) in self.walls.iter().enumerate() {
+            let at = |f: &str| format!("walls[{k}].{f}");
+            for (i, p) in w.axis.iter().enumerate() {
+                for (c, v) in p.iter().enumerate() {
+                    check(at(&format!("axis[{i}][{c}]")), &w.id, *v, coord(*v), COORD)?;
+                }
+            }
+            let l = w.length();
+            check(at("axis"), &w.id, l, l <= MAX_SIZE, SPAN)?;
+            check(at("thickness"), &w.id, w.thickness, size(w.thickness), SIZE)?;
+            check(at("height"), &w.id, w.height, size(w.height), SIZE)?;
+            check(
+                at("base_elevation"),
+                &w.id,
+                w.base_elevation,
+                coord(w.base_elevation),
+                COORD,
+            )?;
+            if let Some(e) = &w.evidence {
+                check(
+                    at("evidence.residual"),
+                    &w.id,
+                    e.residual,
+                    size(e.residual),
+                    SIZE,
+                )?;
+            }
+        }
+        for (k, o) in self.openings.iter().enumerate() {
+            let at = |f: &str| format!("openings[{k}].{f}");
+            for (f, v) in [
+                ("offset", o.offset),
+                ("width", o.width),
+                ("height", o.height),
+                ("sill", o.sill),
+            ] {
+                check(at(f), &o.id, v, size(v), SIZE)?;
+            }
+            if let Some(e) = &o.evidence {
+                check(
+                    at("evidence.empty_share"),
+                    &o.id,
+                    e.empty_share,
+                    (0.0..=1.0).contains(&e.empty_share),
+                    SHARE,
+                )?;
+            }
+        }
+        Ok(())
     }
 
     /// The space with this id.
@@ -395,5 +545,33 @@ mod tests {
             Model::from_json(&bad),
             Err(ModelError::Schema { .. })
         ));
+    }
+
+    /// Issue 14: model.json values that made exporters write `null` and `inf`, or made `eval`
+    /// size a grid of terabytes, are refused with the place named.
+    #[test]
+    fn absurd_values_are_refused_with_their_place() {
+        let wall = |axis: &str, t: &str| {
+            format!(
+                r#"{{"walls": [{{"id": "W1", "axis": {axis}, "thickness": {t}, "height": 3}}]}}"#
+            )
+        };
+        for (text, at) in [
+            (wall("[[0, 0], [1e300, 0]]", "0.2"), "walls[0].axis[1][0]"),
+            (wall("[[0, 0], [1e8, 0]]", "0.2"), "walls[0].axis "),
+            (wall("[[0, 0], [4, 0]]", "1e300"), "walls[0].thickness"),
+            (
+                r#"{"spaces": [{"id": "S1", "source_label": 1, "polygon": [[0, 0], [1e9, 0], [0, 1]], "height": 3}]}"#.to_string(),
+                "spaces[0].polygon ",
+            ),
+            (
+                r#"{"spaces": [{"id": "S1", "source_label": 1, "polygon": [[0, 0], [1, 0], [0, 1]], "height": -3}]}"#.to_string(),
+                "spaces[0].height",
+            ),
+        ] {
+            let e = Model::from_json(&text).unwrap_err().to_string();
+            assert!(e.starts_with(at), "{at}: {e}");
+        }
+        assert!(Model::from_json(&wall("[[0, 0], [4, 0]]", "1e999")).is_err());
     }
 }

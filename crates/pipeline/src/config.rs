@@ -2,6 +2,11 @@
 //!
 //! Read from TOML (`spacewise reconstruct --config FILE`), overridden by CLI flags or
 //! `--set section.key=value`. Unknown keys are errors so that a typo never goes unnoticed.
+//! [`Config::set`] changes one key without judging it, because keys depend on each other
+//! (`placement.d2` must not exceed `placement.d1`, so `--d1 0.05 --d2 0.01` is only right once
+//! both are set); [`Config::validate`] then checks the whole configuration at once: every
+//! number finite and within the range its documentation gives, so that no value can make a
+//! stage allocate without bound, loop for ever or panic.
 
 use serde::{Deserialize, Serialize};
 
@@ -17,6 +22,21 @@ pub struct Config {
     pub merge: Merge,
     pub refine: Refine,
     pub walls: Walls,
+    pub sanitize: Sanitize,
+}
+
+/// What input coordinates are accepted, checked before any stage sizes a grid or a histogram
+/// from them (see [`crate::sanitize`]). Points outside are dropped with a counted warning.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Sanitize {
+    /// Half-width (m) of the box around the data's robust centre (the median of x, y and z)
+    /// that is kept: a storey fits well inside, a stray point of a mis-registered scan or a
+    /// wrong digit does not. 10 to 5000.
+    pub extent: f64,
+    /// Largest absolute world coordinate (m) accepted at all; beyond it no projected CRS lies
+    /// and `f64` can no longer hold a millimetre. 1 000 to 1e9.
+    pub max_coordinate: f64,
 }
 
 /// Splitting the input by class. Huge clouds are thinned evenly (every k-th point of a class)
@@ -218,6 +238,10 @@ impl Default for Config {
                 height_min: 0.0,
                 height_step: 0.01,
             },
+            sanitize: Sanitize {
+                extent: 1000.0,
+                max_coordinate: 1e8,
+            },
         }
     }
 }
@@ -232,7 +256,8 @@ macro_rules! impl_default_from_config {
     )*};
 }
 impl_default_from_config!(Prepare => prepare, Orientation => orientation, Characteristics => characteristics,
-    Placement => placement, Adjust => adjust, Merge => merge, Refine => refine, Walls => walls);
+    Placement => placement, Adjust => adjust, Merge => merge, Refine => refine, Walls => walls,
+    Sanitize => sanitize);
 
 /// Named parameter sets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -314,6 +339,7 @@ impl Config {
                 height_min: 3.0,
                 height_step: 0.1,
             },
+            sanitize: d.sanitize,
         }
     }
 
@@ -328,13 +354,20 @@ impl Config {
         toml::to_string_pretty(self).expect("config serialises")
     }
 
-    /// Sets one key, `section.key=value`, as TOML would.
+    /// Sets one key, `section.key=value`, as TOML would. The value is parsed and type-checked
+    /// but not judged: call [`Config::validate`] once every key is set, since keys depend on
+    /// each other.
     ///
     /// ```
     /// let mut c = spacewise_pipeline::Config::default();
-    /// c.set("placement.d1=0.5").unwrap();
-    /// assert_eq!(c.placement.d1, 0.5);
+    /// // d2 may not exceed d1: right only once both are set, in either order.
+    /// c.set("placement.d2=0.01").unwrap();
+    /// c.set("placement.d1=0.05").unwrap();
+    /// c.validate().unwrap();
+    /// assert_eq!(c.placement.d1, 0.05);
     /// assert!(c.set("placement.dd1=0.5").is_err());
+    /// c.set("placement.d1=nan").unwrap();
+    /// assert!(c.validate().unwrap_err().contains("placement.d1"));
     /// ```
     pub fn set(&mut self, assignment: &str) -> Result<(), String> {
         let (key, value) = assignment
@@ -348,7 +381,7 @@ impl Config {
         let sec = doc
             .get_mut(section)
             .and_then(|s| s.as_table_mut())
-            .ok_or_else(|| format!("--set: no section {section:?} (sections: prepare, orientation, characteristics, placement, adjust, merge, refine, walls)"))?;
+            .ok_or_else(|| format!("--set: no section {section:?} (sections: prepare, orientation, characteristics, placement, adjust, merge, refine, walls, sanitize)"))?;
         let old = sec
             .get(field)
             .ok_or_else(|| format!("--set: section {section} has no key {field:?}"))?
@@ -368,57 +401,107 @@ impl Config {
         sec.insert(field.to_string(), parsed);
         let c: Config = toml::Value::Table(doc)
             .try_into()
-            .map_err(|e: toml::de::Error| format!("--set {key}: {e}"))?;
-        c.validate()?;
+            .map_err(|e: toml::de::Error| format!("--set {key}: {}", e.message()))?;
         *self = c;
         Ok(())
     }
 
-    /// Checks ranges; the message names the key.
+    /// Checks every value for finiteness and range, and the values that depend on each other
+    /// together; the message names the key and the range.
+    ///
+    /// ```
+    /// let mut c = spacewise_pipeline::Config::default();
+    /// c.placement.max_gap = 1e300;
+    /// assert_eq!(c.validate().unwrap_err(), "placement.max_gap must be a number from 0 to 2, not 1e300");
+    /// ```
     pub fn validate(&self) -> Result<(), String> {
-        let pos = |v: f64, k: &str| {
-            if v > 0.0 && v.is_finite() {
-                Ok(())
-            } else {
-                Err(format!("{k} must be a positive number, not {v}"))
-            }
-        };
-        let nonneg = |v: f64, k: &str| {
-            if v >= 0.0 && v.is_finite() {
-                Ok(())
-            } else {
-                Err(format!("{k} must be zero or more, not {v}"))
-            }
-        };
-        pos(self.placement.d1, "placement.d1")?;
-        pos(self.placement.d2, "placement.d2")?;
-        if self.placement.d2 > self.placement.d1 {
-            return Err("placement.d2 must not exceed placement.d1".into());
+        let (c, p, a, m, r, w, s) = (
+            &self.characteristics,
+            &self.placement,
+            &self.adjust,
+            &self.merge,
+            &self.refine,
+            &self.walls,
+            &self.sanitize,
+        );
+        within(
+            "orientation.angle_deg",
+            self.orientation.angle_deg,
+            -360.0,
+            360.0,
+        )?;
+        off_or_within("characteristics.wall_cell", c.wall_cell, 0.01, 1.0)?;
+        off_or_within("characteristics.leak_cell", c.leak_cell, 0.01, 5.0)?;
+        within("characteristics.leak_majority", c.leak_majority, 0.0, 1.0)?;
+        within("characteristics.extent_trim", c.extent_trim, 0.0, 0.49)?;
+        within("placement.d1", p.d1, 0.01, 10.0)?;
+        within("placement.d2", p.d2, 0.005, 10.0)?;
+        if p.d2 > p.d1 {
+            return Err(format!(
+                "placement.d2 ({}) must not exceed placement.d1 ({})",
+                p.d2, p.d1
+            ));
         }
-        nonneg(self.placement.max_gap, "placement.max_gap")?;
-        if !(0.0..=1.0).contains(&self.placement.reliability) {
-            return Err("placement.reliability is a share between 0 and 1".into());
+        within("placement.max_gap", p.max_gap, 0.0, 2.0)?;
+        within("placement.reliability", p.reliability, 0.0, 1.0)?;
+        within("adjust.snap_range", a.snap_range, 0.01, 10.0)?;
+        within("adjust.min_support", a.min_support, 0.0, 1.0)?;
+        within("merge.edge_tolerance", m.edge_tolerance, 0.01, 5.0)?;
+        within("merge.min_overlap", m.min_overlap, 0.0, 100.0)?;
+        within("merge.collinear_tolerance", m.collinear_tolerance, 0.0, 1.0)?;
+        within("merge.max_join_gap", m.max_join_gap, 0.0, 10.0)?;
+        within("merge.join_tolerance", m.join_tolerance, 0.0, 2.0)?;
+        off_or_within("refine.cell", r.cell, 0.1, 20.0)?;
+        within("refine.min_share", r.min_share, 0.0, 1.0)?;
+        within("refine.min_coverage", r.min_coverage, 0.0, 1.0)?;
+        within("refine.min_notch", r.min_notch, 0.0, 100.0)?;
+        within("walls.interior_min", w.interior_min, 0.0, 5.0)?;
+        within("walls.interior_max", w.interior_max, 0.0, 5.0)?;
+        if w.interior_min > w.interior_max {
+            return Err(format!(
+                "walls.interior_min ({}) exceeds walls.interior_max ({})",
+                w.interior_min, w.interior_max
+            ));
         }
-        nonneg(self.characteristics.leak_cell, "characteristics.leak_cell")?;
-        nonneg(self.characteristics.wall_cell, "characteristics.wall_cell")?;
-        if !(0.0..0.5).contains(&self.characteristics.extent_trim) {
-            return Err("characteristics.extent_trim must be in [0, 0.5)".into());
-        }
-        pos(self.adjust.snap_range, "adjust.snap_range")?;
-        if !(0.0..=1.0).contains(&self.adjust.min_support) {
-            return Err("adjust.min_support is a share between 0 and 1".into());
-        }
-        pos(self.merge.edge_tolerance, "merge.edge_tolerance")?;
-        nonneg(self.merge.min_overlap, "merge.min_overlap")?;
-        nonneg(self.refine.cell, "refine.cell")?;
-        pos(self.walls.thickness_step, "walls.thickness_step")?;
-        pos(self.walls.height_step, "walls.height_step")?;
-        pos(self.walls.exterior_thickness, "walls.exterior_thickness")?;
-        if self.walls.interior_min > self.walls.interior_max {
-            return Err("walls.interior_min exceeds walls.interior_max".into());
-        }
+        within("walls.thickness_step", w.thickness_step, 0.001, 1.0)?;
+        within("walls.exterior_thickness", w.exterior_thickness, 0.01, 5.0)?;
+        within("walls.height_min", w.height_min, 0.0, 100.0)?;
+        within("walls.height_step", w.height_step, 0.001, 10.0)?;
+        within("sanitize.extent", s.extent, 10.0, 5000.0)?;
+        within("sanitize.max_coordinate", s.max_coordinate, 1e3, 1e9)?;
         Ok(())
     }
+}
+
+/// `v` finite and in `[lo, hi]`.
+fn within(key: &str, v: f64, lo: f64, hi: f64) -> Result<(), String> {
+    if v.is_finite() && (lo..=hi).contains(&v) {
+        Ok(())
+    } else {
+        Err(format!(
+            "{key} must be a number from {} to {}, not {}",
+            show(lo),
+            show(hi),
+            show(v)
+        ))
+    }
+}
+
+/// A number as people write it: `1e300`, not three hundred digits.
+fn show(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-4..1e6).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+/// `v` zero (the step is off) or finite and in `[lo, hi]`.
+fn off_or_within(key: &str, v: f64, lo: f64, hi: f64) -> Result<(), String> {
+    if v == 0.0 {
+        return Ok(());
+    }
+    within(key, v, lo, hi).map_err(|e| format!("{e} (0 turns it off)"))
 }
 
 /// Rounds to the nearest multiple of `step`, then clamps.
@@ -467,6 +550,58 @@ mod tests {
         c.set("refine.cell=2").unwrap();
         assert_eq!(c.refine.cell, 2.0);
         assert!(c.set("adjust.mode=sideways").is_err());
+    }
+
+    /// Issue 14: values that passed validation and then broke a stage.
+    #[test]
+    fn values_that_broke_stages_are_refused() {
+        for (key, value) in [
+            ("walls.interior_min", "nan"),
+            ("placement.max_gap", "1e300"),
+            ("placement.max_gap", "1e6"),
+            ("placement.d2", "1e-9"),
+            ("adjust.snap_range", "1e300"),
+            ("walls.height_min", "1e300"),
+            ("placement.d1", "inf"),
+            ("characteristics.wall_cell", "1e-12"),
+            ("refine.cell", "-1"),
+            ("sanitize.extent", "1e30"),
+        ] {
+            let mut c = Config::default();
+            c.set(&format!("{key}={value}")).unwrap();
+            let e = c.validate().unwrap_err();
+            assert!(e.starts_with(key), "{key}={value}: {e}");
+        }
+        assert!(Config::from_toml("[walls]\ninterior_min = nan\n").is_err());
+    }
+
+    /// Issue 14: `--d1 0.05 --d2 0.01` was refused whatever the order, because each
+    /// assignment was validated alone.
+    #[test]
+    fn d1_and_d2_set_in_either_order() {
+        for order in [
+            ["placement.d1=0.05", "placement.d2=0.01"],
+            ["placement.d2=0.01", "placement.d1=0.05"],
+        ] {
+            let mut c = Config::default();
+            for a in order {
+                c.set(a).unwrap();
+            }
+            c.validate().unwrap();
+            assert_eq!((c.placement.d1, c.placement.d2), (0.05, 0.01));
+        }
+        let mut c = Config::default();
+        c.set("placement.d2=0.5").unwrap();
+        assert!(c
+            .validate()
+            .unwrap_err()
+            .contains("must not exceed placement.d1"));
+    }
+
+    #[test]
+    fn every_preset_is_valid() {
+        Config::default().validate().unwrap();
+        Config::thesis().validate().unwrap();
     }
 
     #[test]

@@ -38,6 +38,7 @@
 
 pub mod config;
 pub mod geometry;
+pub mod sanitize;
 pub mod scene;
 pub mod stages;
 
@@ -71,6 +72,9 @@ pub enum PipelineError {
     NoRooms { min: usize },
     #[error("invalid configuration: {0}")]
     Config(String),
+    /// The input itself cannot be used (see [`sanitize`]).
+    #[error("{0}")]
+    Input(String),
 }
 
 /// Timing and a one-line note of one stage.
@@ -173,6 +177,8 @@ pub fn reconstruct_with(
 ) -> Result<Reconstruction, PipelineError> {
     cfg.validate().map_err(PipelineError::Config)?;
     let mut diag = Diagnostics::default();
+    let clean = sanitize::Clean::new(input, cfg, &mut diag)?;
+    let input = &clean.input();
 
     let t = Instant::now();
     let mut scene = scene::prepare(input, cfg, &mut diag)?;

@@ -1,0 +1,331 @@
+//! Input validation: the coordinates every stage may trust.
+//!
+//! The stages size grids, histograms and summed-area tables from the data's extent, so one
+//! stray point decides their cost: a wall point at x = 1e9 asked for 40 GB, at 1e20 a stage
+//! panicked. Before anything is allocated for them, [`Clean::new`] keeps only the points whose
+//! coordinates are finite, within `sanitize.max_coordinate` of zero and within
+//! `sanitize.extent` of the data's robust centre (the median of x, y and z, over an even
+//! sample), and whose space index names a label of their cloud. What it drops it counts in
+//! one warning per cause and cloud. A clean input is passed on as it is (no copy); columns of
+//! different lengths and an input with no acceptable point are errors. Warnings the readers
+//! left in the clouds (skipped files, ...) go into the diagnostics here too.
+//!
+//! ```
+//! use spacewise_cloud::{Class, PointCloud, NO_SPACE};
+//! use spacewise_pipeline::{sanitize::Clean, Config, Diagnostics, Input};
+//! let mut c = PointCloud::default();
+//! for i in 0..100 {
+//!     c.push([i as f64 * 0.1, 0.0, 1.0], Class::Wall, NO_SPACE);
+//! }
+//! c.push([1e9, 0.0, 1.0], Class::Wall, NO_SPACE);
+//! let mut diag = Diagnostics::default();
+//! let input = Input { semantic: &c, spaces: None, adjacency: None };
+//! let clean = Clean::new(&input, &Config::default(), &mut diag).unwrap();
+//! assert_eq!(clean.input().semantic.len(), 100);
+//! assert!(diag.warnings[0].contains("1 point"));
+//! ```
+
+use crate::{Config, Diagnostics, Input, PipelineError};
+use spacewise_cloud::{Adjacency, PointCloud, NO_SPACE};
+use std::borrow::Cow;
+
+/// The input with every point the stages cannot trust dropped.
+#[derive(Debug, Clone)]
+pub struct Clean<'a> {
+    semantic: Cow<'a, PointCloud>,
+    spaces: Option<Cow<'a, PointCloud>>,
+    adjacency: Option<Cow<'a, Adjacency>>,
+}
+
+/// Why a point was dropped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Fault {
+    NotFinite,
+    Absurd,
+    Far,
+    BadSpace,
+}
+
+/// Points per fault, in the order of [`Fault`].
+type Counts = [usize; 4];
+
+impl<'a> Clean<'a> {
+    /// Checks `input` against `cfg.sanitize`, noting what was dropped in `diag`.
+    pub fn new(
+        input: &Input<'a>,
+        cfg: &Config,
+        diag: &mut Diagnostics,
+    ) -> Result<Clean<'a>, PipelineError> {
+        let s = &cfg.sanitize;
+        check_columns(input.semantic, "semantic cloud")?;
+        if let Some(sp) = input.spaces {
+            check_columns(sp, "space-wise cloud")?;
+        }
+        for c in std::iter::once(input.semantic).chain(input.spaces) {
+            for w in &c.warnings {
+                diag.warn(w.clone());
+            }
+        }
+        if input.semantic.is_empty() {
+            return Ok(Clean {
+                semantic: Cow::Borrowed(input.semantic),
+                spaces: input.spaces.map(Cow::Borrowed),
+                adjacency: input.adjacency.map(Cow::Borrowed),
+            });
+        }
+        let centre = centre(input.semantic, s.max_coordinate).ok_or_else(|| {
+            PipelineError::Input(format!(
+                "the semantic cloud has no point with finite coordinates within {} m of zero (sanitize.max_coordinate)",
+                s.max_coordinate
+            ))
+        })?;
+        let fault = |c: &PointCloud, i: usize| -> Option<Fault> {
+            let p = [c.x[i], c.y[i], c.z[i]];
+            if p.iter().any(|v| !v.is_finite()) {
+                Some(Fault::NotFinite)
+            } else if p.iter().any(|v| v.abs() > s.max_coordinate) {
+                Some(Fault::Absurd)
+            } else if (0..3).any(|k| (p[k] - centre[k]).abs() > s.extent) {
+                Some(Fault::Far)
+            } else if c.space[i] != NO_SPACE && c.space[i] as usize >= c.labels.len() {
+                Some(Fault::BadSpace)
+            } else {
+                None
+            }
+        };
+        let mut clean_cloud = |c: &'a PointCloud, what: &str| -> Cow<'a, PointCloud> {
+            let mut counts: Counts = [0; 4];
+            for i in 0..c.len() {
+                if let Some(f) = fault(c, i) {
+                    counts[f as usize] += 1;
+                }
+            }
+            if counts.iter().all(|&n| n == 0) {
+                return Cow::Borrowed(c);
+            }
+            warn_dropped(diag, what, &counts, centre, cfg);
+            let mut out = PointCloud {
+                labels: c.labels.clone(),
+                unknown_codes: c.unknown_codes.clone(),
+                ..PointCloud::default()
+            };
+            for i in (0..c.len()).filter(|&i| fault(c, i).is_none()) {
+                out.push([c.x[i], c.y[i], c.z[i]], c.class[i], c.space[i]);
+            }
+            Cow::Owned(out)
+        };
+        let semantic = clean_cloud(input.semantic, "semantic cloud");
+        let spaces = input.spaces.map(|sp| clean_cloud(sp, "space-wise cloud"));
+        let adjacency = input.adjacency.map(|a| clean_adjacency(a, diag));
+        Ok(Clean {
+            semantic,
+            spaces,
+            adjacency,
+        })
+    }
+
+    /// The clean input, to hand to the stages.
+    pub fn input(&self) -> Input<'_> {
+        Input {
+            semantic: &self.semantic,
+            spaces: self.spaces.as_deref(),
+            adjacency: self.adjacency.as_deref(),
+        }
+    }
+}
+
+fn check_columns(c: &PointCloud, what: &str) -> Result<(), PipelineError> {
+    let n = [
+        c.x.len(),
+        c.y.len(),
+        c.z.len(),
+        c.class.len(),
+        c.space.len(),
+    ];
+    if n.iter().any(|&k| k != n[0]) {
+        return Err(PipelineError::Input(format!(
+            "the {what}'s columns differ in length (x {}, y {}, z {}, class {}, space {}): fill every column for every point",
+            n[0], n[1], n[2], n[3], n[4]
+        )));
+    }
+    Ok(())
+}
+
+/// The median of x, y and z over an even sample of at most 65 536 points whose coordinates
+/// are finite and within `max` of zero; `None` when there is no such point.
+fn centre(c: &PointCloud, max: f64) -> Option<[f64; 3]> {
+    let stride = c.len() / 65_536 + 1;
+    let ok = |v: f64| v.is_finite() && v.abs() <= max;
+    let idx: Vec<usize> = (0..c.len())
+        .step_by(stride)
+        .filter(|&i| ok(c.x[i]) && ok(c.y[i]) && ok(c.z[i]))
+        .collect();
+    if idx.is_empty() {
+        return None;
+    }
+    let median = |col: &[f64]| {
+        let mut v: Vec<f64> = idx.iter().map(|&i| col[i]).collect();
+        let k = v.len() / 2;
+        *v.select_nth_unstable_by(k, f64::total_cmp).1
+    };
+    Some([median(&c.x), median(&c.y), median(&c.z)])
+}
+
+fn warn_dropped(diag: &mut Diagnostics, what: &str, n: &Counts, centre: [f64; 3], cfg: &Config) {
+    let points = |k: usize| {
+        if k == 1 {
+            "1 point".to_string()
+        } else {
+            format!("{k} points")
+        }
+    };
+    let s = &cfg.sanitize;
+    let causes = [
+        (
+            Fault::NotFinite,
+            "with coordinates that are not finite".to_string(),
+        ),
+        (
+            Fault::Absurd,
+            format!(
+                "with a coordinate beyond {} m of zero (sanitize.max_coordinate)",
+                s.max_coordinate
+            ),
+        ),
+        (
+            Fault::Far,
+            format!(
+                "farther than {} m from the data's median ({:.2}, {:.2}, {:.2}) (sanitize.extent)",
+                s.extent, centre[0], centre[1], centre[2]
+            ),
+        ),
+        (
+            Fault::BadSpace,
+            "with a space index that names no label".to_string(),
+        ),
+    ];
+    for (f, cause) in causes {
+        let k = n[f as usize];
+        if k > 0 {
+            diag.warn(format!("{what}: {} {cause} were dropped", points(k)));
+        }
+    }
+}
+
+/// The adjacency with pairs that name no label (or the same one twice) dropped.
+fn clean_adjacency<'a>(a: &'a Adjacency, diag: &mut Diagnostics) -> Cow<'a, Adjacency> {
+    let n = a.labels.len();
+    let bad = |&(i, j): &(usize, usize)| i >= n || j >= n || i == j;
+    let k = a.pairs.iter().filter(|p| bad(p)).count();
+    if k == 0 {
+        return Cow::Borrowed(a);
+    }
+    diag.warn(format!(
+        "adjacency: {k} pairs that name no label or the same space twice were dropped"
+    ));
+    let mut out = a.clone();
+    out.pairs.retain(|p| !bad(p));
+    Cow::Owned(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use spacewise_cloud::Class;
+    use spacewise_model::Label;
+
+    fn room() -> PointCloud {
+        let mut c = PointCloud::default();
+        let s = c.labels.intern(Label::Int(1));
+        for i in 0..200 {
+            let t = i as f64 * 0.02;
+            c.push([t, 0.0, 1.0], Class::Wall, NO_SPACE);
+            c.push([t, 2.0, 0.0], Class::Floor, s);
+        }
+        c
+    }
+
+    fn clean(c: &PointCloud) -> (Option<usize>, Vec<String>) {
+        let mut d = Diagnostics::default();
+        let input = Input {
+            semantic: c,
+            spaces: None,
+            adjacency: None,
+        };
+        let r = Clean::new(&input, &Config::default(), &mut d)
+            .ok()
+            .map(|k| k.input().semantic.len());
+        (r, d.warnings)
+    }
+
+    #[test]
+    fn a_clean_cloud_is_not_copied() {
+        let c = room();
+        let mut d = Diagnostics::default();
+        let input = Input {
+            semantic: &c,
+            spaces: None,
+            adjacency: None,
+        };
+        let k = Clean::new(&input, &Config::default(), &mut d).unwrap();
+        assert!(matches!(k.semantic, Cow::Borrowed(_)));
+        assert!(d.warnings.is_empty());
+    }
+
+    /// Issue 14: one wall point at 1e6 to 1e20 made the stages hang, ask for petabytes or
+    /// panic; one floor point at 1e9 built a 2^28-cell grid.
+    #[test]
+    fn far_and_absurd_points_are_dropped_with_a_count() {
+        for v in [1e6, 1e7, 1e9, 1e15, 1e18, 1e20, 1e300] {
+            for class in [Class::Wall, Class::Floor] {
+                let mut c = room();
+                c.push([v, 0.5, 1.0], class, NO_SPACE);
+                c.push([0.5, -v, 1.0], class, NO_SPACE);
+                let (n, w) = clean(&c);
+                assert_eq!(n, Some(400), "{v}");
+                assert_eq!(w.len(), 1, "{w:?}");
+                assert!(w[0].starts_with("semantic cloud: 2 points "), "{w:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn non_finite_points_and_bad_space_indices_are_dropped() {
+        let mut c = room();
+        c.push([f64::NAN, 0.0, 0.0], Class::Wall, NO_SPACE);
+        c.push([0.0, f64::INFINITY, 0.0], Class::Wall, NO_SPACE);
+        c.push([0.0, 0.0, 0.0], Class::Floor, 7);
+        let (n, w) = clean(&c);
+        assert_eq!(n, Some(400));
+        assert_eq!(w.len(), 2, "{w:?}");
+        assert!(w[0].contains("2 points with coordinates that are not finite"));
+        assert!(w[1].contains("1 point with a space index"));
+    }
+
+    #[test]
+    fn ragged_columns_and_hopeless_clouds_are_errors() {
+        let mut c = room();
+        c.x.pop();
+        assert!(clean(&c).0.is_none());
+        let mut c = PointCloud::default();
+        c.push([1e12, 0.0, 0.0], Class::Wall, NO_SPACE);
+        assert!(clean(&c).0.is_none());
+    }
+
+    #[test]
+    fn adjacency_pairs_naming_no_label_are_dropped() {
+        let c = room();
+        let mut a = Adjacency::default();
+        a.add(Label::Int(1), Label::Int(2));
+        a.pairs.insert((0, 9));
+        let mut d = Diagnostics::default();
+        let input = Input {
+            semantic: &c,
+            spaces: None,
+            adjacency: Some(&a),
+        };
+        let k = Clean::new(&input, &Config::default(), &mut d).unwrap();
+        assert_eq!(k.input().adjacency.unwrap().pairs.len(), 1);
+        assert_eq!(d.warnings.len(), 1);
+    }
+}
