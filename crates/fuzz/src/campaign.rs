@@ -261,7 +261,12 @@ pub fn command(format: &str, k: u64, seeds: &Path, work: &Path, max_len: usize) 
     let mpath = mutant.to_string_lossy().to_string();
     let mutate = |m: &mut Mutator, from: &Path, to: &Path| {
         let b = std::fs::read(from).unwrap_or_default();
-        let _ = std::fs::write(to, m.mutant(&b, max_len));
+        let bytes = if format == "e57" {
+            m.e57_mutant(&b, max_len)
+        } else {
+            m.mutant(&b, max_len)
+        };
+        let _ = std::fs::write(to, bytes);
     };
     let args: Vec<String> = match format {
         "set" => {

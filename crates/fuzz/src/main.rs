@@ -23,7 +23,12 @@ fn main() {
             for (target, seed) in targets::seeds(&work) {
                 let mut m = Mutator::new(num("--seed", 1) as u64);
                 for _ in 0..n {
-                    targets::run(target, &m.mutant(&seed, 4 << 20), &work);
+                    let mutant = if target == "e57" {
+                        m.e57_mutant(&seed, 4 << 20)
+                    } else {
+                        m.mutant(&seed, 4 << 20)
+                    };
+                    targets::run(target, &mutant, &work);
                     runs += 1;
                 }
                 println!("{target}: {n} mutants, panics so far {}", panics.count());

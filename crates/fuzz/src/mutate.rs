@@ -117,6 +117,22 @@ impl Mutator {
         b
     }
 
+    /// A mutant of an E57 file that gets past the page checksums three times in four: its
+    /// length made a whole number of 1024-byte pages again and every page's CRC-32C
+    /// recomputed, so that the mutation reaches the XML and the binary sections.
+    pub fn e57_mutant(&mut self, seed: &[u8], max_len: usize) -> Vec<u8> {
+        let mut b = self.mutant(seed, max_len);
+        if self.below(4) > 0 {
+            let pages = b.len().div_ceil(1024).max(1);
+            b.resize(pages * 1024, 0);
+            for page in b.chunks_exact_mut(1024) {
+                let crc = crc32c(&page[..1020]);
+                page[1020..].copy_from_slice(&crc.to_be_bytes());
+            }
+        }
+        b
+    }
+
     fn once(&mut self, b: &mut Vec<u8>, max_len: usize) {
         let len = b.len();
         match self.below(12) {
@@ -225,8 +241,29 @@ impl Mutator {
     }
 }
 
+/// CRC-32C (Castagnoli), as E57 pages carry it.
+pub fn crc32c(data: &[u8]) -> u32 {
+    let mut crc = !0u32;
+    for &b in data {
+        crc ^= b as u32;
+        for _ in 0..8 {
+            crc = if crc & 1 != 0 {
+                (crc >> 1) ^ 0x82F6_3B78
+            } else {
+                crc >> 1
+            };
+        }
+    }
+    !crc
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn crc32c_of_the_check_string() {
+        assert_eq!(super::crc32c(b"123456789"), 0xE306_9283);
+    }
+
     use super::*;
 
     #[test]

@@ -17,7 +17,12 @@ fn no_reader_or_parser_panics_on_mutants() {
         );
         let mut m = Mutator::new(2024);
         for _ in 0..150 {
-            targets::run(target, &m.mutant(seed, 4 << 20), &dir);
+            let mutant = if *target == "e57" {
+                m.e57_mutant(seed, 4 << 20)
+            } else {
+                m.mutant(seed, 4 << 20)
+            };
+            targets::run(target, &mutant, &dir);
             runs += 1;
         }
     }
