@@ -686,7 +686,7 @@ fn info_cmd(
     let t = Instant::now();
     // Read as a semantic cloud, taking a space field when there is one.
     let opts = ReadOptions {
-        max_points: None,
+        max_points: Some(25_000_000),
         space_from_scan: false,
         role: Role::Semantic,
         columns: None,

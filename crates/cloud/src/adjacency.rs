@@ -214,10 +214,10 @@ pub fn parse_csv(text: &str, path: &Path) -> Result<Adjacency, CloudError> {
         count += 1;
         for (j, v) in c[1..].iter().enumerate() {
             match v.parse::<f64>() {
-                Ok(x) if x == 1.0 => {
+                Ok(1.0) => {
                     ones.insert((i, j));
                 }
-                Ok(x) if x == 0.0 => {}
+                Ok(0.0) => {}
                 _ => {
                     return Err(err(format!(
                         "entry {v:?} for \"{label}\" / \"{}\" is not 0 or 1",

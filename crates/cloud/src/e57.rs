@@ -154,7 +154,7 @@ pub fn read_path(
                 message: format!("scan {}, point {}: {e}", scan + 1, k + 1),
             })?;
             seen += 1;
-            if (seen - 1) % stride != 0 {
+            if !(seen - 1).is_multiple_of(stride) {
                 continue;
             }
             let mut q = [

@@ -291,7 +291,7 @@ pub fn command(format: &str, k: u64, seeds: &Path, work: &Path, max_len: usize) 
             if !files.is_empty() {
                 let f = &files[(k as usize) % files.len()];
                 mutate(&mut m, f, f);
-                if k % 7 == 0 {
+                if k.is_multiple_of(7) {
                     let _ = std::fs::rename(f, f.with_extension("TXT"));
                 }
             }
@@ -339,7 +339,7 @@ pub fn command(format: &str, k: u64, seeds: &Path, work: &Path, max_len: usize) 
                     "--out".into(),
                     out,
                 ],
-                "model" if k % 2 == 0 => vec![
+                "model" if k.is_multiple_of(2) => vec![
                     "eval".into(),
                     "--reference".into(),
                     s("reference.json"),
@@ -364,7 +364,7 @@ pub fn command(format: &str, k: u64, seeds: &Path, work: &Path, max_len: usize) 
                     "--out".into(),
                     out,
                 ],
-                _ if k % 5 == 0 => vec!["info".into(), mpath],
+                _ if k.is_multiple_of(5) => vec!["info".into(), mpath],
                 _ => vec![
                     "reconstruct".into(),
                     "--cloud".into(),

@@ -267,6 +267,20 @@ impl Default for Model {
     }
 }
 
+/// A number as people write it in a message: `1e300`, not three hundred digits.
+///
+/// ```
+/// assert_eq!(spacewise_model::number(1e300), "1e300");
+/// assert_eq!(spacewise_model::number(0.25), "0.25");
+/// ```
+pub fn number(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-4..1e6).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
 /// The largest absolute coordinate or elevation (m) a model may hold: beyond any projected
 /// CRS, and far enough from `f64`'s limits that areas, lengths and rounding stay finite.
 pub const MAX_COORDINATE: f64 = 1e9;
@@ -285,7 +299,7 @@ pub enum ModelError {
     #[error("units {0:?} are not supported: only metres (\"m\")")]
     Units(String),
     /// A value no building has; `at` names it as a path into the JSON (`walls[3].thickness`).
-    #[error("{at} (id {id:?}) is {value}: {rule}")]
+    #[error("{at} (id {id:?}) is {}: {rule}", number(*value))]
     Value {
         at: String,
         id: String,

@@ -9,6 +9,7 @@
 //! stage allocate without bound, loop for ever or panic.
 
 use serde::{Deserialize, Serialize};
+use spacewise_model::number;
 
 /// All parameters of the pipeline.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -480,19 +481,10 @@ fn within(key: &str, v: f64, lo: f64, hi: f64) -> Result<(), String> {
     } else {
         Err(format!(
             "{key} must be a number from {} to {}, not {}",
-            show(lo),
-            show(hi),
-            show(v)
+            number(lo),
+            number(hi),
+            number(v)
         ))
-    }
-}
-
-/// A number as people write it: `1e300`, not three hundred digits.
-fn show(v: f64) -> String {
-    if v != 0.0 && v.is_finite() && !(1e-4..1e6).contains(&v.abs()) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
     }
 }
 

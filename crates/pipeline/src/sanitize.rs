@@ -289,6 +289,65 @@ mod tests {
         }
     }
 
+    /// The lib's 4 x 3 m room, with `extra` points added.
+    fn room_4x3(extra: &[([f64; 3], Class)]) -> PointCloud {
+        let mut c = PointCloud::default();
+        let s = c.labels.intern(Label::Int(1));
+        for i in 0..80 {
+            for j in 0..60 {
+                c.push(
+                    [i as f64 * 0.05 + 0.02, j as f64 * 0.05 + 0.02, 0.0],
+                    Class::Floor,
+                    s,
+                );
+            }
+        }
+        for k in 0..400 {
+            let t = k as f64 * 0.01;
+            for z in [0.5, 1.5, 2.5] {
+                c.push([t, 0.0, z], Class::Wall, NO_SPACE);
+                c.push([t, 3.0, z], Class::Wall, NO_SPACE);
+                c.push([0.0, t * 0.75, z], Class::Wall, NO_SPACE);
+                c.push([4.0, t * 0.75, z], Class::Wall, NO_SPACE);
+            }
+        }
+        for (p, class) in extra {
+            let space = if *class == Class::Floor { s } else { NO_SPACE };
+            c.push(*p, *class, space);
+        }
+        c
+    }
+
+    /// Issue 14, end to end: one wall point at 1e6 made a 0.1 s run take 11 s, 1e7 hung in
+    /// `orientation::score`, 1e9 to 1e18 asked for gigabytes to petabytes, 1e20 panicked at
+    /// `orientation.rs:163`; one floor point at 1e9 built a 2^28-cell grid and 1e20 panicked at
+    /// `geometry.rs:299`.
+    #[test]
+    fn one_far_point_neither_hangs_nor_panics_the_pipeline() {
+        for v in [1e6, 1e7, 1e9, 1e15, 1e18, 1e20, 1e300] {
+            for class in [Class::Wall, Class::Floor, Class::Ceiling] {
+                let c = room_4x3(&[([v, 1.0, 1.0], class), ([1.0, -v, 1.0], class)]);
+                let t = std::time::Instant::now();
+                let input = Input {
+                    semantic: &c,
+                    spaces: None,
+                    adjacency: None,
+                };
+                let out = crate::reconstruct(&input, &Config::default()).unwrap();
+                assert!(t.elapsed().as_secs_f64() < 5.0, "{v} {class:?}");
+                assert_eq!(out.model.walls.len(), 4, "{v} {class:?}");
+                assert!(
+                    out.diagnostics
+                        .warnings
+                        .iter()
+                        .any(|w| w.contains("2 points")),
+                    "{v} {class:?}: {:?}",
+                    out.diagnostics.warnings
+                );
+            }
+        }
+    }
+
     #[test]
     fn non_finite_points_and_bad_space_indices_are_dropped() {
         let mut c = room();
