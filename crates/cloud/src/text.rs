@@ -585,6 +585,24 @@ mod tests {
         );
     }
 
+    /// Issue 14: a sparse 2 GB file (one line of zeros) asked for 4 GB.
+    #[test]
+    fn a_sparse_2_gb_file_is_refused_at_its_first_line() {
+        let p = std::env::temp_dir().join(format!("spacewise-sparse-{}.txt", std::process::id()));
+        let f = std::fs::File::create(&p).unwrap();
+        f.set_len(2 << 30).unwrap();
+        let mut c = PointCloud::default();
+        let e = read_path(
+            &p,
+            &TextOptions::new(Role::Semantic),
+            &ClassMap::thesis(),
+            &mut c,
+        )
+        .unwrap_err();
+        let _ = std::fs::remove_file(&p);
+        assert!(e.to_string().ends_with(":1: the line is longer than 1048576 bytes: the file is damaged or not a text cloud"), "{e}");
+    }
+
     /// Issue 14: the text reader loaded every point whatever `--max-points` said.
     #[test]
     fn max_points_thins_while_streaming() {

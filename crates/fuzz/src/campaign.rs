@@ -564,6 +564,14 @@ pub fn run(c: &Campaign) -> Result<Summary, String> {
                     let args = command(format, k, seeds, &work, c.max_len);
                     let (class, stderr) = run_one(c, &args, &work);
                     let mut s = summary.lock().unwrap_or_else(|e| e.into_inner());
+                    if (s.executions() + 1).is_multiple_of(1000) {
+                        eprintln!(
+                            "{} of {} mutants run, {} failures",
+                            s.executions() + 1,
+                            c.mutants,
+                            s.failures()
+                        );
+                    }
                     *s.counts
                         .entry(format.clone())
                         .or_default()

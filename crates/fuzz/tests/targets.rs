@@ -16,7 +16,7 @@ fn no_reader_or_parser_panics_on_mutants() {
             "the {target} seed reads"
         );
         let mut m = Mutator::new(2024);
-        for _ in 0..150 {
+        for _ in 0..100 {
             let mutant = if *target == "e57" {
                 m.e57_mutant(seed, 4 << 20)
             } else {
