@@ -305,6 +305,9 @@ impl<'a> View<'a> {
         v.cell = (p.points_per_cell / rho.max(1e-9))
             .sqrt()
             .clamp(p.cell_min, p.cell_max);
+        // A face image never exceeds 4 M cells, however large the wall (issue 14).
+        let area = (a1 - a0).max(0.0) * w.height.max(0.0);
+        v.cell = v.cell.max((area / 4e6).sqrt());
         Some(v)
     }
 
