@@ -2,11 +2,15 @@
 //! time limit and an address-space cap (`ulimit -v`, so a runaway allocation fails as it would
 //! on a user's machine), every outcome classified.
 //!
+//! The time limit is on CPU time (`ulimit -t`), so that a run on a shared, loaded machine is
+//! not taken for a hang; six times as much wall-clock time backs it up (a run blocked without
+//! using the CPU).
+//!
 //! | class | what it means |
 //! |---|---|
 //! | `panic` | exit 101: a Rust panic reached `main` |
 //! | `abort` | killed by a signal: a failed allocation (abort), a stack overflow, ... |
-//! | `hang` | still running at the time limit |
+//! | `hang` | past the CPU-time limit (killed by SIGXCPU), or still running at the wall-clock one |
 //! | `nonfinite` | exit 0 with NaN, inf or `null` in an output file or in what it printed |
 //! | `caught` | exit 1, but a decoder panicked on the way (caught at the reader's boundary) |
 //! | `error` | exit 1 (or 2) with a message: what bad input should give |
@@ -56,6 +60,7 @@ pub struct Campaign {
     /// Formats fuzzed, in turn.
     pub formats: Vec<String>,
     pub jobs: usize,
+    /// CPU time each run may take (six times as much wall-clock time backs it up).
     pub timeout: Duration,
     /// Address-space cap of each run, in KiB.
     pub memory_kib: u64,
@@ -497,7 +502,11 @@ pub fn run_one(c: &Campaign, args: &[String], work: &Path) -> (String, String) {
     };
     let mut cmd = Command::new("sh");
     cmd.arg("-c")
-        .arg(format!("ulimit -v {} && exec \"$0\" \"$@\"", c.memory_kib))
+        .arg(format!(
+            "ulimit -v {} && ulimit -t {} && exec \"$0\" \"$@\"",
+            c.memory_kib,
+            c.timeout.as_secs().max(1)
+        ))
         .arg(&c.bin)
         .args(args)
         .stdin(std::process::Stdio::null())
@@ -511,7 +520,7 @@ pub fn run_one(c: &Campaign, args: &[String], work: &Path) -> (String, String) {
     let status = loop {
         match child.try_wait() {
             Ok(Some(s)) => break Some(s),
-            Ok(None) if start.elapsed() > c.timeout => {
+            Ok(None) if start.elapsed() > c.timeout * 6 => {
                 let _ = child.kill();
                 let _ = child.wait();
                 break None;
@@ -525,6 +534,7 @@ pub fn run_one(c: &Campaign, args: &[String], work: &Path) -> (String, String) {
     use std::os::unix::process::ExitStatusExt;
     let class = match status {
         None => "hang",
+        Some(s) if s.signal() == Some(24) => "hang",
         Some(s) if s.signal().is_some() => "abort",
         Some(s) => match s.code() {
             Some(0) if !nonfinite_outputs(&out, &stdout).is_empty() => "nonfinite",

@@ -4,7 +4,7 @@
 //! - [`targets`]: in-process targets for every reader and parser (text, PLY, LAS/LAZ, PCD with
 //!   LZF, E57, S3DIS, adjacency CSV and JSON, `model.json`, the configuration as TOML and as
 //!   `--set` assignments), which must never panic;
-//! - [`campaign`]: the real binary on mutants as subprocesses, 10 s and 4 GiB each, classified
+//! - [`campaign`]: the real binary on mutants as subprocesses, 10 s of CPU time and 4 GiB each, classified
 //!   into panics, aborts, hangs, non-finite outputs, errors and successes.
 //!
 //! `spacewise-fuzz targets --iterations N` runs the in-process targets; `spacewise-fuzz
