@@ -249,7 +249,11 @@ fn bad_input_is_a_clear_error() {
     let ply = f("c.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nproperty int label\nend_header\n0 0 0 3\n");
     fails(&["--cloud", &ply], &out, "no space field");
     let trunc = f("t.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 10\nproperty double x\nproperty double y\nproperty double z\nproperty int class\nproperty int space\nend_header\nabc");
-    fails(&["--cloud", &trunc], &out, "ends after 0 of 10 vertices");
+    fails(
+        &["--cloud", &trunc],
+        &out,
+        "announces 10 vertices of 32 bytes",
+    );
     fails(
         &[
             "--semantic",

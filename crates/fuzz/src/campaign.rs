@@ -430,8 +430,10 @@ pub fn has_nonfinite(text: &str, quote: char) -> bool {
 }
 
 /// Non-finite values in the outputs of a run: model.json, plan.svg (tags only), model.ifc
-/// (outside strings), model.glb (its JSON chunk and its binary floats), and what it printed.
-pub fn nonfinite_outputs(out: &Path, stdout: &str) -> Vec<String> {
+/// (outside strings), model.glb (its JSON chunk and its binary floats), and the numbers it
+/// printed: all of `eval`'s, the bounds of `info` (whose other lines are labels, which may
+/// read `inf`).
+pub fn nonfinite_outputs(out: &Path, command: &str, stdout: &str) -> Vec<String> {
     let mut bad = Vec::new();
     let read = |f: &str| std::fs::read(out.join(f)).ok();
     if let Some(b) = read("model.json") {
@@ -460,11 +462,15 @@ pub fn nonfinite_outputs(out: &Path, stdout: &str) -> Vec<String> {
             bad.push("model.glb".into());
         }
     }
-    let printed: String = stdout
-        .lines()
-        .filter(|l| !l.contains("warning") && !l.contains("space "))
-        .collect::<Vec<_>>()
-        .join("\n");
+    let printed: String = match command {
+        "eval" => stdout.to_string(),
+        "info" => stdout
+            .lines()
+            .filter(|l| l.trim_start().starts_with("bounds"))
+            .collect::<Vec<_>>()
+            .join("\n"),
+        _ => String::new(),
+    };
     if has_nonfinite(&printed, '"') {
         bad.push("stdout".into());
     }
@@ -537,7 +543,12 @@ pub fn run_one(c: &Campaign, args: &[String], work: &Path) -> (String, String) {
         Some(s) if s.signal() == Some(24) => "hang",
         Some(s) if s.signal().is_some() => "abort",
         Some(s) => match s.code() {
-            Some(0) if !nonfinite_outputs(&out, &stdout).is_empty() => "nonfinite",
+            Some(0)
+                if !nonfinite_outputs(&out, args.first().map_or("", String::as_str), &stdout)
+                    .is_empty() =>
+            {
+                "nonfinite"
+            }
             Some(0) => "ok",
             Some(101) => "panic",
             Some(_) if stderr.contains("panicked at") || stderr.contains("decoder failed") => {
@@ -632,5 +643,16 @@ mod tests {
         assert!(!has_nonfinite("#5=IFCSPACE('inf room',$);", '\''));
         assert!(!has_nonfinite("{\"label\": \"NaN\"}", '"'));
         assert!(!has_nonfinite("information, infinite", '"'));
+    }
+
+    /// The long campaign's two false findings (nonfinite-txt-8195, -10660): `info` printing a
+    /// space labelled `inf` and `-inf`.
+    #[test]
+    fn labels_that_read_inf_are_not_numbers() {
+        let dir = std::env::temp_dir().join("spacewise-fuzz-no-outputs");
+        let info = "t.txt: 3 points read in 0.01 s\n  bounds x 0.000 .. 1.000  y 0.000 .. 1.000  z 0.000 .. 1.000\n  spaces: 2\n    inf          1\n    -inf         1\n";
+        assert!(nonfinite_outputs(&dir, "info", info).is_empty());
+        assert!(!nonfinite_outputs(&dir, "info", &info.replace("1.000  z", "inf  z")).is_empty());
+        assert!(!nonfinite_outputs(&dir, "eval", "mean |d length|     NaN m\n").is_empty());
     }
 }
