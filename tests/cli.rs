@@ -281,7 +281,7 @@ fn bad_input_is_a_clear_error() {
     fails(
         &["--semantic", &good_sem, "--spaces", &good_sp, "--d1=-1"],
         &out,
-        "placement.d1 must be a positive number",
+        "placement.d1 must be a number from 0.01 to 10, not -1",
     );
 }
 
