@@ -45,6 +45,9 @@ enum Command {
         /// Print one JSON object instead of the table.
         #[arg(long)]
         json: bool,
+        /// Also write an HTML report of the model against the reference.
+        #[arg(long, value_name = "FILE")]
+        report: Option<PathBuf>,
     },
     /// Generate buildings from easy to hard, reconstruct and score each: a Table 4.3.
     Benchmark {
@@ -52,6 +55,9 @@ enum Command {
         out: PathBuf,
         #[arg(long, default_value_t = 12)]
         count: usize,
+        /// Seed of the first building (the benchmark's are 100 on; others are held out).
+        #[arg(long, default_value_t = 100)]
+        first_seed: u64,
         #[arg(long, default_value_t = 400_000)]
         points: usize,
         #[arg(long, value_enum, default_value_t = PresetArg::Default)]
@@ -65,6 +71,9 @@ enum Command {
         ifc: Option<PathBuf>,
         #[arg(long)]
         glb: Option<PathBuf>,
+        /// The floor plan (SVG), without points.
+        #[arg(long)]
+        svg: Option<PathBuf>,
         /// Name of the projected CRS for georeferenced models.
         #[arg(long, default_value = "EPSG:25832")]
         crs: String,
@@ -164,6 +173,9 @@ struct ReconstructArgs {
     /// E57: make each scan (scanner position) a space.
     #[arg(long)]
     space_from_scan: bool,
+    /// A reference model.json: report.html then shows the accuracy and each wall's misfit.
+    #[arg(long, value_name = "FILE")]
+    reference: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -245,19 +257,22 @@ pub fn run() -> i32 {
             reference,
             model,
             json,
-        } => eval_cmd(&reference, &model, json),
+            report,
+        } => eval_cmd(&reference, &model, json, report.as_deref()),
         Command::Benchmark {
             out,
             count,
+            first_seed,
             points,
             preset,
-        } => benchmark(&out, count, points, preset.into()),
+        } => benchmark(&out, count, first_seed, points, preset.into()),
         Command::Export {
             model,
             ifc,
             glb,
+            svg,
             crs,
-        } => export_cmd(&model, ifc.as_deref(), glb.as_deref(), &crs),
+        } => export_cmd(&model, ifc.as_deref(), glb.as_deref(), svg.as_deref(), &crs),
         Command::Info {
             file,
             classes,
@@ -428,16 +443,18 @@ fn reconstruct_cmd(a: &ReconstructArgs, verbose: bool) -> Result<Model> {
     bar.finish_and_clear();
     std::fs::create_dir_all(&a.out)
         .with_context(|| format!("cannot create {}", a.out.display()))?;
-    let model = out.model;
-    write_file(&a.out.join("model.json"), |w| {
-        w.write_all(model.to_json().as_bytes())
-    })?;
+    // Every output is written from the model as model.json holds it (rounded to 0.1 mm), so
+    // that they agree to the digit.
+    let json = out.model.to_json();
+    let model = Model::from_json(&json).context("the model does not read back")?;
+    write_file(&a.out.join("model.json"), |w| w.write_all(json.as_bytes()))?;
     let svg = spacewise_export::svg::plan(&model, Some(&semantic), 40_000);
     write_file(&a.out.join("plan.svg"), |w| w.write_all(svg.as_bytes()))?;
     write_ifc(&model, &a.out.join("model.ifc"), &a.crs)?;
     let glb = spacewise_export::glb::write(&model);
     write_file(&a.out.join("model.glb"), |w| w.write_all(&glb))?;
     let d = &out.diagnostics;
+    write_report(a, &model, &semantic, d, read_s)?;
     if verbose {
         eprintln!("Table 3.4: rooms' initial characteristics");
         eprintln!(
@@ -478,10 +495,65 @@ fn reconstruct_cmd(a: &ReconstructArgs, verbose: bool) -> Result<Model> {
         println!("  warning: {w}");
     }
     println!(
-        "  wrote {}/{{model.json,plan.svg,model.ifc,model.glb}}",
+        "  wrote {}/{{model.json,plan.svg,model.ifc,model.glb,report.html}}",
         a.out.display()
     );
     Ok(model)
+}
+
+/// The input files' names, as a report's title (not the output folder's: two runs on one
+/// input give the same report).
+fn title_of(inputs: &[&Option<PathBuf>]) -> String {
+    let names: Vec<String> = inputs
+        .iter()
+        .filter_map(|p| p.as_ref()?.file_name())
+        .map(|n| n.to_string_lossy().into_owned())
+        .collect();
+    names.join(" + ")
+}
+
+/// `report.html` beside the other outputs: the model over the thinned points, the warnings,
+/// the stage timings and, with `--reference`, the accuracy.
+fn write_report(
+    a: &ReconstructArgs,
+    model: &Model,
+    cloud: &PointCloud,
+    d: &spacewise_pipeline::Diagnostics,
+    read_s: f64,
+) -> Result<()> {
+    let t = Instant::now();
+    let path = a.out.join("report.html");
+    let reference = a.reference.as_deref().map(read_model).transpose()?;
+    let scores = reference
+        .as_ref()
+        .map(|r| spacewise_eval::evaluate(r, model, &Default::default()));
+    let title = title_of(&[&a.cloud, &a.semantic, &a.spaces]);
+    let mut input = spacewise_report::ReportInput::new(&title, model);
+    input.points = spacewise_report::Points::thinned(cloud, spacewise_report::DEFAULT_MAX_POINTS);
+    input.warnings = d.warnings.clone();
+    input.stages = std::iter::once(spacewise_report::Stage {
+        name: "read".into(),
+        seconds: read_s,
+        note: "input files".into(),
+    })
+    .chain(d.stages.iter().map(|s| spacewise_report::Stage {
+        name: s.name.into(),
+        seconds: s.seconds,
+        note: s.note.clone(),
+    }))
+    .collect();
+    if let (Some(model), Some(scores)) = (&reference, &scores) {
+        input.reference = Some(spacewise_report::Reference { model, scores });
+    }
+    let html = spacewise_report::html(&input);
+    write_file(&path, |w| w.write_all(html.as_bytes()))?;
+    tracing::info!(
+        "wrote {} ({} bytes) in {:.1} ms",
+        path.display(),
+        html.len(),
+        t.elapsed().as_secs_f64() * 1e3
+    );
+    Ok(())
 }
 
 fn synth_options(a: &SynthArgs) -> Result<SynthOptions> {
@@ -656,10 +728,21 @@ fn write_ifc(model: &Model, path: &Path, crs: &str) -> Result<()> {
     write_file(path, |w| w.write_all(text.as_bytes()))
 }
 
-fn export_cmd(model: &Path, ifc: Option<&Path>, glb: Option<&Path>, crs: &str) -> Result<()> {
+fn export_cmd(
+    model: &Path,
+    ifc: Option<&Path>,
+    glb: Option<&Path>,
+    svg: Option<&Path>,
+    crs: &str,
+) -> Result<()> {
     let m = read_model(model)?;
-    if ifc.is_none() && glb.is_none() {
-        bail!("nothing to export: give --ifc FILE and/or --glb FILE");
+    if ifc.is_none() && glb.is_none() && svg.is_none() {
+        bail!("nothing to export: give --ifc FILE, --glb FILE and/or --svg FILE");
+    }
+    if let Some(svg) = svg {
+        let text = spacewise_export::svg::plan(&m, None, 0);
+        write_file(svg, |w| w.write_all(text.as_bytes()))?;
+        println!("wrote {}", svg.display());
     }
     if let Some(ifc) = ifc {
         write_ifc(&m, ifc, crs)?;
@@ -728,12 +811,28 @@ fn read_model(p: &Path) -> Result<Model> {
     Model::from_json(&text).with_context(|| format!("{} is not a spacewise model", p.display()))
 }
 
-fn eval_cmd(reference: &Path, model: &Path, json: bool) -> Result<()> {
-    let r = spacewise_eval::evaluate(
-        &read_model(reference)?,
-        &read_model(model)?,
-        &Default::default(),
-    );
+fn eval_cmd(
+    reference_path: &Path,
+    model_path: &Path,
+    json: bool,
+    report: Option<&Path>,
+) -> Result<()> {
+    let (reference, model) = (read_model(reference_path)?, read_model(model_path)?);
+    let r = spacewise_eval::evaluate(&reference, &model, &Default::default());
+    if let Some(path) = report {
+        let title = format!(
+            "{} against {}",
+            title_of(&[&Some(model_path.to_path_buf())]),
+            title_of(&[&Some(reference_path.to_path_buf())])
+        );
+        let mut input = spacewise_report::ReportInput::new(&title, &model);
+        input.reference = Some(spacewise_report::Reference {
+            model: &reference,
+            scores: &r,
+        });
+        let html = spacewise_report::html(&input);
+        write_file(path, |w| w.write_all(html.as_bytes()))?;
+    }
     if json {
         println!("{}", serde_json::to_string_pretty(&r)?);
     } else {
@@ -773,6 +872,7 @@ fn demo(out: &Path, seed: u64, verbose: bool) -> Result<()> {
         crs: "EPSG:25832".into(),
         max_points: 25_000_000,
         space_from_scan: false,
+        reference: Some(input.join("reference.json")),
     };
     let model = reconstruct_cmd(&args, verbose)?;
     let r = spacewise_eval::evaluate(&b.reference, &model, &Default::default());
@@ -787,7 +887,13 @@ fn demo(out: &Path, seed: u64, verbose: bool) -> Result<()> {
     Ok(())
 }
 
-fn benchmark(out: &Path, count: usize, points: usize, preset: Preset) -> Result<()> {
+fn benchmark(
+    out: &Path,
+    count: usize,
+    first_seed: u64,
+    points: usize,
+    preset: Preset,
+) -> Result<()> {
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let cfg = Config::preset(preset);
     let bar = indicatif::ProgressBar::new(count as u64);
@@ -798,7 +904,7 @@ fn benchmark(out: &Path, count: usize, points: usize, preset: Preset) -> Result<
             1 => Difficulty::Medium,
             _ => Difficulty::Hard,
         };
-        let seed = 100 + k as u64;
+        let seed = first_seed + k as u64;
         let mut o = SynthOptions::for_difficulty(seed, d);
         o.points = points;
         let b = spacewise_synth::generate(&o);
