@@ -17,11 +17,13 @@ use spacewise_model::number;
 pub struct Config {
     pub prepare: Prepare,
     pub orientation: Orientation,
+    pub directions: Directions,
     pub characteristics: Characteristics,
     pub placement: Placement,
     pub adjust: Adjust,
     pub merge: Merge,
     pub refine: Refine,
+    pub cuts: Cuts,
     pub walls: Walls,
     pub openings: Openings,
     pub sanitize: Sanitize,
@@ -61,6 +63,25 @@ pub struct Orientation {
     pub auto: bool,
     /// Fixed rotation of the building's axes from the input's x axis, degrees counter-clockwise.
     pub angle_deg: f64,
+}
+
+/// The storey's other wall directions (wings, diagonal walls) and each room's frame.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Directions {
+    /// Look for directions besides the main frame; the thesis preset does not.
+    pub enabled: bool,
+    /// Cell size (m) in which wall points vote for their line's direction.
+    pub cell: f64,
+    /// A cell votes when its points' principal axis holds at least this share of their spread
+    /// ((λ1 - λ2) / λ1 of their covariance).
+    pub linearity: f64,
+    /// A direction needs at least this share of all votes ...
+    pub min_share: f64,
+    /// ... and at least this angle (degrees) from the main frame and stronger directions.
+    pub min_angle: f64,
+    /// A room takes the frame of the wall cells within this distance (m) of its points.
+    pub reach: f64,
 }
 
 /// Room initial characteristics (thesis 3.1.4).
@@ -185,6 +206,30 @@ pub struct Walls {
     pub height_step: f64,
 }
 
+/// Walls of other directions cutting a room's outline (see `stages/cuts.rs`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Cuts {
+    /// Look for them; the thesis preset does not.
+    pub enabled: bool,
+    /// Wall points this far (m) inside an outline's edges are not its own walls'.
+    pub margin: f64,
+    /// Only wall points within this height (m) below the room's ceiling count: walls reach it.
+    pub top_band: f64,
+    /// Fewest such points for a cut.
+    pub min_points: usize,
+    /// A direction within this angle (degrees) of a storey direction takes it.
+    pub snap_angle: f64,
+    /// Least length (m) along the cut that its face's points cover.
+    pub min_length: f64,
+    /// Largest share of the room's labelled points a cut may leave outside.
+    pub max_loss: f64,
+    /// Least area (m²) a cut takes off.
+    pub min_area: f64,
+    /// Most cuts per room.
+    pub max_cuts: usize,
+}
+
 /// Finding doors and windows in the wall points (see `stages/openings.rs`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -249,6 +294,14 @@ impl Default for Config {
                 auto: true,
                 angle_deg: 0.0,
             },
+            directions: Directions {
+                enabled: true,
+                cell: 0.25,
+                linearity: 0.9,
+                min_share: 0.03,
+                min_angle: 5.0,
+                reach: 0.5,
+            },
             characteristics: Characteristics {
                 min_points: 50,
                 wall_cell: 0.05,
@@ -280,6 +333,17 @@ impl Default for Config {
                 min_share: 0.1,
                 min_coverage: 0.15,
                 min_notch: 1.5,
+            },
+            cuts: Cuts {
+                enabled: true,
+                margin: 0.15,
+                top_band: 0.5,
+                min_points: 30,
+                snap_angle: 2.0,
+                min_length: 0.8,
+                max_loss: 0.03,
+                min_area: 0.3,
+                max_cuts: 3,
             },
             walls: Walls {
                 thickness_from_faces: true,
@@ -331,8 +395,10 @@ macro_rules! impl_default_from_config {
         }
     )*};
 }
-impl_default_from_config!(Prepare => prepare, Orientation => orientation, Characteristics => characteristics,
-    Placement => placement, Adjust => adjust, Merge => merge, Refine => refine, Walls => walls,
+impl_default_from_config!(Prepare => prepare, Orientation => orientation,
+    Directions => directions, Characteristics => characteristics,
+    Placement => placement, Adjust => adjust, Merge => merge, Refine => refine, Cuts => cuts,
+    Walls => walls,
     Openings => openings, Sanitize => sanitize);
 
 /// Named parameter sets.
@@ -378,6 +444,10 @@ impl Config {
                 auto: false,
                 angle_deg: 0.0,
             },
+            directions: Directions {
+                enabled: false,
+                ..d.directions
+            },
             characteristics: Characteristics {
                 min_points: 1,
                 wall_cell: 0.0,
@@ -403,6 +473,10 @@ impl Config {
                 min_share: 0.1,
                 min_coverage: 0.3,
                 min_notch: 0.0,
+            },
+            cuts: Cuts {
+                enabled: false,
+                ..d.cuts
             },
             walls: Walls {
                 thickness_from_faces: false,
@@ -461,7 +535,7 @@ impl Config {
         let sec = doc
             .get_mut(section)
             .and_then(|s| s.as_table_mut())
-            .ok_or_else(|| format!("--set: no section {section:?} (sections: prepare, orientation, characteristics, placement, adjust, merge, refine, walls, openings, sanitize)"))?;
+            .ok_or_else(|| format!("--set: no section {section:?} (sections: prepare, orientation, directions, characteristics, placement, adjust, merge, refine, cuts, walls, openings, sanitize)"))?;
         let old = sec
             .get(field)
             .ok_or_else(|| format!("--set: section {section} has no key {field:?}"))?
@@ -547,6 +621,20 @@ impl Config {
         within("walls.exterior_thickness", w.exterior_thickness, 0.01, 5.0)?;
         within("walls.height_min", w.height_min, 0.0, 100.0)?;
         within("walls.height_step", w.height_step, 0.001, 10.0)?;
+        let d = &self.directions;
+        within("directions.cell", d.cell, 0.05, 5.0)?;
+        within("directions.linearity", d.linearity, 0.0, 1.0)?;
+        within("directions.min_share", d.min_share, 0.0, 1.0)?;
+        within("directions.min_angle", d.min_angle, 0.0, 45.0)?;
+        within("directions.reach", d.reach, 0.0, 10.0)?;
+        let k = &self.cuts;
+        within("cuts.margin", k.margin, 0.0, 5.0)?;
+        within("cuts.top_band", k.top_band, 0.0, 10.0)?;
+        within("cuts.snap_angle", k.snap_angle, 0.0, 45.0)?;
+        within("cuts.min_length", k.min_length, 0.0, 100.0)?;
+        within("cuts.max_loss", k.max_loss, 0.0, 1.0)?;
+        within("cuts.min_area", k.min_area, 0.0, 1e4)?;
+        within("cuts.max_cuts", k.max_cuts as f64, 0.0, 100.0)?;
         let o = &self.openings;
         within("openings.points_per_cell", o.points_per_cell, 0.5, 1000.0)?;
         within("openings.cell_min", o.cell_min, 0.01, 1.0)?;
