@@ -39,6 +39,7 @@
 pub mod config;
 pub mod geometry;
 mod run;
+pub mod sanitize;
 pub mod scene;
 pub mod stages;
 
@@ -70,6 +71,9 @@ pub enum PipelineError {
     NoRooms { min: usize },
     #[error("invalid configuration: {0}")]
     Config(String),
+    /// The input itself cannot be used (see [`sanitize`]).
+    #[error("{0}")]
+    Input(String),
 }
 
 /// Timing and a one-line note of one stage.
@@ -157,8 +161,11 @@ pub fn reconstruct_with(
     progress: &mut dyn FnMut(&'static str),
 ) -> Result<Reconstruction, PipelineError> {
     cfg.validate().map_err(PipelineError::Config)?;
+    let mut diag = Diagnostics::default();
+    let clean = sanitize::Clean::new(input, cfg, &mut diag)?;
+    let input = &clean.input();
     let t = Instant::now();
-    let (mut run, note) = run::Run::prepare(input, cfg, Diagnostics::default())?;
+    let (mut run, note) = run::Run::prepare(input, cfg, diag)?;
     run.diag.stage("prepare", t, note);
     progress("prepare");
     for (name, stage) in run::stages(cfg) {
