@@ -228,6 +228,8 @@ pub struct Cuts {
     pub min_area: f64,
     /// Most cuts per room.
     pub max_cuts: usize,
+    /// How far (m) an edge with no wall behind it is pushed out before cutting.
+    pub extend: f64,
 }
 
 /// Finding doors and windows in the wall points (see `stages/openings.rs`).
@@ -344,6 +346,7 @@ impl Default for Config {
                 max_loss: 0.03,
                 min_area: 0.3,
                 max_cuts: 3,
+                extend: 1.5,
             },
             walls: Walls {
                 thickness_from_faces: true,
@@ -635,6 +638,7 @@ impl Config {
         within("cuts.max_loss", k.max_loss, 0.0, 1.0)?;
         within("cuts.min_area", k.min_area, 0.0, 1e4)?;
         within("cuts.max_cuts", k.max_cuts as f64, 0.0, 100.0)?;
+        within("cuts.extend", k.extend, 0.0, 10.0)?;
         let o = &self.openings;
         within("openings.points_per_cell", o.points_per_cell, 0.5, 1000.0)?;
         within("openings.cell_min", o.cell_min, 0.01, 1.0)?;

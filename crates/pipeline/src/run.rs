@@ -35,8 +35,9 @@ pub(crate) struct Run<'a> {
     /// Each room's box in its frame, and the refined outlines before snapping (default mode).
     pub rects: Vec<Rect>,
     pub candidates: Vec<Option<RectPoly>>,
-    /// Each room's outline in the main frame.
+    /// Each room's outline in the main frame, and for a refined room its snapped box too.
     pub outlines: Vec<LinePoly>,
+    pub boxes: Vec<Option<LinePoly>>,
     pub faces: Vec<WallFaces>,
     pub shared: BTreeSet<(usize, usize)>,
     pub elev: Vec<Elevation>,
@@ -135,6 +136,7 @@ impl<'a> Run<'a> {
                 rects: Vec::new(),
                 candidates: Vec::new(),
                 outlines: Vec::new(),
+                boxes: Vec::new(),
                 faces: Vec::new(),
                 shared: BTreeSet::new(),
                 elev: Vec::new(),
@@ -445,6 +447,7 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
     let mut refined = 0;
     let candidates = std::mem::take(&mut run.candidates);
     let mut outlines = Vec::with_capacity(candidates.len());
+    let mut boxes = Vec::with_capacity(candidates.len());
     // Every room's points in each frame, for where a room's neighbours begin.
     let neighbours: Vec<face::Neighbours> = run
         .frames
@@ -494,41 +497,46 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
                 }
             }
         });
-        let p = match snapped {
+        let snap_box = || {
+            let mut p = RectPoly::from_rect(&b);
+            let before = p.c.clone();
+            let faces = adjust::snap(
+                &mut p,
+                &[0, 1, 2, 3],
+                &room,
+                walls,
+                others,
+                cfg.adjust.snap_range,
+                cfg,
+            );
+            if !p.is_simple() {
+                p = RectPoly::from_rect(&b);
+            }
+            tracing::debug!(
+                "space {label}: edges {:?} -> {:?} ({:?})",
+                before,
+                p.c,
+                faces
+                    .iter()
+                    .map(|f| f.map(|f| (f.points, (f.support * 100.0).round())))
+                    .collect::<Vec<_>>()
+            );
+            p
+        };
+        let (p, alternative) = match snapped {
             Some(p) => {
                 refined += 1;
-                p
+                // The box too: a wall of another direction may cut it better than the notches
+                // refinement made in its place (see the cuts stage).
+                (p, Some(to_main(run, k, &snap_box())))
             }
-            None => {
-                let mut p = RectPoly::from_rect(&b);
-                let before = p.c.clone();
-                let faces = adjust::snap(
-                    &mut p,
-                    &[0, 1, 2, 3],
-                    &room,
-                    walls,
-                    others,
-                    cfg.adjust.snap_range,
-                    cfg,
-                );
-                if !p.is_simple() {
-                    p = RectPoly::from_rect(&b);
-                }
-                tracing::debug!(
-                    "space {label}: edges {:?} -> {:?} ({:?})",
-                    before,
-                    p.c,
-                    faces
-                        .iter()
-                        .map(|f| f.map(|f| (f.points, (f.support * 100.0).round())))
-                        .collect::<Vec<_>>()
-                );
-                p
-            }
+            None => (snap_box(), None),
         };
         outlines.push(to_main(run, k, &p));
+        boxes.push(alternative);
     }
     run.outlines = outlines;
+    run.boxes = boxes;
     Ok(format!(
         "edges snapped to wall faces; {refined} rooms are not rectangles"
     ))
@@ -548,6 +556,7 @@ fn cuts_stage(run: &mut Run) -> Result<String, PipelineError> {
     let ceilings: Vec<f64> = run.elev.iter().map(|e| e.ceiling).collect();
     let (outlines, n) = cuts::cut_rooms(
         &run.outlines,
+        &run.boxes,
         &rooms,
         &ceilings,
         &run.scene.walls,

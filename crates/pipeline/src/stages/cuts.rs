@@ -16,15 +16,25 @@
 //! its labelled points, and the face nearest them: the cut must leave at most `max_loss` of the
 //! room's points on the far side, and take at least `min_area` off the outline. The outline is
 //! cut by the face's line ([`LinePoly::clip`]), strongest cut first, up to `max_cuts` times.
+//! An edge with no wall face behind it (where the floor's points ended, as in the sparse acute
+//! corner of a room cut by a wall at an angle) is first pushed out by `extend`, so that the wall
+//! that really bounds the room cuts it back; with no such cut the outline stays as it was.
 
+use super::face::{find_face, RoomPoints, Search};
 use crate::config::Cuts as Params;
 use crate::geometry::{quantile, Dir, LinePoly};
 use crate::scene::ClassPoints;
 
 /// The cut outlines; `rooms` are the rooms' labelled points and `ceilings` their ceiling
 /// heights, `frames` the storey's frames and `room_frame` each room's.
+///
+/// `boxes` holds, for a room refinement made notches in, its plain snapped box: cut too, and
+/// taken instead when its cut outline fits the room's points better (a diagonal wall that
+/// refinement had approximated by a staircase of notches).
+#[allow(clippy::too_many_arguments)]
 pub fn cut_rooms(
     outlines: &[LinePoly],
+    boxes: &[Option<LinePoly>],
     rooms: &[Vec<[f64; 2]>],
     ceilings: &[f64],
     walls: &ClassPoints,
@@ -46,20 +56,104 @@ pub fn cut_rooms(
                 .filter(|&&f| (f - own).abs() > 1e-9)
                 .flat_map(|&f| [Dir::new(f), Dir::new(f + std::f64::consts::FRAC_PI_2)])
                 .collect();
-            let mut poly = poly.clone();
-            for _ in 0..p.max_cuts {
-                match best_cut(&poly, &rooms[k], ceilings[k], walls, &storey, own, p) {
-                    Some(next) => {
-                        poly = next;
-                        count += 1;
+            let _span = tracing::debug_span!("room", k).entered();
+            let cut = |start: &LinePoly| -> (LinePoly, usize) {
+                let mut poly = start.clone();
+                let mut n = 0;
+                for _ in 0..p.max_cuts {
+                    match best_cut(&poly, &rooms[k], ceilings[k], walls, &storey, own, p) {
+                        Some(next) => {
+                            poly = next;
+                            n += 1;
+                        }
+                        None => break,
                     }
-                    None => break,
+                }
+                (poly, n)
+            };
+            // Edges with no wall behind them may stop short of a wall of another direction
+            // (the floor's sparse acute corner): pushed out, they are cut back by it.
+            let cut_extended = |start: &LinePoly| -> (LinePoly, usize) {
+                match extend_free_edges(start, &rooms[k], walls, p) {
+                    Some(ext) => match cut(&ext) {
+                        (c, n) if n > 0 => (c, n),
+                        _ => cut(start),
+                    },
+                    None => cut(start),
+                }
+            };
+            let (mut best, mut n) = cut_extended(poly);
+            if let Some(b) = boxes.get(k).and_then(|b| b.as_ref()) {
+                let (cb, nb) = cut_extended(b);
+                if nb > 0 && fit(&cb, &rooms[k]) > fit(&best, &rooms[k]) {
+                    tracing::debug!("the cut box fits the room better than its notches");
+                    (best, n) = (cb, nb);
                 }
             }
-            poly
+            count += n;
+            best
         })
         .collect();
     (out, count)
+}
+
+/// The outline with its edges that have no wall face behind them moved outward by
+/// `p.extend`; `None` when it has none. (A cut must then bring them back: the face nearest the
+/// room's points is the wall between it and whatever the edge reached into.)
+fn extend_free_edges(
+    poly: &LinePoly,
+    room: &[[f64; 2]],
+    walls: &ClassPoints,
+    p: &Params,
+) -> Option<LinePoly> {
+    if p.extend <= 0.0 {
+        return None;
+    }
+    let pts = RoomPoints::new(room.to_vec());
+    let search = Search {
+        outward: 0.15,
+        inward: 0.15,
+        min_support: 0.3,
+    };
+    let mut ext = poly.clone();
+    let mut moved = false;
+    for (i, e) in poly.edges().iter().enumerate() {
+        let walled = find_face(e, &pts, walls, &search).is_some_and(|f| f.points > 0);
+        if walled {
+            continue;
+        }
+        ext.lines[i].c += e.outward * p.extend;
+        moved = true;
+    }
+    (moved && ext.is_simple()).then_some(ext)
+}
+
+/// How well an outline fits a room's points: intersection over union of the outline and the
+/// 0.2 m cells that hold points.
+fn fit(poly: &LinePoly, room: &[[f64; 2]]) -> f64 {
+    let cell = 0.2;
+    let occupied: std::collections::BTreeSet<(i64, i64)> = room
+        .iter()
+        .map(|q| ((q[0] / cell).floor() as i64, (q[1] / cell).floor() as i64))
+        .collect();
+    let b = poly.bbox();
+    let v = poly.vertices();
+    let (mut inside, mut both) = (0usize, 0usize);
+    let mut i = (b.x0 / cell).floor() as i64;
+    while (i as f64) * cell <= b.x1 {
+        let mut j = (b.y0 / cell).floor() as i64;
+        while (j as f64) * cell <= b.y1 {
+            let c = [(i as f64 + 0.5) * cell, (j as f64 + 0.5) * cell];
+            if spacewise_model::geom::contains(&v, c) {
+                inside += 1;
+                both += occupied.contains(&(i, j)) as usize;
+            }
+            j += 1;
+        }
+        i += 1;
+    }
+    let union = inside + occupied.len() - both;
+    both as f64 / union.max(1) as f64
 }
 
 /// Distance of `q` from the nearest edge line of a polygon (positive inside).
@@ -329,7 +423,7 @@ mod tests {
             }
         }
         let p = crate::Config::default().cuts;
-        let (cut, n) = cut_rooms(&[poly], &[room], &[2.7], &walls, &[0.0], &[0], &p);
+        let (cut, n) = cut_rooms(&[poly], &[None], &[room], &[2.7], &walls, &[0.0], &[0], &p);
         assert_eq!(n, 1);
         let cut = &cut[0];
         assert_eq!(cut.lines.len(), 5, "{cut:?}");

@@ -181,6 +181,18 @@ pub fn find_face(
         .map(|k| (k, support(k)))
         .filter(|&(_, s)| s >= search.min_support)
         .collect();
+    // A face stands out of its surroundings on at least one side (the room's side is empty):
+    // a wall of another direction crossing the band makes a plateau instead, high on both.
+    let prominent = |k: usize| -> bool {
+        let mean = |r: std::ops::Range<usize>| {
+            let v: Vec<f64> = r.filter(|&j| j < n).map(|j| smooth[j]).collect();
+            v.iter().sum::<f64>() / v.len().max(1) as f64
+        };
+        let left = if k >= 8 { mean(k - 8..k - 4) } else { 0.0 };
+        let right = mean(k + 5..k + 9);
+        2.0 * left.min(right) <= smooth[k]
+    };
+    let peaks: Vec<(usize, f64)> = peaks.into_iter().filter(|p| prominent(p.0)).collect();
     let best = peaks.iter().map(|p| p.1).fold(0.0, f64::max);
     let peak = peaks.iter().find(|p| p.1 >= best - 0.25).map(|p| p.0);
     if let Some(k) = peak {
