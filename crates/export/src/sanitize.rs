@@ -27,8 +27,9 @@ use std::collections::BTreeSet;
 
 /// Walls, polygon edges and openings shorter than this (m) are degenerate.
 pub const MIN_SIZE: f64 = 1e-3;
-/// Thicknesses and heights beyond this (m) are not a building's.
-pub const MAX_SIZE: f64 = 1e4;
+/// Thicknesses, heights and spans beyond this (m) are not a building's (the model's own bound,
+/// so that a sanitized model always passes [`Model::validate`]).
+pub const MAX_SIZE: f64 = spacewise_model::MAX_SIZE;
 /// Coordinates beyond this (m) from the origin are in no projected CRS.
 pub const MAX_COORDINATE: f64 = 1e8;
 /// Vertices closer than this (m, the IFC context's precision) are one vertex.
@@ -73,7 +74,10 @@ pub fn sanitize(m: &Model) -> Sanitized {
         None => true,
     });
     for w in &mut out.walls {
-        if w.evidence.as_ref().is_some_and(|e| !e.residual.is_finite()) {
+        if w.evidence
+            .as_ref()
+            .is_some_and(|e| !(e.residual.is_finite() && (0.0..=MAX_SIZE).contains(&e.residual)))
+        {
             w.evidence = None;
             repairs.push(format!(
                 "wall {}: its evidence had a residual that is not a number; left out",
@@ -133,6 +137,23 @@ pub fn sanitize(m: &Model) -> Sanitized {
         }
     });
     for o in &mut out.openings {
+        if o.sill < 0.0 {
+            repairs.push(format!(
+                "opening {}: its sill {} m was below its wall's foot; set to 0",
+                o.id, o.sill
+            ));
+            o.sill = 0.0;
+        }
+        if o.evidence
+            .as_ref()
+            .is_some_and(|e| !(0.0..=1.0).contains(&e.empty_share))
+        {
+            o.evidence = None;
+            repairs.push(format!(
+                "opening {}: its evidence had an empty share that is not a share; left out",
+                o.id
+            ));
+        }
         prune(
             &mut o.spaces,
             &gone,
@@ -204,6 +225,12 @@ fn wall_fault(w: &Wall, ids: &mut BTreeSet<String>) -> Option<String> {
     if w.length() < MIN_SIZE {
         return Some(format!("its axis is {} m long", w.length()));
     }
+    if w.length() > MAX_SIZE {
+        return Some(format!(
+            "its axis is {} m long, more than {MAX_SIZE} m",
+            w.length()
+        ));
+    }
     if let Some(why) = bad_size(w.thickness) {
         return Some(format!("its thickness {why}"));
     }
@@ -252,6 +279,17 @@ fn repair_space_geometry(
         ));
     }
     let mut poly = simplify(&s.polygon);
+    let span = |c: usize| {
+        let (lo, hi) = poly
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p[c]), hi.max(p[c]))
+            });
+        hi - lo
+    };
+    if !poly.is_empty() && span(0).max(span(1)) > MAX_SIZE {
+        return Err(format!("its polygon spans more than {MAX_SIZE} m"));
+    }
     if poly.len() < 3 {
         return Err("its polygon has fewer than three distinct vertices".into());
     }
@@ -306,6 +344,13 @@ fn repair_space_geometry(
             s.id
         ));
         s.reliability = 0.0;
+    } else if !(0.0..=1.0).contains(&s.reliability) {
+        let r = s.reliability.clamp(0.0, 1.0);
+        repairs.push(format!(
+            "space {}: its reliability {} is not a share; set to {r}",
+            s.id, s.reliability
+        ));
+        s.reliability = r;
     }
     Ok(())
 }
