@@ -26,8 +26,19 @@ pub struct BenchmarkArgs {
     points: usize,
     #[arg(long, value_enum, default_value_t = PresetArg::Default)]
     preset: PresetArg,
+    /// The plans: the generator's classic offices and split plans, or angled ones (a wing at
+    /// 30-45°, diagonal walls).
+    #[arg(long, value_enum, default_value_t = PlansArg::Classic)]
+    plans: PlansArg,
     #[command(flatten)]
     write: WriteArgs,
+}
+
+/// Which plans a benchmark generates.
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum PlansArg {
+    Classic,
+    Angled,
 }
 
 /// What the benchmark writes into `--out`: `benchmark.md` and one folder per building (`b100`,
@@ -42,7 +53,14 @@ fn owned(name: &str) -> bool {
 /// Runs `spacewise benchmark`.
 pub fn run(a: &BenchmarkArgs) -> Result<()> {
     let tx = output::begin(&a.out, Box::new(owned), &a.write)?;
-    let md = benchmark(&tx, a.count, a.first_seed, a.points, a.preset.into())?;
+    let md = benchmark(
+        &tx,
+        a.count,
+        a.first_seed,
+        a.points,
+        a.preset.into(),
+        a.plans,
+    )?;
     tx.commit()?;
     out!("{md}");
     Ok(())
@@ -56,6 +74,7 @@ fn benchmark(
     first_seed: u64,
     points: usize,
     preset: Preset,
+    plans: PlansArg,
 ) -> Result<String> {
     let cfg = Config::preset(preset);
     let bar = indicatif::ProgressBar::new(count as u64);
@@ -69,6 +88,9 @@ fn benchmark(
         let seed = first_seed + k as u64;
         let mut o = SynthOptions::for_difficulty(seed, d);
         o.points = points;
+        if plans == PlansArg::Angled {
+            o.layout = spacewise_synth::LayoutKind::Angled;
+        }
         let b = spacewise_synth::generate(&o);
         let t = Instant::now();
         let rec = spacewise_pipeline::reconstruct(

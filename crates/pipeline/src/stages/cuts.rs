@@ -57,11 +57,21 @@ pub fn cut_rooms(
                 .flat_map(|&f| [Dir::new(f), Dir::new(f + std::f64::consts::FRAC_PI_2)])
                 .collect();
             let _span = tracing::debug_span!("room", k).entered();
+            let room_pts = RoomPoints::new(rooms[k].clone());
             let cut = |start: &LinePoly| -> (LinePoly, usize) {
                 let mut poly = start.clone();
                 let mut n = 0;
                 for _ in 0..p.max_cuts {
-                    match best_cut(&poly, &rooms[k], ceilings[k], walls, &storey, own, p) {
+                    match best_cut(
+                        &poly,
+                        &rooms[k],
+                        &room_pts,
+                        ceilings[k],
+                        walls,
+                        &storey,
+                        own,
+                        p,
+                    ) {
                         Some(next) => {
                             poly = next;
                             n += 1;
@@ -212,9 +222,11 @@ fn line_direction(pts: &[[f64; 2]]) -> Option<Dir> {
 }
 
 /// The strongest cut of `poly`, if any.
+#[allow(clippy::too_many_arguments)]
 fn best_cut(
     poly: &LinePoly,
     room: &[[f64; 2]],
+    room_pts: &RoomPoints,
     ceiling: f64,
     walls: &ClassPoints,
     storey: &[Dir],
@@ -267,15 +279,58 @@ fn best_cut(
         if lost < p.min_area || lost > 0.7 * area {
             continue;
         }
-        if best.as_ref().is_none_or(|b| support > b.0) {
+        // The room's floor runs up to the wall that bounds it: most of the new edge has the
+        // room's points just in front of it (a wall reached by pushing an edge into the next
+        // room has that room's floor in front).
+        let fronted = fronted_share(&cut, &d, c, room_pts);
+        if fronted < 0.5 {
             tracing::debug!(
-                "cut at {:.1}°: {lost:.2} m² off, support {support:.2} m",
-                d.theta.to_degrees()
+                "cut at {:.1}° rejected: the room's floor fronts {:.0} % of it",
+                d.theta.to_degrees(),
+                fronted * 100.0
             );
-            best = Some((support, cut));
+            continue;
+        }
+        let score = support * fronted;
+        if best.as_ref().is_none_or(|b| score > b.0) {
+            tracing::debug!(
+                "cut at {:.1}°: {lost:.2} m² off, support {support:.2} m, fronted {:.0} %",
+                d.theta.to_degrees(),
+                fronted * 100.0
+            );
+            best = Some((score, cut));
         }
     }
     best.map(|b| b.1)
+}
+
+/// The share of the cut edge (on the line `d.across = c` of `poly`) that has room points within
+/// 0.6 m in front of it, sampled every 0.1 m.
+fn fronted_share(poly: &LinePoly, d: &Dir, c: f64, room: &RoomPoints) -> f64 {
+    let Some(e) = poly
+        .edges()
+        .into_iter()
+        .find(|e| e.dir == *d && (e.c - c).abs() < 1e-9)
+    else {
+        return 0.0;
+    };
+    let n = ((e.a1 - e.a0) / 0.1).ceil().max(1.0) as usize;
+    let mut fronted = 0;
+    for k in 0..n {
+        let a = e.a0 + (k as f64 + 0.5) * (e.a1 - e.a0) / n as f64;
+        // A box 0.2 m along, 0.6 m deep into the room.
+        let b = d.band(a - 0.1, a + 0.1, c, c - e.outward * 0.6);
+        let mut hit = false;
+        room.grid.for_each_in(&b, |i| {
+            if !hit {
+                let q = room.pts[i];
+                let (s, t) = (d.along(q), (c - d.across(q)) * e.outward);
+                hit = (s - a).abs() <= 0.1 && t > 0.0 && t <= 0.6;
+            }
+        });
+        fronted += hit as usize;
+    }
+    fronted as f64 / n as f64
 }
 
 /// Groups of points within `gap` of each other (cells of `gap` metres, 8-connected).
