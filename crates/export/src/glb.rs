@@ -156,8 +156,10 @@ fn pad(v: &mut Vec<u8>, with: u8) {
     }
 }
 
-/// The `.glb` bytes of a model.
+/// The `.glb` bytes of a model, [sanitized](crate::sanitize) first.
 pub fn write(m: &Model) -> Vec<u8> {
+    let clean = crate::sanitize::sanitize(m);
+    let m = &clean.model;
     let place = Placement::of(m);
     let mut bin: Vec<u8> = Vec::new();
     let mut accessors = Array::default();
@@ -251,31 +253,37 @@ pub fn write(m: &Model) -> Vec<u8> {
         push(&s.id, mesh, 2 + k % SPACE_COLOURS.len());
     }
     // The document's keys in the order serde_json writes a map's (sorted), the large arrays
-    // as they were written.
-    let scenes = serde_json::json!([{"nodes": (0..nodes.len).collect::<Vec<_>>()}]);
+    // as they were written. glTF allows no empty array and no empty buffer: an empty model is a
+    // scene without nodes.
+    let asset = serde_json::json!({"version": "2.0", "generator": concat!("spacewise ", env!("CARGO_PKG_VERSION"))});
     let mut json = Vec::new();
-    json.extend_from_slice(b"{\"accessors\":");
-    accessors.finish_into(&mut json);
-    json.extend_from_slice(b",\"asset\":");
-    write_json(
-        &mut json,
-        &serde_json::json!({"version": "2.0", "generator": concat!("spacewise ", env!("CARGO_PKG_VERSION"))}),
-    );
-    json.extend_from_slice(b",\"bufferViews\":");
-    views.finish_into(&mut json);
-    json.extend_from_slice(b",\"buffers\":");
-    write_json(&mut json, &serde_json::json!([{"byteLength": bin.len()}]));
-    json.extend_from_slice(b",\"materials\":");
-    write_json(&mut json, &serde_json::Value::from(materials));
-    json.extend_from_slice(b",\"meshes\":");
-    meshes.finish_into(&mut json);
-    json.extend_from_slice(b",\"nodes\":");
-    nodes.finish_into(&mut json);
-    json.extend_from_slice(b",\"scene\":0,\"scenes\":");
-    write_json(&mut json, &scenes);
-    json.push(b'}');
+    if nodes.len == 0 {
+        json.extend_from_slice(b"{\"asset\":");
+        write_json(&mut json, &asset);
+        json.extend_from_slice(b",\"scene\":0,\"scenes\":[{}]}");
+    } else {
+        let scenes = serde_json::json!([{"nodes": (0..nodes.len).collect::<Vec<_>>()}]);
+        json.extend_from_slice(b"{\"accessors\":");
+        accessors.finish_into(&mut json);
+        json.extend_from_slice(b",\"asset\":");
+        write_json(&mut json, &asset);
+        json.extend_from_slice(b",\"bufferViews\":");
+        views.finish_into(&mut json);
+        json.extend_from_slice(b",\"buffers\":");
+        write_json(&mut json, &serde_json::json!([{"byteLength": bin.len()}]));
+        json.extend_from_slice(b",\"materials\":");
+        write_json(&mut json, &serde_json::Value::from(materials));
+        json.extend_from_slice(b",\"meshes\":");
+        meshes.finish_into(&mut json);
+        json.extend_from_slice(b",\"nodes\":");
+        nodes.finish_into(&mut json);
+        json.extend_from_slice(b",\"scene\":0,\"scenes\":");
+        write_json(&mut json, &scenes);
+        json.push(b'}');
+    }
     pad(&mut json, b' ');
-    let total = 12 + 8 + json.len() + 8 + bin.len();
+    let bin_chunk = if bin.is_empty() { 0 } else { 8 + bin.len() };
+    let total = 12 + 8 + json.len() + bin_chunk;
     let mut out = Vec::with_capacity(total);
     out.extend_from_slice(b"glTF");
     out.extend_from_slice(&2u32.to_le_bytes());
@@ -283,9 +291,11 @@ pub fn write(m: &Model) -> Vec<u8> {
     out.extend_from_slice(&(json.len() as u32).to_le_bytes());
     out.extend_from_slice(b"JSON");
     out.extend_from_slice(&json);
-    out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"BIN\0");
-    out.extend_from_slice(&bin);
+    if !bin.is_empty() {
+        out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
+        out.extend_from_slice(b"BIN\0");
+        out.extend_from_slice(&bin);
+    }
     out
 }
 

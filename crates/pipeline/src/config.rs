@@ -2,8 +2,14 @@
 //!
 //! Read from TOML (`spacewise reconstruct --config FILE`), overridden by CLI flags or
 //! `--set section.key=value`. Unknown keys are errors so that a typo never goes unnoticed.
+//! [`Config::set`] changes one key without judging it, because keys depend on each other
+//! (`placement.d2` must not exceed `placement.d1`, so `--d1 0.05 --d2 0.01` is only right once
+//! both are set); [`Config::validate`] then checks the whole configuration at once: every
+//! number finite and within the range its documentation gives, so that no value can make a
+//! stage allocate without bound, loop for ever or panic.
 
 use serde::{Deserialize, Serialize};
+use spacewise_model::number;
 
 /// All parameters of the pipeline.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -11,13 +17,30 @@ use serde::{Deserialize, Serialize};
 pub struct Config {
     pub prepare: Prepare,
     pub orientation: Orientation,
+    pub directions: Directions,
     pub characteristics: Characteristics,
     pub placement: Placement,
     pub adjust: Adjust,
     pub merge: Merge,
     pub refine: Refine,
+    pub cuts: Cuts,
     pub walls: Walls,
     pub openings: Openings,
+    pub sanitize: Sanitize,
+}
+
+/// What input coordinates are accepted, checked before any stage sizes a grid or a histogram
+/// from them (see [`crate::sanitize`]). Points outside are dropped with a counted warning.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Sanitize {
+    /// Half-width (m) of the box around the data's robust centre (the median of x, y and z)
+    /// that is kept: a storey fits well inside, a stray point of a mis-registered scan or a
+    /// wrong digit does not. 10 to 5000.
+    pub extent: f64,
+    /// Largest absolute world coordinate (m) accepted at all; beyond it no projected CRS lies
+    /// and `f64` can no longer hold a millimetre. 1 000 to 1e9.
+    pub max_coordinate: f64,
 }
 
 /// Splitting the input by class. Huge clouds are thinned evenly (every k-th point of a class)
@@ -40,6 +63,25 @@ pub struct Orientation {
     pub auto: bool,
     /// Fixed rotation of the building's axes from the input's x axis, degrees counter-clockwise.
     pub angle_deg: f64,
+}
+
+/// The storey's other wall directions (wings, diagonal walls) and each room's frame.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Directions {
+    /// Look for directions besides the main frame; the thesis preset does not.
+    pub enabled: bool,
+    /// Cell size (m) in which wall points vote for their line's direction.
+    pub cell: f64,
+    /// A cell votes when its points' principal axis holds at least this share of their spread
+    /// ((λ1 - λ2) / λ1 of their covariance).
+    pub linearity: f64,
+    /// A direction needs at least this share of all votes ...
+    pub min_share: f64,
+    /// ... and at least this angle (degrees) from the main frame and stronger directions.
+    pub min_angle: f64,
+    /// A room takes the frame of the wall cells within this distance (m) of its points.
+    pub reach: f64,
 }
 
 /// Room initial characteristics (thesis 3.1.4).
@@ -164,6 +206,32 @@ pub struct Walls {
     pub height_step: f64,
 }
 
+/// Walls of other directions cutting a room's outline (see `stages/cuts.rs`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Cuts {
+    /// Look for them; the thesis preset does not.
+    pub enabled: bool,
+    /// Wall points this far (m) inside an outline's edges are not its own walls'.
+    pub margin: f64,
+    /// Only wall points within this height (m) below the room's ceiling count: walls reach it.
+    pub top_band: f64,
+    /// Fewest such points for a cut.
+    pub min_points: usize,
+    /// A direction within this angle (degrees) of a storey direction takes it.
+    pub snap_angle: f64,
+    /// Least length (m) along the cut that its face's points cover.
+    pub min_length: f64,
+    /// Largest share of the room's labelled points a cut may leave outside.
+    pub max_loss: f64,
+    /// Least area (m²) a cut takes off.
+    pub min_area: f64,
+    /// Most cuts per room.
+    pub max_cuts: usize,
+    /// How far (m) an edge with no wall behind it is pushed out before cutting.
+    pub extend: f64,
+}
+
 /// Finding doors and windows in the wall points (see `stages/openings.rs`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -228,6 +296,14 @@ impl Default for Config {
                 auto: true,
                 angle_deg: 0.0,
             },
+            directions: Directions {
+                enabled: true,
+                cell: 0.25,
+                linearity: 0.9,
+                min_share: 0.03,
+                min_angle: 5.0,
+                reach: 0.5,
+            },
             characteristics: Characteristics {
                 min_points: 50,
                 wall_cell: 0.05,
@@ -259,6 +335,18 @@ impl Default for Config {
                 min_share: 0.1,
                 min_coverage: 0.15,
                 min_notch: 1.5,
+            },
+            cuts: Cuts {
+                enabled: true,
+                margin: 0.15,
+                top_band: 0.5,
+                min_points: 30,
+                snap_angle: 2.0,
+                min_length: 0.8,
+                max_loss: 0.03,
+                min_area: 0.3,
+                max_cuts: 3,
+                extend: 1.5,
             },
             walls: Walls {
                 thickness_from_faces: true,
@@ -293,6 +381,10 @@ impl Default for Config {
                 min_fill: 0.75,
                 min_frame: 0.5,
             },
+            sanitize: Sanitize {
+                extent: 1000.0,
+                max_coordinate: 1e8,
+            },
         }
     }
 }
@@ -306,9 +398,11 @@ macro_rules! impl_default_from_config {
         }
     )*};
 }
-impl_default_from_config!(Prepare => prepare, Orientation => orientation, Characteristics => characteristics,
-    Placement => placement, Adjust => adjust, Merge => merge, Refine => refine, Walls => walls,
-    Openings => openings);
+impl_default_from_config!(Prepare => prepare, Orientation => orientation,
+    Directions => directions, Characteristics => characteristics,
+    Placement => placement, Adjust => adjust, Merge => merge, Refine => refine, Cuts => cuts,
+    Walls => walls,
+    Openings => openings, Sanitize => sanitize);
 
 /// Named parameter sets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -353,6 +447,10 @@ impl Config {
                 auto: false,
                 angle_deg: 0.0,
             },
+            directions: Directions {
+                enabled: false,
+                ..d.directions
+            },
             characteristics: Characteristics {
                 min_points: 1,
                 wall_cell: 0.0,
@@ -379,6 +477,10 @@ impl Config {
                 min_coverage: 0.3,
                 min_notch: 0.0,
             },
+            cuts: Cuts {
+                enabled: false,
+                ..d.cuts
+            },
             walls: Walls {
                 thickness_from_faces: false,
                 interior_min: 0.30,
@@ -394,6 +496,7 @@ impl Config {
                 enabled: false,
                 ..d.openings
             },
+            sanitize: d.sanitize,
         }
     }
 
@@ -408,13 +511,20 @@ impl Config {
         toml::to_string_pretty(self).expect("config serialises")
     }
 
-    /// Sets one key, `section.key=value`, as TOML would.
+    /// Sets one key, `section.key=value`, as TOML would. The value is parsed and type-checked
+    /// but not judged: call [`Config::validate`] once every key is set, since keys depend on
+    /// each other.
     ///
     /// ```
     /// let mut c = spacewise_pipeline::Config::default();
-    /// c.set("placement.d1=0.5").unwrap();
-    /// assert_eq!(c.placement.d1, 0.5);
+    /// // d2 may not exceed d1: right only once both are set, in either order.
+    /// c.set("placement.d2=0.01").unwrap();
+    /// c.set("placement.d1=0.05").unwrap();
+    /// c.validate().unwrap();
+    /// assert_eq!(c.placement.d1, 0.05);
     /// assert!(c.set("placement.dd1=0.5").is_err());
+    /// c.set("placement.d1=nan").unwrap();
+    /// assert!(c.validate().unwrap_err().contains("placement.d1"));
     /// ```
     pub fn set(&mut self, assignment: &str) -> Result<(), String> {
         let (key, value) = assignment
@@ -428,7 +538,7 @@ impl Config {
         let sec = doc
             .get_mut(section)
             .and_then(|s| s.as_table_mut())
-            .ok_or_else(|| format!("--set: no section {section:?} (sections: prepare, orientation, characteristics, placement, adjust, merge, refine, walls, openings)"))?;
+            .ok_or_else(|| format!("--set: no section {section:?} (sections: prepare, orientation, directions, characteristics, placement, adjust, merge, refine, cuts, walls, openings, sanitize)"))?;
         let old = sec
             .get(field)
             .ok_or_else(|| format!("--set: section {section} has no key {field:?}"))?
@@ -448,57 +558,130 @@ impl Config {
         sec.insert(field.to_string(), parsed);
         let c: Config = toml::Value::Table(doc)
             .try_into()
-            .map_err(|e: toml::de::Error| format!("--set {key}: {e}"))?;
-        c.validate()?;
+            .map_err(|e: toml::de::Error| format!("--set {key}: {}", e.message()))?;
         *self = c;
         Ok(())
     }
 
-    /// Checks ranges; the message names the key.
+    /// Checks every value for finiteness and range, and the values that depend on each other
+    /// together; the message names the key and the range.
+    ///
+    /// ```
+    /// let mut c = spacewise_pipeline::Config::default();
+    /// c.placement.max_gap = 1e300;
+    /// assert_eq!(c.validate().unwrap_err(), "placement.max_gap must be a number from 0 to 2, not 1e300");
+    /// ```
     pub fn validate(&self) -> Result<(), String> {
-        let pos = |v: f64, k: &str| {
-            if v > 0.0 && v.is_finite() {
-                Ok(())
-            } else {
-                Err(format!("{k} must be a positive number, not {v}"))
-            }
-        };
-        let nonneg = |v: f64, k: &str| {
-            if v >= 0.0 && v.is_finite() {
-                Ok(())
-            } else {
-                Err(format!("{k} must be zero or more, not {v}"))
-            }
-        };
-        pos(self.placement.d1, "placement.d1")?;
-        pos(self.placement.d2, "placement.d2")?;
-        if self.placement.d2 > self.placement.d1 {
-            return Err("placement.d2 must not exceed placement.d1".into());
+        let (c, p, a, m, r, w, s) = (
+            &self.characteristics,
+            &self.placement,
+            &self.adjust,
+            &self.merge,
+            &self.refine,
+            &self.walls,
+            &self.sanitize,
+        );
+        within(
+            "orientation.angle_deg",
+            self.orientation.angle_deg,
+            -360.0,
+            360.0,
+        )?;
+        off_or_within("characteristics.wall_cell", c.wall_cell, 0.01, 1.0)?;
+        off_or_within("characteristics.leak_cell", c.leak_cell, 0.01, 5.0)?;
+        within("characteristics.leak_majority", c.leak_majority, 0.0, 1.0)?;
+        within("characteristics.extent_trim", c.extent_trim, 0.0, 0.49)?;
+        within("placement.d1", p.d1, 0.01, 10.0)?;
+        within("placement.d2", p.d2, 0.005, 10.0)?;
+        if p.d2 > p.d1 {
+            return Err(format!(
+                "placement.d2 ({}) must not exceed placement.d1 ({})",
+                p.d2, p.d1
+            ));
         }
-        nonneg(self.placement.max_gap, "placement.max_gap")?;
-        if !(0.0..=1.0).contains(&self.placement.reliability) {
-            return Err("placement.reliability is a share between 0 and 1".into());
+        within("placement.max_gap", p.max_gap, 0.0, 2.0)?;
+        within("placement.reliability", p.reliability, 0.0, 1.0)?;
+        within("adjust.snap_range", a.snap_range, 0.01, 10.0)?;
+        within("adjust.min_support", a.min_support, 0.0, 1.0)?;
+        within("merge.edge_tolerance", m.edge_tolerance, 0.01, 5.0)?;
+        within("merge.min_overlap", m.min_overlap, 0.0, 100.0)?;
+        within("merge.collinear_tolerance", m.collinear_tolerance, 0.0, 1.0)?;
+        within("merge.max_join_gap", m.max_join_gap, 0.0, 10.0)?;
+        within("merge.join_tolerance", m.join_tolerance, 0.0, 2.0)?;
+        off_or_within("refine.cell", r.cell, 0.1, 20.0)?;
+        within("refine.min_share", r.min_share, 0.0, 1.0)?;
+        within("refine.min_coverage", r.min_coverage, 0.0, 1.0)?;
+        within("refine.min_notch", r.min_notch, 0.0, 100.0)?;
+        within("walls.interior_min", w.interior_min, 0.0, 5.0)?;
+        within("walls.interior_max", w.interior_max, 0.0, 5.0)?;
+        if w.interior_min > w.interior_max {
+            return Err(format!(
+                "walls.interior_min ({}) exceeds walls.interior_max ({})",
+                w.interior_min, w.interior_max
+            ));
         }
-        nonneg(self.characteristics.leak_cell, "characteristics.leak_cell")?;
-        nonneg(self.characteristics.wall_cell, "characteristics.wall_cell")?;
-        if !(0.0..0.5).contains(&self.characteristics.extent_trim) {
-            return Err("characteristics.extent_trim must be in [0, 0.5)".into());
-        }
-        pos(self.adjust.snap_range, "adjust.snap_range")?;
-        if !(0.0..=1.0).contains(&self.adjust.min_support) {
-            return Err("adjust.min_support is a share between 0 and 1".into());
-        }
-        pos(self.merge.edge_tolerance, "merge.edge_tolerance")?;
-        nonneg(self.merge.min_overlap, "merge.min_overlap")?;
-        nonneg(self.refine.cell, "refine.cell")?;
-        pos(self.walls.thickness_step, "walls.thickness_step")?;
-        pos(self.walls.height_step, "walls.height_step")?;
-        pos(self.walls.exterior_thickness, "walls.exterior_thickness")?;
-        if self.walls.interior_min > self.walls.interior_max {
-            return Err("walls.interior_min exceeds walls.interior_max".into());
-        }
+        within("walls.thickness_step", w.thickness_step, 0.001, 1.0)?;
+        within("walls.exterior_thickness", w.exterior_thickness, 0.01, 5.0)?;
+        within("walls.height_min", w.height_min, 0.0, 100.0)?;
+        within("walls.height_step", w.height_step, 0.001, 10.0)?;
+        let d = &self.directions;
+        within("directions.cell", d.cell, 0.05, 5.0)?;
+        within("directions.linearity", d.linearity, 0.0, 1.0)?;
+        within("directions.min_share", d.min_share, 0.0, 1.0)?;
+        within("directions.min_angle", d.min_angle, 0.0, 45.0)?;
+        within("directions.reach", d.reach, 0.0, 10.0)?;
+        let k = &self.cuts;
+        within("cuts.margin", k.margin, 0.0, 5.0)?;
+        within("cuts.top_band", k.top_band, 0.0, 10.0)?;
+        within("cuts.snap_angle", k.snap_angle, 0.0, 45.0)?;
+        within("cuts.min_length", k.min_length, 0.0, 100.0)?;
+        within("cuts.max_loss", k.max_loss, 0.0, 1.0)?;
+        within("cuts.min_area", k.min_area, 0.0, 1e4)?;
+        within("cuts.max_cuts", k.max_cuts as f64, 0.0, 100.0)?;
+        within("cuts.extend", k.extend, 0.0, 10.0)?;
+        let o = &self.openings;
+        within("openings.points_per_cell", o.points_per_cell, 0.5, 1000.0)?;
+        within("openings.cell_min", o.cell_min, 0.01, 1.0)?;
+        within("openings.cell_max", o.cell_max, o.cell_min, 2.0)?;
+        within("openings.face_tolerance", o.face_tolerance, 0.0, 1.0)?;
+        within("openings.occluder_depth", o.occluder_depth, 0.0, 10.0)?;
+        within("openings.shadow_height", o.shadow_height, 0.0, 10.0)?;
+        within("openings.end_margin", o.end_margin, 0.0, 5.0)?;
+        within("openings.ceiling_margin", o.ceiling_margin, 0.0, 5.0)?;
+        within("openings.min_width", o.min_width, 0.01, 100.0)?;
+        within("openings.max_width", o.max_width, o.min_width, 100.0)?;
+        within("openings.min_height", o.min_height, 0.01, 100.0)?;
+        within("openings.door_min_height", o.door_min_height, 0.0, 100.0)?;
+        within("openings.door_floor_gap", o.door_floor_gap, 0.0, 10.0)?;
+        within("openings.min_wall_seen", o.min_wall_seen, 0.0, 1.0)?;
+        within("openings.min_fill", o.min_fill, 0.0, 1.0)?;
+        within("openings.min_frame", o.min_frame, 0.0, 1.0)?;
+        within("sanitize.extent", s.extent, 10.0, 5000.0)?;
+        within("sanitize.max_coordinate", s.max_coordinate, 1e3, 1e9)?;
         Ok(())
     }
+}
+
+/// `v` finite and in `[lo, hi]`.
+fn within(key: &str, v: f64, lo: f64, hi: f64) -> Result<(), String> {
+    if v.is_finite() && (lo..=hi).contains(&v) {
+        Ok(())
+    } else {
+        Err(format!(
+            "{key} must be a number from {} to {}, not {}",
+            number(lo),
+            number(hi),
+            number(v)
+        ))
+    }
+}
+
+/// `v` zero (the step is off) or finite and in `[lo, hi]`.
+fn off_or_within(key: &str, v: f64, lo: f64, hi: f64) -> Result<(), String> {
+    if v == 0.0 {
+        return Ok(());
+    }
+    within(key, v, lo, hi).map_err(|e| format!("{e} (0 turns it off)"))
 }
 
 /// Rounds to the nearest multiple of `step`, then clamps.
@@ -547,6 +730,58 @@ mod tests {
         c.set("refine.cell=2").unwrap();
         assert_eq!(c.refine.cell, 2.0);
         assert!(c.set("adjust.mode=sideways").is_err());
+    }
+
+    /// Issue 14: values that passed validation and then broke a stage.
+    #[test]
+    fn values_that_broke_stages_are_refused() {
+        for (key, value) in [
+            ("walls.interior_min", "nan"),
+            ("placement.max_gap", "1e300"),
+            ("placement.max_gap", "1e6"),
+            ("placement.d2", "1e-9"),
+            ("adjust.snap_range", "1e300"),
+            ("walls.height_min", "1e300"),
+            ("placement.d1", "inf"),
+            ("characteristics.wall_cell", "1e-12"),
+            ("refine.cell", "-1"),
+            ("sanitize.extent", "1e30"),
+        ] {
+            let mut c = Config::default();
+            c.set(&format!("{key}={value}")).unwrap();
+            let e = c.validate().unwrap_err();
+            assert!(e.starts_with(key), "{key}={value}: {e}");
+        }
+        assert!(Config::from_toml("[walls]\ninterior_min = nan\n").is_err());
+    }
+
+    /// Issue 14: `--d1 0.05 --d2 0.01` was refused whatever the order, because each
+    /// assignment was validated alone.
+    #[test]
+    fn d1_and_d2_set_in_either_order() {
+        for order in [
+            ["placement.d1=0.05", "placement.d2=0.01"],
+            ["placement.d2=0.01", "placement.d1=0.05"],
+        ] {
+            let mut c = Config::default();
+            for a in order {
+                c.set(a).unwrap();
+            }
+            c.validate().unwrap();
+            assert_eq!((c.placement.d1, c.placement.d2), (0.05, 0.01));
+        }
+        let mut c = Config::default();
+        c.set("placement.d2=0.5").unwrap();
+        assert!(c
+            .validate()
+            .unwrap_err()
+            .contains("must not exceed placement.d1"));
+    }
+
+    #[test]
+    fn every_preset_is_valid() {
+        Config::default().validate().unwrap();
+        Config::thesis().validate().unwrap();
     }
 
     #[test]

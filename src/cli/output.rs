@@ -1,0 +1,135 @@
+//! Writing outputs. Every command that writes files does it through one transaction of
+//! `spacewise_export::outputs`: [`begin`] locks the output folder (saying so on stderr when it
+//! waits for another run) and checks what it would replace, the files are staged, and
+//! `commit` puts the whole set in place, so that the folder holds the run's set or the one
+//! before it, never a mixture, and a failed or interrupted run leaves nothing behind.
+
+use super::print::errln;
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use spacewise_cloud::PointCloud;
+use spacewise_export::outputs::{Options, OutputDir, Owned};
+use spacewise_model::Model;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+/// The flags of every command that writes files.
+#[derive(Args, Clone, Default)]
+pub struct WriteArgs {
+    /// Replace a symbolic link at an output path by the new file (its target is left alone);
+    /// without this such a path is an error.
+    #[arg(long)]
+    pub replace_symlinks: bool,
+}
+
+/// Test-only: milliseconds to sleep after creating each output file, so that tests can
+/// interrupt a run while it writes.
+const SLOW_WRITES: &str = "SPACEWISE_TEST_SLOW_WRITES";
+
+/// The transaction options of the flags (and of `SPACEWISE_TEST_SLOW_WRITES`).
+pub fn options(w: &WriteArgs) -> Options {
+    Options {
+        replace_symlinks: w.replace_symlinks,
+        slow_writes: std::env::var(SLOW_WRITES)
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .map(Duration::from_millis),
+        on_wait: Some(|p| {
+            errln!(
+                "spacewise: waiting for another run writing {} to finish",
+                p.display()
+            )
+        }),
+    }
+}
+
+/// Begins writing into the folder `out`, whose entries `owned` names are this command's.
+pub fn begin(out: &Path, owned: Owned, w: &WriteArgs) -> Result<OutputDir> {
+    Ok(OutputDir::begin(out, owned, &options(w))?)
+}
+
+/// Writes the file `rel` of the folder through `f`.
+pub fn write_file(
+    tx: &OutputDir,
+    rel: impl AsRef<Path>,
+    f: impl FnOnce(&mut dyn std::io::Write) -> std::io::Result<()>,
+) -> Result<()> {
+    Ok(tx.write(rel, f)?)
+}
+
+/// Writes the model's files (`model.json`, `plan.svg` over `cloud`, `model.ifc`, `model.glb`)
+/// from the sanitized model as `model.json` holds it (rounded to 0.1 mm, so that every file
+/// agrees with it to the digit). Returns that model and the sanitizer's repairs, to be reported
+/// as warnings.
+pub fn model_files(
+    tx: &OutputDir,
+    model: &Model,
+    cloud: Option<&PointCloud>,
+    crs: &str,
+) -> Result<(Model, Vec<String>)> {
+    let clean = spacewise_export::sanitize::sanitize(model);
+    let json = clean.model.to_json();
+    let m = Model::from_json(&json).context("the model does not read back")?;
+    write_file(tx, "model.json", |w| w.write_all(json.as_bytes()))?;
+    let svg = spacewise_export::svg::plan(&m, cloud, 40_000);
+    write_file(tx, "plan.svg", |w| w.write_all(svg.as_bytes()))?;
+    let ifc = ifc_text(&m, "model.ifc", crs);
+    write_file(tx, "model.ifc", |w| w.write_all(ifc.as_bytes()))?;
+    let glb = spacewise_export::glb::write(&m);
+    write_file(tx, "model.glb", |w| w.write_all(&glb))?;
+    Ok((m, clean.repairs))
+}
+
+/// Writes single files (`export --ifc`, `eval --report`) beside whatever their folders hold:
+/// one transaction per folder, begun in the folders' order (two runs never wait on each other
+/// crosswise), committed together at the end (in sequence: files in two folders are not one
+/// unit).
+pub fn write_files(files: &[(&Path, Vec<u8>)], w: &WriteArgs) -> Result<()> {
+    let mut by_dir: BTreeMap<PathBuf, Vec<(String, &[u8])>> = BTreeMap::new();
+    for (path, bytes) in files {
+        let Some(name) = path.file_name().map(|n| n.to_string_lossy().into_owned()) else {
+            bail!("{}: is not a file name", path.display());
+        };
+        let dir = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        let names = by_dir.entry(std::path::absolute(&dir)?).or_default();
+        if names.iter().any(|(n, _)| *n == name) {
+            bail!("{}: given twice", path.display());
+        }
+        names.push((name, bytes));
+    }
+    let mut txs = Vec::new();
+    for (dir, files) in &by_dir {
+        let names: Vec<String> = files.iter().map(|(n, _)| n.clone()).collect();
+        let tx = OutputDir::files(dir, &names, &options(w))?;
+        for (name, bytes) in files {
+            write_file(&tx, name, |w| w.write_all(bytes))?;
+        }
+        txs.push(tx);
+    }
+    for tx in txs {
+        tx.commit()?;
+    }
+    Ok(())
+}
+
+/// Writes `model` (sanitized) as the `model.json` file `rel`; returns the sanitizer's repairs.
+pub fn model_json(tx: &OutputDir, rel: impl AsRef<Path>, model: &Model) -> Result<Vec<String>> {
+    let clean = spacewise_export::sanitize::sanitize(model);
+    write_file(tx, rel, |w| w.write_all(clean.model.to_json().as_bytes()))?;
+    Ok(clean.repairs)
+}
+
+/// The IFC4 text of `model`, named `file_name` in its header, georeferenced models with the
+/// projected CRS `crs`.
+pub fn ifc_text(model: &Model, file_name: &str, crs: &str) -> String {
+    let opts = spacewise_export::ifc::IfcOptions {
+        crs_name: crs.to_string(),
+        file_name: file_name.to_string(),
+        ..Default::default()
+    };
+    spacewise_export::ifc::write(model, &opts)
+}
