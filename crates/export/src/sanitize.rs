@@ -23,7 +23,7 @@
 //! A model that needs none of this comes back unchanged (and its files byte for byte as before).
 
 use spacewise_model::{geom, Label, Model, Space, Wall};
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 
 /// Walls, polygon edges and openings shorter than this (m) are degenerate.
 pub const MIN_SIZE: f64 = 1e-3;
@@ -123,8 +123,10 @@ pub fn sanitize(m: &Model) -> Sanitized {
     }
 
     let mut ids = BTreeSet::new();
+    // Wall ids are unique by now; a map keeps this O(n log n) on large models.
+    let wall_of: BTreeMap<&str, &Wall> = out.walls.iter().map(|w| (w.id.as_str(), w)).collect();
     out.openings.retain(|o| {
-        let fault = match out.walls.iter().find(|w| w.id == o.wall) {
+        let fault = match wall_of.get(o.wall.as_str()) {
             None => Some(format!("its wall {} is not in the model", o.wall)),
             Some(w) => opening_fault(o, w, &mut ids),
         };
