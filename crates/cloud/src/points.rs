@@ -125,16 +125,22 @@ impl PointCloud {
         if self.is_empty() {
             return None;
         }
-        let mut lo = [f64::INFINITY; 3];
-        let mut hi = [f64::NEG_INFINITY; 3];
-        for i in 0..self.len() {
-            let p = [self.x[i], self.y[i], self.z[i]];
-            for k in 0..3 {
-                lo[k] = lo[k].min(p[k]);
-                hi[k] = hi[k].max(p[k]);
-            }
-        }
-        Some([lo, hi])
+        // Each column's least and greatest value, in parallel (min and max do not depend on
+        // the order they are taken in).
+        use rayon::prelude::*;
+        let range = |col: &[f64]| {
+            col.par_iter()
+                .fold(
+                    || (f64::INFINITY, f64::NEG_INFINITY),
+                    |(lo, hi), &v| (lo.min(v), hi.max(v)),
+                )
+                .reduce(
+                    || (f64::INFINITY, f64::NEG_INFINITY),
+                    |a, b| (a.0.min(b.0), a.1.max(b.1)),
+                )
+        };
+        let (x, y, z) = (range(&self.x), range(&self.y), range(&self.z));
+        Some([[x.0, y.0, z.0], [x.1, y.1, z.1]])
     }
 
     /// The class of an integer code, noting codes the class map does not know.

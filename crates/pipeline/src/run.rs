@@ -11,6 +11,7 @@ use crate::stages::params::{Elevation, FrameWall};
 use crate::stages::placement::Placed;
 use crate::stages::*;
 use crate::{CharacteristicsRow, Diagnostics, Input, PipelineError};
+use rayon::prelude::*;
 use spacewise_model::{Label, Model, Opening, Space, Wall, WallKind};
 use std::collections::BTreeSet;
 
@@ -465,7 +466,13 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
             face::Neighbours::new(&pts)
         })
         .collect();
-    for (k, cand) in candidates.into_iter().enumerate() {
+    // Rooms snapped in parallel, gathered in their order.
+    let run_ref: &Run = run;
+    let rows: Vec<(LinePoly, Option<LinePoly>, bool)> = candidates
+        .into_par_iter()
+        .enumerate()
+        .map(|(k, cand)| {
+        let run = run_ref;
         let walls = run.walls_in(run.room_frame[k]);
         let others = Some((&neighbours[run.room_frame[k]], k));
         let room = face::RoomPoints::new(run.stats[k].points.clone());
@@ -523,17 +530,22 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
             );
             p
         };
+        let is_refined = snapped.is_some();
         let (p, alternative) = match snapped {
             Some(p) => {
-                refined += 1;
                 // The box too: a wall of another direction may cut it better than the notches
                 // refinement made in its place (see the cuts stage).
                 (p, Some(to_main(run, k, &snap_box())))
             }
             None => (snap_box(), None),
         };
-        outlines.push(to_main(run, k, &p));
+        (to_main(run, k, &p), alternative, is_refined)
+    })
+    .collect();
+    for (outline, alternative, is_refined) in rows {
+        outlines.push(outline);
         boxes.push(alternative);
+        refined += is_refined as usize;
     }
     run.outlines = outlines;
     run.boxes = boxes;

@@ -26,6 +26,7 @@
 //! ```
 
 use crate::{Config, Diagnostics, Input, PipelineError};
+use rayon::prelude::*;
 use spacewise_cloud::{Adjacency, PointCloud, NO_SPACE};
 use std::borrow::Cow;
 
@@ -94,12 +95,18 @@ impl<'a> Clean<'a> {
             }
         };
         let mut clean_cloud = |c: &'a PointCloud, what: &str| -> Cow<'a, PointCloud> {
-            let mut counts: Counts = [0; 4];
-            for i in 0..c.len() {
-                if let Some(f) = fault(c, i) {
-                    counts[f as usize] += 1;
-                }
-            }
+            let counts: Counts = (0..c.len())
+                .into_par_iter()
+                .fold(
+                    || [0; 4],
+                    |mut n: Counts, i| {
+                        if let Some(f) = fault(c, i) {
+                            n[f as usize] += 1;
+                        }
+                        n
+                    },
+                )
+                .reduce(|| [0; 4], |a, b| std::array::from_fn(|k| a[k] + b[k]));
             if counts.iter().all(|&n| n == 0) {
                 return Cow::Borrowed(c);
             }

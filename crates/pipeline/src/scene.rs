@@ -7,7 +7,8 @@
 
 use crate::geometry::Grid;
 use crate::{Config, Diagnostics, Input, PipelineError};
-use spacewise_cloud::{Class, PointCloud, NO_SPACE};
+use rayon::prelude::*;
+use spacewise_cloud::{Class, NO_SPACE};
 use spacewise_model::geom::Frame;
 use spacewise_model::Label;
 
@@ -51,22 +52,17 @@ pub struct Scene {
     pub rooms: Vec<Vec<[f64; 2]>>,
 }
 
+/// Whether a class belongs to one of the scene's point sets.
+type ClassTest = fn(Class) -> bool;
+
 /// Every `k`-th index for which `keep` holds, `k` chosen so that at most `max` remain (0: all).
-fn thin(n: usize, keep: impl Fn(usize) -> bool, max: usize) -> Vec<usize> {
-    let all: Vec<usize> = (0..n).filter(|&i| keep(i)).collect();
+fn thin(n: usize, keep: impl Fn(usize) -> bool + Sync, max: usize) -> Vec<usize> {
+    let all: Vec<usize> = (0..n).into_par_iter().filter(|&i| keep(i)).collect();
     if max == 0 || all.len() <= max {
         return all;
     }
     let k = all.len().div_ceil(max);
     all.into_iter().step_by(k).collect()
-}
-
-fn world_xy(c: &PointCloud, keep: impl Fn(usize) -> bool, max: usize) -> (Vec<[f64; 2]>, Vec<f64>) {
-    let idx = thin(c.len(), keep, max);
-    (
-        idx.iter().map(|&i| [c.x[i], c.y[i]]).collect(),
-        idx.iter().map(|&i| c.z[i]).collect(),
-    )
 }
 
 /// Splits the input by class and space, estimates the frame and moves everything into it.
@@ -95,16 +91,26 @@ pub fn prepare(
     let bounds = sem.bounds().unwrap();
     let origin = [bounds[0][0].floor(), bounds[0][1].floor()];
     let pc = &cfg.prepare;
-    let (wall_xy, wall_z) = world_xy(sem, |i| sem.class[i] == Class::Wall, pc.max_wall_points);
-    if wall_xy.is_empty() {
+    // The classes' point indices (each class thinned on its own), found in parallel.
+    let kinds: [(ClassTest, usize); 5] = [
+        (|c| c == Class::Wall, pc.max_wall_points),
+        (|c| c == Class::Floor, pc.max_surface_points),
+        (|c| c == Class::Ceiling, pc.max_surface_points),
+        (|c| c == Class::Clutter, pc.max_wall_points),
+        (
+            |c| matches!(c, Class::Door | Class::Window),
+            pc.max_wall_points,
+        ),
+    ];
+    let idx: Vec<Vec<usize>> = kinds
+        .par_iter()
+        .map(|(keep, max)| thin(sem.len(), |i| keep(sem.class[i]), *max))
+        .collect();
+    if idx[0].is_empty() {
         return Err(PipelineError::NoWalls);
     }
-    let shift = |v: Vec<[f64; 2]>| -> Vec<[f64; 2]> {
-        v.into_iter()
-            .map(|p| [p[0] - origin[0], p[1] - origin[1]])
-            .collect()
-    };
-    let wall_shifted = shift(wall_xy);
+    let shifted = |i: usize| [sem.x[i] - origin[0], sem.y[i] - origin[1]];
+    let wall_shifted: Vec<[f64; 2]> = idx[0].par_iter().map(|&i| shifted(i)).collect();
     let angle = if cfg.orientation.auto {
         crate::stages::orientation::dominant_angle(&wall_shifted)
     } else {
@@ -115,25 +121,24 @@ pub fn prepare(
         origin: [0.0, 0.0],
         angle,
     };
-    let to_frame =
-        |v: Vec<[f64; 2]>| -> Vec<[f64; 2]> { v.into_iter().map(|p| rot.to_local(p)).collect() };
-    let walls = ClassPoints::new(to_frame(wall_shifted), wall_z);
-    let (f_xy, f_z) = world_xy(sem, |i| sem.class[i] == Class::Floor, pc.max_surface_points);
-    let floor = ClassPoints::new(to_frame(shift(f_xy)), f_z);
-    let (c_xy, c_z) = world_xy(
-        sem,
-        |i| sem.class[i] == Class::Ceiling,
-        pc.max_surface_points,
-    );
-    let ceiling = ClassPoints::new(to_frame(shift(c_xy)), c_z);
-    let (k_xy, k_z) = world_xy(sem, |i| sem.class[i] == Class::Clutter, pc.max_wall_points);
-    let clutter = ClassPoints::new(to_frame(shift(k_xy)), k_z);
-    let (o_xy, o_z) = world_xy(
-        sem,
-        |i| matches!(sem.class[i], Class::Door | Class::Window),
-        pc.max_wall_points,
-    );
-    let openings = ClassPoints::new(to_frame(shift(o_xy)), o_z);
+    let class_points = |k: usize| -> ClassPoints {
+        let xy: Vec<[f64; 2]> = if k == 0 {
+            wall_shifted.par_iter().map(|&p| rot.to_local(p)).collect()
+        } else {
+            idx[k]
+                .par_iter()
+                .map(|&i| rot.to_local(shifted(i)))
+                .collect()
+        };
+        let z: Vec<f64> = idx[k].par_iter().map(|&i| sem.z[i]).collect();
+        ClassPoints::new(xy, z)
+    };
+    let mut classes: Vec<ClassPoints> = (0..5).into_par_iter().map(class_points).collect();
+    let openings = classes.pop().unwrap();
+    let clutter = classes.pop().unwrap();
+    let ceiling = classes.pop().unwrap();
+    let floor = classes.pop().unwrap();
+    let walls = classes.pop().unwrap();
 
     // Space-labelled points: the space-wise cloud, or the floor/ceiling points of a combined one.
     let sp = input.spaces.unwrap_or(sem);
@@ -144,6 +149,7 @@ pub fn prepare(
             .iter()
             .any(|c| matches!(c, Class::Floor | Class::Ceiling));
     let mut pick: Vec<usize> = (0..sp.len())
+        .into_par_iter()
         .filter(|&i| {
             labelled(i) && (!use_class || matches!(sp.class[i], Class::Floor | Class::Ceiling))
         })

@@ -17,6 +17,7 @@
 
 use crate::config::Characteristics as Params;
 use crate::geometry::{quantile, Rect};
+use rayon::prelude::*;
 use std::collections::{HashMap, HashSet, VecDeque};
 
 /// One row of Table 3.4.
@@ -41,28 +42,32 @@ pub fn remove_leaks(rooms: &[Vec<[f64; 2]>], p: &Params) -> Vec<Vec<[f64; 2]>> {
             (q[1] / p.leak_cell).floor() as i64,
         )
     };
-    let mut counts: HashMap<(i64, i64, usize), u32> = HashMap::new();
+    // Each room's points per cell, the rooms in parallel.
+    let counts: Vec<HashMap<(i64, i64), u32>> = rooms
+        .par_iter()
+        .map(|pts| {
+            let mut n: HashMap<(i64, i64), u32> = HashMap::new();
+            for q in pts {
+                *n.entry(cell(q)).or_insert(0) += 1;
+            }
+            n
+        })
+        .collect();
     let mut best: HashMap<(i64, i64), u32> = HashMap::new();
-    for (r, pts) in rooms.iter().enumerate() {
-        for q in pts {
-            let (i, j) = cell(q);
-            *counts.entry((i, j, r)).or_insert(0) += 1;
+    for n in &counts {
+        for (&ij, &c) in n {
+            let b = best.entry(ij).or_insert(0);
+            *b = (*b).max(c);
         }
     }
-    for (&(i, j, _), &c) in &counts {
-        let b = best.entry((i, j)).or_insert(0);
-        *b = (*b).max(c);
-    }
     rooms
-        .iter()
-        .enumerate()
-        .map(|(r, pts)| {
+        .par_iter()
+        .zip(&counts)
+        .map(|(pts, counts)| {
             let kept: HashMap<(i64, i64), u32> = counts
                 .iter()
-                .filter(|(&(i, j, rr), &c)| {
-                    rr == r && c as f64 >= p.leak_majority * best[&(i, j)] as f64
-                })
-                .map(|(&(i, j, _), &c)| ((i, j), c))
+                .filter(|(ij, &c)| c as f64 >= p.leak_majority * best[ij] as f64)
+                .map(|(&ij, &c)| (ij, c))
                 .collect();
             // Connected groups (8-neighbourhood) of kept cells, weighed by their points.
             let mut seen: HashSet<(i64, i64)> = HashSet::new();
@@ -180,7 +185,7 @@ pub fn split_by_walls(
         None
     };
     let labels: Vec<Vec<Option<u32>>> = rooms
-        .iter()
+        .par_iter()
         .map(|pts| pts.iter().map(region_of).collect())
         .collect();
     let mut votes: std::collections::HashMap<u32, Vec<usize>> = std::collections::HashMap::new();
@@ -209,7 +214,7 @@ pub fn split_by_walls(
         })
         .collect();
     rooms
-        .iter()
+        .par_iter()
         .enumerate()
         .map(|(r, pts)| {
             // A space keeps the regions it owns and the one holding at least half its points
@@ -246,7 +251,7 @@ pub fn characteristics(
 ) -> Vec<RoomStats> {
     let cleaned = remove_leaks(&split_by_walls(rooms, walls, p.wall_cell), p);
     cleaned
-        .into_iter()
+        .into_par_iter()
         .enumerate()
         .map(|(r, pts)| {
             let mut neighbours: Vec<usize> = adjacency

@@ -7,6 +7,7 @@
 use super::params::Elevation;
 use crate::geometry::{quantile, LinePoly, Rect};
 use crate::scene::ClassPoints;
+use rayon::prelude::*;
 
 fn inside_z(pts: &ClassPoints, poly: &[[f64; 2]], r: &Rect) -> Vec<f64> {
     let mut z = Vec::new();
@@ -27,12 +28,11 @@ pub fn elevations(
     walls: &ClassPoints,
     mut warn: impl FnMut(usize, String),
 ) -> Vec<Elevation> {
-    let mut all_floor = floor.z.clone();
-    let storey_floor = quantile(&mut all_floor, 0.5);
-    polys
-        .iter()
-        .enumerate()
-        .map(|(k, poly)| {
+    // The storey's median floor, only when a room has neither floor nor wall points.
+    let storey_floor = std::sync::OnceLock::new();
+    let rows: Vec<(Elevation, Option<String>)> = polys
+        .par_iter()
+        .map(|poly| {
             let v = poly.vertices();
             let b = poly.bbox();
             let grown = Rect { x0: b.x0 - 0.3, y0: b.y0 - 0.3, x1: b.x1 + 0.3, y1: b.y1 + 0.3 };
@@ -44,19 +44,29 @@ pub fn elevations(
             });
             let f = quantile(&mut inside_z(floor, &v, &b), 0.5)
                 .or_else(|| quantile(&mut wz, 0.01))
-                .or(storey_floor)
+                .or_else(|| *storey_floor.get_or_init(|| quantile(&mut floor.z.clone(), 0.5)))
                 .unwrap_or(0.0);
+            let mut warning = None;
             let c = match quantile(&mut inside_z(ceiling, &v, &b), 0.5) {
                 Some(c) => c,
                 None => match quantile(&mut wz, 0.99) {
                     Some(c) if c > f + 1.0 => c,
                     _ => {
-                        warn(k, "no ceiling or wall points above the room; assuming a 2.7 m ceiling".into());
+                        warning = Some("no ceiling or wall points above the room; assuming a 2.7 m ceiling".into());
                         f + 2.7
                     }
                 },
             };
-            Elevation { floor: f, ceiling: c }
+            (Elevation { floor: f, ceiling: c }, warning)
+        })
+        .collect();
+    rows.into_iter()
+        .enumerate()
+        .map(|(k, (e, w))| {
+            if let Some(w) = w {
+                warn(k, w);
+            }
+            e
         })
         .collect()
 }

@@ -9,6 +9,8 @@
 //! those lines' deviations corrects the angle below the bins' resolution. Works for any
 //! rotation; the answer is modulo 90°.
 
+use rayon::prelude::*;
+
 /// The rotation (radians, in (-45°, 45°]) that brings the walls parallel to the axes.
 ///
 /// ```
@@ -36,28 +38,15 @@ pub fn dominant_angle(pts: &[[f64; 2]]) -> f64 {
         .step_by((sample.len() / 15_000).max(1))
         .copied()
         .collect();
-    let mut best = 0.0;
-    let mut best_score = f64::NEG_INFINITY;
-    for k in 0..90 {
-        let a = (k as f64).to_radians();
-        let s = score(&coarse, a, 0.1);
-        if s > best_score {
-            best_score = s;
-            best = a;
-        }
-    }
+    let angles: Vec<f64> = (0..90).map(|k| (k as f64).to_radians()).collect();
+    let mut best = best_of(&angles, |a| score(&coarse, a, 0.1));
     for (span, step, bin) in [(1.5, 0.1, 0.05), (0.15, 0.01, 0.02)] {
         let centre = best;
-        best_score = f64::NEG_INFINITY;
         let n = (span / step) as i64;
-        for k in -n..=n {
-            let a = centre + (k as f64 * step).to_radians();
-            let s = score(&sample, a, bin);
-            if s > best_score {
-                best_score = s;
-                best = a;
-            }
-        }
+        let angles: Vec<f64> = (-n..=n)
+            .map(|k| centre + (k as f64 * step).to_radians())
+            .collect();
+        best = best_of(&angles, |a| score(&sample, a, bin));
     }
     best += line_fit_correction(&sample, best);
     let q = std::f64::consts::FRAC_PI_2;
@@ -141,26 +130,42 @@ fn line_fit_correction(pts: &[[f64; 2]], a: f64) -> f64 {
     }
 }
 
+/// The first of `angles` with the highest score (scored in parallel; the same answer as a
+/// sequential search).
+fn best_of(angles: &[f64], score: impl Fn(f64) -> f64 + Sync) -> f64 {
+    let scores: Vec<f64> = angles.par_iter().map(|&a| score(a)).collect();
+    let mut best = 0.0;
+    let mut best_score = f64::NEG_INFINITY;
+    for (&a, &s) in angles.iter().zip(&scores) {
+        if s > best_score {
+            best_score = s;
+            best = a;
+        }
+    }
+    best
+}
+
 fn score(pts: &[[f64; 2]], a: f64, bin: f64) -> f64 {
     let (s, c) = a.sin_cos();
     let mut total = 0.0;
     for axis in 0..2 {
-        let proj: Vec<f64> = pts
+        let proj = |p: &[f64; 2]| {
+            if axis == 0 {
+                c * p[0] + s * p[1]
+            } else {
+                -s * p[0] + c * p[1]
+            }
+        };
+        let (lo, hi) = pts
             .iter()
-            .map(|p| {
-                if axis == 0 {
-                    c * p[0] + s * p[1]
-                } else {
-                    -s * p[0] + c * p[1]
-                }
-            })
-            .collect();
-        let lo = proj.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi = proj.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                let v = proj(p);
+                (lo.min(v), hi.max(v))
+            });
         let n = ((hi - lo) / bin) as usize + 2;
         let mut h = vec![0u32; n];
-        for v in proj {
-            h[((v - lo) / bin) as usize] += 1;
+        for p in pts {
+            h[((proj(p) - lo) / bin) as usize] += 1;
         }
         total += h.iter().map(|&c| (c as f64) * (c as f64)).sum::<f64>();
     }
