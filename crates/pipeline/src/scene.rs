@@ -57,7 +57,7 @@ type ClassTest = fn(Class) -> bool;
 
 /// Every `k`-th index for which `keep` holds, `k` chosen so that at most `max` remain (0: all).
 fn thin(n: usize, keep: impl Fn(usize) -> bool + Sync, max: usize) -> Vec<usize> {
-    let all: Vec<usize> = (0..n).into_par_iter().filter(|&i| keep(i)).collect();
+    let all: Vec<usize> = (0..n).filter(|&i| keep(i)).collect();
     if max == 0 || all.len() <= max {
         return all;
     }
@@ -149,7 +149,6 @@ pub fn prepare(
             .iter()
             .any(|c| matches!(c, Class::Floor | Class::Ceiling));
     let mut pick: Vec<usize> = (0..sp.len())
-        .into_par_iter()
         .filter(|&i| {
             labelled(i) && (!use_class || matches!(sp.class[i], Class::Floor | Class::Ceiling))
         })
