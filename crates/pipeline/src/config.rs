@@ -138,6 +138,10 @@ pub struct Adjust {
     pub snap_range: f64,
     /// Least share of an edge's length that wall points must cover for a wall face.
     pub min_support: f64,
+    /// A room's face lies at least this far (m) inside the line where the next room's floor
+    /// begins (a wall stands between them), so that an edge never snaps to the next room's
+    /// face of their common wall.
+    pub neighbour_gap: f64,
 }
 
 /// Merging common walls (thesis 3.3.1).
@@ -321,6 +325,7 @@ impl Default for Config {
                 mode: AdjustMode::Snap,
                 snap_range: 2.5,
                 min_support: 0.3,
+                neighbour_gap: 0.05,
             },
             merge: Merge {
                 edge_tolerance: 0.5,
@@ -603,6 +608,7 @@ impl Config {
         within("placement.reliability", p.reliability, 0.0, 1.0)?;
         within("adjust.snap_range", a.snap_range, 0.01, 10.0)?;
         within("adjust.min_support", a.min_support, 0.0, 1.0)?;
+        within("adjust.neighbour_gap", a.neighbour_gap, 0.0, 1.0)?;
         within("merge.edge_tolerance", m.edge_tolerance, 0.01, 5.0)?;
         within("merge.min_overlap", m.min_overlap, 0.0, 100.0)?;
         within("merge.collinear_tolerance", m.collinear_tolerance, 0.0, 1.0)?;

@@ -67,7 +67,9 @@ pub fn snap(
         for &k in edges {
             let e = poly.edge(k).into();
             let outward = match others {
-                Some((n, own)) => n.begins(&e, own, r).map_or(r, |b| b.min(r)),
+                Some((n, own)) => n
+                    .begins(&e, own, r)
+                    .map_or(r, |b| (b - cfg.adjust.neighbour_gap).max(0.0).min(r)),
                 None => r,
             };
             let search = Search {
