@@ -52,8 +52,8 @@ impl Neighbours {
     }
 
     /// How far outward from edge `e` of room `own` another room's floor begins (within
-    /// `max`): the near boundary (5 % quantile) of the other rooms' points beyond the edge,
-    /// when at least 20 lie there.
+    /// `max`): the nearest distance from which the other rooms' points beyond the edge stand
+    /// dense (a 5 cm strip holding a third of its even share), when at least 20 lie there.
     pub fn begins(&self, e: &LineEdge, own: usize, max: f64) -> Option<f64> {
         let len = e.a1 - e.a0;
         let m = 0.3f64.min(0.25 * len);
@@ -73,6 +73,19 @@ impl Neighbours {
         });
         if d.len() < 20 {
             return None;
+        }
+        // The nearest distance from which the next 5 cm hold at least a third of the points
+        // they would if the band were evenly covered: stray points do not count.
+        d.sort_by(f64::total_cmp);
+        let dense = (d.len() as f64 * 0.05 / max / 3.0).max(5.0);
+        let mut j = 0;
+        for i in 0..d.len() {
+            while j < d.len() && d[j] < d[i] + 0.05 {
+                j += 1;
+            }
+            if (j - i) as f64 >= dense {
+                return Some(d[i]);
+            }
         }
         quantile(&mut d, 0.05)
     }
