@@ -295,9 +295,15 @@ fn join_ends(walls: &mut [FrameWall], tol: f64) {
                     continue;
                 };
                 let sin = v.dir.angle_to(&w.dir).sin();
-                // v's face towards w's body, measured along w's axis.
+                // v's face towards w's body, measured along w's axis; w's end was measured
+                // on one of w's faces (a room's corner), which meet v's face that much
+                // earlier or later when the walls are oblique.
                 let near = s - dir * v.thickness / 2.0 / sin;
-                let miss = (near - a).abs();
+                let skew = w.thickness / 2.0 * v.dir.angle_to(&w.dir).cos().abs() / sin;
+                let miss = [near, near - skew, near + skew]
+                    .iter()
+                    .map(|n| (n - a).abs())
+                    .fold(f64::INFINITY, f64::min);
                 let reach = w.thickness / 2.0 / sin + tol;
                 let covers = t >= v.a0 - reach && t <= v.a1 + reach;
                 if miss <= tol && covers && best.is_none_or(|b| miss < b.0) {
