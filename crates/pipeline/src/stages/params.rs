@@ -212,6 +212,8 @@ pub fn wall_parameters(
             }
         })
         .collect();
+    // Twice: a wall whose partner was itself short of the joint finds it the second time.
+    join_ends(&mut out, cfg.merge.join_tolerance);
     join_ends(&mut out, cfg.merge.join_tolerance);
     out.retain(|w| w.a1 - w.a0 > 0.05);
     out
@@ -304,7 +306,9 @@ fn join_ends(walls: &mut [FrameWall], tol: f64) {
                     .iter()
                     .map(|n| (n - a).abs())
                     .fold(f64::INFINITY, f64::min);
-                let reach = w.thickness / 2.0 / sin + tol;
+                // v's own end may stop short of the joint by its half thickness too (it was
+                // measured at a face of w or of a third wall meeting there).
+                let reach = (w.thickness + v.thickness) / 2.0 / sin + tol;
                 let covers = t >= v.a0 - reach && t <= v.a1 + reach;
                 if miss <= tol && covers && best.is_none_or(|b| miss < b.0) {
                     best = Some((miss, s));
