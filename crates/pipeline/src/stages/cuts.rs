@@ -83,10 +83,14 @@ pub fn cut_rooms(
             };
             // Edges with no wall behind them may stop short of a wall of another direction
             // (the floor's sparse acute corner): pushed out, they are cut back by it.
+            // An edge no cut brought back returns to where it was.
             let cut_extended = |start: &LinePoly| -> (LinePoly, usize) {
                 match extend_free_edges(start, &rooms[k], walls, p) {
                     Some(ext) => match cut(&ext) {
-                        (c, n) if n > 0 => (c, n),
+                        (c, n) if n > 0 => match pull_back(&c, start, &ext) {
+                            Some(back) if back.is_simple() => (back, n),
+                            _ => cut(start),
+                        },
                         _ => cut(start),
                     },
                     None => cut(start),
@@ -136,6 +140,27 @@ fn extend_free_edges(
         moved = true;
     }
     (moved && ext.is_simple()).then_some(ext)
+}
+
+/// `cut` with every line that `extend_free_edges` moved (from `start` to `ext`) and that still
+/// bounds it clipped back to its place in `start`.
+fn pull_back(cut: &LinePoly, start: &LinePoly, ext: &LinePoly) -> Option<LinePoly> {
+    let mut out = cut.clone();
+    for (s, e) in start.lines.iter().zip(&ext.lines) {
+        if s.c == e.c {
+            continue;
+        }
+        let Some(edge) = out
+            .edges()
+            .into_iter()
+            .find(|x| x.dir == e.dir && (x.c - e.c).abs() < 1e-9)
+        else {
+            continue;
+        };
+        // The room lies on the edge's low side when its outward normal is +dir.n.
+        out = out.clip(e.dir, s.c, edge.outward > 0.0)?;
+    }
+    Some(out)
 }
 
 /// How well an outline fits a room's points: intersection over union of the outline and the
