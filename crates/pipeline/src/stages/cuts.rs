@@ -210,40 +210,33 @@ fn sharpness(pts: &[[f64; 2]], d: &Dir) -> f64 {
     bins.values().map(|v| v * v).sum()
 }
 
-/// The direction along which `pts` lie, measured: their principal axis, then the sharpest
-/// histogram within a degree of it.
+/// The direction along which most of `pts` lie, measured: the sharpest histogram across the
+/// direction, a degree at a time, then within a degree of the best, 0.025° at a time; `None`
+/// when no 1 cm strip along it holds a tenth of the points (no straight face among them).
+/// Unlike a principal axis, a wall's direction is found even when other walls' ends or a
+/// door's reveals lie in the same group.
 fn line_direction(pts: &[[f64; 2]]) -> Option<Dir> {
-    let n = pts.len() as f64;
     if pts.len() < 10 {
         return None;
     }
-    let (mx, my) = pts
-        .iter()
-        .fold((0.0, 0.0), |a, q| (a.0 + q[0] / n, a.1 + q[1] / n));
-    let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
+    let best_of =
+        |angles: &mut dyn Iterator<Item = f64>| {
+            angles.map(|t| (sharpness(pts, &Dir::new(t)), t)).fold(
+                (f64::NEG_INFINITY, 0.0),
+                |a, b| if b.0 > a.0 { b } else { a },
+            )
+        };
+    let (_, coarse) = best_of(&mut (0..180).map(|k| (k as f64).to_radians()));
+    let (_, fine) = best_of(&mut (-40..=40).map(|k| coarse + (k as f64 * 0.025).to_radians()));
+    let d = Dir::new(fine);
+    let mut bins: std::collections::BTreeMap<i64, usize> = std::collections::BTreeMap::new();
     for q in pts {
-        let (dx, dy) = (q[0] - mx, q[1] - my);
-        sxx += dx * dx;
-        sxy += dx * dy;
-        syy += dy * dy;
+        *bins
+            .entry((d.across(*q) / 0.01).floor() as i64)
+            .or_default() += 1;
     }
-    let tr = sxx + syy;
-    let det = sxx * syy - sxy * sxy;
-    let disc = (tr * tr / 4.0 - det).max(0.0).sqrt();
-    let (l1, l2) = (tr / 2.0 + disc, tr / 2.0 - disc);
-    if l1 <= 0.0 || (l1 - l2) / l1 < 0.95 {
-        return None;
-    }
-    let theta = 0.5 * (2.0 * sxy).atan2(sxx - syy);
-    let mut best = (f64::NEG_INFINITY, theta);
-    for k in -40..=40 {
-        let t = theta + (k as f64 * 0.025).to_radians();
-        let s = sharpness(pts, &Dir::new(t));
-        if s > best.0 {
-            best = (s, t);
-        }
-    }
-    Some(Dir::new(best.1))
+    let top = bins.values().copied().max().unwrap_or(0);
+    (top as f64 >= 0.1 * pts.len() as f64).then_some(d)
 }
 
 /// The strongest cut of `poly`, if any.
