@@ -61,16 +61,30 @@ impl Neighbours {
         if a1 - a0 < 0.05 {
             return None;
         }
-        let b = band(e, a0, a1, 0.0, max);
-        let mut d = Vec::new();
+        // Along the stretches where this room's own floor reaches the edge, the next room is
+        // what lies beyond them; elsewhere (the box of an L-shaped room around a store, say)
+        // another room beyond the line is not behind this room's wall. Where the room reaches
+        // the edge nowhere, every room beyond counts.
+        let piece = |a: f64| (((a - a0) / 0.25) as usize).min(((a1 - a0) / 0.25) as usize);
+        let b = band(e, a0, a1, -0.3, max);
+        let mut near = vec![false; piece(a1) + 1];
+        let mut beyond: Vec<(usize, f64)> = Vec::new();
         self.grid.for_each_in(&b, |i| {
-            if self.room[i] as usize != own {
-                let q = along_and_across(e, self.xy[i]);
-                if in_band(q, a0, a1, 0.0, max) {
-                    d.push(q.1);
+            let q = along_and_across(e, self.xy[i]);
+            if self.room[i] as usize == own {
+                if in_band(q, a0, a1, -0.3, 0.05) {
+                    near[piece(q.0)] = true;
                 }
+            } else if in_band(q, a0, a1, 0.0, max) {
+                beyond.push((piece(q.0), q.1));
             }
         });
+        let reaches = near.iter().any(|&n| n);
+        let mut d: Vec<f64> = beyond
+            .into_iter()
+            .filter(|&(k, _)| !reaches || near[k])
+            .map(|(_, s)| s)
+            .collect();
         if d.len() < 20 {
             return None;
         }
@@ -206,6 +220,15 @@ pub fn find_face(
         2.0 * left.min(right) <= smooth[k]
     };
     let peaks: Vec<(usize, f64)> = peaks.into_iter().filter(|p| prominent(p.0)).collect();
+    tracing::trace!(
+        "face search from {:.3}: {} wall points, peaks (offset, support) {:?}",
+        e.c,
+        ws.len(),
+        peaks
+            .iter()
+            .map(|&(k, s)| ((lo + (k as f64 + 0.5) * bin) * e.outward + e.c, s))
+            .collect::<Vec<_>>()
+    );
     let best = peaks.iter().map(|p| p.1).fold(0.0, f64::max);
     let peak = peaks.iter().find(|p| p.1 >= best - 0.25).map(|p| p.0);
     if let Some(k) = peak {
