@@ -141,6 +141,48 @@ fn doors_and_windows_of_a_rotated_georeferenced_storey() {
     }
 }
 
+/// How many of the model's walls run in none of the storey frame's two directions (within 1°).
+fn oblique_walls(m: &spacewise_model::Model, frame_deg: f64) -> usize {
+    m.walls
+        .iter()
+        .filter(|w| {
+            let [a, b] = w.axis;
+            let t = (b[1] - a[1]).atan2(b[0] - a[0]).to_degrees() - frame_deg;
+            let off = t.rem_euclid(90.0);
+            off.min(90.0 - off) > 1.0
+        })
+        .count()
+}
+
+#[test]
+fn wing_at_an_angle_with_a_diagonal_store_and_a_chamfer() {
+    // Angled plans (`synth --layout angled`): a main block, a wing at 30-45° with its own
+    // corridor, a chamfered corner and a diagonal store; outside the angled benchmark's seeds
+    // (300-305). Easy (unrotated) and hard (rotated, georeferenced, noisy).
+    for (seed, d) in [(306, Difficulty::Easy), (310, Difficulty::Hard)] {
+        let mut o = SynthOptions::for_difficulty(seed, d);
+        o.layout = spacewise_synth::LayoutKind::Angled;
+        let (r, m) = run(&o, &Config::default());
+        let oblique = oblique_walls(&reference_of(&o), o.rotation_deg);
+        assert!(
+            oblique >= 8,
+            "the plan has its wing: {oblique} oblique walls"
+        );
+        let found = oblique_walls(&m, o.rotation_deg);
+        assert!(
+            found + 1 >= oblique,
+            "seed {seed}: {found} oblique walls of {oblique} modelled at their angle"
+        );
+        check(&r, 0.05, 0.02, 0.01, 0.97, 0.97);
+        assert!(r.correctness_10cm >= 0.95, "{}", r.table());
+    }
+}
+
+/// The generator's reference model for these options.
+fn reference_of(o: &SynthOptions) -> spacewise_model::Model {
+    generate(o).reference
+}
+
 #[test]
 fn benchmark_average_beats_the_thesis() {
     // Six buildings from easy to hard; the thesis's averages are the bar.
