@@ -50,6 +50,8 @@ fn ifcopenshell_accepts_our_ifc() {
     for (seed, difficulty, extra) in [
         ("21", "medium", vec!["--rotation", "28"]),
         ("22", "hard", vec!["--offset", "691000,5334000,480"]),
+        // Walls in any direction: a wing at 30-45°, a diagonal store, oblique joins.
+        ("23", "medium", vec!["--layout", "angled"]),
     ] {
         let dir = p(&format!("b{seed}"));
         let mut a = vec![

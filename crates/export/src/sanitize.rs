@@ -34,6 +34,10 @@ pub const MAX_SIZE: f64 = spacewise_model::MAX_SIZE;
 pub const MAX_COORDINATE: f64 = 1e8;
 /// Vertices closer than this (m, the IFC context's precision) are one vertex.
 const SAME_POINT: f64 = 1e-5;
+/// An opening may stand out of its wall by this much (m: `model.json` rounds to 0.1 mm, so an
+/// opening that ends at its wall's end may come back a few hundredths of a millimetre past it);
+/// it is trimmed to the wall.
+const OVERHANG: f64 = 1e-3;
 /// Polygons with more vertices than this are not checked for crossings edge against edge
 /// (quadratic) and are dropped.
 const MAX_VERTICES: usize = 20_000;
@@ -137,6 +141,23 @@ pub fn sanitize(m: &Model) -> Sanitized {
         }
     });
     for o in &mut out.openings {
+        if let Some(w) = out.walls.iter().find(|w| w.id == o.wall) {
+            let (l, h) = (w.length(), w.height);
+            let (a0, a1) = (
+                (o.offset - o.width / 2.0).max(0.0),
+                (o.offset + o.width / 2.0).min(l),
+            );
+            let top = (o.sill + o.height).min(h);
+            if a1 - a0 < o.width - 1e-9 || top < o.sill + o.height - 1e-9 {
+                repairs.push(format!(
+                    "opening {}: stood out of wall {} by less than {OVERHANG} m; trimmed to it",
+                    o.id, w.id
+                ));
+                o.offset = (a0 + a1) / 2.0;
+                o.width = a1 - a0;
+                o.height = top - o.sill.max(0.0);
+            }
+        }
         if o.sill < 0.0 {
             repairs.push(format!(
                 "opening {}: its sill {} m was below its wall's foot; set to 0",
@@ -370,10 +391,10 @@ fn opening_fault(
     if let Some(why) = bad_size(o.height) {
         return Some(format!("its height {why}"));
     }
-    let fits = o.offset - o.width / 2.0 >= -SAME_POINT
-        && o.offset + o.width / 2.0 <= w.length() + SAME_POINT
-        && o.sill >= -SAME_POINT
-        && o.sill + o.height <= w.height + SAME_POINT;
+    let fits = o.offset - o.width / 2.0 >= -OVERHANG
+        && o.offset + o.width / 2.0 <= w.length() + OVERHANG
+        && o.sill >= -OVERHANG
+        && o.sill + o.height <= w.height + OVERHANG;
     if !fits {
         return Some(format!("it does not fit inside wall {}", w.id));
     }
@@ -641,16 +662,21 @@ mod tests {
         m.openings = vec![
             o("O1", "W1", 2.0, 0.9),
             o("O2", "W1", 3.8, 0.9),
+            // Ends 0.04 mm past its 4 m wall (model.json's rounding): kept, trimmed.
+            o("O6", "W1", 3.55004, 0.9),
             o("O3", "W9", 1.0, 0.9),
             o("O4", "W2", 1.0, 0.0),
             o("O5", "W2", f64::NAN, 0.9),
         ];
         m.connectivity = m.derive_connectivity();
         let s = sanitize(&m);
-        assert_eq!(s.model.openings.len(), 1);
+        assert_eq!(s.model.openings.len(), 2);
         assert_eq!(s.model.openings[0].spaces, ["S1"]);
-        assert_eq!(s.model.connectivity.len(), 1);
-        assert_eq!(s.repairs.len(), 6, "{:?}", s.repairs);
+        let trimmed = &s.model.openings[1];
+        assert!((trimmed.offset + trimmed.width / 2.0 - 4.0).abs() < 1e-12);
+        assert!((trimmed.width - 0.89996).abs() < 1e-9, "{}", trimmed.width);
+        assert_eq!(s.model.connectivity.len(), 2);
+        assert_eq!(s.repairs.len(), 8, "{:?}", s.repairs);
     }
 
     #[test]
