@@ -143,7 +143,7 @@ pub fn sanitize(m: &Model) -> Sanitized {
         }
     });
     for o in &mut out.openings {
-        if let Some(w) = out.walls.iter().find(|w| w.id == o.wall) {
+        if let Some(w) = wall_of.get(o.wall.as_str()) {
             let (l, h) = (w.length(), w.height);
             let (a0, a1) = (
                 (o.offset - o.width / 2.0).max(0.0),
