@@ -121,6 +121,7 @@ fn model() -> impl Strategy<Value = Model> {
                     },
                     spaces: sp.iter().map(|s| format!("S{}", s + 1)).collect(),
                     evidence: None,
+                    storey: None,
                 });
             }
             for (k, (poly, l, z, h, cw)) in spaces.into_iter().enumerate() {
@@ -137,6 +138,7 @@ fn model() -> impl Strategy<Value = Model> {
                     height: h,
                     area,
                     reliability: 1.0,
+                    storey: None,
                 });
             }
             for (k, (w, offset, width, height, sill, door)) in openings.into_iter().enumerate() {
@@ -154,6 +156,7 @@ fn model() -> impl Strategy<Value = Model> {
                     sill,
                     spaces: vec!["S1".into()],
                     evidence: None,
+                    storey: None,
                 });
             }
             m.connectivity = m.derive_connectivity();
@@ -279,6 +282,7 @@ fn room(at: [f64; 3], height: f64) -> Model {
         kind: WallKind::Exterior,
         spaces: vec!["S1".into()],
         evidence: None,
+        storey: None,
     };
     Model {
         walls: vec![

@@ -30,6 +30,10 @@ pub struct BenchmarkArgs {
     /// 30-45°, diagonal walls).
     #[arg(long, value_enum, default_value_t = PlansArg::Classic)]
     plans: PlansArg,
+    /// Whole buildings of 2 to N storeys instead (issue 11): storeys, slabs and each storey's
+    /// walls scored (see `benchmark_storeys.rs`).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(2..=5))]
+    storeys: Option<u64>,
     #[command(flatten)]
     write: WriteArgs,
 }
@@ -53,6 +57,19 @@ fn owned(name: &str) -> bool {
 /// Runs `spacewise benchmark`.
 pub fn run(a: &BenchmarkArgs) -> Result<()> {
     let tx = output::begin(&a.out, Box::new(owned), &a.write)?;
+    if let Some(n) = a.storeys {
+        let md = super::benchmark_storeys::benchmark(
+            &tx,
+            a.count,
+            a.first_seed,
+            a.points,
+            a.preset.into(),
+            n as usize,
+        )?;
+        tx.commit()?;
+        out!("{md}");
+        return Ok(());
+    }
     let md = benchmark(
         &tx,
         a.count,
@@ -217,7 +234,7 @@ fn openings_table(rows: &[(u64, Difficulty, &spacewise_eval::Report)]) -> String
 }
 
 /// A difficulty as the table names it.
-fn name(d: Difficulty) -> &'static str {
+pub fn name(d: Difficulty) -> &'static str {
     match d {
         Difficulty::Easy => "Easy",
         Difficulty::Medium => "Medium",

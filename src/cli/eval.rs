@@ -44,6 +44,17 @@ pub fn run(a: &EvalArgs) -> Result<()> {
         let html = spacewise_report::html(&input);
         output::write_files(&[(path, html.into_bytes())], &a.write)?;
     }
+    // Buildings of several storeys are scored storey by storey (walls of two storeys may lie
+    // one over the other in plan).
+    if reference.storeys.len() > 1 || model.storeys.len() > 1 {
+        let b = spacewise_eval::evaluate_storeys(&reference, &model, &Default::default());
+        if a.json {
+            outln!("{}", serde_json::to_string_pretty(&b)?);
+        } else {
+            out!("{}", b.table());
+        }
+        return Ok(());
+    }
     if a.json {
         outln!("{}", serde_json::to_string_pretty(&r)?);
     } else {

@@ -268,7 +268,7 @@ pub fn reconstruct(a: &ReconstructArgs) -> Result<Reconstruction> {
         indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} stages, last: {msg}")
             .unwrap(),
     );
-    let out = spacewise_pipeline::reconstruct_with(
+    let out = spacewise_pipeline::reconstruct_building_with(
         &Input {
             semantic: &semantic,
             spaces: spaces.as_ref(),

@@ -37,6 +37,10 @@ pub struct SynthArgs {
     /// Range noise (m).
     #[arg(long)]
     noise: Option<f64>,
+    /// Storeys, stacked with slabs between them (each storey a plan of its own, stairs as
+    /// clutter); 1 is the one-storey building.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=20))]
+    storeys: u64,
     /// Cloud formats to write: txt (semantic.txt, spaces.txt, cloud.txt), ply, las, laz, pcd, e57, s3dis.
     #[arg(
         long,
@@ -242,14 +246,15 @@ fn write_s3dis(tx: &OutputDir, area: &Path, b: &spacewise_synth::Building) -> Re
 /// Runs `spacewise synth`.
 pub fn run(a: &SynthArgs) -> Result<()> {
     let t = Instant::now();
-    let b = spacewise_synth::generate(&synth_options(a)?);
+    let (b, _) = spacewise_synth::storeys::generate_storeys(&synth_options(a)?, a.storeys as usize);
     let gen = t.elapsed().as_secs_f64();
     let tx = output::begin(&a.out, Box::new(|n| FILES.contains(&n)), &a.write)?;
     let repairs = write_building(&tx, Path::new(""), &b, &a.formats)?;
     tx.commit()?;
     outln!(
-        "spacewise synth: {} points, {} spaces, {} walls, {} openings in {:.2} s; wrote {} ({}, adjacency.csv, reference.json)",
+        "spacewise synth: {} points, {} storeys, {} spaces, {} walls, {} openings in {:.2} s; wrote {} ({}, adjacency.csv, reference.json)",
         b.cloud.len(),
+        b.reference.storeys.len().max(1),
         b.reference.spaces.len(),
         b.reference.walls.len(),
         b.reference.openings.len(),

@@ -594,6 +594,220 @@ impl Report {
     }
 }
 
+/// One reference storey and the model storey matched to it (nearest elevation within
+/// [`STOREY_DISTANCE`]), with the figures of [`evaluate`] on the two storeys' parts.
+#[derive(Debug, Clone, Serialize)]
+pub struct StoreyScore {
+    pub name: String,
+    pub model: Option<String>,
+    pub elevation_error: Option<f64>,
+    pub height_error: Option<f64>,
+    pub report: Report,
+}
+
+/// A reference floor or roof slab against the model's slab of the matched storey.
+#[derive(Debug, Clone, Serialize)]
+pub struct SlabScore {
+    pub storey: String,
+    pub kind: spacewise_model::SlabKind,
+    pub reference: f64,
+    pub model: Option<f64>,
+    /// The reference's thickness was measurable (a storey below); only those are scored.
+    pub measurable: bool,
+    /// The model measured it (not assumed).
+    pub measured: bool,
+    pub thickness_error: Option<f64>,
+}
+
+/// Per-storey figures of a building.
+#[derive(Debug, Clone, Serialize)]
+pub struct BuildingReport {
+    pub storeys_reference: usize,
+    pub storeys_model: usize,
+    pub storeys_matched: usize,
+    /// Mean |Δ elevation| and |Δ height| over matched storeys.
+    pub elevation_error: f64,
+    pub storey_height_error: f64,
+    /// Mean |Δ thickness| over measurable slabs the model measured; how many it measured.
+    pub slab_thickness_error: Option<f64>,
+    pub slabs_measurable: usize,
+    pub slabs_measured: usize,
+    pub storeys: Vec<StoreyScore>,
+    pub slabs: Vec<SlabScore>,
+}
+
+/// Storeys farther apart than this (m) in elevation do not match.
+pub const STOREY_DISTANCE: f64 = 1.0;
+
+/// The storeys of a model, as (name, elevation, height) with the part of the model on each;
+/// a model without storeys is one.
+fn storey_parts(m: &Model) -> Vec<(String, f64, f64, Model)> {
+    if m.storeys.is_empty() {
+        let z = m
+            .spaces
+            .iter()
+            .map(|s| s.floor_elevation)
+            .fold(f64::INFINITY, f64::min);
+        let h = m.spaces.iter().map(|s| s.height).fold(0.0, f64::max);
+        return vec![(
+            "(one storey)".into(),
+            if z.is_finite() { z } else { 0.0 },
+            h,
+            m.clone(),
+        )];
+    }
+    m.storeys
+        .iter()
+        .map(|s| {
+            (
+                s.name.clone(),
+                s.elevation,
+                s.height,
+                m.storey_part(&s.name),
+            )
+        })
+        .collect()
+}
+
+/// [`evaluate`] storey by storey: storeys matched one to one by elevation (closest pairs
+/// first, within [`STOREY_DISTANCE`]), their elevations, heights and slabs compared.
+pub fn evaluate_storeys(reference: &Model, model: &Model, o: &EvalOptions) -> BuildingReport {
+    let rs = storey_parts(reference);
+    let ms = storey_parts(model);
+    let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
+    for (i, r) in rs.iter().enumerate() {
+        for (j, m) in ms.iter().enumerate() {
+            let d = (r.1 - m.1).abs();
+            if d <= STOREY_DISTANCE {
+                pairs.push((d, i, j));
+            }
+        }
+    }
+    pairs.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+    let mut of = vec![None; rs.len()];
+    let mut used = vec![false; ms.len()];
+    for (_, i, j) in pairs {
+        if of[i].is_none() && !used[j] {
+            of[i] = Some(j);
+            used[j] = true;
+        }
+    }
+    let empty = Model::default();
+    let mut storeys = Vec::new();
+    let mut slabs = Vec::new();
+    for (i, r) in rs.iter().enumerate() {
+        let m = of[i].map(|j| &ms[j]);
+        let part = m.map_or(&empty, |m| &m.3);
+        storeys.push(StoreyScore {
+            name: r.0.clone(),
+            model: m.map(|m| m.0.clone()),
+            elevation_error: m.map(|m| (m.1 - r.1).abs()),
+            height_error: m.map(|m| (m.2 - r.2).abs()),
+            report: evaluate(&r.3, part, o),
+        });
+        for kind in [
+            spacewise_model::SlabKind::Floor,
+            spacewise_model::SlabKind::Roof,
+        ] {
+            let largest = |m: &Model| {
+                m.slabs
+                    .iter()
+                    .filter(|s| s.kind == kind)
+                    .max_by(|a, b| {
+                        spacewise_model::geom::area(&a.polygon)
+                            .abs()
+                            .total_cmp(&spacewise_model::geom::area(&b.polygon).abs())
+                    })
+                    .cloned()
+            };
+            let Some(rsl) = largest(&r.3) else { continue };
+            let msl = largest(part);
+            let measurable = rsl.thickness_source == spacewise_model::Source::Measured;
+            let measured = msl
+                .as_ref()
+                .is_some_and(|s| s.thickness_source == spacewise_model::Source::Measured);
+            slabs.push(SlabScore {
+                storey: r.0.clone(),
+                kind,
+                reference: rsl.thickness,
+                model: msl.as_ref().map(|s| s.thickness),
+                measurable,
+                measured,
+                thickness_error: msl
+                    .as_ref()
+                    .filter(|_| measurable && measured)
+                    .map(|s| (s.thickness - rsl.thickness).abs()),
+            });
+        }
+    }
+    let mean = |v: Vec<f64>| {
+        if v.is_empty() {
+            0.0
+        } else {
+            v.iter().sum::<f64>() / v.len() as f64
+        }
+    };
+    let errs: Vec<f64> = slabs.iter().filter_map(|s| s.thickness_error).collect();
+    BuildingReport {
+        storeys_reference: rs.len(),
+        storeys_model: ms.len(),
+        storeys_matched: of.iter().flatten().count(),
+        elevation_error: mean(storeys.iter().filter_map(|s| s.elevation_error).collect()),
+        storey_height_error: mean(storeys.iter().filter_map(|s| s.height_error).collect()),
+        slab_thickness_error: (!errs.is_empty()).then(|| mean(errs.clone())),
+        slabs_measurable: slabs.iter().filter(|s| s.measurable).count(),
+        slabs_measured: slabs.iter().filter(|s| s.measurable && s.measured).count(),
+        storeys,
+        slabs,
+    }
+}
+
+impl BuildingReport {
+    /// A plain-text table: the storeys, the slabs, then each storey's [`Report::table`].
+    pub fn table(&self) -> String {
+        let mut s = format!(
+            "storeys: {} of {} matched ({} in the model); mean |d elevation| {:.3} m, mean |d height| {:.3} m\n",
+            self.storeys_matched,
+            self.storeys_reference,
+            self.storeys_model,
+            self.elevation_error,
+            self.storey_height_error
+        );
+        s.push_str(&format!(
+            "slabs: {} of {} measurable slabs measured; mean |d thickness| {}\n",
+            self.slabs_measured,
+            self.slabs_measurable,
+            self.slab_thickness_error
+                .map_or("-".into(), |v| format!("{v:.3} m"))
+        ));
+        for sl in &self.slabs {
+            s.push_str(&format!(
+                "  {} {:?}: reference {:.3} m{}, model {}\n",
+                sl.storey,
+                sl.kind,
+                sl.reference,
+                if sl.measurable { "" } else { " (assumed)" },
+                sl.model.map_or("-".into(), |v| format!(
+                    "{v:.3} m{}",
+                    if sl.measured { "" } else { " (assumed)" }
+                ))
+            ));
+        }
+        for st in &self.storeys {
+            s.push_str(&format!(
+                "\n{} (model {}): d elevation {}, d height {}\n",
+                st.name,
+                st.model.as_deref().unwrap_or("none"),
+                st.elevation_error
+                    .map_or("-".into(), |v| format!("{v:.3} m")),
+                st.height_error.map_or("-".into(), |v| format!("{v:.3} m"))
+            ));
+            s.push_str(&st.report.table());
+        }
+        s
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -609,6 +823,7 @@ mod tests {
             kind: WallKind::Exterior,
             spaces: vec!["S1".into()],
             evidence: None,
+            storey: None,
         }
     }
 

@@ -138,6 +138,7 @@ pub fn write(m: &Model) -> Vec<u8> {
         serde_json::json!({"name": "exterior wall", "pbrMetallicRoughness": {"baseColorFactor": [0.35, 0.35, 0.37, 1.0], "metallicFactor": 0.0, "roughnessFactor": 0.9}}),
         serde_json::json!({"name": "interior wall", "pbrMetallicRoughness": {"baseColorFactor": [0.72, 0.72, 0.72, 1.0], "metallicFactor": 0.0, "roughnessFactor": 0.9}}),
     ];
+    let slab_material = materials.len() + SPACE_COLOURS.len();
     for (k, c) in SPACE_COLOURS.iter().enumerate() {
         materials.push(serde_json::json!({"name": format!("space {k}"), "alphaMode": "BLEND", "doubleSided": true,
             "pbrMetallicRoughness": {"baseColorFactor": [c[0], c[1], c[2], 0.35], "metallicFactor": 0.0, "roughnessFactor": 1.0}}));
@@ -218,6 +219,18 @@ pub fn write(m: &Model) -> Vec<u8> {
             s.floor_elevation - z0 + s.height,
         );
         push(&s.id, mesh, 2 + k % SPACE_COLOURS.len());
+    }
+    // Slabs, after the spaces (so that the materials of files without slabs stay as they were).
+    for sl in &m.slabs {
+        let poly: Vec<[f64; 2]> = sl.polygon.iter().map(|p| place.local(*p)).collect();
+        let mut mesh = Mesh::default();
+        mesh.prism(&poly, sl.top - sl.thickness - z0, sl.top - z0);
+        if !mesh.pos.is_empty() {
+            push(&sl.id, mesh, slab_material);
+        }
+    }
+    if !m.slabs.is_empty() {
+        materials.push(serde_json::json!({"name": "slab", "pbrMetallicRoughness": {"baseColorFactor": [0.62, 0.6, 0.56, 1.0], "metallicFactor": 0.0, "roughnessFactor": 0.9}}));
     }
     let nodes_empty = nodes.is_empty();
     let mut doc = serde_json::json!({

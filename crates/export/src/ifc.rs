@@ -23,7 +23,7 @@
 //! connect.
 
 use crate::step::{e, f, guid, r, reals, refs, s, StepFile, Value};
-use spacewise_model::{geom, Model, OpeningKind, Source, Wall, WallKind};
+use spacewise_model::{geom, Model, OpeningKind, SlabKind, Source, Wall, WallKind};
 use std::collections::BTreeMap;
 
 /// Options of the IFC writer.
@@ -487,34 +487,62 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
             Value::Null,
         ],
     );
-    let elevation = m
-        .spaces
-        .iter()
-        .map(|s| s.floor_elevation)
-        .chain(m.walls.iter().map(|w| w.base_elevation))
-        .fold(f64::INFINITY, f64::min);
-    let elevation = if elevation.is_finite() {
-        elevation - place.origin[2]
+    // The storeys, lowest first: the model's, or one holding everything (files written before
+    // storeys were known), named and keyed as this writer always named it.
+    let levels: Vec<(String, String, f64)> = if m.storeys.is_empty() {
+        let elevation = m
+            .spaces
+            .iter()
+            .map(|s| s.floor_elevation)
+            .chain(m.walls.iter().map(|w| w.base_elevation))
+            .fold(f64::INFINITY, f64::min);
+        let elevation = if elevation.is_finite() {
+            elevation - place.origin[2]
+        } else {
+            0.0
+        };
+        vec![("Storey".into(), "storey".into(), elevation)]
     } else {
-        0.0
+        let mut v: Vec<&spacewise_model::Storey> = m.storeys.iter().collect();
+        v.sort_by(|a, b| a.elevation.total_cmp(&b.elevation));
+        v.iter()
+            .map(|s| {
+                (
+                    s.name.clone(),
+                    format!("storey/{}", s.name),
+                    s.elevation - place.origin[2],
+                )
+            })
+            .collect()
     };
-    let storey_pl = c.placement(Some(bld_pl), [0.0, 0.0, elevation], None);
-    let g = c.guid("storey");
-    let storey = c.f.add(
-        "IFCBUILDINGSTOREY",
-        vec![
-            g,
-            Value::Null,
-            s("Storey"),
-            Value::Null,
-            Value::Null,
-            r(storey_pl),
-            Value::Null,
-            Value::Null,
-            e("ELEMENT"),
-            f(elevation),
-        ],
-    );
+    let mut storey_pls = Vec::new();
+    let mut storeys = Vec::new();
+    for (name, key, elevation) in &levels {
+        let pl = c.placement(Some(bld_pl), [0.0, 0.0, *elevation], None);
+        let g = c.guid(key);
+        storeys.push(c.f.add(
+            "IFCBUILDINGSTOREY",
+            vec![
+                g,
+                Value::Null,
+                s(name),
+                Value::Null,
+                Value::Null,
+                r(pl),
+                Value::Null,
+                Value::Null,
+                e("ELEMENT"),
+                f(*elevation),
+            ],
+        ));
+        storey_pls.push(pl);
+    }
+    // Which storey an element is on (by the storey it names, else by its height).
+    let level_of = |name: Option<&String>, z: f64| -> usize {
+        m.storey_of(name.map(|n| n.as_str()), z)
+            .and_then(|st| levels.iter().position(|l| l.0 == st.name))
+            .unwrap_or(0)
+    };
     c.rel(
         "IFCRELAGGREGATES",
         "agg/project",
@@ -528,9 +556,9 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
     c.rel(
         "IFCRELAGGREGATES",
         "agg/building",
-        vec![r(building), refs(&[storey])],
+        vec![r(building), refs(&storeys)],
     );
-    let z_of = |z: f64| z - place.origin[2] - elevation;
+    let z_of = |k: usize, z: f64| z - place.origin[2] - levels[k].2;
 
     // Walls, with the side area their openings take.
     let mut opening_area: BTreeMap<&str, f64> = BTreeMap::new();
@@ -539,6 +567,7 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
     }
     let mut wall_ids: BTreeMap<&str, usize> = BTreeMap::new();
     let mut wall_pl: BTreeMap<&str, usize> = BTreeMap::new();
+    let mut wall_level: BTreeMap<&str, usize> = BTreeMap::new();
     let mut groups: BTreeMap<(bool, i64), Vec<(usize, f64)>> = BTreeMap::new();
     for w in &m.walls {
         let (a, b) = (place.local(w.axis[0]), place.local(w.axis[1]));
@@ -548,9 +577,10 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
         } else {
             [1.0, 0.0]
         };
+        let k = level_of(w.storey.as_ref(), w.base_elevation);
         let pl = c.placement(
-            Some(storey_pl),
-            [a[0], a[1], z_of(w.base_elevation)],
+            Some(storey_pls[k]),
+            [a[0], a[1], z_of(k, w.base_elevation)],
             Some(u),
         );
         let p0 = c.point2([0.0, 0.0]);
@@ -578,6 +608,7 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
         );
         wall_ids.insert(&w.id, id);
         wall_pl.insert(&w.id, pl);
+        wall_level.insert(&w.id, k);
         let ext = w.kind == WallKind::Exterior;
         groups
             .entry((ext, (w.thickness * 1000.0).round() as i64))
@@ -680,6 +711,7 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
 
     // Openings, with the doors and windows that fill them.
     let mut fillers = Vec::new();
+    let mut filler_level = Vec::new();
     let mut filler_types: BTreeMap<(bool, i64, i64), Vec<usize>> = BTreeMap::new();
     let mut filler_of: BTreeMap<&str, (usize, bool)> = BTreeMap::new();
     for o in &m.openings {
@@ -792,6 +824,7 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
             .or_default()
             .push(filler);
         fillers.push(filler);
+        filler_level.push(wall_level[o.wall.as_str()]);
         filler_of.insert(o.id.as_str(), (filler, external));
     }
     // Door and window types, one per kind and size ("Door 90 x 210 cm").
@@ -807,15 +840,36 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
         let own = vec![e(kind), e("NOTDEFINED"), Value::Null, Value::Null];
         c.element_type(entity, &name, own, ids);
     }
-    let mut contained: Vec<usize> = wall_ids.values().copied().collect();
-    contained.sort_unstable();
-    contained.extend(fillers);
-    // RelatedElements is a SET [1:?]: a model without walls contains nothing.
-    if !contained.is_empty() {
+    // Every element in its storey: walls, doors and windows (with their walls), slabs.
+    let mut contained: Vec<Vec<usize>> = vec![Vec::new(); levels.len()];
+    let mut walls_sorted: Vec<(usize, usize)> = wall_ids
+        .iter()
+        .map(|(w, &id)| (id, wall_level[w]))
+        .collect();
+    walls_sorted.sort_unstable();
+    for (id, k) in walls_sorted {
+        contained[k].push(id);
+    }
+    for (&id, &k) in fillers.iter().zip(&filler_level) {
+        contained[k].push(id);
+    }
+    for (k, ids) in slabs(&mut c, m, &place, &levels, &storey_pls, &level_of) {
+        contained[k].extend(ids);
+    }
+    for (k, ids) in contained.iter().enumerate() {
+        // RelatedElements is a SET [1:?]: a storey without elements contains nothing.
+        if ids.is_empty() {
+            continue;
+        }
+        let key = if m.storeys.is_empty() {
+            "contained".to_string()
+        } else {
+            format!("contained/{}", levels[k].0)
+        };
         c.rel(
             "IFCRELCONTAINEDINSPATIALSTRUCTURE",
-            "contained",
-            vec![refs(&contained), r(storey)],
+            &key,
+            vec![refs(ids), r(storeys[k])],
         );
     }
 
@@ -843,9 +897,14 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
     }
 
     // Spaces.
-    let mut space_ids = Vec::new();
+    let mut space_ids = vec![Vec::new(); levels.len()];
     for sp in &m.spaces {
-        let pl = c.placement(Some(storey_pl), [0.0, 0.0, z_of(sp.floor_elevation)], None);
+        let k = level_of(sp.storey.as_ref(), sp.floor_elevation);
+        let pl = c.placement(
+            Some(storey_pls[k]),
+            [0.0, 0.0, z_of(k, sp.floor_elevation)],
+            None,
+        );
         let mut pts: Vec<usize> = sp
             .polygon
             .iter()
@@ -922,16 +981,154 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
                 );
             }
         }
-        space_ids.push(id);
+        space_ids[k].push(id);
     }
-    if !space_ids.is_empty() {
-        c.rel(
-            "IFCRELAGGREGATES",
-            "agg/storey",
-            vec![r(storey), refs(&space_ids)],
-        );
+    for (k, ids) in space_ids.iter().enumerate() {
+        if ids.is_empty() {
+            continue;
+        }
+        let key = if m.storeys.is_empty() {
+            "agg/storey".to_string()
+        } else {
+            format!("agg/storey/{}", levels[k].0)
+        };
+        c.rel("IFCRELAGGREGATES", &key, vec![r(storeys[k]), refs(ids)]);
     }
     c.f.finish(&opts.file_name, &opts.timestamp, "IFC4")
+}
+
+/// The slabs: an `IfcSlab` (FLOOR or ROOF) per slab of the model, extruded from its outline
+/// by its thickness, with a slab type and material layer set per kind and thickness
+/// ("Floor slab 250 mm", `IfcMaterialLayerSetUsage` along AXIS3), `Pset_SlabCommon`,
+/// `Qto_SlabBaseQuantities` and `Spacewise_SlabEvidence` (measured or assumed). Returns each
+/// storey's slab entities.
+fn slabs(
+    c: &mut Ctx,
+    m: &Model,
+    place: &Placement,
+    levels: &[(String, String, f64)],
+    storey_pls: &[usize],
+    level_of: &dyn Fn(Option<&String>, f64) -> usize,
+) -> Vec<(usize, Vec<usize>)> {
+    let mut out: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
+    let mut groups: BTreeMap<(bool, i64), Vec<(usize, f64)>> = BTreeMap::new();
+    for sl in &m.slabs {
+        let k = level_of(Some(&sl.storey), sl.top - sl.thickness);
+        let bottom = sl.top - sl.thickness - place.origin[2] - levels[k].2;
+        let pl = c.placement(Some(storey_pls[k]), [0.0, 0.0, bottom], None);
+        let mut pts: Vec<usize> = sl
+            .polygon
+            .iter()
+            .map(|p| {
+                let q = place.local(*p);
+                c.point2(q)
+            })
+            .collect();
+        if let Some(&first) = pts.first() {
+            pts.push(first);
+        }
+        let line = c.f.add("IFCPOLYLINE", vec![refs(&pts)]);
+        let prof = c.f.add(
+            "IFCARBITRARYCLOSEDPROFILEDEF",
+            vec![e("AREA"), Value::Null, r(line)],
+        );
+        let rep = c.body(prof, sl.thickness);
+        let shape = c.shape(&[rep]);
+        let roof = sl.kind == SlabKind::Roof;
+        let key = format!("slab/{}", sl.id);
+        let id = c.product(
+            "IFCSLAB",
+            &key,
+            &sl.id,
+            pl,
+            Some(shape),
+            vec![s(&sl.id), e(if roof { "ROOF" } else { "FLOOR" })],
+        );
+        c.pset(
+            &key,
+            "Pset_SlabCommon",
+            vec![
+                ("IsExternal", typed("IFCBOOLEAN", Value::Bool(roof))),
+                ("Reference", typed("IFCIDENTIFIER", s(&sl.id))),
+            ],
+            &[id],
+        );
+        let area = geom::area(&sl.polygon).abs();
+        let perimeter = geom::perimeter(&sl.polygon);
+        c.quantities(
+            &key,
+            "Qto_SlabBaseQuantities",
+            vec![
+                ("IFCQUANTITYLENGTH", "Width", sl.thickness),
+                ("IFCQUANTITYLENGTH", "Perimeter", perimeter),
+                ("IFCQUANTITYAREA", "GrossArea", area),
+                ("IFCQUANTITYAREA", "NetArea", area),
+                ("IFCQUANTITYVOLUME", "GrossVolume", area * sl.thickness),
+                ("IFCQUANTITYVOLUME", "NetVolume", area * sl.thickness),
+            ],
+            id,
+        );
+        c.pset(
+            &key,
+            "Spacewise_SlabEvidence",
+            vec![(
+                "ThicknessSource",
+                typed("IFCLABEL", s(source(sl.thickness_source))),
+            )],
+            &[id],
+        );
+        groups
+            .entry((roof, (sl.thickness * 1000.0).round() as i64))
+            .or_default()
+            .push((id, sl.thickness));
+        out.entry(k).or_default().push(id);
+    }
+    if !groups.is_empty() {
+        let mat =
+            c.f.add("IFCMATERIAL", vec![s("Slab"), Value::Null, Value::Null]);
+        for ((roof, mm), slabs) in &groups {
+            let t = slabs[0].1;
+            let name = format!("{} {mm} mm", if *roof { "Roof slab" } else { "Floor slab" });
+            let layer = c.f.add(
+                "IFCMATERIALLAYER",
+                vec![
+                    r(mat),
+                    f(t),
+                    Value::Null,
+                    Value::Null,
+                    Value::Null,
+                    Value::Null,
+                    Value::Null,
+                ],
+            );
+            let set = c.f.add(
+                "IFCMATERIALLAYERSET",
+                vec![refs(&[layer]), s(&name), Value::Null],
+            );
+            let usage = c.f.add(
+                "IFCMATERIALLAYERSETUSAGE",
+                vec![r(set), e("AXIS3"), e("POSITIVE"), f(0.0), Value::Null],
+            );
+            let ids: Vec<usize> = slabs.iter().map(|s| s.0).collect();
+            let ty = c.element_type(
+                "IFCSLABTYPE",
+                &name,
+                vec![e(if *roof { "ROOF" } else { "FLOOR" })],
+                &ids,
+            );
+            c.rel(
+                "IFCRELASSOCIATESMATERIAL",
+                &format!("type/{name}/mat"),
+                vec![refs(&[ty]), r(set)],
+            );
+            c.rel(
+                "IFCRELASSOCIATESMATERIAL",
+                &format!("type/{name}/usage"),
+                vec![refs(&ids), r(usage)],
+            );
+        }
+    }
+    out.into_iter().collect()
 }
 
 /// Thickness of a door leaf's or window's body (m).
@@ -997,6 +1194,7 @@ mod tests {
             kind,
             spaces: vec!["S1".into()],
             evidence: None,
+            storey: None,
         };
         Model {
             walls: vec![

@@ -53,9 +53,9 @@ pub struct Sanitized {
 /// let mut m = Model::default();
 /// m.spaces.push(Space::new("S1", Label::Int(1), vec![[0.0, 0.0], [4.0, 0.0], [4.0, 3.0], [0.0, 3.0]], 0.0, 0.0));
 /// m.walls.push(Wall { id: "W1".into(), axis: [[0.0, 0.0], [4.0, 0.0]], thickness: 0.2, height: 2.6,
-///     base_elevation: 0.0, kind: Default::default(), spaces: vec!["S1".into()], evidence: None });
+///     base_elevation: 0.0, kind: Default::default(), spaces: vec!["S1".into()], evidence: None, storey: None });
 /// m.walls.push(Wall { id: "W2".into(), axis: [[4.0, 0.0], [4.0, 0.0]], thickness: 0.2, height: f64::NAN,
-///     base_elevation: 0.0, kind: Default::default(), spaces: vec![], evidence: None });
+///     base_elevation: 0.0, kind: Default::default(), spaces: vec![], evidence: None, storey: None });
 /// let s = spacewise_export::sanitize::sanitize(&m);
 /// assert_eq!(s.model.walls.len(), 1);
 /// assert_eq!(s.model.spaces[0].height, 2.6);
@@ -173,10 +173,100 @@ pub fn sanitize(m: &Model) -> Sanitized {
             before - out.connectivity.len()
         ));
     }
+    storeys_and_slabs(&mut out, &mut repairs);
     Sanitized {
         model: out,
         repairs,
     }
+}
+
+/// Storeys with an elevation or height that is not a size dropped, the rest ordered by
+/// elevation and numbered 0, 1, ..., a repeated name dropped; elements naming no storey of
+/// the model name none; slabs dropped when their storey, outline or thickness cannot be.
+fn storeys_and_slabs(out: &mut Model, repairs: &mut Vec<String>) {
+    let mut names = BTreeSet::new();
+    out.storeys.retain(|s| {
+        let why = if !(s.elevation.is_finite() && s.elevation.abs() <= MAX_COORDINATE) {
+            Some("its elevation is not a number".to_string())
+        } else if !(s.height.is_finite() && (0.0..=MAX_SIZE).contains(&s.height)) {
+            Some(format!("its height is {} m", s.height))
+        } else if !names.insert(s.name.clone()) {
+            Some("a second storey of that name".to_string())
+        } else {
+            None
+        };
+        if let Some(why) = &why {
+            repairs.push(format!("storey {:?}: dropped: {why}", s.name));
+        }
+        why.is_none()
+    });
+    let before: Vec<String> = out.storeys.iter().map(|s| s.name.clone()).collect();
+    out.storeys.sort_by(|a, b| {
+        a.elevation
+            .total_cmp(&b.elevation)
+            .then(a.index.cmp(&b.index))
+    });
+    let after: Vec<String> = out.storeys.iter().map(|s| s.name.clone()).collect();
+    let renumbered = out.storeys.iter().enumerate().any(|(k, s)| s.index != k);
+    if before != after || renumbered {
+        repairs.push("storeys: put in order of elevation and numbered 0, 1, ...".into());
+    }
+    for (k, s) in out.storeys.iter_mut().enumerate() {
+        s.index = k;
+    }
+    let known: BTreeSet<String> = out.storeys.iter().map(|s| s.name.clone()).collect();
+    let mut unknown = 0;
+    let mut fix = |st: &mut Option<String>| {
+        if st.as_ref().is_some_and(|n| !known.contains(n)) {
+            *st = None;
+            unknown += 1;
+        }
+    };
+    out.spaces.iter_mut().for_each(|s| fix(&mut s.storey));
+    out.walls.iter_mut().for_each(|w| fix(&mut w.storey));
+    out.openings.iter_mut().for_each(|o| fix(&mut o.storey));
+    if unknown > 0 {
+        repairs.push(format!(
+            "{unknown} elements named a storey the model does not have; they name none"
+        ));
+    }
+    let mut ids = BTreeSet::new();
+    out.slabs.retain_mut(|sl| {
+        let poly = simplify(&sl.polygon);
+        let why = if !known.contains(&sl.storey) {
+            Some(format!("its storey {:?} is not in the model", sl.storey))
+        } else if !sl.polygon.iter().all(|&p| finite_point(p)) {
+            Some(format!(
+                "its outline is not finite or lies beyond {MAX_COORDINATE} m"
+            ))
+        } else if !(sl.top.is_finite() && sl.top.abs() <= MAX_COORDINATE) {
+            Some("its top is not a number".into())
+        } else if let Some(why) = bad_size(sl.thickness) {
+            Some(format!("its thickness {why}"))
+        } else if poly.len() < 3 || area_about_first(&poly).abs() < MIN_SIZE {
+            Some("its outline has no area".into())
+        } else if crosses_itself(&poly) {
+            Some("its outline crosses itself".into())
+        } else if !ids.insert(sl.id.clone()) {
+            Some(format!("a second slab with id {}", sl.id))
+        } else {
+            None
+        };
+        match why {
+            Some(why) => {
+                repairs.push(format!("slab {}: dropped: {why}", sl.id));
+                false
+            }
+            None => {
+                if area_about_first(&poly) < 0.0 {
+                    sl.polygon = poly.into_iter().rev().collect();
+                } else {
+                    sl.polygon = poly;
+                }
+                true
+            }
+        }
+    });
 }
 
 /// Takes repeated ids and those `gone` out of an element's list of spaces.
@@ -516,6 +606,7 @@ mod tests {
             kind: WallKind::Exterior,
             spaces: vec!["S1".into()],
             evidence: None,
+            storey: None,
         }
     }
 
@@ -637,6 +728,7 @@ mod tests {
             sill: 0.0,
             spaces: vec!["S1".into(), "S1".into()],
             evidence: None,
+            storey: None,
         };
         m.openings = vec![
             o("O1", "W1", 2.0, 0.9),

@@ -47,9 +47,70 @@ fn door_side(m: &Model, o: &spacewise_model::Opening, centre: [f64; 2], n: [f64;
 /// let svg = spacewise_export::svg::plan(&spacewise_model::Model::default(), None, 0);
 /// assert!(svg.starts_with("<svg"));
 /// ```
+///
+/// A model of several storeys gets a page per storey, side by side from the lowest, each
+/// titled with its storey's name and elevation and drawn over the points of its storey.
 pub fn plan(model: &Model, cloud: Option<&PointCloud>, max_points: usize) -> String {
     let clean = crate::sanitize::sanitize(model);
     let model = &clean.model;
+    if model.storeys.len() <= 1 {
+        return page(model, cloud, max_points, &|_| true).0;
+    }
+    let n = model.storeys.len();
+    let mut pages = Vec::new();
+    for (k, st) in model.storeys.iter().enumerate() {
+        let part = model.storey_part(&st.name);
+        let lo = if k == 0 {
+            f64::NEG_INFINITY
+        } else {
+            st.elevation - 0.1
+        };
+        let hi = model
+            .storeys
+            .get(k + 1)
+            .map_or(f64::INFINITY, |s| s.elevation - 0.1);
+        let keep = move |z: f64| z >= lo && z < hi;
+        let (doc, w, h) = page(&part, cloud, max_points / n, &keep);
+        let title = format!("{} ({:+.2} m)", st.name, st.elevation);
+        pages.push((doc, w, h, title));
+    }
+    let gap = 40.0;
+    let top = 44.0;
+    let width: f64 = pages.iter().map(|p| p.1).sum::<f64>() + gap * (n - 1) as f64;
+    let height = pages.iter().map(|p| p.2).fold(0.0, f64::max) + top;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        r##"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0}" height="{height:.0}" viewBox="0 0 {width:.1} {height:.1}" font-family="sans-serif">"##
+    );
+    s.push_str("<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n");
+    let mut x = 0.0;
+    for (doc, w, _, title) in &pages {
+        let _ = writeln!(
+            s,
+            r##"<text x="{:.1}" y="30" font-size="24" font-weight="bold">{}</text>"##,
+            x + 10.0,
+            esc(title)
+        );
+        s.push_str(&doc.replacen(
+            r##"<svg xmlns="http://www.w3.org/2000/svg" "##,
+            &format!(r##"<svg x="{x:.1}" y="{top:.1}" "##),
+            1,
+        ));
+        x += w + gap;
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
+/// One storey's plan: the document, its width and height; points whose height `keep` refuses
+/// are not drawn.
+fn page(
+    model: &Model,
+    cloud: Option<&PointCloud>,
+    max_points: usize,
+    keep: &dyn Fn(f64) -> bool,
+) -> (String, f64, f64) {
     let mut lo = [f64::INFINITY; 2];
     let mut hi = [f64::NEG_INFINITY; 2];
     let mut grow = |p: [f64; 2]| {
@@ -117,7 +178,7 @@ pub fn plan(model: &Model, cloud: Option<&PointCloud>, max_points: usize) -> Str
                 Class::Floor | Class::Ceiling => continue,
                 _ => "#a06020",
             };
-            if !(c.x[i].is_finite() && c.y[i].is_finite()) {
+            if !(c.x[i].is_finite() && c.y[i].is_finite() && keep(c.z[i])) {
                 continue;
             }
             let (x, y) = tx([c.x[i], c.y[i]]);
@@ -240,5 +301,5 @@ pub fn plan(model: &Model, cloud: Option<&PointCloud>, max_points: usize) -> Str
         );
     }
     s.push_str("</svg>\n");
-    s
+    (s, w * scale, h * scale)
 }

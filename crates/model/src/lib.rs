@@ -86,6 +86,10 @@ pub struct Space {
     /// Share of the space's labelled points that fall inside the placed space (thesis 3.2.3).
     #[serde(default = "one")]
     pub reliability: f64,
+    /// The name of the storey it is on ([`Model::storeys`]); absent in single-storey files
+    /// written before storeys were known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub storey: Option<String>,
 }
 
 fn one() -> f64 {
@@ -118,6 +122,7 @@ impl Space {
             floor_elevation,
             height,
             reliability: 1.0,
+            storey: None,
         }
     }
 }
@@ -167,6 +172,9 @@ pub struct Wall {
     pub spaces: Vec<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub evidence: Option<Evidence>,
+    /// The name of the storey it stands on.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub storey: Option<String>,
 }
 
 impl Wall {
@@ -196,6 +204,9 @@ pub struct Opening {
     /// What the points said about it (written by the reconstruction).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub evidence: Option<OpeningEvidence>,
+    /// The name of the storey of its wall.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub storey: Option<String>,
 }
 
 /// Why the reconstruction believes in an opening.
@@ -233,7 +244,47 @@ pub enum OpeningKind {
     Window,
 }
 
-/// The whole parameter model of one storey.
+/// A level of the building: its floor's elevation and its clear height (floor to ceiling).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Storey {
+    /// 0 for the lowest storey, counting up.
+    pub index: usize,
+    /// What elements name it by (`"Level 0"`, ...).
+    pub name: String,
+    /// The floor's top (m, world).
+    pub elevation: f64,
+    /// Floor to ceiling (m): the highest ceiling seen on the storey, else its tallest space.
+    pub height: f64,
+}
+
+/// What a slab is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SlabKind {
+    /// The floor slab of a storey (its top is the storey's floor).
+    Floor,
+    /// The slab over the top storey (its bottom is that storey's ceiling).
+    Roof,
+}
+
+/// A horizontal slab: its outline, the height of its top and its thickness.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Slab {
+    pub id: String,
+    #[serde(rename = "type")]
+    pub kind: SlabKind,
+    /// The storey it belongs to (a roof: the storey under it).
+    pub storey: String,
+    /// Outline (counter-clockwise, world).
+    pub polygon: Vec<[f64; 2]>,
+    /// Height of its top face (m, world).
+    pub top: f64,
+    pub thickness: f64,
+    /// `measured` (the ceiling below and the floor above seen) or `assumed` (configured).
+    pub thickness_source: Source,
+}
+
+/// The whole parameter model of a building: one storey or several.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Model {
     #[serde(default = "schema")]
@@ -251,6 +302,13 @@ pub struct Model {
     /// Doors as links between spaces (and to the outside), derived from `openings`.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub connectivity: Vec<Connection>,
+    /// The storeys, lowest first; empty in files written before storeys were known (one
+    /// storey, implied).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub storeys: Vec<Storey>,
+    /// Floor and roof slabs.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub slabs: Vec<Slab>,
 }
 
 impl Default for Model {
@@ -263,6 +321,8 @@ impl Default for Model {
             adjacency: Vec::new(),
             openings: Vec::new(),
             connectivity: Vec::new(),
+            storeys: Vec::new(),
+            slabs: Vec::new(),
         }
     }
 }
@@ -306,6 +366,9 @@ pub enum ModelError {
         value: f64,
         rule: &'static str,
     },
+    /// The storeys do not fit together (order, names, an element naming an unknown storey).
+    #[error("{0}")]
+    Storey(String),
 }
 
 impl Model {
@@ -468,7 +531,162 @@ impl Model {
                 )?;
             }
         }
+        self.validate_storeys()
+    }
+
+    /// The storeys and slabs: numbers as [`Model::validate`] checks them, storeys indexed 0, 1,
+    /// ... in order of elevation with names used once, and every element's and slab's storey
+    /// one of them.
+    fn validate_storeys(&self) -> Result<(), ModelError> {
+        const COORD: &str = "coordinates are finite and at most 1e9 m from zero";
+        const SIZE: &str = "sizes are from 0 to 10000 m";
+        let bad = |at: String, id: &str, value: f64, rule| ModelError::Value {
+            at,
+            id: id.to_string(),
+            value,
+            rule,
+        };
+        let coord = |v: f64| v.is_finite() && v.abs() <= MAX_COORDINATE;
+        let size = |v: f64| v.is_finite() && (0.0..=MAX_SIZE).contains(&v);
+        for (k, s) in self.storeys.iter().enumerate() {
+            if !coord(s.elevation) {
+                return Err(bad(
+                    format!("storeys[{k}].elevation"),
+                    &s.name,
+                    s.elevation,
+                    COORD,
+                ));
+            }
+            if !size(s.height) {
+                return Err(bad(format!("storeys[{k}].height"), &s.name, s.height, SIZE));
+            }
+            if s.index != k {
+                return Err(ModelError::Storey(format!(
+                    "storeys[{k}] (name {:?}) has index {}: storeys are indexed 0, 1, ... in order",
+                    s.name, s.index
+                )));
+            }
+            if k > 0 && s.elevation < self.storeys[k - 1].elevation {
+                return Err(ModelError::Storey(format!(
+                    "storeys[{k}] (name {:?}) lies below storeys[{}]: storeys are listed lowest first",
+                    s.name,
+                    k - 1
+                )));
+            }
+            if self.storeys[..k].iter().any(|o| o.name == s.name) {
+                return Err(ModelError::Storey(format!(
+                    "storeys[{k}]: the name {:?} is used twice",
+                    s.name
+                )));
+            }
+        }
+        let known = |name: &Option<String>, at: String, id: &str| match name {
+            Some(n) if !self.storeys.iter().any(|s| &s.name == n) => Err(ModelError::Storey(
+                format!("{at} (id {id:?}) names storey {n:?}, which is not in storeys[]"),
+            )),
+            _ => Ok(()),
+        };
+        for (k, s) in self.spaces.iter().enumerate() {
+            known(&s.storey, format!("spaces[{k}].storey"), &s.id)?;
+        }
+        for (k, w) in self.walls.iter().enumerate() {
+            known(&w.storey, format!("walls[{k}].storey"), &w.id)?;
+        }
+        for (k, o) in self.openings.iter().enumerate() {
+            known(&o.storey, format!("openings[{k}].storey"), &o.id)?;
+        }
+        for (k, s) in self.slabs.iter().enumerate() {
+            let at = |f: &str| format!("slabs[{k}].{f}");
+            known(&Some(s.storey.clone()), at("storey"), &s.id)?;
+            for (i, p) in s.polygon.iter().enumerate() {
+                for (c, v) in p.iter().enumerate() {
+                    if !coord(*v) {
+                        return Err(bad(at(&format!("polygon[{i}][{c}]")), &s.id, *v, COORD));
+                    }
+                }
+            }
+            if !coord(s.top) {
+                return Err(bad(at("top"), &s.id, s.top, COORD));
+            }
+            if !size(s.thickness) {
+                return Err(bad(at("thickness"), &s.id, s.thickness, SIZE));
+            }
+        }
         Ok(())
+    }
+
+    /// The storey an element named `storey` is on: that storey, or, for elements that name
+    /// none, the highest storey whose elevation is at most `z` (+ 0.5 m), else the lowest.
+    pub fn storey_of(&self, storey: Option<&str>, z: f64) -> Option<&Storey> {
+        if let Some(n) = storey {
+            if let Some(s) = self.storeys.iter().find(|s| s.name == n) {
+                return Some(s);
+            }
+        }
+        self.storeys
+            .iter()
+            .rev()
+            .find(|s| s.elevation <= z + 0.5)
+            .or(self.storeys.first())
+    }
+
+    /// The part of the model on one storey (its spaces, walls, openings, connectivity and
+    /// slabs, and that storey alone in `storeys`); elements naming no storey are placed by
+    /// [`Model::storey_of`].
+    pub fn storey_part(&self, name: &str) -> Model {
+        let on = |s: Option<&String>, z: f64| {
+            self.storey_of(s.map(|s| s.as_str()), z)
+                .is_some_and(|s| s.name == name)
+        };
+        let spaces: Vec<Space> = self
+            .spaces
+            .iter()
+            .filter(|s| on(s.storey.as_ref(), s.floor_elevation))
+            .cloned()
+            .collect();
+        let walls: Vec<Wall> = self
+            .walls
+            .iter()
+            .filter(|w| on(w.storey.as_ref(), w.base_elevation))
+            .cloned()
+            .collect();
+        let openings: Vec<Opening> = self
+            .openings
+            .iter()
+            .filter(|o| walls.iter().any(|w| w.id == o.wall))
+            .cloned()
+            .collect();
+        let labels: Vec<&Label> = spaces.iter().map(|s| &s.source_label).collect();
+        Model {
+            adjacency: self
+                .adjacency
+                .iter()
+                .filter(|[a, b]| labels.contains(&a) && labels.contains(&b))
+                .cloned()
+                .collect(),
+            connectivity: self
+                .connectivity
+                .iter()
+                .filter(|c| openings.iter().any(|o| o.id == c.door))
+                .cloned()
+                .collect(),
+            storeys: self
+                .storeys
+                .iter()
+                .filter(|s| s.name == name)
+                .cloned()
+                .collect(),
+            slabs: self
+                .slabs
+                .iter()
+                .filter(|s| s.storey == name)
+                .cloned()
+                .collect(),
+            spaces,
+            walls,
+            openings,
+            ..Model::default()
+        }
     }
 
     /// The space with this id.
@@ -500,7 +718,7 @@ impl Model {
     /// let mut m = Model::default();
     /// m.openings.push(Opening { id: "O1".into(), wall: "W1".into(), kind: OpeningKind::Door,
     ///     offset: 1.0, width: 0.9, height: 2.1, sill: 0.0, spaces: vec!["S1".into(), "S2".into()],
-    ///     evidence: None });
+    ///     evidence: None, storey: None });
     /// let c = m.derive_connectivity();
     /// assert_eq!(c[0].spaces, ["S1", "S2"]);
     /// assert!(!c[0].exterior);

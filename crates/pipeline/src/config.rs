@@ -27,6 +27,69 @@ pub struct Config {
     pub walls: Walls,
     pub openings: Openings,
     pub sanitize: Sanitize,
+    pub storeys: Storeys,
+}
+
+/// What a label used on two storeys becomes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LabelClash {
+    /// The label is prefixed with its storey's name (`Level 1/9`), with a warning.
+    Prefix,
+    /// The reconstruction stops with [`crate::PipelineError::Storeys`].
+    Error,
+}
+
+/// Whole buildings (see [`crate::storeys`]): the storeys found in the floor points' heights,
+/// the cloud split at the slabs between them, each storey reconstructed on its own, and the
+/// slabs measured.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Storeys {
+    /// Look for several storeys; when false the cloud is one storey (and gets its slabs).
+    pub enabled: bool,
+    /// Bin (m) of the histogram of floor and ceiling heights. 0.005 to 0.5.
+    pub bin: f64,
+    /// A floor level needs at least this share of all floor points ... (0 to 1)
+    pub min_share: f64,
+    /// ... and floor points in at least this plan area (m², in cells of `cell`). 0 to 1e4.
+    pub min_area: f64,
+    /// Cell (m) in which the plan areas of floors and ceilings are counted. 0.1 to 5.
+    pub cell: f64,
+    /// Floor levels closer than this (m) cannot be two storeys. 1 to 20.
+    pub min_height: f64,
+    /// Of two floor levels closer than `min_height`, the weaker is dropped (with a warning)
+    /// when it holds less than this share of the stronger's points (a table top, a podium);
+    /// otherwise the levels overlap and the reconstruction stops with an error. 0 to 1.
+    pub dominance: f64,
+    /// A ceiling level needs at least this share of the storey's ceiling points. 0 to 1.
+    pub ceiling_share: f64,
+    /// Points within this distance (m) of a level's peak measure its height (their median).
+    /// 0.005 to 0.5.
+    pub band: f64,
+    /// A storey whose floor is seen over less than this share of its plan (floor, ceiling and
+    /// wall cells) is reported in a warning. 0 to 1.
+    pub warn_coverage: f64,
+    /// Where the ceiling under a floor is not seen, the cloud is cut this far (m) below the
+    /// floor. 0.01 to 2.
+    pub cut_margin: f64,
+    /// Thickness (m) of a slab that cannot be measured (the ground floor, the roof, a slab
+    /// whose ceiling below is not seen), marked assumed. 0.01 to 5.
+    pub slab_thickness: f64,
+    /// A measured slab outside `min_slab` to `max_slab` (m) is taken as not seen (assumed,
+    /// with a warning): the ceiling found was not the slab's underside.
+    pub min_slab: f64,
+    pub max_slab: f64,
+    /// The outline of a storey (its rooms and walls, each wall grown by half its thickness
+    /// at its ends so that corners close) is closed by this distance (m): grown, then shrunk
+    /// back, so that cracks and notches narrower than twice it between rooms and walls go. 0
+    /// to 2.
+    pub outline_close: f64,
+    /// Outline vertices closer than this (m) to the line through their neighbours are
+    /// dropped. 0 to 1.
+    pub outline_simplify: f64,
+    /// What a space label found on two storeys becomes: `prefix` or `error`.
+    pub label_clash: LabelClash,
 }
 
 /// What input coordinates are accepted, checked before any stage sizes a grid or a histogram
@@ -385,6 +448,25 @@ impl Default for Config {
                 extent: 1000.0,
                 max_coordinate: 1e8,
             },
+            storeys: Storeys {
+                enabled: true,
+                bin: 0.02,
+                min_share: 0.02,
+                min_area: 4.0,
+                cell: 0.5,
+                min_height: 1.8,
+                dominance: 0.25,
+                ceiling_share: 0.1,
+                band: 0.05,
+                warn_coverage: 0.5,
+                cut_margin: 0.05,
+                slab_thickness: 0.25,
+                min_slab: 0.05,
+                max_slab: 1.5,
+                outline_close: 0.15,
+                outline_simplify: 0.02,
+                label_clash: LabelClash::Prefix,
+            },
         }
     }
 }
@@ -402,7 +484,7 @@ impl_default_from_config!(Prepare => prepare, Orientation => orientation,
     Directions => directions, Characteristics => characteristics,
     Placement => placement, Adjust => adjust, Merge => merge, Refine => refine, Cuts => cuts,
     Walls => walls,
-    Openings => openings, Sanitize => sanitize);
+    Openings => openings, Sanitize => sanitize, Storeys => storeys);
 
 /// Named parameter sets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -497,6 +579,8 @@ impl Config {
                 ..d.openings
             },
             sanitize: d.sanitize,
+            // The thesis reconstructs one storey; a one-storey cloud is one storey here too.
+            storeys: d.storeys,
         }
     }
 
@@ -538,7 +622,7 @@ impl Config {
         let sec = doc
             .get_mut(section)
             .and_then(|s| s.as_table_mut())
-            .ok_or_else(|| format!("--set: no section {section:?} (sections: prepare, orientation, directions, characteristics, placement, adjust, merge, refine, cuts, walls, openings, sanitize)"))?;
+            .ok_or_else(|| format!("--set: no section {section:?} (sections: prepare, orientation, directions, characteristics, placement, adjust, merge, refine, cuts, walls, openings, sanitize, storeys)"))?;
         let old = sec
             .get(field)
             .ok_or_else(|| format!("--set: section {section} has no key {field:?}"))?
@@ -658,6 +742,22 @@ impl Config {
         within("openings.min_frame", o.min_frame, 0.0, 1.0)?;
         within("sanitize.extent", s.extent, 10.0, 5000.0)?;
         within("sanitize.max_coordinate", s.max_coordinate, 1e3, 1e9)?;
+        let g = &self.storeys;
+        within("storeys.bin", g.bin, 0.005, 0.5)?;
+        within("storeys.min_share", g.min_share, 0.0, 1.0)?;
+        within("storeys.min_area", g.min_area, 0.0, 1e4)?;
+        within("storeys.cell", g.cell, 0.1, 5.0)?;
+        within("storeys.min_height", g.min_height, 1.0, 20.0)?;
+        within("storeys.dominance", g.dominance, 0.0, 1.0)?;
+        within("storeys.ceiling_share", g.ceiling_share, 0.0, 1.0)?;
+        within("storeys.band", g.band, 0.005, 0.5)?;
+        within("storeys.warn_coverage", g.warn_coverage, 0.0, 1.0)?;
+        within("storeys.cut_margin", g.cut_margin, 0.01, 2.0)?;
+        within("storeys.slab_thickness", g.slab_thickness, 0.01, 5.0)?;
+        within("storeys.min_slab", g.min_slab, 0.0, 5.0)?;
+        within("storeys.max_slab", g.max_slab, g.min_slab, 5.0)?;
+        within("storeys.outline_close", g.outline_close, 0.0, 2.0)?;
+        within("storeys.outline_simplify", g.outline_simplify, 0.0, 1.0)?;
         Ok(())
     }
 }

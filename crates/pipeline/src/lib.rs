@@ -42,8 +42,10 @@ mod run;
 pub mod sanitize;
 pub mod scene;
 pub mod stages;
+pub mod storeys;
 
-pub use config::{AdjustMode, CellTest, Config, Preset};
+pub use config::{AdjustMode, CellTest, Config, LabelClash, Preset};
+pub use storeys::{reconstruct_building, reconstruct_building_with};
 
 use spacewise_cloud::{Adjacency, PointCloud};
 use spacewise_model::{Label, Model};
@@ -74,6 +76,9 @@ pub enum PipelineError {
     /// The input itself cannot be used (see [`sanitize`]).
     #[error("{0}")]
     Input(String),
+    /// The storeys cannot be told apart, or a label clash is an error (see [`storeys`]).
+    #[error("{0}")]
+    Storeys(String),
 }
 
 /// Timing and a one-line note of one stage.

@@ -692,6 +692,7 @@ impl Run<'_> {
                 sill: o.sill,
                 spaces: o.rooms.iter().map(|&r| sid(r)).collect(),
                 evidence: Some(o.evidence),
+                storey: None,
             })
             .collect();
         let walls: Vec<Wall> = walls
@@ -708,6 +709,7 @@ impl Run<'_> {
                     kind: w.kind,
                     spaces: w.rooms.iter().map(|&r| sid(r)).collect(),
                     evidence: Some(w.evidence.clone()),
+                    storey: None,
                 }
             })
             .collect();

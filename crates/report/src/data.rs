@@ -333,6 +333,7 @@ mod tests {
             kind: Default::default(),
             spaces: vec![],
             evidence: None,
+            storey: None,
         });
         m
     }

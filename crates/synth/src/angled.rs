@@ -788,6 +788,7 @@ impl AngledPlan {
                 },
                 spaces: self.rooms_of_wall(k).into_iter().map(sid).collect(),
                 evidence: None,
+                storey: None,
             })
             .collect();
         let openings: Vec<Opening> = self
@@ -817,6 +818,7 @@ impl AngledPlan {
                     sill: o.z0,
                     spaces: spaces.into_iter().map(sid).collect(),
                     evidence: None,
+                    storey: None,
                 }
             })
             .collect();

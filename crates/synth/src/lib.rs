@@ -18,6 +18,7 @@ pub mod angled;
 pub mod layout;
 pub mod rng;
 pub mod scan;
+pub mod storeys;
 
 use layout::Layout;
 use rayon::prelude::*;
@@ -349,6 +350,7 @@ pub fn reference_model(l: &Layout, labels: &[Label], f: &Frame, z0: f64) -> (Mod
                 },
                 spaces: l.rooms_of_wall(w).into_iter().map(sid).collect(),
                 evidence: None,
+                storey: None,
             }
         })
         .collect();
@@ -372,6 +374,7 @@ pub fn reference_model(l: &Layout, labels: &[Label], f: &Frame, z0: f64) -> (Mod
                 sill: o.z0,
                 spaces: opening_spaces(l, w, o).into_iter().map(sid).collect(),
                 evidence: None,
+                storey: None,
             }
         })
         .collect();
