@@ -10,7 +10,11 @@ height within 1 %; counts match; georeferenced models sit near the origin with a
 IfcMapConversion; and reading the IFC back gives the walls (axis, thickness, height) and spaces
 (labels) of model.json; there are as many IfcDoor and IfcWindow as model.json has doors and
 windows, each with its size, a body, its type and common property set, filling an opening of its
-wall, and doors are space boundaries of the spaces they connect.
+wall, and doors are space boundaries of the spaces they connect. Models with storeys[] (issue 11):
+one IfcBuildingStorey per storey, named, with its Elevation, listed by the building in order of
+elevation; every wall, space, door, window and slab in the storey model.json names; one IfcSlab
+per slab (FLOOR or ROOF) with a shape of its outline's area x thickness (1 %), a material layer
+set usage and Qto_SlabBaseQuantities.
 """
 import json
 import math
@@ -127,10 +131,98 @@ def check(model_path, ifc_path):
     expect_b += sum(len(o.get("spaces", [])) for o in model.get("openings", []) if o["type"] == "door")
     if boundaries != expect_b:
         fail(f"{ifc_path}: {boundaries} space boundaries, expected {expect_b}")
-    print(f"ok {ifc_path}: {len(walls)} walls, {len(spaces)} spaces, {boundaries} boundaries, "
+    nstoreys = check_storeys(ifc_path, model, f, settings, h0)
+    print(f"ok {ifc_path}: {nstoreys} storeys, {len(f.by_type('IfcSlab'))} slabs, {len(walls)} walls, {len(spaces)} spaces, {boundaries} boundaries, "
           f"{len(f.by_type('IfcRelConnectsPathElements'))} joins, {len(f.by_type('IfcOpeningElement'))} openings "
           f"({len(f.by_type('IfcDoor'))} doors, {len(f.by_type('IfcWindow'))} windows), "
           f"{'map conversion' if mc else 'local coordinates'}")
+
+
+def polygon_area(poly):
+    o = poly[0]
+    a = 0.0
+    for k in range(len(poly)):
+        p, q = poly[k], poly[(k + 1) % len(poly)]
+        a += (p[0] - o[0]) * (q[1] - o[1]) - (q[0] - o[0]) * (p[1] - o[1])
+    return abs(a) / 2.0
+
+
+def storey_of(ent):
+    """The storey an element is contained in (spaces: aggregated by)."""
+    for rel in getattr(ent, "ContainedInStructure", None) or []:
+        return rel.RelatingStructure
+    for rel in getattr(ent, "Decomposes", None) or []:
+        return rel.RelatingObject
+    return None
+
+
+def check_storeys(ifc_path, model, f, settings, h0):
+    storeys = f.by_type("IfcBuildingStorey")
+    want = model.get("storeys", [])
+    if not want:
+        if len(storeys) != 1:
+            fail(f"{ifc_path}: {len(storeys)} storeys for a model without storeys[]")
+        return 1
+    if len(storeys) != len(want):
+        fail(f"{ifc_path}: {len(storeys)} IfcBuildingStorey, model.json has {len(want)} storeys")
+    building = f.by_type("IfcBuilding")[0]
+    listed = [o for rel in building.IsDecomposedBy for o in rel.RelatedObjects]
+    elevations = [s.Elevation for s in listed]
+    if elevations != sorted(elevations):
+        fail(f"{ifc_path}: storeys not in order of elevation: {elevations}")
+    by_name = {s.Name: s for s in storeys}
+    for st in want:
+        ent = by_name.get(st["name"])
+        if ent is None:
+            fail(f"{ifc_path}: no IfcBuildingStorey named {st['name']}")
+        if abs(ent.Elevation + h0 - st["elevation"]) > 1e-3:
+            fail(f"{ifc_path}: storey {st['name']} Elevation {ent.Elevation} (+{h0}), model.json {st['elevation']}")
+        z = ifcopenshell.util.placement.get_local_placement(ent.ObjectPlacement)[2][3] + h0
+        if abs(z - st["elevation"]) > 1e-3:
+            fail(f"{ifc_path}: storey {st['name']} placed at {z}, model.json {st['elevation']}")
+    lowest = want[0]["name"]
+    entities = {"walls": "IfcWall", "spaces": "IfcSpace"}
+    for key, entity in entities.items():
+        ents = f.by_type(entity)
+        by = {(e.LongName if entity == "IfcSpace" else e.Name): e for e in ents}
+        for el in model[key]:
+            s = storey_of(by[el["id"]])
+            if s is None or s.Name != el.get("storey", lowest):
+                fail(f"{ifc_path}: {entity} {el['id']} in storey {s and s.Name}, model.json {el.get('storey')}")
+    walls_storey = {w["id"]: w.get("storey", lowest) for w in model["walls"]}
+    for o in model.get("openings", []):
+        for ent in f.by_type("IfcDoor") + f.by_type("IfcWindow"):
+            if ent.Name == o["id"]:
+                s = storey_of(ent)
+                if s is None or s.Name != walls_storey[o["wall"]]:
+                    fail(f"{ifc_path}: {o['id']} in storey {s and s.Name}, its wall in {walls_storey[o['wall']]}")
+    slabs = {s.Name: s for s in f.by_type("IfcSlab")}
+    if len(slabs) != len(model.get("slabs", [])):
+        fail(f"{ifc_path}: {len(slabs)} IfcSlab, model.json has {len(model.get('slabs', []))} slabs")
+    for sl in model.get("slabs", []):
+        ent = slabs.get(sl["id"])
+        if ent is None:
+            fail(f"{ifc_path}: no IfcSlab named {sl['id']}")
+        if ent.PredefinedType != sl["type"].upper():
+            fail(f"{ifc_path}: slab {sl['id']} is {ent.PredefinedType}, model.json {sl['type']}")
+        s = storey_of(ent)
+        if s is None or s.Name != sl["storey"]:
+            fail(f"{ifc_path}: slab {sl['id']} in storey {s and s.Name}, model.json {sl['storey']}")
+        shape = ifcopenshell.geom.create_shape(settings, ent)
+        vol = ifcopenshell.util.shape.get_volume(shape.geometry)
+        expect = polygon_area(sl["polygon"]) * sl["thickness"]
+        if abs(vol - expect) > 0.01 * expect:
+            fail(f"{ifc_path}: slab {sl['id']} volume {vol:.4f} m3, model.json {expect:.4f} m3")
+        top = ifcopenshell.util.placement.get_local_placement(ent.ObjectPlacement)[2][3] + h0 + sl["thickness"]
+        if abs(top - sl["top"]) > 1e-3:
+            fail(f"{ifc_path}: slab {sl['id']} top at {top}, model.json {sl['top']}")
+        mats = [r.RelatingMaterial for r in ent.HasAssociations if r.is_a("IfcRelAssociatesMaterial")]
+        if not any(m.is_a("IfcMaterialLayerSetUsage") for m in mats):
+            fail(f"{ifc_path}: slab {sl['id']} has no IfcMaterialLayerSetUsage")
+        props = {d.RelatingPropertyDefinition.Name for d in ent.IsDefinedBy}
+        if "Qto_SlabBaseQuantities" not in props or not ent.IsTypedBy:
+            fail(f"{ifc_path}: slab {sl['id']} lacks Qto_SlabBaseQuantities or its type")
+    return len(storeys)
 
 
 def main(args):

@@ -29,6 +29,29 @@ fn run(args: &[&str]) {
     );
 }
 
+/// Reconstructs the building synthesised in `dir` and exports its reference, adding both
+/// (model.json, model.ifc) pairs to `pairs`.
+fn reconstruct_and_export(dir: &str, pairs: &mut Vec<String>) {
+    run(&[
+        "reconstruct",
+        "--cloud",
+        &format!("{dir}/cloud.ply"),
+        "--out",
+        &format!("{dir}/out"),
+    ]);
+    run(&[
+        "export",
+        "--model",
+        &format!("{dir}/reference.json"),
+        "--ifc",
+        &format!("{dir}/reference.ifc"),
+    ]);
+    for f in ["out/model", "reference"] {
+        pairs.push(format!("{dir}/{f}.json"));
+        pairs.push(format!("{dir}/{f}.ifc"));
+    }
+}
+
 #[test]
 fn ifcopenshell_accepts_our_ifc() {
     let Some(py) = python() else {
@@ -65,25 +88,29 @@ fn ifcopenshell_accepts_our_ifc() {
         ];
         a.extend(extra);
         run(&a);
-        run(&[
-            "reconstruct",
-            "--cloud",
-            &format!("{dir}/cloud.ply"),
-            "--out",
-            &format!("{dir}/out"),
-        ]);
-        pairs.push(format!("{dir}/out/model.json"));
-        pairs.push(format!("{dir}/out/model.ifc"));
-        run(&[
-            "export",
-            "--model",
-            &format!("{dir}/reference.json"),
-            "--ifc",
-            &format!("{dir}/reference.ifc"),
-        ]);
-        pairs.push(format!("{dir}/reference.json"));
-        pairs.push(format!("{dir}/reference.ifc"));
+        reconstruct_and_export(&dir, &mut pairs);
     }
+    // Issue 11: a building of two storeys, reconstructed and as the generator's reference.
+    let dir = p("s23");
+    run(&[
+        "synth",
+        "--seed",
+        "23",
+        "--difficulty",
+        "medium",
+        "--points",
+        "150000",
+        "--storeys",
+        "2",
+        "--formats",
+        "ply",
+        "--out",
+        &dir,
+    ]);
+    reconstruct_and_export(&dir, &mut pairs);
+    let ifc = std::fs::read_to_string(format!("{dir}/out/model.ifc")).unwrap();
+    assert_eq!(ifc.matches("=IFCBUILDINGSTOREY(").count(), 2);
+    assert!(ifc.contains(".FLOOR.") && ifc.contains(".ROOF."));
     let ifc = std::fs::read_to_string(d.join("b22/out/model.ifc")).unwrap();
     assert!(ifc.contains("IFCMAPCONVERSION") && ifc.contains("IFCPROJECTEDCRS('EPSG:25832'"));
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/check_ifc.py");

@@ -876,6 +876,10 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
     // Wall joins.
     for (i, a) in m.walls.iter().enumerate() {
         for b in m.walls.iter().skip(i + 1) {
+            // Walls of two storeys never join, however they line up.
+            if wall_level.get(a.id.as_str()) != wall_level.get(b.id.as_str()) {
+                continue;
+            }
             if let Some((ta, tb)) = join(a, b) {
                 let ga = wall_ids[a.id.as_str()];
                 let gb = wall_ids[b.id.as_str()];

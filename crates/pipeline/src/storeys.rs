@@ -730,7 +730,7 @@ fn finish(r: &mut Reconstruction, levels: &[Level], cfg: &Config, t: Instant, in
         storeys.len(),
         storeys
             .iter()
-            .map(|s| format!("{:.2} m", s.elevation))
+            .map(|s| format!("{:.2} m", s.elevation + 0.0).replace("-0.00", "0.00"))
             .collect::<Vec<_>>()
             .join(", "),
         slabs.len(),
