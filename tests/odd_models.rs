@@ -328,6 +328,46 @@ fn hand_picked() -> Vec<(&'static str, Model)> {
     stub.axis[1] = stub.axis[0];
     two.walls.push(stub);
     two.walls[1].thickness = f64::NAN;
+    // Issue 11: the same building with its storeys (listed upper first) and slabs, one of NaN
+    // thickness and one naming a storey the model lacks, a wall naming an unknown storey.
+    let mut storeys = two.clone();
+    let st = |index, name: &str, elevation, height| spacewise_model::Storey {
+        index,
+        name: name.into(),
+        elevation,
+        height,
+    };
+    storeys.storeys = vec![st(0, "Upper", 483.2, 0.0), st(1, "Ground", 480.0, 2.6)];
+    for w in &mut storeys.walls {
+        w.storey = Some(
+            if w.id.starts_with('U') {
+                "Upper"
+            } else {
+                "Ground"
+            }
+            .into(),
+        );
+    }
+    storeys.walls[2].storey = Some("Attic".into());
+    storeys.spaces[0].storey = Some("Ground".into());
+    storeys.spaces[1].storey = Some("Upper".into());
+    let outline = storeys.spaces[0].polygon.clone();
+    let slab = |id: &str, kind, storey: &str, top, thickness| spacewise_model::Slab {
+        id: id.into(),
+        kind,
+        storey: storey.into(),
+        polygon: outline.clone(),
+        top,
+        thickness,
+        thickness_source: spacewise_model::Source::Assumed,
+    };
+    use spacewise_model::SlabKind::{Floor, Roof};
+    storeys.slabs = vec![
+        slab("F1", Floor, "Ground", 480.0, 0.25),
+        slab("F2", Floor, "Upper", 483.2, 0.6),
+        slab("F3", Roof, "Upper", 483.5, f64::NAN),
+        slab("F4", Roof, "Attic", 490.0, 0.3),
+    ];
     let mut huge = room([9.9e7, -9.9e7, 1e4], 2.6);
     huge.walls[2].axis[1] = [f64::INFINITY, 0.0];
     vec![
@@ -336,6 +376,7 @@ fn hand_picked() -> Vec<(&'static str, Model)> {
         ("zero-height-room", room([0.0; 3], 0.0)),
         ("zero-height-room-alone", lone_zero),
         ("two-storeys-georeferenced", two),
+        ("storeys-and-slabs", storeys),
         ("huge-coordinates", huge),
     ]
 }

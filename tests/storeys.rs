@@ -168,11 +168,22 @@ fn a_half_scanned_floor_still_makes_a_storey() {
 }
 
 /// A one-storey cloud gives one storey, and the same spaces, walls and openings as the
-/// one-storey pipeline.
+/// one-storey pipeline (easy to hard: rotated, georeferenced, labels on the ceiling).
 #[test]
 fn a_one_storey_cloud_gives_one_storey() {
-    let b = generate(&SynthOptions::for_difficulty(103, Difficulty::Easy));
-    let out = run(&b, &Config::default()).unwrap();
+    for (seed, d) in [
+        (103, Difficulty::Easy),
+        (106, Difficulty::Medium),
+        (108, Difficulty::Hard),
+        (110, Difficulty::Hard),
+    ] {
+        let b = generate(&SynthOptions::for_difficulty(seed, d));
+        one_storey(&b, seed);
+    }
+}
+
+fn one_storey(b: &Building, seed: u64) {
+    let out = run(b, &Config::default()).unwrap();
     let plain = spacewise_pipeline::reconstruct(
         &Input {
             semantic: &b.cloud,
@@ -183,9 +194,13 @@ fn a_one_storey_cloud_gives_one_storey() {
     )
     .unwrap();
     let m = &out.model;
-    assert_eq!(m.storeys.len(), 1);
+    assert_eq!(m.storeys.len(), 1, "b{seed}");
     assert_eq!(m.storeys[0].name, "Level 0");
-    assert!((m.storeys[0].elevation - b.reference.spaces[0].floor_elevation).abs() <= 0.02);
+    assert!(
+        (m.storeys[0].elevation - b.reference.spaces[0].floor_elevation).abs() <= 0.02,
+        "b{seed}: {:?}",
+        m.storeys
+    );
     let strip = |m: &Model| {
         let mut m = m.clone();
         m.storeys.clear();
@@ -195,22 +210,26 @@ fn a_one_storey_cloud_gives_one_storey() {
         m.openings.iter_mut().for_each(|o| o.storey = None);
         m
     };
-    assert_eq!(strip(m), plain.model);
+    assert_eq!(strip(m), plain.model, "b{seed}");
+    assert_eq!(
+        out.diagnostics.warnings, plain.diagnostics.warnings,
+        "b{seed}"
+    );
     // Its floor slab assumed (nothing below), its roof where the ceiling is seen.
     let floor: Vec<_> = m
         .slabs
         .iter()
         .filter(|s| s.kind == SlabKind::Floor)
         .collect();
-    assert_eq!(floor.len(), 1);
+    assert_eq!(floor.len(), 1, "b{seed}");
     assert_eq!(floor[0].thickness_source, Source::Assumed);
-    assert!(m.slabs.iter().any(|s| s.kind == SlabKind::Roof));
+    assert!(m.slabs.iter().any(|s| s.kind == SlabKind::Roof), "b{seed}");
     // The slab covers the rooms: its area at least theirs.
     let rooms: f64 = m.spaces.iter().map(|s| s.area).sum();
     let slab = spacewise_model::geom::area(&floor[0].polygon).abs();
     assert!(
         slab > rooms && slab < rooms * 1.3,
-        "slab {slab} rooms {rooms}"
+        "b{seed}: slab {slab} rooms {rooms}"
     );
 }
 

@@ -57,8 +57,8 @@ pub fn benchmark(
     }
     bar.finish_and_clear();
     let mut md = String::new();
-    md.push_str("| building | difficulty | storeys found | points | max δ elevation (m) | max δ storey height (m) | slabs measured | max δ slab (m) | δ length (m) | δ thickness (m) | δ height (m) | walls matched | room IoU | time (s) |\n");
-    md.push_str("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    md.push_str("| building | difficulty | storeys found | points | max δ elevation (m) | max δ storey height (m) | slabs measured | max δ slab (m) | slab IoU | δ length (m) | δ thickness (m) | δ height (m) | walls matched | room IoU | time (s) |\n");
+    md.push_str("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     let max = |v: Vec<f64>| v.into_iter().fold(0.0, f64::max);
     let mut all_storeys = Vec::new();
     let mut slab_errors = Vec::new();
@@ -80,7 +80,7 @@ pub fn benchmark(
         slab_errors.extend(slabs.iter().copied());
         elev_errors.extend(st.iter().filter_map(|s| s.elevation_error));
         md.push_str(&format!(
-            "| b{seed} | {} | {}/{n} | {pts} | {:.3} | {:.3} | {}/{} | {} | {:.3} | {:.3} | {:.3} | {walls}/{wref} | {iou:.3} | {secs:.3} |\n",
+            "| b{seed} | {} | {}/{n} | {pts} | {:.3} | {:.3} | {}/{} | {} | {} | {:.3} | {:.3} | {:.3} | {walls}/{wref} | {iou:.3} | {secs:.3} |\n",
             name(*d),
             r.storeys_matched,
             max(st.iter().filter_map(|s| s.elevation_error).collect()),
@@ -88,6 +88,7 @@ pub fn benchmark(
             r.slabs_measured,
             r.slabs_measurable,
             if slabs.is_empty() { "–".to_string() } else { format!("{:.3}", max(slabs.clone())) },
+            r.slab_iou.map_or("–".to_string(), |v| format!("{v:.3}")),
             wmean(|r| r.length_error),
             wmean(|r| r.thickness_error),
             wmean(|r| r.height_error),
@@ -106,7 +107,7 @@ pub fn benchmark(
         )
     };
     md.push_str(&format!(
-        "| **all** | | {}/{} | | **{:.3}** (mean {:.4}) | | {}/{} | **{}** (mean {}) | **{:.3}** | **{:.3}** | **{:.3}** | | **{:.3}** | |\n",
+        "| **all** | | {}/{} | | **{:.3}** (mean {:.4}) | | {}/{} | **{}** (mean {}) | **{:.3}** | **{:.3}** | **{:.3}** | **{:.3}** | | **{:.3}** | |\n",
         rows.iter().map(|r| r.5.storeys_matched).sum::<usize>(),
         rows.iter().map(|r| r.2).sum::<usize>(),
         max(elev_errors.clone()),
@@ -115,6 +116,7 @@ pub fn benchmark(
         rows.iter().map(|r| r.5.slabs_measurable).sum::<usize>(),
         if slab_errors.is_empty() { "–".into() } else { format!("{:.3}", max(slab_errors.clone())) },
         if slab_errors.is_empty() { "–".into() } else { format!("{:.4}", mean(&slab_errors)) },
+        mean(&rows.iter().filter_map(|r| r.5.slab_iou).collect::<Vec<_>>()),
         col(|r| r.length_error),
         col(|r| r.thickness_error),
         col(|r| r.height_error),

@@ -617,6 +617,8 @@ pub struct SlabScore {
     /// The model measured it (not assumed).
     pub measured: bool,
     pub thickness_error: Option<f64>,
+    /// IoU of the two slabs' outlines.
+    pub outline_iou: Option<f64>,
 }
 
 /// Per-storey figures of a building.
@@ -632,6 +634,8 @@ pub struct BuildingReport {
     pub slab_thickness_error: Option<f64>,
     pub slabs_measurable: usize,
     pub slabs_measured: usize,
+    /// Mean IoU of the slabs' outlines (over reference slabs with a model slab).
+    pub slab_iou: Option<f64>,
     pub storeys: Vec<StoreyScore>,
     pub slabs: Vec<SlabScore>,
 }
@@ -737,6 +741,7 @@ pub fn evaluate_storeys(reference: &Model, model: &Model, o: &EvalOptions) -> Bu
                     .as_ref()
                     .filter(|_| measurable && measured)
                     .map(|s| (s.thickness - rsl.thickness).abs()),
+                outline_iou: msl.as_ref().map(|s| iou(&rsl.polygon, &s.polygon)),
             });
         }
     }
@@ -757,6 +762,10 @@ pub fn evaluate_storeys(reference: &Model, model: &Model, o: &EvalOptions) -> Bu
         slab_thickness_error: (!errs.is_empty()).then(|| mean(errs.clone())),
         slabs_measurable: slabs.iter().filter(|s| s.measurable).count(),
         slabs_measured: slabs.iter().filter(|s| s.measurable && s.measured).count(),
+        slab_iou: {
+            let v: Vec<f64> = slabs.iter().filter_map(|s| s.outline_iou).collect();
+            (!v.is_empty()).then(|| mean(v))
+        },
         storeys,
         slabs,
     }
@@ -774,11 +783,12 @@ impl BuildingReport {
             self.storey_height_error
         );
         s.push_str(&format!(
-            "slabs: {} of {} measurable slabs measured; mean |d thickness| {}\n",
+            "slabs: {} of {} measurable slabs measured; mean |d thickness| {}; outline IoU {}\n",
             self.slabs_measured,
             self.slabs_measurable,
             self.slab_thickness_error
-                .map_or("-".into(), |v| format!("{v:.3} m"))
+                .map_or("-".into(), |v| format!("{v:.3} m")),
+            self.slab_iou.map_or("-".into(), |v| format!("{v:.3}"))
         ));
         for sl in &self.slabs {
             s.push_str(&format!(

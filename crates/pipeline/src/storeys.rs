@@ -385,11 +385,12 @@ pub fn reconstruct_building_with(
     };
     if levels.len() <= 1 {
         // One storey: the input as it is, through the pipeline unchanged.
+        let found_s = t.elapsed().as_secs_f64();
         let mut r = reconstruct_with(input, cfg, progress)?;
         for w in found.warnings {
             r.diagnostics.warn(w);
         }
-        finish(&mut r, &levels, cfg, t, Vec::new());
+        finish(&mut r, &levels, cfg, found_s, Vec::new());
         return Ok(r);
     }
     let g = &cfg.storeys;
@@ -474,6 +475,7 @@ pub fn reconstruct_building_with(
             Some(adjacency_of(adj, &present))
         })
         .collect();
+    let found_s = t.elapsed().as_secs_f64();
     let runs: Vec<Result<Reconstruction, PipelineError>> = parts
         .par_iter()
         .zip(adjacencies.par_iter())
@@ -545,7 +547,7 @@ pub fn reconstruct_building_with(
     };
     let indices: Vec<usize> = kept_levels.iter().map(|(k, _)| *k).collect();
     let lv: Vec<Level> = kept_levels.into_iter().map(|(_, l)| l).collect();
-    finish(&mut r, &lv, cfg, t, indices);
+    finish(&mut r, &lv, cfg, found_s, indices);
     Ok(r)
 }
 
@@ -607,8 +609,16 @@ fn join(models: Vec<Model>, levels: &[(usize, Level)]) -> Model {
 }
 
 /// The storeys and slabs of a reconstruction whose storeys are `levels` (by `indices`, or
-/// 0, 1, ... when empty), and the `storeys` stage's report.
-fn finish(r: &mut Reconstruction, levels: &[Level], cfg: &Config, t: Instant, indices: Vec<usize>) {
+/// 0, 1, ... when empty), and the `storeys` stage's report (its time: `found_s`, what finding
+/// and splitting the storeys took, and the slabs').
+fn finish(
+    r: &mut Reconstruction,
+    levels: &[Level],
+    cfg: &Config,
+    found_s: f64,
+    indices: Vec<usize>,
+) {
+    let t = Instant::now();
     let g = &cfg.storeys;
     let m = &mut r.model;
     let single = indices.is_empty();
@@ -744,7 +754,7 @@ fn finish(r: &mut Reconstruction, levels: &[Level], cfg: &Config, t: Instant, in
     for w in warnings {
         r.diagnostics.warn(w);
     }
-    let seconds = t.elapsed().as_secs_f64();
+    let seconds = found_s + t.elapsed().as_secs_f64();
     tracing::info!(stage = "storeys", ms = seconds * 1e3, "{note}");
     r.diagnostics.stages.insert(
         0,
