@@ -56,7 +56,8 @@ pub struct Storeys {
     pub min_area: f64,
     /// Cell (m) in which the plan areas of floors and ceilings are counted. 0.1 to 5.
     pub cell: f64,
-    /// Floor levels closer than this (m) cannot be two storeys. 1 to 20.
+    /// Floor levels closer than this (m) cannot be two storeys; a storey's ceiling is looked
+    /// for from half of it above its floor up to the next floor. 1 to 20.
     pub min_height: f64,
     /// Of two floor levels closer than `min_height`, the weaker is dropped (with a warning)
     /// when it holds less than this share of the stronger's points (a table top, a podium);
@@ -64,8 +65,8 @@ pub struct Storeys {
     pub dominance: f64,
     /// A ceiling level needs at least this share of the storey's ceiling points. 0 to 1.
     pub ceiling_share: f64,
-    /// Points within this distance (m) of a level's peak measure its height (their median).
-    /// 0.005 to 0.5.
+    /// Points within this distance (m) of a level's peak measure its height (their median);
+    /// histogram peaks closer than four times it are one level. 0.005 to 0.5.
     pub band: f64,
     /// A storey whose floor is seen over less than this share of its plan (floor, ceiling and
     /// wall cells) is reported in a warning. 0 to 1.
