@@ -383,7 +383,9 @@ impl Model {
 
     /// Reads a model and checks its schema and units. Optional keys may be left out (`schema`,
     /// `units`, `adjacency`, a wall's `kind`, `spaces` and `base_elevation`, a space's `area`,
-    /// `floor_elevation`, `height`, `reliability`); a missing area is computed from the polygon.
+    /// `floor_elevation`, `height`, `reliability`; `storeys`, `slabs` and an element's `storey`,
+    /// which files of one storey written before storeys were known lack); a missing area is
+    /// computed from the polygon.
     pub fn from_json(text: &str) -> Result<Model, ModelError> {
         let mut m: Model = serde_json::from_str(text)?;
         for s in &mut m.spaces {
