@@ -233,6 +233,7 @@ fn building(o: &GridOptions, first: [usize; 4]) -> Model {
             },
             spaces: spaces.into_iter().map(sid).collect(),
             evidence: None,
+            storey: None,
         });
         walls.len() - 1
     };
@@ -254,6 +255,7 @@ fn building(o: &GridOptions, first: [usize; 4]) -> Model {
                 sill: if door { 0.0 } else { 0.9 },
                 spaces: spaces.into_iter().map(sid).collect(),
                 evidence: None,
+                storey: None,
             },
         ));
     };
