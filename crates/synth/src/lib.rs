@@ -176,6 +176,40 @@ pub struct Building {
     /// Per point, the room (index into the reference's spaces) whose station saw it; what a
     /// scanner-position split (S3DIS, E57 scans) assigns points by.
     pub seen_from: Vec<u32>,
+    /// The scanner stations in world coordinates (x, y, z of the scanner's centre), in scan
+    /// order; what a registration tool exports as scan poses.
+    pub stations: Vec<[f64; 3]>,
+    /// Per point, the index into [`Building::stations`] of the station that saw it.
+    pub station_of: Vec<u32>,
+    /// Per point, the class of the surface it lies on, before any mislabelling (wall, floor,
+    /// ceiling, clutter; [`Class::Other`] for outliers): the truth a segmentation of the
+    /// unlabelled cloud is scored against.
+    pub surface: Vec<Class>,
+}
+
+impl Building {
+    /// The cloud as a scanner gives it: coordinates only, every class [`Class::Other`] and no
+    /// space, with an empty label table.
+    ///
+    /// ```
+    /// use spacewise_synth::{generate, SynthOptions};
+    /// let b = generate(&SynthOptions { seed: 3, points: 20_000, ..SynthOptions::default() });
+    /// let raw = b.raw_cloud();
+    /// assert_eq!(raw.len(), b.cloud.len());
+    /// assert!(raw.class.iter().all(|c| *c == spacewise_cloud::Class::Other));
+    /// assert!(raw.labels.is_empty());
+    /// ```
+    pub fn raw_cloud(&self) -> PointCloud {
+        let n = self.cloud.len();
+        PointCloud {
+            x: self.cloud.x.clone(),
+            y: self.cloud.y.clone(),
+            z: self.cloud.z.clone(),
+            class: vec![Class::Other; n],
+            space: vec![NO_SPACE; n],
+            ..PointCloud::default()
+        }
+    }
 }
 
 /// Generates the building of `opts` (deterministic per seed and options).
@@ -206,10 +240,22 @@ pub fn generate(opts: &SynthOptions) -> Building {
         .map(|l| cloud.labels.intern(l.clone()))
         .collect();
     let mut seen_from = Vec::new();
+    let mut station_of = Vec::new();
+    let mut surface = Vec::new();
     let mut lr = rng.fork(2);
     let bbox = layout.outline;
     let top = layout.rooms.iter().map(|r| r.height).fold(0.0, f64::max);
-    for h in hits.iter().flatten() {
+    let numbered = hits
+        .iter()
+        .enumerate()
+        .flat_map(|(k, hs)| hs.iter().map(move |h| (k as u32, h)));
+    for (station, h) in numbered {
+        let truth = match h.surface {
+            Surface::Wall => Class::Wall,
+            Surface::Floor => Class::Floor,
+            Surface::Ceiling => Class::Ceiling,
+            Surface::Furniture { .. } => Class::Clutter,
+        };
         let class = match h.surface {
             Surface::Wall if lr.chance(opts.mislabel) => Class::Clutter,
             Surface::Wall => Class::Wall,
@@ -247,17 +293,31 @@ pub fn generate(opts: &SynthOptions) -> Building {
             };
             push_world(&mut cloud, &frame, z0, q, c, NO_SPACE);
             seen_from.push(h.room as u32);
+            station_of.push(station);
+            surface.push(Class::Other);
             continue;
         }
         push_world(&mut cloud, &frame, z0, p, class, space);
         seen_from.push(h.room as u32);
+        station_of.push(station);
+        surface.push(truth);
     }
+    let stations = stations
+        .iter()
+        .map(|s| {
+            let w = frame.to_world([s.p[0], s.p[1]]);
+            [w[0], w[1], s.p[2] + z0]
+        })
+        .collect();
     let (reference, adjacency) = reference_model(&layout, &labels, &frame, z0);
     Building {
         cloud,
         reference,
         adjacency,
         seen_from,
+        stations,
+        station_of,
+        surface,
     }
 }
 
