@@ -14,11 +14,17 @@
 //! - Room IoU per space (matched by label; a missing room scores 0), room counts, adjacency
 //!   precision and recall; openings matched one to one (same type, plan centres within 0.3 m,
 //!   closest first): precision, recall, F1 and mean width, height and sill errors.
+//!
+//! For a segmentation of a raw cloud (whose room labels are arbitrary), [`relabel_by_overlap`]
+//! gives each model room the label of the reference room it overlaps most (one to one, by
+//! IoU), so that [`evaluate`] then scores rooms and adjacency as for a labelled run, and
+//! [`class_scores`] compares the classes point by point with the truth.
 
 use geo::{Area, BooleanOps};
 use serde::Serialize;
+use spacewise_cloud::Class;
 use spacewise_model::{Label, Model, Opening, Wall};
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 
 /// Matching tolerances.
 #[derive(Debug, Clone, Copy)]
@@ -469,7 +475,160 @@ pub fn evaluate(reference: &Model, model: &Model, o: &EvalOptions) -> Report {
     }
 }
 
+/// Pairs reference and model rooms one to one by overlap: all pairs with a positive IoU, the
+/// largest first. Returns `(reference index, model index, IoU)`, by reference index.
+///
+/// ```
+/// use spacewise_model::{Label, Model, Space};
+/// let sq = |x: f64| vec![[x, 0.0], [x + 4.0, 0.0], [x + 4.0, 3.0], [x, 3.0]];
+/// let mut r = Model::default();
+/// r.spaces = vec![Space::new("S1", Label::Int(7), sq(0.0), 0.0, 2.7), Space::new("S2", Label::Int(8), sq(4.2), 0.0, 2.7)];
+/// let mut m = Model::default();
+/// m.spaces = vec![Space::new("S1", Label::Int(1), sq(4.3), 0.0, 2.7), Space::new("S2", Label::Int(2), sq(0.1), 0.0, 2.7)];
+/// let pairs = spacewise_eval::match_rooms(&r, &m);
+/// assert_eq!(pairs.iter().map(|p| (p.0, p.1)).collect::<Vec<_>>(), vec![(0, 1), (1, 0)]);
+/// ```
+pub fn match_rooms(reference: &Model, model: &Model) -> Vec<(usize, usize, f64)> {
+    let mut all = Vec::new();
+    for (i, r) in reference.spaces.iter().enumerate() {
+        for (j, m) in model.spaces.iter().enumerate() {
+            let v = iou(&r.polygon, &m.polygon);
+            if v > 0.0 {
+                all.push((v, i, j));
+            }
+        }
+    }
+    all.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+    let (mut used_r, mut used_m) = (
+        vec![false; reference.spaces.len()],
+        vec![false; model.spaces.len()],
+    );
+    let mut out = Vec::new();
+    for (v, i, j) in all {
+        if !used_r[i] && !used_m[j] {
+            used_r[i] = true;
+            used_m[j] = true;
+            out.push((i, j, v));
+        }
+    }
+    out.sort_by_key(|p| p.0);
+    out
+}
+
+/// `model` with each room labelled as the reference room [`match_rooms`] pairs it with (and
+/// its adjacency likewise); rooms without a partner are labelled `unmatched S<k>` after their
+/// id. Scoring the result with [`evaluate`] matches rooms by overlap instead of by label.
+pub fn relabel_by_overlap(reference: &Model, model: &Model) -> Model {
+    let mut new: Vec<Label> = model
+        .spaces
+        .iter()
+        .map(|s| Label::Text(format!("unmatched {}", s.id)))
+        .collect();
+    for (i, j, _) in match_rooms(reference, model) {
+        new[j] = reference.spaces[i].source_label.clone();
+    }
+    let old: BTreeMap<&Label, usize> = model
+        .spaces
+        .iter()
+        .enumerate()
+        .map(|(j, s)| (&s.source_label, j))
+        .collect();
+    let mut out = model.clone();
+    for (s, l) in out.spaces.iter_mut().zip(&new) {
+        s.source_label = l.clone();
+    }
+    out.adjacency = model
+        .adjacency
+        .iter()
+        .filter_map(|[a, b]| Some([new[*old.get(a)?].clone(), new[*old.get(b)?].clone()]))
+        .collect();
+    out
+}
+
+/// How one class was found, point by point.
+#[derive(Debug, Clone, Serialize)]
+pub struct ClassScore {
+    pub class: &'static str,
+    /// Points of this class in the truth, in the segmentation, and in both.
+    pub truth: usize,
+    pub found: usize,
+    pub correct: usize,
+    /// `correct / found` and `correct / truth` (1 when there is nothing to find or nothing was
+    /// found).
+    pub precision: f64,
+    pub recall: f64,
+}
+
+/// Per-point scores of a segmentation against the truth.
+#[derive(Debug, Clone, Serialize)]
+pub struct ClassReport {
+    pub points: usize,
+    /// Share of the points whose truth is wall, floor or ceiling that got their class.
+    pub accuracy: f64,
+    /// Wall, floor, ceiling and clutter, in that order.
+    pub classes: Vec<ClassScore>,
+}
+
+impl ClassReport {
+    /// The score of one class.
+    pub fn of(&self, class: Class) -> Option<&ClassScore> {
+        self.classes.iter().find(|c| c.class == class.name())
+    }
+}
+
+/// Compares the classes of a segmentation with the truth, point by point (`truth[i]` and
+/// `found[i]` describe the same point; a shorter slice ends the comparison). Points whose truth
+/// is [`Class::Other`] (outliers) count only as false finds.
+///
+/// ```
+/// use spacewise_cloud::Class::*;
+/// let r = spacewise_eval::class_scores(&[Wall, Wall, Floor, Ceiling], &[Wall, Clutter, Floor, Ceiling]);
+/// let w = r.of(Wall).unwrap();
+/// assert_eq!((w.truth, w.found, w.correct), (2, 1, 1));
+/// assert_eq!((w.precision, w.recall), (1.0, 0.5));
+/// assert_eq!(r.accuracy, 0.75);
+/// ```
+pub fn class_scores(truth: &[Class], found: &[Class]) -> ClassReport {
+    let kinds = [Class::Wall, Class::Floor, Class::Ceiling, Class::Clutter];
+    let mut t = [0usize; 4];
+    let mut f = [0usize; 4];
+    let mut c = [0usize; 4];
+    let slot = |k: Class| kinds.iter().position(|&x| x == k);
+    let n = truth.len().min(found.len());
+    for (a, b) in truth.iter().zip(found) {
+        if let Some(i) = slot(*a) {
+            t[i] += 1;
+        }
+        if let Some(j) = slot(*b) {
+            f[j] += 1;
+            if a == b {
+                c[j] += 1;
+            }
+        }
+    }
+    let share = |a: usize, b: usize| if b == 0 { 1.0 } else { a as f64 / b as f64 };
+    ClassReport {
+        points: n,
+        accuracy: share(c[..3].iter().sum(), t[..3].iter().sum()),
+        classes: (0..4)
+            .map(|i| ClassScore {
+                class: kinds[i].name(),
+                truth: t[i],
+                found: f[i],
+                correct: c[i],
+                precision: share(c[i], f[i]),
+                recall: share(c[i], t[i]),
+            })
+            .collect(),
+    }
+}
+
 impl Report {
+    /// Reference rooms matched by a model room with at least this IoU.
+    pub fn rooms_found(&self, min_iou: f64) -> usize {
+        self.rooms.iter().filter(|r| r.iou >= min_iou).count()
+    }
+
     /// A plain-text table for people.
     pub fn table(&self) -> String {
         let pct = |v: f64| format!("{:5.1} %", v * 100.0);
