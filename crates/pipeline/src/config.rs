@@ -18,6 +18,9 @@ pub struct Config {
     pub refine: Refine,
     pub walls: Walls,
     pub openings: Openings,
+    /// Classes and spaces found from an unlabelled cloud (`spacewise segment`; see
+    /// `spacewise_segment::Params`), before the pipeline runs.
+    pub segment: spacewise_segment::Params,
 }
 
 /// Splitting the input by class. Huge clouds are thinned evenly (every k-th point of a class)
@@ -293,6 +296,7 @@ impl Default for Config {
                 min_fill: 0.75,
                 min_frame: 0.5,
             },
+            segment: spacewise_segment::Params::default(),
         }
     }
 }
@@ -394,6 +398,7 @@ impl Config {
                 enabled: false,
                 ..d.openings
             },
+            segment: d.segment,
         }
     }
 
@@ -428,7 +433,7 @@ impl Config {
         let sec = doc
             .get_mut(section)
             .and_then(|s| s.as_table_mut())
-            .ok_or_else(|| format!("--set: no section {section:?} (sections: prepare, orientation, characteristics, placement, adjust, merge, refine, walls, openings)"))?;
+            .ok_or_else(|| format!("--set: no section {section:?} (sections: prepare, orientation, characteristics, placement, adjust, merge, refine, walls, openings, segment)"))?;
         let old = sec
             .get(field)
             .ok_or_else(|| format!("--set: section {section} has no key {field:?}"))?
@@ -497,7 +502,7 @@ impl Config {
         if self.walls.interior_min > self.walls.interior_max {
             return Err("walls.interior_min exceeds walls.interior_max".into());
         }
-        Ok(())
+        self.segment.validate()
     }
 }
 

@@ -1,0 +1,194 @@
+//! The segmentation's thresholds: the `[segment]` section of the pipeline's configuration
+//! (`spacewise_pipeline::Config::segment`, `--set segment.key=value`).
+//!
+//! Every length is in metres. The defaults suit terrestrial laser scans of office storeys
+//! (millimetre to centimetre noise, a few hundred points per square metre and more); the
+//! comments say what each one trades.
+
+use serde::{Deserialize, Serialize};
+
+/// Parameters of [`crate::segment`].
+///
+/// ```
+/// let p = spacewise_segment::Params::default();
+/// assert!(p.validate().is_ok());
+/// assert!(spacewise_segment::Params { wall_cell: 0.0, ..p }.validate().is_err());
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Params {
+    /// The maps (heights, wall columns, free space) are built from at most about this many
+    /// points, every k-th one; every point is then classified against the maps. 0: all points.
+    pub max_points: usize,
+    /// Side of the plan cells (m) whose height histograms (summed over the cell and its eight
+    /// neighbours) give the candidate floor and ceiling levels.
+    pub level_cell: f64,
+    /// Bin width (m) of those height histograms.
+    pub level_bin: f64,
+    /// A level is a horizontal surface when the points within two bins of it outnumber, by
+    /// this factor, what the bins around it (from 3 to 8 bins away) hold on average: walls fill
+    /// a histogram evenly, floors and ceilings make sharp peaks.
+    pub peak_contrast: f64,
+    /// A candidate level needs at least this share of the strongest level of its kind (floor or
+    /// ceiling) in its cell: door lintels and table tops are weaker than the ceiling and floor
+    /// around them.
+    pub peak_share: f64,
+    /// Least height (m) of a ceiling above the floor below it.
+    pub min_room_height: f64,
+    /// Side of the fine plan cells (m) in which each candidate level must be seen again to be
+    /// used there: where a lower (false) ceiling meets a higher one at a wall, each room keeps
+    /// its own.
+    pub fine_cell: f64,
+    /// A point is on a floor or ceiling level when within this many standard deviations of
+    /// it; the deviation is measured from the floor's points...
+    pub surface_sigmas: f64,
+    /// ... but the tolerance is at least this (m) ...
+    pub surface_tolerance_min: f64,
+    /// ... and at most this (m).
+    pub surface_tolerance_max: f64,
+    /// Side of the plan cells (m) of the wall and room maps (a wall face shows as a line of
+    /// these cells; doors must be several cells wide).
+    pub wall_cell: f64,
+    /// A column of points is a wall seed when its points cover at least this share of the
+    /// height from the floor to the ceiling above it (in 32 bands) and reach the ceiling;
+    /// columns that only reach the ceiling (above windows, doors and cupboards) are wall where
+    /// they join a seed.
+    pub wall_height_share: f64,
+    /// A column's bands are counted together with those of the columns within this distance
+    /// (m, a square window), so that a sparsely seen wall still covers its height; its top is
+    /// the highest within one cell.
+    pub wall_neighbourhood: f64,
+    /// A column reaches the ceiling when its highest point is within this distance (m) of it.
+    /// Cupboards, door leaves and tables stop lower.
+    pub wall_top_gap: f64,
+    /// Wall pieces shorter than this in plan (m, in cells times cell size) are clutter.
+    pub min_wall_length: f64,
+    /// Gaps in the wall map up to twice this (m) are closed before the rooms are cut out of the
+    /// free space: a sparsely seen lintel still closes its door.
+    pub wall_closing: f64,
+    /// Gaps in the ceiling (and floor) coverage up to twice this (m) are closed: the free space
+    /// of a room is whole although a scan is sparse far from its station.
+    pub free_closing: f64,
+    /// Without stations, free space narrower than this (m) separates rooms (a door without a
+    /// lintel, an opening): regions wider on both sides become rooms of their own.
+    pub door_width: f64,
+    /// Rooms smaller than this (m²) join the neighbour they share most boundary with.
+    pub min_room_area: f64,
+    /// Regions of free space narrower than this (m) everywhere are no rooms (the inside of a
+    /// thick wall, a door's reveal).
+    pub min_room_width: f64,
+    /// A region of free space is a room only when at least this share of its cells lie under
+    /// the seen ceiling (the outside, seen through windows and doors, has none).
+    pub min_ceiling_share: f64,
+    /// Two rooms are adjacent when their free spaces come within this distance (m) of each
+    /// other (through a wall at most this thick) ...
+    pub adjacency_max_gap: f64,
+    /// ... along at least this length (m).
+    pub adjacency_min_contact: f64,
+    /// A station farther than this (m) from any free space seeds nothing (it lies outside).
+    pub station_snap: f64,
+    /// A cloud whose points (but for 0.2 % at each end) span more than this height (m) is not
+    /// one storey: it is refused, to be cropped storey by storey.
+    pub max_height_span: f64,
+    /// The plan maps hold at most this many cells; a larger storey is mapped with coarser
+    /// cells (with a warning).
+    pub max_plan_cells: usize,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            max_points: 4_000_000,
+            level_cell: 1.0,
+            level_bin: 0.02,
+            peak_contrast: 3.0,
+            peak_share: 0.05,
+            min_room_height: 1.8,
+            fine_cell: 0.25,
+            surface_sigmas: 3.0,
+            surface_tolerance_min: 0.01,
+            surface_tolerance_max: 0.05,
+            wall_cell: 0.05,
+            wall_height_share: 0.5,
+            wall_neighbourhood: 0.1,
+            wall_top_gap: 0.25,
+            min_wall_length: 0.3,
+            wall_closing: 0.1,
+            free_closing: 0.3,
+            door_width: 1.0,
+            min_room_area: 1.5,
+            min_room_width: 0.8,
+            min_ceiling_share: 0.5,
+            adjacency_max_gap: 0.7,
+            adjacency_min_contact: 0.5,
+            station_snap: 1.0,
+            max_height_span: 12.0,
+            max_plan_cells: 25_000_000,
+        }
+    }
+}
+
+impl Params {
+    /// Checks ranges; the message names the key (`segment.KEY`).
+    pub fn validate(&self) -> Result<(), String> {
+        let pos = |v: f64, k: &str| {
+            if v > 0.0 && v.is_finite() {
+                Ok(())
+            } else {
+                Err(format!("segment.{k} must be a positive number, not {v}"))
+            }
+        };
+        let share = |v: f64, k: &str| {
+            if (0.0..=1.0).contains(&v) {
+                Ok(())
+            } else {
+                Err(format!("segment.{k} is a share between 0 and 1, not {v}"))
+            }
+        };
+        pos(self.level_cell, "level_cell")?;
+        pos(self.level_bin, "level_bin")?;
+        pos(self.peak_contrast, "peak_contrast")?;
+        share(self.peak_share, "peak_share")?;
+        pos(self.min_room_height, "min_room_height")?;
+        pos(self.fine_cell, "fine_cell")?;
+        pos(self.surface_sigmas, "surface_sigmas")?;
+        pos(self.surface_tolerance_min, "surface_tolerance_min")?;
+        pos(self.surface_tolerance_max, "surface_tolerance_max")?;
+        if self.surface_tolerance_min > self.surface_tolerance_max {
+            return Err(
+                "segment.surface_tolerance_min exceeds segment.surface_tolerance_max".into(),
+            );
+        }
+        pos(self.wall_cell, "wall_cell")?;
+        share(self.wall_height_share, "wall_height_share")?;
+        pos(self.wall_top_gap, "wall_top_gap")?;
+        pos(self.wall_neighbourhood, "wall_neighbourhood")?;
+        for (v, k) in [
+            (self.min_wall_length, "min_wall_length"),
+            (self.wall_closing, "wall_closing"),
+            (self.free_closing, "free_closing"),
+            (self.door_width, "door_width"),
+            (self.min_room_area, "min_room_area"),
+            (self.min_room_width, "min_room_width"),
+            (self.adjacency_min_contact, "adjacency_min_contact"),
+            (self.station_snap, "station_snap"),
+        ] {
+            if !(v >= 0.0 && v.is_finite()) {
+                return Err(format!("segment.{k} must be zero or more, not {v}"));
+            }
+        }
+        share(self.min_ceiling_share, "min_ceiling_share")?;
+        pos(self.adjacency_max_gap, "adjacency_max_gap")?;
+        pos(self.max_height_span, "max_height_span")?;
+        if self.max_plan_cells < 1000 {
+            return Err(format!(
+                "segment.max_plan_cells must be at least 1000, not {}",
+                self.max_plan_cells
+            ));
+        }
+        if self.fine_cell > self.level_cell {
+            return Err("segment.fine_cell must not exceed segment.level_cell".into());
+        }
+        Ok(())
+    }
+}
