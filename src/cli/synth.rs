@@ -1,0 +1,264 @@
+//! `spacewise synth`: simulate a labelled scan of a generated building and write it in every
+//! format the readers take, with its adjacency matrix and reference model.
+
+use super::output::{self, write_file, WriteArgs};
+use super::print::outln;
+use anyhow::{bail, Result};
+use clap::{Args, ValueEnum};
+use spacewise_cloud::{adjacency, text::WriteLayout, ClassMap};
+use spacewise_export::outputs::OutputDir;
+use spacewise_synth::{Difficulty, LabelsOn, LayoutKind, SynthOptions};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// The arguments of `spacewise synth`.
+#[derive(Args)]
+pub struct SynthArgs {
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    #[arg(long)]
+    out: PathBuf,
+    #[arg(long, value_enum, default_value_t = DifficultyArg::Medium)]
+    difficulty: DifficultyArg,
+    #[arg(long)]
+    points: Option<usize>,
+    #[arg(long, value_enum)]
+    layout: Option<LayoutArg>,
+    #[arg(long)]
+    rooms: Option<usize>,
+    /// Rotation of the storey, degrees.
+    #[arg(long, allow_hyphen_values = true)]
+    rotation: Option<f64>,
+    /// Offset X,Y,Z of the storey (georeferenced coordinates).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    offset: Option<Vec<f64>>,
+    #[arg(long, value_enum)]
+    labels_on: Option<LabelsArg>,
+    /// Range noise (m).
+    #[arg(long)]
+    noise: Option<f64>,
+    /// Cloud formats to write: txt (semantic.txt, spaces.txt, cloud.txt), ply, las, laz, pcd, e57, s3dis.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "txt,ply,las,laz,pcd,e57,s3dis"
+    )]
+    formats: Vec<String>,
+    #[command(flatten)]
+    write: WriteArgs,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum DifficultyArg {
+    Easy,
+    Medium,
+    Hard,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum LayoutArg {
+    Auto,
+    Offices,
+    Split,
+    Angled,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum LabelsArg {
+    Floor,
+    Ceiling,
+    Both,
+}
+
+fn synth_options(a: &SynthArgs) -> Result<SynthOptions> {
+    let d = match a.difficulty {
+        DifficultyArg::Easy => Difficulty::Easy,
+        DifficultyArg::Medium => Difficulty::Medium,
+        DifficultyArg::Hard => Difficulty::Hard,
+    };
+    let mut o = SynthOptions::for_difficulty(a.seed, d);
+    if let Some(p) = a.points {
+        o.points = p;
+    }
+    if let Some(l) = a.layout {
+        o.layout = match l {
+            LayoutArg::Auto => LayoutKind::Auto,
+            LayoutArg::Offices => LayoutKind::Offices,
+            LayoutArg::Split => LayoutKind::Split,
+            LayoutArg::Angled => LayoutKind::Angled,
+        };
+    }
+    if let Some(r) = a.rooms {
+        o.rooms = r;
+    }
+    if let Some(r) = a.rotation {
+        o.rotation_deg = r;
+    }
+    if let Some(v) = &a.offset {
+        let [x, y, z] = v[..] else {
+            bail!(
+                "--offset takes X,Y,Z (three numbers), not {} numbers",
+                v.len()
+            )
+        };
+        o.offset = [x, y, z];
+    }
+    if let Some(l) = a.labels_on {
+        o.labels_on = match l {
+            LabelsArg::Floor => LabelsOn::Floor,
+            LabelsArg::Ceiling => LabelsOn::Ceiling,
+            LabelsArg::Both => LabelsOn::Both,
+        };
+    }
+    if let Some(n) = a.noise {
+        o.noise = n;
+    }
+    Ok(o)
+}
+
+/// Writes a generated building in every format the readers take, with its adjacency and reference.
+/// The entries `synth` writes into `--out` (all formats): the set it replaces.
+pub const FILES: [&str; 12] = [
+    "semantic.txt",
+    "spaces.txt",
+    "cloud.txt",
+    "cloud.ply",
+    "cloud.las",
+    "cloud.laz",
+    "cloud.pcd",
+    "cloud.e57",
+    "s3dis",
+    "adjacency.csv",
+    "reference.json",
+    "reference.svg",
+];
+
+/// Writes a generated building into the folder `out` of the transaction `tx` (a path relative
+/// to it: `""`, or the demo's `input`) in every format asked for, with its adjacency and
+/// reference; returns the sanitizer's repairs of the reference.
+pub fn write_building(
+    tx: &OutputDir,
+    out: &Path,
+    b: &spacewise_synth::Building,
+    formats: &[String],
+) -> Result<Vec<String>> {
+    for f in formats {
+        if !["txt", "ply", "las", "laz", "pcd", "e57", "s3dis"].contains(&f.as_str()) {
+            bail!("--formats: unknown format \"{f}\" (txt, ply, las, laz, pcd, e57, s3dis)");
+        }
+    }
+    let classes = ClassMap::thesis();
+    let want = |f: &str| formats.iter().any(|x| x == f);
+    if want("txt") {
+        for (name, layout) in [
+            ("semantic.txt", WriteLayout::Semantic),
+            ("spaces.txt", WriteLayout::Spaces),
+            ("cloud.txt", WriteLayout::Combined),
+        ] {
+            write_file(tx, out.join(name), |w| {
+                spacewise_cloud::text::write(w, &b.cloud, &classes, layout)
+            })?;
+        }
+    }
+    if want("ply") {
+        write_file(tx, out.join("cloud.ply"), |w| {
+            spacewise_cloud::ply::write(w, &b.cloud, &classes)
+        })?;
+    }
+    for (f, compress) in [("las", false), ("laz", true)] {
+        if want(f) {
+            write_file(tx, out.join(format!("cloud.{f}")), |w| {
+                spacewise_cloud::las::write(w, &b.cloud, &classes, compress)
+            })?;
+        }
+    }
+    if want("pcd") {
+        write_file(tx, out.join("cloud.pcd"), |w| {
+            spacewise_cloud::pcd::write(w, &b.cloud, &classes)
+        })?;
+    }
+    if want("e57") {
+        // One scan per room's stations, named like the S3DIS rooms.
+        let names: Vec<String> = b
+            .reference
+            .spaces
+            .iter()
+            .map(|s| format!("room_{}", s.source_label))
+            .collect();
+        write_file(tx, out.join("cloud.e57"), |w| {
+            spacewise_cloud::e57::write(w, &b.cloud, &classes, &b.seen_from, &names)
+        })?;
+    }
+    if want("s3dis") {
+        write_s3dis(tx, &out.join("s3dis").join("Area_1"), b)?;
+    }
+    write_file(tx, out.join("adjacency.csv"), |w| {
+        adjacency::write_csv(w, &b.adjacency, |l| format!("Room {l}"))
+    })?;
+    let reference = spacewise_export::sanitize::sanitize(&b.reference);
+    write_file(tx, out.join("reference.json"), |w| {
+        w.write_all(reference.model.to_json().as_bytes())
+    })?;
+    let svg = spacewise_export::svg::plan(&reference.model, Some(&b.cloud), 40_000);
+    write_file(tx, out.join("reference.svg"), |w| {
+        w.write_all(svg.as_bytes())
+    })?;
+    Ok(reference.repairs)
+}
+
+/// The S3DIS layout: `<room>/Annotations/<class>_1.txt` (`x y z r g b`), each point in the room
+/// whose station saw it.
+fn write_s3dis(tx: &OutputDir, area: &Path, b: &spacewise_synth::Building) -> Result<()> {
+    use std::fmt::Write as _;
+    let names: Vec<String> = b
+        .reference
+        .spaces
+        .iter()
+        .map(|s| format!("room_{}", s.source_label))
+        .collect();
+    let mut files: std::collections::BTreeMap<(usize, &'static str), String> = Default::default();
+    for i in 0..b.cloud.len() {
+        let room = b.seen_from[i] as usize;
+        let class = match b.cloud.class[i] {
+            spacewise_cloud::Class::Clutter => "clutter",
+            c => c.name(),
+        };
+        let t = files.entry((room, class)).or_default();
+        let _ = writeln!(
+            t,
+            "{:.4} {:.4} {:.4} 128 128 128",
+            b.cloud.x[i], b.cloud.y[i], b.cloud.z[i]
+        );
+    }
+    for ((room, class), text) in files {
+        let dir = area.join(&names[room]).join("Annotations");
+        write_file(tx, dir.join(format!("{class}_1.txt")), |w| {
+            w.write_all(text.as_bytes())
+        })?;
+    }
+    Ok(())
+}
+
+/// Runs `spacewise synth`.
+pub fn run(a: &SynthArgs) -> Result<()> {
+    let t = Instant::now();
+    let b = spacewise_synth::generate(&synth_options(a)?);
+    let gen = t.elapsed().as_secs_f64();
+    let tx = output::begin(&a.out, Box::new(|n| FILES.contains(&n)), &a.write)?;
+    let repairs = write_building(&tx, Path::new(""), &b, &a.formats)?;
+    tx.commit()?;
+    outln!(
+        "spacewise synth: {} points, {} spaces, {} walls, {} openings in {:.2} s; wrote {} ({}, adjacency.csv, reference.json)",
+        b.cloud.len(),
+        b.reference.spaces.len(),
+        b.reference.walls.len(),
+        b.reference.openings.len(),
+        gen,
+        a.out.display(),
+        a.formats.join(", ")
+    );
+    for r in &repairs {
+        outln!("  warning: reference: {r}");
+    }
+    Ok(())
+}
