@@ -71,6 +71,28 @@ pub fn check(path: &Path) -> Result<(), CloudError> {
     Ok(())
 }
 
+/// The scanner positions of an E57 file: each scan's pose translation (where its own
+/// coordinates have their origin: the scanner's centre), in scan order; `None` for a scan
+/// without a pose. Scans without points are left out, as [`read_path`] leaves them.
+pub fn poses(path: &Path) -> Result<Vec<Option<[f64; 3]>>, CloudError> {
+    check(path)?;
+    let reader = e57::E57Reader::from_file(path).map_err(|e| CloudError::Format {
+        path: path.to_path_buf(),
+        message: format!("not a readable E57 file: {e}"),
+    })?;
+    Ok(reader
+        .pointclouds()
+        .iter()
+        .filter(|pc| pc.records > 0)
+        .map(|pc| {
+            pc.transform
+                .as_ref()
+                .map(|t| [t.translation.x, t.translation.y, t.translation.z])
+        })
+        .map(|p| p.filter(|p| p.iter().all(|v| v.is_finite())))
+        .collect())
+}
+
 /// Reads every scan of an E57 file into `cloud`.
 pub fn read_path(
     path: &Path,
@@ -212,11 +234,26 @@ pub fn read_path(
 /// stored relative to its own pose (a translation), with `spacewise:class` and
 /// `spacewise:space` integer attributes (-1: no space).
 pub fn write<W: std::io::Write>(
-    mut w: W,
+    w: W,
     cloud: &PointCloud,
     classes: &ClassMap,
     scan_of: &[u32],
     names: &[String],
+) -> std::io::Result<()> {
+    write_scans(w, cloud, Some(classes), scan_of, names, None)
+}
+
+/// [`write`], with the class and space attributes only when `classes` is given (a raw scan
+/// has none), and each scan's pose at its station (`stations[scan]`, the scanner's centre, as
+/// a scanner or a registration tool writes it; [`poses`] reads it back) when given, else at
+/// a whole-metre corner near its first point.
+pub fn write_scans<W: std::io::Write>(
+    mut w: W,
+    cloud: &PointCloud,
+    classes: Option<&ClassMap>,
+    scan_of: &[u32],
+    names: &[String],
+    stations: Option<&[[f64; 3]]>,
 ) -> std::io::Result<()> {
     let io = |e: e57::Error| std::io::Error::other(e.to_string());
     let mut buf = std::io::Cursor::new(Vec::new());
@@ -239,12 +276,15 @@ pub fn write<W: std::io::Write>(
             if idx.is_empty() {
                 continue;
             }
-            let origin = [
-                cloud.x[idx[0]].floor(),
-                cloud.y[idx[0]].floor(),
-                cloud.z[idx[0]].floor(),
-            ];
-            let proto = vec![
+            let origin = match stations.and_then(|st| st.get(scan)) {
+                Some(p) => *p,
+                None => [
+                    cloud.x[idx[0]].floor(),
+                    cloud.y[idx[0]].floor(),
+                    cloud.z[idx[0]].floor(),
+                ],
+            };
+            let mut proto = vec![
                 Record {
                     name: RecordName::CartesianX,
                     data_type: RecordDataType::Double {
@@ -278,6 +318,9 @@ pub fn write<W: std::io::Write>(
                     },
                 },
             ];
+            if classes.is_none() {
+                proto.truncate(3);
+            }
             let guid = format!("spacewise-scan-{scan}");
             let mut pc = writer.add_pointcloud(&guid, proto).map_err(io)?;
             pc.set_name(Some(name.clone()));
@@ -295,14 +338,18 @@ pub fn write<W: std::io::Write>(
                 },
             }));
             for &i in &idx {
-                pc.add_point(vec![
+                let mut values = vec![
                     RecordValue::Double(cloud.x[i] - origin[0]),
                     RecordValue::Double(cloud.y[i] - origin[1]),
                     RecordValue::Double(cloud.z[i] - origin[2]),
-                    RecordValue::Integer(classes.code_of(cloud.class[i]).unwrap_or(-1)),
-                    RecordValue::Integer(cloud.space_code(i) as i64),
-                ])
-                .map_err(io)?;
+                ];
+                if let Some(classes) = classes {
+                    values.push(RecordValue::Integer(
+                        classes.code_of(cloud.class[i]).unwrap_or(-1),
+                    ));
+                    values.push(RecordValue::Integer(cloud.space_code(i) as i64));
+                }
+                pc.add_point(values).map_err(io)?;
             }
             pc.finalize().map_err(io)?;
         }
@@ -383,5 +430,36 @@ mod tests {
             &mut PointCloud::default()
         )
         .is_err());
+    }
+
+    #[test]
+    fn raw_scans_carry_coordinates_and_their_stations() {
+        let mut c = PointCloud::default();
+        c.push([10.5, 20.25, 1.0], Class::Other, NO_SPACE);
+        c.push([12.0, 21.0, 0.0], Class::Other, NO_SPACE);
+        c.push([30.0, 20.0, 2.5], Class::Other, NO_SPACE);
+        let stations = [[11.0, 20.0, 1.5], [29.0, 21.0, 1.6]];
+        let mut bytes = Vec::new();
+        let names = ["scan_1".to_string(), "scan_2".to_string()];
+        write_scans(&mut bytes, &c, None, &[0, 0, 1], &names, Some(&stations)).unwrap();
+        let p = std::env::temp_dir().join(format!("spacewise-e57-raw-{}.e57", std::process::id()));
+        std::fs::write(&p, &bytes).unwrap();
+        assert_eq!(
+            poses(&p).unwrap(),
+            vec![Some(stations[0]), Some(stations[1])]
+        );
+        let mut back = PointCloud::default();
+        read_path(
+            &p,
+            &ReadOptions::new(Role::Points),
+            &ClassMap::thesis(),
+            &mut back,
+        )
+        .unwrap();
+        std::fs::remove_file(&p).ok();
+        assert_eq!(back.x, c.x);
+        assert_eq!(back.z, c.z);
+        assert_eq!(back.class, vec![Class::Other; 3]);
+        assert_eq!(back.space, vec![NO_SPACE; 3]);
     }
 }

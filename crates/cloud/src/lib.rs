@@ -28,6 +28,7 @@ pub mod pcd;
 pub mod ply;
 pub mod points;
 pub mod s3dis;
+pub mod stations;
 pub mod text;
 
 pub use adjacency::Adjacency;
@@ -46,6 +47,9 @@ pub enum Role {
     Spaces,
     /// One cloud with both: `x y z class space`.
     Combined,
+    /// Coordinates, with a class and a space where the file has them (an unlabelled scan, for
+    /// `spacewise segment`): nothing is required but `x y z`.
+    Points,
 }
 
 /// Options shared by all readers.

@@ -441,7 +441,7 @@ pub fn read_path(
 pub fn write<W: Write>(mut w: W, cloud: &PointCloud, classes: &ClassMap) -> std::io::Result<()> {
     let n = cloud.len();
     write!(w, "# .PCD v0.7 - written by spacewise\nVERSION 0.7\nFIELDS x y z class space\nSIZE 8 8 8 4 4\nTYPE F F F I I\nCOUNT 1 1 1 1 1\nWIDTH {n}\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS {n}\nDATA binary\n")?;
-    crate::points::write_records(&mut w, cloud, classes)
+    crate::points::write_records(&mut w, cloud, Some(classes))
 }
 
 #[cfg(test)]

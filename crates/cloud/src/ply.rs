@@ -488,7 +488,17 @@ pub fn write<W: Write>(mut w: W, cloud: &PointCloud, classes: &ClassMap) -> std:
         "ply\nformat binary_little_endian 1.0\ncomment written by spacewise\nelement vertex {}\nproperty double x\nproperty double y\nproperty double z\nproperty int class\nproperty int space\nend_header\n",
         cloud.len()
     )?;
-    crate::points::write_records(&mut w, cloud, classes)
+    crate::points::write_records(&mut w, cloud, Some(classes))
+}
+
+/// Writes `cloud` as binary PLY with coordinates only (`x y z` as doubles): a raw scan.
+pub fn write_points<W: Write>(mut w: W, cloud: &PointCloud) -> std::io::Result<()> {
+    write!(
+        w,
+        "ply\nformat binary_little_endian 1.0\ncomment written by spacewise\nelement vertex {}\nproperty double x\nproperty double y\nproperty double z\nend_header\n",
+        cloud.len()
+    )?;
+    crate::points::write_records(&mut w, cloud, None)
 }
 
 #[cfg(test)]
@@ -501,6 +511,25 @@ mod tests {
         let p = std::env::temp_dir().join(format!("spacewise-ply-{}-{name}", std::process::id()));
         std::fs::write(&p, bytes).unwrap();
         p
+    }
+
+    #[test]
+    fn a_raw_scan_has_coordinates_only() {
+        let mut c = PointCloud::default();
+        c.push([700_000.125, 5_300_000.5, 1.0], Class::Other, NO_SPACE);
+        let mut bytes = Vec::new();
+        write_points(&mut bytes, &c).unwrap();
+        let p = tmp("raw.ply", &bytes);
+        let mut back = PointCloud::default();
+        let o = ReadOptions::new(crate::Role::Points);
+        read_path(&p, &o, &ClassMap::thesis(), &mut back).unwrap();
+        std::fs::remove_file(&p).ok();
+        assert_eq!(
+            (back.x[0], back.class[0], back.space[0]),
+            (700_000.125, Class::Other, NO_SPACE)
+        );
+        let o = ReadOptions::new(crate::Role::Combined);
+        assert!(read_path(&tmp("raw2.ply", &bytes), &o, &ClassMap::thesis(), &mut back).is_err());
     }
 
     #[test]

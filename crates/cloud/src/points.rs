@@ -65,6 +65,40 @@ pub struct PointCloud {
 }
 
 impl PointCloud {
+    /// Appends the points of `other`, its space labels interned into this cloud's table.
+    ///
+    /// ```
+    /// use spacewise_cloud::{Class, PointCloud, NO_SPACE};
+    /// use spacewise_model::Label;
+    /// let (mut a, mut b) = (PointCloud::default(), PointCloud::default());
+    /// let s = b.labels.intern(Label::Int(4));
+    /// a.push([0.0, 0.0, 0.0], Class::Wall, NO_SPACE);
+    /// b.push([1.0, 0.0, 0.0], Class::Floor, s);
+    /// a.append(b);
+    /// assert_eq!(a.len(), 2);
+    /// assert_eq!(a.labels.get(a.space[1]), &Label::Int(4));
+    /// ```
+    pub fn append(&mut self, other: PointCloud) {
+        let map: Vec<u32> = other
+            .labels
+            .iter()
+            .map(|l| self.labels.intern(l.clone()))
+            .collect();
+        self.x.extend(other.x);
+        self.y.extend(other.y);
+        self.z.extend(other.z);
+        self.class.extend(other.class);
+        self.space.extend(
+            other
+                .space
+                .iter()
+                .map(|&s| if s == NO_SPACE { s } else { map[s as usize] }),
+        );
+        for (k, v) in other.unknown_codes {
+            *self.unknown_codes.entry(k).or_insert(0) += v;
+        }
+    }
+
     pub fn len(&self) -> usize {
         self.x.len()
     }
@@ -193,16 +227,18 @@ impl PointCloud {
 pub(crate) fn write_records<W: std::io::Write>(
     w: &mut W,
     cloud: &PointCloud,
-    classes: &crate::ClassMap,
+    classes: Option<&crate::ClassMap>,
 ) -> std::io::Result<()> {
     let mut buf = Vec::with_capacity(32 * 4096);
     for i in 0..cloud.len() {
         for v in [cloud.x[i], cloud.y[i], cloud.z[i]] {
             buf.extend_from_slice(&v.to_le_bytes());
         }
-        let code = classes.code_of(cloud.class[i]).unwrap_or(-1) as i32;
-        buf.extend_from_slice(&code.to_le_bytes());
-        buf.extend_from_slice(&cloud.space_code(i).to_le_bytes());
+        if let Some(classes) = classes {
+            let code = classes.code_of(cloud.class[i]).unwrap_or(-1) as i32;
+            buf.extend_from_slice(&code.to_le_bytes());
+            buf.extend_from_slice(&cloud.space_code(i).to_le_bytes());
+        }
         if buf.len() >= 32 * 4096 {
             w.write_all(&buf)?;
             buf.clear();

@@ -335,6 +335,8 @@ fn detect_layout(
         let n = first.len();
         use Column::*;
         match (opts.role, n) {
+            (Role::Points, 3) => vec![X, Y, Z],
+            (Role::Points, 4) => vec![X, Y, Z, Class],
             (_, 0..=3) => {
                 return Err(CloudError::Parse {
                     path: path.to_path_buf(),
@@ -342,6 +344,10 @@ fn detect_layout(
                     message: format!("expected x y z and a label, found {n} columns"),
                 })
             }
+            // x y z class space as written; more columns without a header are attributes
+            // (colour, intensity) of a raw scan.
+            (Role::Points, 5) => vec![X, Y, Z, Class, Space],
+            (Role::Points, _) => vec![X, Y, Z],
             (Role::Semantic, _) => vec![X, Y, Z, Class],
             (Role::Spaces, _) => vec![X, Y, Z, Space],
             (Role::Combined, 4) => {
@@ -527,6 +533,27 @@ mod tests {
     }
 
     #[test]
+    fn an_unlabelled_cloud_needs_only_coordinates() {
+        let c = read("1 2 0\n3 4 0.5\n", Role::Points).unwrap();
+        assert_eq!(c.len(), 2);
+        assert_eq!(c.class, vec![Class::Other; 2]);
+        assert_eq!(c.space, vec![NO_SPACE; 2]);
+        let c = read("x y z intensity\n1 2 0 17\n", Role::Points).unwrap();
+        assert_eq!(c.class[0], Class::Other);
+        let c = read("1 2 0 3\n", Role::Points).unwrap();
+        assert_eq!(c.class[0], Class::Wall, "a fourth column is the class");
+        assert!(read("1 2\n", Role::Points).is_err());
+        let c = read("1 2 0 200 100 50\n", Role::Points).unwrap();
+        assert_eq!(c.class[0], Class::Other, "colours are no class");
+        let mut out = Vec::new();
+        write(&mut out, &c, &ClassMap::thesis(), WriteLayout::Points).unwrap();
+        assert_eq!(
+            String::from_utf8(out).unwrap(),
+            "x y z\n1.0000 2.0000 0.0000\n"
+        );
+    }
+
+    #[test]
     fn a_space_wise_cloud_may_call_its_space_label() {
         let c = read("x y z label\n1 2 0 9\n", Role::Spaces).unwrap();
         assert_eq!(c.labels.get(c.space[0]), &Label::Int(9));
@@ -643,6 +670,8 @@ pub enum WriteLayout {
     Spaces,
     /// `x y z class space` for every point (`-1` for no space).
     Combined,
+    /// `x y z` for every point: an unlabelled scan.
+    Points,
 }
 
 /// Writes a text cloud with a header line; coordinates to 0.1 mm, classes as their codes.
@@ -657,6 +686,7 @@ pub fn write<W: std::io::Write>(
         WriteLayout::Semantic => "x y z class\n",
         WriteLayout::Spaces => "x y z space\n",
         WriteLayout::Combined => "x y z class space\n",
+        WriteLayout::Points => "x y z\n",
     };
     w.write_all(header.as_bytes())?;
     let mut buf = String::with_capacity(1 << 20);
@@ -666,10 +696,10 @@ pub fn write<W: std::io::Write>(
             continue;
         }
         let _ = write!(buf, "{:.4} {:.4} {:.4}", cloud.x[i], cloud.y[i], cloud.z[i]);
-        if layout != WriteLayout::Spaces {
+        if matches!(layout, WriteLayout::Semantic | WriteLayout::Combined) {
             let _ = write!(buf, " {}", classes.code_of(cloud.class[i]).unwrap_or(-1));
         }
-        if layout != WriteLayout::Semantic {
+        if matches!(layout, WriteLayout::Spaces | WriteLayout::Combined) {
             if space == NO_SPACE {
                 buf.push_str(" -1");
             } else {
