@@ -281,6 +281,26 @@ pub fn number(v: f64) -> String {
     }
 }
 
+/// `Ok` when `v` is finite and in `[lo, hi]`; else the message configuration checks give,
+/// naming `key` and the range.
+///
+/// ```
+/// assert!(spacewise_model::within("a.b", 0.5, 0.0, 1.0).is_ok());
+/// assert_eq!(spacewise_model::within("a.b", f64::NAN, 0.0, 1.0).unwrap_err(), "a.b must be a number from 0 to 1, not NaN");
+/// ```
+pub fn within(key: &str, v: f64, lo: f64, hi: f64) -> Result<(), String> {
+    if v.is_finite() && (lo..=hi).contains(&v) {
+        Ok(())
+    } else {
+        Err(format!(
+            "{key} must be a number from {} to {}, not {}",
+            number(lo),
+            number(hi),
+            number(v)
+        ))
+    }
+}
+
 /// The largest absolute coordinate or elevation (m) a model may hold: beyond any projected
 /// CRS, and far enough from `f64`'s limits that areas, lengths and rounding stay finite.
 pub const MAX_COORDINATE: f64 = 1e9;

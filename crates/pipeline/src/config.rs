@@ -9,7 +9,7 @@
 //! stage allocate without bound, loop for ever or panic.
 
 use serde::{Deserialize, Serialize};
-use spacewise_model::number;
+use spacewise_model::within;
 
 /// All parameters of the pipeline.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -660,20 +660,6 @@ impl Config {
         within("sanitize.extent", s.extent, 10.0, 5000.0)?;
         within("sanitize.max_coordinate", s.max_coordinate, 1e3, 1e9)?;
         self.segment.validate()
-    }
-}
-
-/// `v` finite and in `[lo, hi]`.
-fn within(key: &str, v: f64, lo: f64, hi: f64) -> Result<(), String> {
-    if v.is_finite() && (lo..=hi).contains(&v) {
-        Ok(())
-    } else {
-        Err(format!(
-            "{key} must be a number from {} to {}, not {}",
-            number(lo),
-            number(hi),
-            number(v)
-        ))
     }
 }
 

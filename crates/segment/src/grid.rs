@@ -29,9 +29,11 @@ pub struct Raster {
 }
 
 impl Raster {
-    /// The raster of cells of side `cell` covering `[lo, hi]`.
+    /// The raster of cells of side `cell` covering `[lo, hi]` (at most 10⁷ cells a side, so
+    /// that [`Raster::len`] never overflows: callers coarsen `cell` until the raster is as
+    /// small as they need).
     pub fn new(lo: [f64; 2], hi: [f64; 2], cell: f64) -> Raster {
-        let n = |a: f64, b: f64| (((b - a) / cell).ceil() as usize).max(1);
+        let n = |a: f64, b: f64| (((b - a) / cell).ceil().min(1e7) as usize).max(1);
         Raster {
             x0: lo[0],
             y0: lo[1],

@@ -179,8 +179,13 @@ impl Levels {
         while Raster::new(lo, hi, cell).len() * nb > 64_000_000 {
             cell *= 1.5;
         }
+        // Fine cells too, past a quarter of the plan maps' cells.
+        let mut fine_cell = p.fine_cell.min(cell);
+        while Raster::new(lo, hi, fine_cell).len() > p.max_plan_cells / 4 {
+            fine_cell *= 1.5;
+        }
+        let cell = cell.max(fine_cell);
         let coarse = Raster::new(lo, hi, cell);
-        let fine_cell = p.fine_cell.min(cell);
         let fine = Raster::new(lo, hi, fine_cell);
         let zbin = |z: f64| -> Option<usize> {
             // Non-negative values truncate to their floor.

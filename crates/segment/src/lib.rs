@@ -120,7 +120,12 @@ pub struct Stage {
 }
 
 /// The stages, in the order [`segment_with`] reports them.
-pub const STAGES: [&str; 4] = ["levels", "walls", "rooms", "labels"];
+pub const STAGES: [&str; 4] = [
+    "segment levels",
+    "segment walls",
+    "segment rooms",
+    "segment labels",
+];
 
 /// What the segmentation found besides the labels it wrote.
 #[derive(Debug, Clone)]
@@ -144,6 +149,35 @@ pub struct Segmentation {
     pub classes: BTreeMap<Class, usize>,
     pub warnings: Vec<String>,
     pub stages: Vec<Stage>,
+}
+
+/// Why `cloud` needs segmenting before the pipeline can use it, or `None` when it is labelled
+/// (some wall points, and some points with a space). A raw scan has no classes at all (every
+/// point [`Class::Other`]), or one code for every point (LAS "never classified").
+///
+/// ```
+/// use spacewise_cloud::{Class, PointCloud, NO_SPACE};
+/// let mut c = PointCloud::default();
+/// c.push([0.0, 0.0, 0.0], Class::Other, NO_SPACE);
+/// assert_eq!(spacewise_segment::unlabelled(&c).unwrap(), "no point has a class");
+/// c.class[0] = Class::Wall;
+/// assert_eq!(spacewise_segment::unlabelled(&c).unwrap(), "every point has the same class");
+/// c.push([1.0, 0.0, 0.0], Class::Floor, NO_SPACE);
+/// assert_eq!(spacewise_segment::unlabelled(&c).unwrap(), "no point has a space");
+/// ```
+pub fn unlabelled(cloud: &PointCloud) -> Option<&'static str> {
+    let classes = cloud.class_histogram();
+    if classes.keys().all(|c| *c == Class::Other) {
+        Some("no point has a class")
+    } else if classes.len() == 1 {
+        Some("every point has the same class")
+    } else if !classes.contains_key(&Class::Wall) {
+        Some("no point is classed wall")
+    } else if cloud.space.iter().all(|&s| s == NO_SPACE) {
+        Some("no point has a space")
+    } else {
+        None
+    }
 }
 
 /// Runs the segmentation, writing `class` and `space` of every point of `cloud`.
@@ -247,7 +281,7 @@ pub fn segment_with(
     stage(
         &mut stages,
         progress,
-        "levels",
+        "segment levels",
         t,
         format!(
             "{} of {n} points sampled; floor at {:?} m, ceilings at {:?} m; bands ±{:.3} m (floor), ±{:.3} m (ceiling)",
@@ -297,7 +331,7 @@ pub fn segment_with(
     stage(
         &mut stages,
         progress,
-        "walls",
+        "segment walls",
         t,
         format!(
             "{wall_cells} wall cells of {:.2} m ({:.0} m² of plan)",
@@ -337,7 +371,7 @@ pub fn segment_with(
     stage(
         &mut stages,
         progress,
-        "rooms",
+        "segment rooms",
         t,
         format!(
             "{} rooms ({}), {} adjacent pairs",
@@ -393,7 +427,7 @@ pub fn segment_with(
     stage(
         &mut stages,
         progress,
-        "labels",
+        "segment labels",
         t,
         format!(
             "{} wall, {} floor, {} ceiling, {} clutter points",

@@ -6,6 +6,7 @@
 //! comments say what each one trades.
 
 use serde::{Deserialize, Serialize};
+use spacewise_model::within;
 
 /// Parameters of [`crate::segment`].
 ///
@@ -13,6 +14,7 @@ use serde::{Deserialize, Serialize};
 /// let p = spacewise_segment::Params::default();
 /// assert!(p.validate().is_ok());
 /// assert!(spacewise_segment::Params { wall_cell: 0.0, ..p }.validate().is_err());
+/// assert!(spacewise_segment::Params { min_room_area: f64::NAN, ..p }.validate().is_err());
 /// ```
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -123,71 +125,72 @@ impl Default for Params {
             adjacency_min_contact: 0.5,
             station_snap: 1.0,
             max_height_span: 12.0,
-            max_plan_cells: 25_000_000,
+            max_plan_cells: 8_000_000,
         }
     }
 }
 
 impl Params {
-    /// Checks ranges; the message names the key (`segment.KEY`).
+    /// Checks every value for finiteness and range (the ranges below keep every map and
+    /// histogram bounded); the message names the key (`segment.KEY`) and the range.
+    ///
+    /// ```
+    /// let mut p = spacewise_segment::Params::default();
+    /// p.level_bin = 1e-9;
+    /// assert_eq!(p.validate().unwrap_err(), "segment.level_bin must be a number from 0.002 to 0.2, not 1e-9");
+    /// ```
     pub fn validate(&self) -> Result<(), String> {
-        let pos = |v: f64, k: &str| {
-            if v > 0.0 && v.is_finite() {
-                Ok(())
-            } else {
-                Err(format!("segment.{k} must be a positive number, not {v}"))
-            }
-        };
-        let share = |v: f64, k: &str| {
-            if (0.0..=1.0).contains(&v) {
-                Ok(())
-            } else {
-                Err(format!("segment.{k} is a share between 0 and 1, not {v}"))
-            }
-        };
-        pos(self.level_cell, "level_cell")?;
-        pos(self.level_bin, "level_bin")?;
-        pos(self.peak_contrast, "peak_contrast")?;
-        share(self.peak_share, "peak_share")?;
-        pos(self.min_room_height, "min_room_height")?;
-        pos(self.fine_cell, "fine_cell")?;
-        pos(self.surface_sigmas, "surface_sigmas")?;
-        pos(self.surface_tolerance_min, "surface_tolerance_min")?;
-        pos(self.surface_tolerance_max, "surface_tolerance_max")?;
-        if self.surface_tolerance_min > self.surface_tolerance_max {
-            return Err(
-                "segment.surface_tolerance_min exceeds segment.surface_tolerance_max".into(),
-            );
-        }
-        pos(self.wall_cell, "wall_cell")?;
-        share(self.wall_height_share, "wall_height_share")?;
-        pos(self.wall_top_gap, "wall_top_gap")?;
-        pos(self.wall_neighbourhood, "wall_neighbourhood")?;
-        for (v, k) in [
-            (self.min_wall_length, "min_wall_length"),
-            (self.wall_closing, "wall_closing"),
-            (self.free_closing, "free_closing"),
-            (self.door_width, "door_width"),
-            (self.min_room_area, "min_room_area"),
-            (self.min_room_width, "min_room_width"),
-            (self.adjacency_min_contact, "adjacency_min_contact"),
-            (self.station_snap, "station_snap"),
-        ] {
-            if !(v >= 0.0 && v.is_finite()) {
-                return Err(format!("segment.{k} must be zero or more, not {v}"));
-            }
-        }
-        share(self.min_ceiling_share, "min_ceiling_share")?;
-        pos(self.adjacency_max_gap, "adjacency_max_gap")?;
-        pos(self.max_height_span, "max_height_span")?;
-        if self.max_plan_cells < 1000 {
+        let within = |k: &str, v: f64, lo: f64, hi: f64| within(&format!("segment.{k}"), v, lo, hi);
+        if self.max_points != 0 && !(1000..=1_000_000_000).contains(&self.max_points) {
             return Err(format!(
-                "segment.max_plan_cells must be at least 1000, not {}",
-                self.max_plan_cells
+                "segment.max_points must be 0 (every point) or from 1000 to 1e9, not {}",
+                self.max_points
             ));
         }
-        if self.fine_cell > self.level_cell {
-            return Err("segment.fine_cell must not exceed segment.level_cell".into());
+        within("level_cell", self.level_cell, 0.1, 10.0)?;
+        within("level_bin", self.level_bin, 0.002, 0.2)?;
+        within("peak_contrast", self.peak_contrast, 1.0, 100.0)?;
+        within("peak_share", self.peak_share, 0.0, 1.0)?;
+        within("min_room_height", self.min_room_height, 0.5, 20.0)?;
+        within("fine_cell", self.fine_cell, 0.05, self.level_cell)?;
+        within("surface_sigmas", self.surface_sigmas, 0.5, 10.0)?;
+        within(
+            "surface_tolerance_min",
+            self.surface_tolerance_min,
+            0.001,
+            0.5,
+        )?;
+        within(
+            "surface_tolerance_max",
+            self.surface_tolerance_max,
+            self.surface_tolerance_min,
+            0.5,
+        )?;
+        within("wall_cell", self.wall_cell, 0.01, 0.5)?;
+        within("wall_height_share", self.wall_height_share, 0.0, 1.0)?;
+        within("wall_neighbourhood", self.wall_neighbourhood, 0.0, 1.0)?;
+        within("wall_top_gap", self.wall_top_gap, 0.0, 5.0)?;
+        within("min_wall_length", self.min_wall_length, 0.0, 50.0)?;
+        within("wall_closing", self.wall_closing, 0.0, 2.0)?;
+        within("free_closing", self.free_closing, 0.0, 5.0)?;
+        within("door_width", self.door_width, 0.0, 5.0)?;
+        within("min_room_area", self.min_room_area, 0.0, 1000.0)?;
+        within("min_room_width", self.min_room_width, 0.0, 10.0)?;
+        within("min_ceiling_share", self.min_ceiling_share, 0.0, 1.0)?;
+        within("adjacency_max_gap", self.adjacency_max_gap, 0.01, 5.0)?;
+        within(
+            "adjacency_min_contact",
+            self.adjacency_min_contact,
+            0.0,
+            100.0,
+        )?;
+        within("station_snap", self.station_snap, 0.0, 10.0)?;
+        within("max_height_span", self.max_height_span, 1.0, 1000.0)?;
+        if !(10_000..=100_000_000).contains(&self.max_plan_cells) {
+            return Err(format!(
+                "segment.max_plan_cells must be from 10000 to 1e8, not {}",
+                self.max_plan_cells
+            ));
         }
         Ok(())
     }
