@@ -74,6 +74,9 @@ pub enum PipelineError {
     /// The input itself cannot be used (see [`sanitize`]).
     #[error("{0}")]
     Input(String),
+    /// An unlabelled cloud could not be segmented ([`reconstruct_raw`]).
+    #[error("segmentation: {0}")]
+    Segment(#[from] spacewise_segment::SegmentError),
 }
 
 /// Timing and a one-line note of one stage.
@@ -190,5 +193,52 @@ pub fn reconstruct_with(
     Ok(Reconstruction {
         model,
         diagnostics: run.diag,
+    })
+}
+
+/// What [`reconstruct_raw`] made: the segmentation (its labels are in the cloud) and the model.
+#[derive(Debug, Clone)]
+pub struct RawReconstruction {
+    pub segmentation: spacewise_segment::Segmentation,
+    pub reconstruction: Reconstruction,
+}
+
+/// Segments an unlabelled cloud in place (`cfg.segment`; classes and spaces written into
+/// `cloud`, see [`spacewise_segment::segment`]) and reconstructs the model from it with the
+/// segmentation's adjacency. The segmentation's stages come first in the diagnostics (named
+/// `segment ...`), its warnings too (prefixed `segmentation: `). A bad configuration is refused
+/// before anything is written into the cloud.
+///
+/// `progress` is called with each stage's name as it ends: [`spacewise_segment::STAGES`], then
+/// [`STAGES`].
+pub fn reconstruct_raw(
+    cloud: &mut PointCloud,
+    seeds: &spacewise_segment::Seeds,
+    cfg: &Config,
+    progress: &mut dyn FnMut(&'static str),
+) -> Result<RawReconstruction, PipelineError> {
+    cfg.validate().map_err(PipelineError::Config)?;
+    let seg = spacewise_segment::segment_with(cloud, seeds, &cfg.segment, progress)?;
+    let mut rec = reconstruct_with(
+        &Input {
+            semantic: cloud,
+            spaces: None,
+            adjacency: Some(&seg.adjacency),
+        },
+        cfg,
+        progress,
+    )?;
+    let d = &mut rec.diagnostics;
+    let stages = seg.stages.iter().map(|s| StageReport {
+        name: s.name,
+        seconds: s.seconds,
+        note: s.note.clone(),
+    });
+    d.stages = stages.chain(d.stages.drain(..)).collect();
+    let warnings = seg.warnings.iter().map(|w| format!("segmentation: {w}"));
+    d.warnings = warnings.chain(d.warnings.drain(..)).collect();
+    Ok(RawReconstruction {
+        segmentation: seg,
+        reconstruction: rec,
     })
 }
