@@ -7,7 +7,7 @@ use super::print::out;
 use anyhow::{Context, Result};
 use clap::Args;
 use spacewise_export::outputs::OutputDir;
-use spacewise_pipeline::{Config, Input, Preset};
+use spacewise_pipeline::{Config, Input};
 use spacewise_synth::{Difficulty, SynthOptions};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -26,6 +26,11 @@ pub struct BenchmarkArgs {
     points: usize,
     #[arg(long, value_enum, default_value_t = PresetArg::Default)]
     preset: PresetArg,
+    /// Run every building raw too (coordinates only, segmented first), without and with its
+    /// scanner stations, and write those tables (`benchmark.md`) instead: per-point classes,
+    /// rooms matched by overlap, walls, and the time against the labelled run.
+    #[arg(long)]
+    raw: bool,
     #[command(flatten)]
     write: WriteArgs,
 }
@@ -42,7 +47,11 @@ fn owned(name: &str) -> bool {
 /// Runs `spacewise benchmark`.
 pub fn run(a: &BenchmarkArgs) -> Result<()> {
     let tx = output::begin(&a.out, Box::new(owned), &a.write)?;
-    let md = benchmark(&tx, a.count, a.first_seed, a.points, a.preset.into())?;
+    let md = if a.raw {
+        raw_benchmark(&tx, a)?
+    } else {
+        benchmark(&tx, a)?
+    };
     tx.commit()?;
     out!("{md}");
     Ok(())
@@ -50,37 +59,15 @@ pub fn run(a: &BenchmarkArgs) -> Result<()> {
 
 /// Runs the benchmark, writing each building's models and the table into `tx`; returns the
 /// table.
-fn benchmark(
-    tx: &OutputDir,
-    count: usize,
-    first_seed: u64,
-    points: usize,
-    preset: Preset,
-) -> Result<String> {
-    let cfg = Config::preset(preset);
+fn benchmark(tx: &OutputDir, a: &BenchmarkArgs) -> Result<String> {
+    let (count, first_seed, points) = (a.count, a.first_seed, a.points);
+    let cfg = Config::preset(a.preset.into());
     let bar = indicatif::ProgressBar::new(count as u64);
     let mut rows = Vec::new();
     for k in 0..count {
-        let d = match k * 3 / count.max(1) {
-            0 => Difficulty::Easy,
-            1 => Difficulty::Medium,
-            _ => Difficulty::Hard,
-        };
-        let seed = first_seed + k as u64;
-        let mut o = SynthOptions::for_difficulty(seed, d);
-        o.points = points;
+        let (seed, d, o) = building(k, count, first_seed, points);
         let b = spacewise_synth::generate(&o);
-        let t = Instant::now();
-        let rec = spacewise_pipeline::reconstruct(
-            &Input {
-                semantic: &b.cloud,
-                spaces: None,
-                adjacency: Some(&b.adjacency),
-            },
-            &cfg,
-        )
-        .with_context(|| format!("building {seed} ({})", name(d)))?;
-        let secs = t.elapsed().as_secs_f64();
+        let (rec, secs) = labelled(&b, &cfg, seed, d)?;
         let r = spacewise_eval::evaluate(&b.reference, &rec.model, &Default::default());
         let dir = Path::new(&format!("b{seed}")).to_path_buf();
         output::model_json(tx, dir.join("model.json"), &rec.model)?;
@@ -191,6 +178,176 @@ fn openings_table(rows: &[(u64, Difficulty, &spacewise_eval::Report)]) -> String
     }
     let all: Vec<&spacewise_eval::Report> = rows.iter().map(|r| r.2).collect();
     line("**all**".into(), String::new(), &all, true);
+    md
+}
+
+/// The `k`-th of `count` buildings from `first_seed`: its seed, difficulty (easy to hard in
+/// thirds) and options.
+fn building(
+    k: usize,
+    count: usize,
+    first_seed: u64,
+    points: usize,
+) -> (u64, Difficulty, SynthOptions) {
+    let d = match k * 3 / count.max(1) {
+        0 => Difficulty::Easy,
+        1 => Difficulty::Medium,
+        _ => Difficulty::Hard,
+    };
+    let seed = first_seed + k as u64;
+    let mut o = SynthOptions::for_difficulty(seed, d);
+    o.points = points;
+    (seed, d, o)
+}
+
+/// The labelled run of a building, and its time (s).
+fn labelled(
+    b: &spacewise_synth::Building,
+    cfg: &Config,
+    seed: u64,
+    d: Difficulty,
+) -> Result<(spacewise_pipeline::Reconstruction, f64)> {
+    let t = Instant::now();
+    let rec = spacewise_pipeline::reconstruct(
+        &Input {
+            semantic: &b.cloud,
+            spaces: None,
+            adjacency: Some(&b.adjacency),
+        },
+        cfg,
+    )
+    .with_context(|| format!("building {seed} ({})", name(d)))?;
+    Ok((rec, t.elapsed().as_secs_f64()))
+}
+
+/// One raw run of a building.
+struct RawRow {
+    seed: u64,
+    difficulty: Difficulty,
+    points: usize,
+    rooms: usize,
+    classes: spacewise_eval::ClassReport,
+    report: spacewise_eval::Report,
+    seconds: f64,
+    labelled_seconds: f64,
+}
+
+/// Runs every building labelled (for the time) and raw without and with its stations, writing
+/// each raw model (`b100/raw.json`, `b100/raw-stations.json`) and the two tables into `tx`;
+/// returns the tables.
+fn raw_benchmark(tx: &OutputDir, a: &BenchmarkArgs) -> Result<String> {
+    let (count, first_seed, points) = (a.count, a.first_seed, a.points);
+    let cfg = Config::preset(a.preset.into());
+    let bar = indicatif::ProgressBar::new(2 * count as u64);
+    let mut rows: [Vec<RawRow>; 2] = [Vec::new(), Vec::new()];
+    for k in 0..count {
+        let (seed, d, o) = building(k, count, first_seed, points);
+        let b = spacewise_synth::generate(&o);
+        let (_, labelled_seconds) = labelled(&b, &cfg, seed, d)?;
+        let dir = Path::new(&format!("b{seed}")).to_path_buf();
+        output::model_json(tx, dir.join("reference.json"), &b.reference)?;
+        for (with, rows) in rows.iter_mut().enumerate() {
+            let seeds = if with == 1 {
+                spacewise_segment::Seeds::Stations(&b.stations)
+            } else {
+                spacewise_segment::Seeds::None
+            };
+            let mut raw = b.raw_cloud();
+            let t = Instant::now();
+            let out = spacewise_pipeline::reconstruct_raw(&mut raw, &seeds, &cfg, &mut |_| {})
+                .with_context(|| format!("building {seed} ({}), raw", name(d)))?;
+            let seconds = t.elapsed().as_secs_f64();
+            let model = spacewise_eval::relabel_by_overlap(&b.reference, &out.reconstruction.model);
+            let file = if with == 1 {
+                "raw-stations.json"
+            } else {
+                "raw.json"
+            };
+            output::model_json(tx, dir.join(file), &out.reconstruction.model)?;
+            rows.push(RawRow {
+                seed,
+                difficulty: d,
+                points: raw.len(),
+                rooms: b.reference.spaces.len(),
+                classes: spacewise_eval::class_scores(&b.surface, &raw.class),
+                report: spacewise_eval::evaluate(&b.reference, &model, &Default::default()),
+                seconds,
+                labelled_seconds,
+            });
+            bar.inc(1);
+        }
+    }
+    bar.finish_and_clear();
+    let mut md = String::new();
+    for (title, rows) in [("without stations", &rows[0]), ("with stations", &rows[1])] {
+        md.push_str(&format!("Raw, {title}:\n\n"));
+        md.push_str(&raw_table(rows));
+        md.push('\n');
+    }
+    write_file(tx, "benchmark.md", |w| w.write_all(md.as_bytes()))?;
+    Ok(md)
+}
+
+/// The table of raw runs: per-point classes (precision / recall), rooms, walls, time.
+fn raw_table(rows: &[RawRow]) -> String {
+    let mut md = String::new();
+    md.push_str("| building | difficulty | points | rooms | rooms found (IoU ≥ 0.5) | room IoU | wall P / R | floor P / R | ceiling P / R | δ length (m) | δ thickness (m) | completeness 10 cm | time raw (s) | time labelled (s) | raw / labelled |\n");
+    md.push_str("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    let pr = |c: &spacewise_eval::ClassReport, k: spacewise_cloud::Class| {
+        c.of(k).map_or("–".into(), |s| {
+            format!("{:.3} / {:.3}", s.precision, s.recall)
+        })
+    };
+    use spacewise_cloud::Class;
+    for r in rows {
+        let e = &r.report;
+        md.push_str(&format!(
+            "| b{} | {} | {} | {} | {} | {:.3} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.2} |\n",
+            r.seed,
+            name(r.difficulty),
+            r.points,
+            r.rooms,
+            e.rooms_found(0.5),
+            e.room_iou_mean,
+            pr(&r.classes, Class::Wall),
+            pr(&r.classes, Class::Floor),
+            pr(&r.classes, Class::Ceiling),
+            e.length_error,
+            e.thickness_error,
+            e.completeness_10cm,
+            r.seconds,
+            r.labelled_seconds,
+            r.seconds / r.labelled_seconds.max(1e-9)
+        ));
+    }
+    let n = rows.len().max(1) as f64;
+    let mean = |f: &dyn Fn(&RawRow) -> f64| rows.iter().map(f).sum::<f64>() / n;
+    // Per-point scores pooled over the buildings' points.
+    let pooled = |k: Class| {
+        let (mut t, mut f, mut c) = (0, 0, 0);
+        for s in rows.iter().filter_map(|r| r.classes.of(k)) {
+            (t, f, c) = (t + s.truth, f + s.found, c + s.correct);
+        }
+        let share = |a: usize, b: usize| if b == 0 { 1.0 } else { a as f64 / b as f64 };
+        format!("**{:.3} / {:.3}**", share(c, f), share(c, t))
+    };
+    let found: usize = rows.iter().map(|r| r.report.rooms_found(0.5)).sum();
+    let rooms: usize = rows.iter().map(|r| r.rooms).sum();
+    md.push_str(&format!(
+        "| **all** | | | {rooms} | **{found} ({:.1} %)** | **{:.3}** | {} | {} | {} | **{:.3}** | **{:.3}** | **{:.3}** | **{:.3}** | **{:.3}** | **{:.2}** |\n",
+        100.0 * found as f64 / rooms.max(1) as f64,
+        mean(&|r| r.report.room_iou_mean),
+        pooled(Class::Wall),
+        pooled(Class::Floor),
+        pooled(Class::Ceiling),
+        mean(&|r| r.report.length_error),
+        mean(&|r| r.report.thickness_error),
+        mean(&|r| r.report.completeness_10cm),
+        mean(&|r| r.seconds),
+        mean(&|r| r.labelled_seconds),
+        rows.iter().map(|r| r.seconds).sum::<f64>() / rows.iter().map(|r| r.labelled_seconds).sum::<f64>().max(1e-9)
+    ));
+    md.push_str("| target (issue 10) | | | | ≥ 95 % | ≥ 0.93 | ≥ 0.95 | ≥ 0.95 | ≥ 0.95 | ≤ 0.05 | ≤ 0.03 | ≥ 0.93 | | | ≤ 2.5 |\n");
     md
 }
 

@@ -37,14 +37,15 @@ pub fn run(a: &DemoArgs, verbose: bool) -> Result<()> {
     let mut repairs = write_building(&tx, input, &b, &["txt".into(), "ply".into()])?;
     // Reconstructed from the files just written (still staged), as a user would.
     let args = ReconstructArgs {
-        cloud: None,
+        cloud: Vec::new(),
+        segment: false,
+        raw: Default::default(),
         semantic: Some(tx.staged(input.join("semantic.txt"))),
         spaces: Some(tx.staged(input.join("spaces.txt"))),
         adjacency: Some(tx.staged(input.join("adjacency.csv"))),
         out: out.to_path_buf(),
         preset: PresetArg::Default,
-        config: None,
-        set: vec![],
+        params: Default::default(),
         classes: None,
         columns: None,
         class_field: None,

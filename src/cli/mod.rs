@@ -17,6 +17,7 @@ mod preset;
 mod print;
 mod reconstruct;
 mod report;
+mod segment;
 mod signals;
 mod synth;
 
@@ -40,8 +41,11 @@ struct Cli {
 enum Command {
     /// Generate the built-in sample building, reconstruct it and write every output.
     Demo(demo::DemoArgs),
-    /// Reconstruct a parametric model from a segmented point cloud.
+    /// Reconstruct a parametric model from a segmented point cloud (an unlabelled one is
+    /// segmented first).
     Reconstruct(Box<reconstruct::ReconstructArgs>),
+    /// Find the classes and spaces of an unlabelled scan and write the labelled cloud.
+    Segment(Box<segment::SegmentArgs>),
     /// Simulate a laser scan of a generated building, with its reference model.
     Synth(Box<synth::SynthArgs>),
     /// Score a model.json against a reference model.json.
@@ -65,6 +69,7 @@ pub fn run() -> i32 {
     let r = match &cli.command {
         Command::Demo(a) => demo::run(a, verbose),
         Command::Reconstruct(a) => reconstruct::run(a, verbose),
+        Command::Segment(a) => segment::run(a),
         Command::Synth(a) => synth::run(a),
         Command::Eval(a) => eval::run(a),
         Command::Benchmark(a) => benchmark::run(a),

@@ -6,6 +6,7 @@ use super::input::{class_map, read_cloud, read_model};
 use super::output::{self, WriteArgs};
 use super::preset::PresetArg;
 use super::print::{errln, outln};
+use super::segment::{read_raw, stage_bar, RawArgs};
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use spacewise_cloud::{adjacency, ReadOptions, Role};
@@ -18,9 +19,15 @@ use std::time::Instant;
 /// The arguments of `spacewise reconstruct`.
 #[derive(Args)]
 pub struct ReconstructArgs {
-    /// One cloud carrying class and space per point.
+    /// One cloud carrying class and space per point; or an unlabelled scan, which is segmented
+    /// first (see `spacewise segment`). Repeat it (or give a folder) for one scan per file.
     #[arg(long, conflicts_with_all = ["semantic", "spaces"])]
-    pub cloud: Option<PathBuf>,
+    pub cloud: Vec<PathBuf>,
+    /// Segment the cloud even when it has classes and spaces (they are replaced).
+    #[arg(long, conflicts_with_all = ["semantic", "spaces"])]
+    pub segment: bool,
+    #[command(flatten)]
+    pub raw: RawArgs,
     /// The semantic cloud (x y z class).
     #[arg(long, requires = "spaces")]
     pub semantic: Option<PathBuf>,
@@ -36,12 +43,8 @@ pub struct ReconstructArgs {
     /// Parameter set: default (measures) or thesis (Table 4.2 exactly).
     #[arg(long, value_enum, default_value_t = PresetArg::Default)]
     pub preset: PresetArg,
-    /// A TOML file of parameters (see `spacewise config`), applied over the preset.
-    #[arg(long)]
-    pub config: Option<PathBuf>,
-    /// Set one parameter, e.g. --set refine.cell=1.5 (repeatable).
-    #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
-    pub set: Vec<String>,
+    #[command(flatten)]
+    pub params: ParamArgs,
     /// Class codes, e.g. wall=3,floor=1,ceiling=0,clutter=2 (the thesis's codes by default).
     #[arg(long)]
     pub classes: Option<String>,
@@ -86,9 +89,21 @@ pub struct ReconstructArgs {
     pub write: WriteArgs,
 }
 
+/// The parameters' flags of `reconstruct` and `segment`.
+#[derive(Args, Default)]
+pub struct ParamArgs {
+    /// A TOML file of parameters (see `spacewise config`), applied over the preset.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Set one parameter, e.g. --set refine.cell=1.5 or --set segment.door_width=0.9
+    /// (repeatable).
+    #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
+    pub set: Vec<String>,
+}
+
 /// How input files are read, from the `[input]` section of a config file; flags win.
 #[derive(Default)]
-struct InputSettings {
+pub struct InputSettings {
     classes: Option<String>,
     columns: Option<String>,
     class_field: Option<String>,
@@ -96,9 +111,37 @@ struct InputSettings {
 }
 
 fn build_config(a: &ReconstructArgs) -> Result<(Config, InputSettings)> {
-    let mut cfg = Config::preset(a.preset.into());
+    let flags = [
+        (a.d1, "placement.d1"),
+        (a.d2, "placement.d2"),
+        (a.reliability, "placement.reliability"),
+        (a.edge_tolerance, "merge.edge_tolerance"),
+        (a.refine_cell, "refine.cell"),
+    ];
+    let (cfg, mut input) = config_from(a.preset.into(), &a.params, &flags)?;
+    for (flag, setting) in [
+        (&a.classes, &mut input.classes),
+        (&a.columns, &mut input.columns),
+        (&a.class_field, &mut input.class_field),
+        (&a.space_field, &mut input.space_field),
+    ] {
+        if flag.is_some() {
+            *setting = flag.clone();
+        }
+    }
+    Ok((cfg, input))
+}
+
+/// The configuration of a preset, a TOML file over it (its `[input]` section returned apart),
+/// then the flags (`(value, "section.key")`) and `--set`s, validated.
+pub fn config_from(
+    preset: spacewise_pipeline::Preset,
+    params: &ParamArgs,
+    flags: &[(Option<f64>, &str)],
+) -> Result<(Config, InputSettings)> {
+    let mut cfg = Config::preset(preset);
     let mut input = InputSettings::default();
-    if let Some(p) = &a.config {
+    if let Some(p) = &params.config {
         let text =
             std::fs::read_to_string(p).with_context(|| format!("cannot read {}", p.display()))?;
         let doc: toml::Table = toml::from_str(&text).map_err(|e| toml_error(p, &text, &e))?;
@@ -127,29 +170,13 @@ fn build_config(a: &ReconstructArgs) -> Result<(Config, InputSettings)> {
             }
         }
     }
-    for (v, key) in [
-        (a.d1, "placement.d1"),
-        (a.d2, "placement.d2"),
-        (a.reliability, "placement.reliability"),
-        (a.edge_tolerance, "merge.edge_tolerance"),
-        (a.refine_cell, "refine.cell"),
-    ] {
+    for &(v, key) in flags {
         if let Some(v) = v {
             cfg.set(&format!("{key}={v}")).map_err(anyhow::Error::msg)?;
         }
     }
-    for s in &a.set {
+    for s in &params.set {
         cfg.set(s).map_err(anyhow::Error::msg)?;
-    }
-    for (flag, setting) in [
-        (&a.classes, &mut input.classes),
-        (&a.columns, &mut input.columns),
-        (&a.class_field, &mut input.class_field),
-        (&a.space_field, &mut input.space_field),
-    ] {
-        if flag.is_some() {
-            *setting = flag.clone();
-        }
     }
     cfg.validate().map_err(anyhow::Error::msg)?;
     Ok((cfg, input))
@@ -178,12 +205,21 @@ fn failed_input<'a>(
     a: &'a ReconstructArgs,
     semantic_empty: bool,
 ) -> Option<&'a Path> {
-    let semantic = a.cloud.as_deref().or(a.semantic.as_deref());
-    let spaces = a.cloud.as_deref().or(a.spaces.as_deref());
+    let semantic = a
+        .cloud
+        .first()
+        .map(PathBuf::as_path)
+        .or(a.semantic.as_deref());
+    let spaces = a
+        .cloud
+        .first()
+        .map(PathBuf::as_path)
+        .or(a.spaces.as_deref());
     match e {
         PipelineError::NoWalls => semantic,
         PipelineError::Empty(_) if semantic_empty => semantic,
         PipelineError::Empty(_) | PipelineError::NoRooms { .. } => spaces,
+        PipelineError::Segment(_) => semantic,
         _ => None,
     }
 }
@@ -209,7 +245,7 @@ pub fn run(a: &ReconstructArgs, verbose: bool) -> Result<()> {
 
 /// The input files' names, as a report's title (not the output folder's: two runs on one
 /// input give the same report).
-pub fn title_of(inputs: &[&Option<PathBuf>]) -> String {
+pub fn title_of(inputs: &[Option<&PathBuf>]) -> String {
     let names: Vec<String> = inputs
         .iter()
         .filter_map(|p| p.as_ref()?.file_name())
@@ -222,6 +258,8 @@ pub fn title_of(inputs: &[&Option<PathBuf>]) -> String {
 pub struct Reconstruction {
     pub model: Model,
     pub diagnostics: spacewise_pipeline::Diagnostics,
+    /// What the segmentation of an unlabelled cloud found (`None`: the cloud was labelled).
+    pub segmented: Option<String>,
     /// The semantic (or combined) cloud, drawn in the plan.
     pub semantic: spacewise_cloud::PointCloud,
     points: usize,
@@ -242,57 +280,120 @@ pub fn reconstruct(a: &ReconstructArgs) -> Result<Reconstruction> {
         class_field: input.class_field.clone(),
         space_field: input.space_field.clone(),
     };
-    let (semantic, spaces) = match (&a.cloud, &a.semantic, &a.spaces) {
-        (Some(c), _, _) => (read_cloud(c, &opts(Role::Combined), &classes)?, None),
-        (None, Some(s), Some(p)) => {
-            let sem = read_cloud(s, &opts(Role::Semantic), &classes)?;
-            let mut so = opts(Role::Spaces);
-            so.columns = None;
-            (sem, Some(read_cloud(p, &so, &classes)?))
-        }
-        _ => bail!("give --cloud FILE, or --semantic FILE and --spaces FILE"),
-    };
     let adj = match &a.adjacency {
         Some(p) => Some(adjacency::read_path(p)?),
         None => None,
     };
-    let read_s = t0.elapsed().as_secs_f64();
-    let points = semantic.len() + spaces.as_ref().map_or(0, |s| s.len());
-    // A bar over the stages for large inputs (hidden when stderr is not a terminal).
-    let bar = if points > 1_000_000 {
-        indicatif::ProgressBar::new(spacewise_pipeline::STAGES.len() as u64)
+    let mut segmented = None;
+    let (semantic, spaces, out) = if a.cloud.is_empty() {
+        let (Some(s), Some(p)) = (&a.semantic, &a.spaces) else {
+            bail!("give --cloud FILE, or --semantic FILE and --spaces FILE");
+        };
+        let sem = read_cloud(s, &opts(Role::Semantic), &classes)?;
+        let mut so = opts(Role::Spaces);
+        so.columns = None;
+        let spaces = read_cloud(p, &so, &classes)?;
+        let out = run_pipeline(a, &cfg, &sem, Some(&spaces), adj.as_ref())?;
+        (sem, Some(spaces), out)
     } else {
-        indicatif::ProgressBar::hidden()
+        let (mut cloud, seeds) = read_raw(
+            &a.cloud,
+            a.raw.stations.as_deref(),
+            &opts(Role::Points),
+            &classes,
+        )?;
+        let why = if a.segment {
+            Some("--segment")
+        } else {
+            spacewise_segment::unlabelled(&cloud)
+        };
+        match why {
+            None => {
+                if a.raw.stations.is_some() {
+                    bail!("--stations: the cloud is labelled, so there is nothing to seed (add --segment to segment it anyway)");
+                }
+                let out = run_pipeline(a, &cfg, &cloud, None, adj.as_ref())?;
+                (cloud, None, out)
+            }
+            Some(why) => {
+                let bar = stage_bar(
+                    cloud.len(),
+                    spacewise_segment::STAGES.len() + spacewise_pipeline::STAGES.len(),
+                );
+                let raw = spacewise_pipeline::reconstruct_raw(
+                    &mut cloud,
+                    &seeds.seeds(),
+                    &cfg,
+                    &mut |stage| {
+                        bar.set_message(stage);
+                        bar.inc(1);
+                    },
+                )
+                .map_err(|e| in_file(e, a, false))?;
+                bar.finish_and_clear();
+                let seg = &raw.segmentation;
+                segmented = Some(format!(
+                    "segmented the cloud ({why}): {} rooms ({}), {} adjacent pairs",
+                    seg.rooms,
+                    seeds.seeded_by,
+                    seg.adjacency.pairs.len()
+                ));
+                (cloud, None, raw.reconstruction)
+            }
+        }
     };
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} stages, last: {msg}")
-            .unwrap(),
-    );
-    let out = spacewise_pipeline::reconstruct_with(
-        &Input {
-            semantic: &semantic,
-            spaces: spaces.as_ref(),
-            adjacency: adj.as_ref(),
-        },
-        &cfg,
-        &mut |stage| {
-            bar.set_message(stage);
-            bar.inc(1);
-        },
-    )
-    .map_err(|e| match failed_input(&e, a, semantic.is_empty()) {
-        Some(file) => anyhow::anyhow!("{}: {e}", file.display()),
-        None => e.into(),
-    })?;
-    bar.finish_and_clear();
+    let read_s = t0.elapsed().as_secs_f64()
+        - out
+            .diagnostics
+            .stages
+            .iter()
+            .map(|s| s.seconds)
+            .sum::<f64>();
+    let points = semantic.len() + spaces.as_ref().map_or(0, |s| s.len());
     Ok(Reconstruction {
         model: out.model,
         diagnostics: out.diagnostics,
+        segmented,
         semantic,
         points,
         started: t0,
         read_s,
     })
+}
+
+/// A pipeline error with the input file it comes from.
+fn in_file(e: PipelineError, a: &ReconstructArgs, semantic_empty: bool) -> anyhow::Error {
+    match failed_input(&e, a, semantic_empty) {
+        Some(file) => anyhow::anyhow!("{}: {e}", file.display()),
+        None => e.into(),
+    }
+}
+
+/// Runs the pipeline on labelled clouds, with a bar over its stages for large inputs.
+fn run_pipeline(
+    a: &ReconstructArgs,
+    cfg: &Config,
+    semantic: &spacewise_cloud::PointCloud,
+    spaces: Option<&spacewise_cloud::PointCloud>,
+    adjacency: Option<&spacewise_cloud::Adjacency>,
+) -> Result<spacewise_pipeline::Reconstruction> {
+    let points = semantic.len() + spaces.map_or(0, |s| s.len());
+    let bar = stage_bar(points, spacewise_pipeline::STAGES.len());
+    let out = spacewise_pipeline::reconstruct_with(
+        &Input {
+            semantic,
+            spaces,
+            adjacency,
+        },
+        cfg,
+        &mut |stage| {
+            bar.set_message(stage);
+            bar.inc(1);
+        },
+    )
+    .map_err(|e| in_file(e, a, semantic.is_empty()))?;
+    bar.finish_and_clear();
+    Ok(out)
 }
 
 impl Reconstruction {
@@ -314,7 +415,12 @@ impl Reconstruction {
         let scores = reference
             .as_ref()
             .map(|r| spacewise_eval::evaluate(r, model, &Default::default()));
-        let title = title_of(&[&a.cloud, &a.semantic, &a.spaces]);
+        let clouds = a.cloud.iter().map(Some);
+        let title = title_of(
+            &clouds
+                .chain([a.semantic.as_ref(), a.spaces.as_ref()])
+                .collect::<Vec<_>>(),
+        );
         let mut input = spacewise_report::ReportInput::new(&title, model);
         input.points =
             spacewise_report::Points::thinned(&self.semantic, spacewise_report::DEFAULT_MAX_POINTS);
@@ -386,6 +492,9 @@ impl Reconstruction {
             self.started.elapsed().as_secs_f64(),
             self.read_s
         );
+        if let Some(s) = &self.segmented {
+            outln!("  {s}");
+        }
         for s in &d.stages {
             outln!("  {:<16} {:>8.1} ms  {}", s.name, s.seconds * 1e3, s.note);
         }

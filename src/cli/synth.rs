@@ -37,13 +37,16 @@ pub struct SynthArgs {
     /// Range noise (m).
     #[arg(long)]
     noise: Option<f64>,
-    /// Cloud formats to write: txt (semantic.txt, spaces.txt, cloud.txt), ply, las, laz, pcd, e57, s3dis.
-    #[arg(
-        long,
-        value_delimiter = ',',
-        default_value = "txt,ply,las,laz,pcd,e57,s3dis"
-    )]
-    formats: Vec<String>,
+    /// Cloud formats to write: txt (semantic.txt, spaces.txt, cloud.txt), ply, las, laz, pcd,
+    /// e57, s3dis (all by default); with --raw txt (cloud.txt), ply, las, laz, e57 (all by
+    /// default).
+    #[arg(long, value_delimiter = ',')]
+    formats: Option<Vec<String>>,
+    /// Write the scan as a scanner gives it: coordinates only (no class, no space), the E57
+    /// with one scan per station posed at it, with `stations.csv` (the stations) and
+    /// `truth.ply` (every point's true class and space, for `eval --truth`).
+    #[arg(long)]
+    raw: bool,
     #[command(flatten)]
     write: WriteArgs,
 }
@@ -118,7 +121,7 @@ fn synth_options(a: &SynthArgs) -> Result<SynthOptions> {
 
 /// Writes a generated building in every format the readers take, with its adjacency and reference.
 /// The entries `synth` writes into `--out` (all formats): the set it replaces.
-pub const FILES: [&str; 12] = [
+pub const FILES: [&str; 14] = [
     "semantic.txt",
     "spaces.txt",
     "cloud.txt",
@@ -131,7 +134,79 @@ pub const FILES: [&str; 12] = [
     "adjacency.csv",
     "reference.json",
     "reference.svg",
+    "stations.csv",
+    "truth.ply",
 ];
+
+/// The formats `synth` writes by default, labelled and raw.
+const FORMATS: [&str; 7] = ["txt", "ply", "las", "laz", "pcd", "e57", "s3dis"];
+const RAW_FORMATS: [&str; 5] = ["txt", "ply", "las", "laz", "e57"];
+
+/// An error for the first of `formats` not among `known`.
+fn check_formats(formats: &[String], known: &[&str], note: &str) -> Result<()> {
+    match formats.iter().find(|f| !known.contains(&f.as_str())) {
+        Some(f) => bail!(
+            "--formats: unknown format \"{f}\" ({note}{})",
+            known.join(", ")
+        ),
+        None => Ok(()),
+    }
+}
+
+/// Writes the raw scan of `b` (see `--raw`) into the folder `out` of `tx`, with its adjacency
+/// and reference; returns the sanitizer's repairs of the reference.
+pub fn write_raw_building(
+    tx: &OutputDir,
+    out: &Path,
+    b: &spacewise_synth::Building,
+    formats: &[String],
+) -> Result<Vec<String>> {
+    check_formats(formats, &RAW_FORMATS, "with --raw: ")?;
+    let raw = b.raw_cloud();
+    let classes = ClassMap::thesis();
+    let want = |f: &str| formats.iter().any(|x| x == f);
+    if want("txt") {
+        write_file(tx, out.join("cloud.txt"), |w| {
+            spacewise_cloud::text::write(w, &raw, &classes, WriteLayout::Points)
+        })?;
+    }
+    if want("ply") {
+        write_file(tx, out.join("cloud.ply"), |w| {
+            spacewise_cloud::ply::write_points(w, &raw)
+        })?;
+    }
+    for (f, compress) in [("las", false), ("laz", true)] {
+        if want(f) {
+            write_file(tx, out.join(format!("cloud.{f}")), |w| {
+                spacewise_cloud::las::write(w, &raw, &classes, compress)
+            })?;
+        }
+    }
+    if want("e57") {
+        let names: Vec<String> = (1..=b.stations.len())
+            .map(|k| format!("scan_{k}"))
+            .collect();
+        write_file(tx, out.join("cloud.e57"), |w| {
+            spacewise_cloud::e57::write_scans(
+                w,
+                &raw,
+                None,
+                &b.station_of,
+                &names,
+                Some(&b.stations),
+            )
+        })?;
+    }
+    write_file(tx, out.join("stations.csv"), |w| {
+        spacewise_cloud::stations::write_csv(w, &b.stations)
+    })?;
+    let mut truth = b.cloud.clone();
+    truth.class.clone_from(&b.surface);
+    write_file(tx, out.join("truth.ply"), |w| {
+        spacewise_cloud::ply::write(w, &truth, &classes)
+    })?;
+    write_reference(tx, out, b)
+}
 
 /// Writes a generated building into the folder `out` of the transaction `tx` (a path relative
 /// to it: `""`, or the demo's `input`) in every format asked for, with its adjacency and
@@ -142,11 +217,7 @@ pub fn write_building(
     b: &spacewise_synth::Building,
     formats: &[String],
 ) -> Result<Vec<String>> {
-    for f in formats {
-        if !["txt", "ply", "las", "laz", "pcd", "e57", "s3dis"].contains(&f.as_str()) {
-            bail!("--formats: unknown format \"{f}\" (txt, ply, las, laz, pcd, e57, s3dis)");
-        }
-    }
+    check_formats(formats, &FORMATS, "")?;
     let classes = ClassMap::thesis();
     let want = |f: &str| formats.iter().any(|x| x == f);
     if want("txt") {
@@ -192,6 +263,16 @@ pub fn write_building(
     if want("s3dis") {
         write_s3dis(tx, &out.join("s3dis").join("Area_1"), b)?;
     }
+    write_reference(tx, out, b)
+}
+
+/// The adjacency, `reference.json` and `reference.svg` of `b`; returns the sanitizer's repairs
+/// of the reference.
+fn write_reference(
+    tx: &OutputDir,
+    out: &Path,
+    b: &spacewise_synth::Building,
+) -> Result<Vec<String>> {
     write_file(tx, out.join("adjacency.csv"), |w| {
         adjacency::write_csv(w, &b.adjacency, |l| format!("Room {l}"))
     })?;
@@ -245,17 +326,27 @@ pub fn run(a: &SynthArgs) -> Result<()> {
     let b = spacewise_synth::generate(&synth_options(a)?);
     let gen = t.elapsed().as_secs_f64();
     let tx = output::begin(&a.out, Box::new(|n| FILES.contains(&n)), &a.write)?;
-    let repairs = write_building(&tx, Path::new(""), &b, &a.formats)?;
+    let formats: Vec<String> = match &a.formats {
+        Some(f) => f.clone(),
+        None if a.raw => RAW_FORMATS.map(String::from).to_vec(),
+        None => FORMATS.map(String::from).to_vec(),
+    };
+    let repairs = if a.raw {
+        write_raw_building(&tx, Path::new(""), &b, &formats)?
+    } else {
+        write_building(&tx, Path::new(""), &b, &formats)?
+    };
     tx.commit()?;
     outln!(
-        "spacewise synth: {} points, {} spaces, {} walls, {} openings in {:.2} s; wrote {} ({}, adjacency.csv, reference.json)",
+        "spacewise synth: {} points, {} spaces, {} walls, {} openings in {:.2} s; wrote {} ({}{}, adjacency.csv, reference.json)",
         b.cloud.len(),
         b.reference.spaces.len(),
         b.reference.walls.len(),
         b.reference.openings.len(),
         gen,
         a.out.display(),
-        a.formats.join(", ")
+        if a.raw { "raw " } else { "" },
+        formats.join(", ")
     );
     for r in &repairs {
         outln!("  warning: reference: {r}");

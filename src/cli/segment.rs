@@ -1,0 +1,280 @@
+//! `spacewise segment`: read an unlabelled scan (E57, LAS/LAZ, PLY, text; several files or a
+//! folder of them, one scan each), find every point's class and space
+//! (`spacewise_segment::segment`) and write the labelled cloud (`.ply`, `.las` or `.laz`), so
+//! that it can be checked and corrected in CloudCompare and fed back to `reconstruct`.
+//!
+//! Also what `reconstruct` shares for raw input: [`RawArgs`] (`--stations`) and [`read_raw`]
+//! (the clouds and what seeds their rooms).
+
+use super::input::{class_map, read_cloud};
+use super::output::{self, WriteArgs};
+use super::print::outln;
+use super::reconstruct::{config_from, ParamArgs};
+use anyhow::{bail, Result};
+use clap::Args;
+use spacewise_cloud::{ClassMap, PointCloud, ReadOptions, Role};
+use spacewise_export::outputs::OutputDir;
+use spacewise_segment::Seeds;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// How the rooms of a raw scan are seeded (shared by `segment` and `reconstruct`).
+#[derive(Args, Clone, Default)]
+pub struct RawArgs {
+    /// Scanner stations: a CSV file with a header x,y,z and one station per line (each seeds a
+    /// room). Without it: the E57 file's scan poses, or one station per file when several
+    /// clouds (or a folder) are given, else none.
+    #[arg(long, value_name = "FILE")]
+    pub stations: Option<PathBuf>,
+}
+
+/// The arguments of `spacewise segment`.
+#[derive(Args)]
+pub struct SegmentArgs {
+    /// The unlabelled cloud: E57, LAS/LAZ, PLY or text; repeat it (or give a folder) for one
+    /// scan per file.
+    #[arg(long, required = true)]
+    pub cloud: Vec<PathBuf>,
+    /// The labelled cloud to write: .ply (class and space properties) or .las/.laz
+    /// (classification and a `space` extra-bytes attribute).
+    #[arg(long)]
+    pub out: PathBuf,
+    #[command(flatten)]
+    pub raw: RawArgs,
+    #[command(flatten)]
+    pub params: ParamArgs,
+    /// Class codes written, e.g. wall=3,floor=1,ceiling=0,clutter=2 (the thesis's codes by
+    /// default).
+    #[arg(long)]
+    pub classes: Option<String>,
+    /// Keep at most about this many points of each file while reading it (every k-th point).
+    #[arg(long, default_value_t = 25_000_000)]
+    pub max_points: usize,
+    #[command(flatten)]
+    pub write: WriteArgs,
+}
+
+/// What seeds the rooms of a raw scan.
+pub struct RawSeeds {
+    /// The stations (from `--stations` or the E57 poses), if any.
+    pub stations: Option<Vec<[f64; 3]>>,
+    /// The scan (file) of each point, when there are several.
+    pub scans: Option<Vec<u32>>,
+    /// Where the seeds come from, for the report.
+    pub seeded_by: String,
+}
+
+impl RawSeeds {
+    /// The seeds of [`spacewise_segment::segment`].
+    pub fn seeds(&self) -> Seeds<'_> {
+        match (&self.stations, &self.scans) {
+            (Some(s), _) => Seeds::Stations(s),
+            (None, Some(s)) => Seeds::Scans(s),
+            (None, None) => Seeds::None,
+        }
+    }
+}
+
+/// File extensions of clouds in a folder of scans.
+const CLOUD_EXTENSIONS: [&str; 10] = [
+    "e57", "las", "laz", "ply", "pcd", "txt", "xyz", "pts", "csv", "asc",
+];
+
+fn extension(p: &Path) -> String {
+    p.extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+        .unwrap_or_default()
+}
+
+/// The cloud files of `paths`: files as given, folders (but S3DIS areas) as their cloud files
+/// in name order.
+fn cloud_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
+    let mut out = Vec::new();
+    for p in paths {
+        if p.is_dir() && !spacewise_cloud::s3dis::is_area(p) {
+            let mut files: Vec<PathBuf> = std::fs::read_dir(p)
+                .map_err(|e| anyhow::anyhow!("{}: cannot list the folder: {e}", p.display()))?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|f| f.is_file() && CLOUD_EXTENSIONS.contains(&extension(f).as_str()))
+                .collect();
+            if files.is_empty() {
+                bail!(
+                    "{}: the folder holds no cloud files ({})",
+                    p.display(),
+                    CLOUD_EXTENSIONS.join(", ")
+                );
+            }
+            files.sort();
+            out.extend(files);
+        } else {
+            out.push(p.clone());
+        }
+    }
+    Ok(out)
+}
+
+/// Reads the clouds of `paths` (one scan per file; folders as their files) as raw points
+/// (class and space kept where a file has them), and the seeds of their rooms: `stations`
+/// (a CSV file) first, else the poses of a single E57 file's scans, else one scan per file
+/// when there are several.
+pub fn read_raw(
+    paths: &[PathBuf],
+    stations: Option<&Path>,
+    opts: &ReadOptions,
+    classes: &ClassMap,
+) -> Result<(PointCloud, RawSeeds)> {
+    let files = cloud_files(paths)?;
+    let opts = ReadOptions {
+        role: Role::Points,
+        ..opts.clone()
+    };
+    let mut cloud = PointCloud::default();
+    let mut scans = Vec::new();
+    for (k, f) in files.iter().enumerate() {
+        let c = read_cloud(f, &opts, classes)?;
+        scans.resize(scans.len() + c.len(), k as u32);
+        cloud.append(c);
+    }
+    let given = match stations {
+        Some(p) => {
+            let s = spacewise_cloud::stations::read_path(p)?;
+            if s.is_empty() {
+                bail!("{}: no stations (one line x,y,z per station)", p.display());
+            }
+            Some((s, format!("{}", p.display())))
+        }
+        None => None,
+    };
+    let from_poses = match (&given, &files[..]) {
+        (None, [f]) if extension(f) == "e57" => {
+            let poses: Option<Vec<[f64; 3]>> =
+                spacewise_cloud::e57::poses(f)?.into_iter().collect();
+            // Poses all at one place (none given, or the identity) say nothing of the stations.
+            poses
+                .filter(|p| p.iter().any(|q| q != &p[0]) || p.len() == 1 && p[0] != [0.0; 3])
+                .map(|p| (p, format!("the scan poses of {}", f.display())))
+        }
+        _ => None,
+    };
+    let (stations, seeded_by) = match given.or(from_poses) {
+        Some((s, by)) => {
+            let by = format!("{} stations from {by}", s.len());
+            (Some(s), by)
+        }
+        None if files.len() > 1 => (
+            None,
+            format!("one station per file ({} files)", files.len()),
+        ),
+        None => (None, "no stations".to_string()),
+    };
+    let seeds = RawSeeds {
+        scans: (stations.is_none() && files.len() > 1).then_some(scans),
+        stations,
+        seeded_by,
+    };
+    Ok((cloud, seeds))
+}
+
+/// The writer for a labelled cloud at `path`, by its extension.
+#[derive(Clone, Copy)]
+enum OutFormat {
+    Ply,
+    Las { compress: bool },
+}
+
+fn out_format(path: &Path) -> Result<OutFormat> {
+    Ok(match extension(path).as_str() {
+        "ply" => OutFormat::Ply,
+        "las" => OutFormat::Las { compress: false },
+        "laz" => OutFormat::Las { compress: true },
+        _ => bail!(
+            "{}: --out must end in .ply, .las or .laz (the formats that carry a class and a space per point)",
+            path.display()
+        ),
+    })
+}
+
+/// A bar over `n` stages for large inputs (hidden when stderr is not a terminal or the input
+/// is small).
+pub fn stage_bar(points: usize, n: usize) -> indicatif::ProgressBar {
+    let bar = if points > 1_000_000 {
+        indicatif::ProgressBar::new(n as u64)
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} stages, last: {msg}")
+            .unwrap(),
+    );
+    bar
+}
+
+/// Runs `spacewise segment`: the output is checked and locked first, the labelled cloud is
+/// written as one unit once the segmentation succeeded (a failed run writes nothing).
+pub fn run(a: &SegmentArgs) -> Result<()> {
+    let format = out_format(&a.out)?;
+    let (cfg, _) = config_from(spacewise_pipeline::Preset::Default, &a.params, &[])?;
+    let classes = class_map(a.classes.as_deref())?;
+    let name = a
+        .out
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .ok_or_else(|| anyhow::anyhow!("{}: is not a file name", a.out.display()))?;
+    let dir = match a.out.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let tx = OutputDir::files(
+        &dir,
+        std::slice::from_ref(&name),
+        &output::options(&a.write),
+    )?;
+    let t0 = Instant::now();
+    let mut opts = ReadOptions::new(Role::Points);
+    opts.max_points = Some(a.max_points);
+    let (mut cloud, seeds) = read_raw(&a.cloud, a.raw.stations.as_deref(), &opts, &classes)?;
+    let read_s = t0.elapsed().as_secs_f64();
+    let bar = stage_bar(cloud.len(), spacewise_segment::STAGES.len());
+    let seg = spacewise_segment::segment_with(&mut cloud, &seeds.seeds(), &cfg.segment, &mut |s| {
+        bar.set_message(s);
+        bar.inc(1);
+    })
+    .map_err(|e| anyhow::anyhow!("{}: {e}", a.cloud[0].display()))?;
+    bar.finish_and_clear();
+    let t = Instant::now();
+    output::write_file(&tx, &name, |w| match format {
+        OutFormat::Ply => spacewise_cloud::ply::write(w, &cloud, &classes),
+        OutFormat::Las { compress } => spacewise_cloud::las::write(w, &cloud, &classes, compress),
+    })?;
+    let write_s = t.elapsed().as_secs_f64();
+    tx.commit()?;
+    let count = |c| seg.classes.get(&c).copied().unwrap_or(0);
+    use spacewise_cloud::Class;
+    outln!(
+        "spacewise segment: {} rooms ({}), {} adjacent pairs; {} wall, {} floor, {} ceiling, {} clutter points of {} in {:.2} s (reading {:.2} s)",
+        seg.rooms,
+        seeds.seeded_by,
+        seg.adjacency.pairs.len(),
+        count(Class::Wall),
+        count(Class::Floor),
+        count(Class::Ceiling),
+        count(Class::Clutter),
+        cloud.len(),
+        t0.elapsed().as_secs_f64(),
+        read_s
+    );
+    for s in &seg.stages {
+        outln!("  {:<16} {:>8.1} ms  {}", s.name, s.seconds * 1e3, s.note);
+    }
+    outln!(
+        "  {:<16} {:>8.1} ms  {}",
+        "write",
+        write_s * 1e3,
+        a.out.display()
+    );
+    for w in &seg.warnings {
+        outln!("  warning: {w}");
+    }
+    outln!("  wrote {}", a.out.display());
+    Ok(())
+}
