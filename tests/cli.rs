@@ -264,7 +264,8 @@ fn bad_input_is_a_clear_error() {
         "not square",
     );
     let ply = f("c.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nproperty int label\nend_header\n0 0 0 3\n");
-    fails(&["--cloud", &ply], &out, "no space field");
+    // Classes but no spaces: segmented (which one point cannot be).
+    fails(&["--cloud", &ply], &out, "so it was segmented, and");
     let trunc = f("t.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 10\nproperty double x\nproperty double y\nproperty double z\nproperty int class\nproperty int space\nend_header\nabc");
     fails(
         &["--cloud", &trunc],
@@ -403,7 +404,7 @@ fn errors_are_one_line_name_the_input_and_show_causes_under_v() {
             "error: {walls}: the cloud has no wall points: check the class codes (--classes wall=N,...)\n"
         )
     );
-    // No space labels: the space-wise file is named.
+    // No space labels (and one class): the cloud is segmented, and the file named.
     let nolabel = f("nolabel.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nproperty int class\nproperty int space\nend_header\n0 0 0 3 -1\n1 0 0 3 -1\n");
     let o = run(&[
         "reconstruct",
@@ -413,7 +414,9 @@ fn errors_are_one_line_name_the_input_and_show_causes_under_v() {
         out.to_str().unwrap(),
     ]);
     assert!(
-        stderr(&o).starts_with(&format!("error: {nolabel}: no point carries a space label")),
+        stderr(&o).starts_with(&format!(
+            "error: {nolabel}: every point has the same class, so it was segmented, and "
+        )),
         "{}",
         stderr(&o)
     );

@@ -329,7 +329,13 @@ pub fn reconstruct(a: &ReconstructArgs) -> Result<Reconstruction> {
                         bar.inc(1);
                     },
                 )
-                .map_err(|e| in_file(e, a, false))?;
+                .map_err(|e| match e {
+                    PipelineError::Segment(e) => anyhow::anyhow!(
+                        "{}: {why}, so it was segmented, and {e}",
+                        a.cloud[0].display()
+                    ),
+                    e => in_file(e, a, false),
+                })?;
                 bar.finish_and_clear();
                 let seg = &raw.segmentation;
                 segmented = Some(format!(

@@ -1,0 +1,356 @@
+//! Raw scans (issue 10): unlabelled generated buildings segmented and reconstructed, scored
+//! against the generator's truth (per-point classes) and reference (rooms matched by overlap,
+//! walls); the binary on an E57 of several scans, a folder of one scan per file, one room, and
+//! clouds without walls or floor.
+
+use spacewise_cloud::{Class, PointCloud, NO_SPACE};
+use spacewise_eval::{class_scores, evaluate, relabel_by_overlap};
+use spacewise_pipeline::{reconstruct_raw, Config};
+use spacewise_segment::{segment, Seeds, SegmentError};
+use spacewise_synth::{generate, Building, Difficulty, SynthOptions};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// Segments and reconstructs the raw cloud of `b`, checking the issue's targets: per-point
+/// precision and recall of wall, floor and ceiling, every room found (IoU ≥ 0.5), room IoU,
+/// wall length, thickness and completeness.
+fn check_raw(b: &Building, seeds: &Seeds, iou: f64, length: f64, thickness: f64) {
+    let mut raw = b.raw_cloud();
+    let out = reconstruct_raw(&mut raw, seeds, &Config::default(), &mut |_| {}).expect("segments");
+    let classes = class_scores(&b.surface, &raw.class);
+    for k in [Class::Wall, Class::Floor, Class::Ceiling] {
+        let s = classes.of(k).unwrap();
+        assert!(
+            s.precision >= 0.95 && s.recall >= 0.95,
+            "{}: precision {:.3}, recall {:.3}",
+            s.class,
+            s.precision,
+            s.recall
+        );
+    }
+    let model = relabel_by_overlap(&b.reference, &out.reconstruction.model);
+    let r = evaluate(&b.reference, &model, &Default::default());
+    let t = r.table();
+    assert_eq!(r.rooms_found(0.5), b.reference.spaces.len(), "{t}");
+    assert!(
+        r.room_iou_mean >= iou,
+        "room IoU {:.3}\n{t}",
+        r.room_iou_mean
+    );
+    assert!(
+        r.length_error <= length,
+        "length {:.3}\n{t}",
+        r.length_error
+    );
+    assert!(
+        r.thickness_error <= thickness,
+        "thickness {:.3}\n{t}",
+        r.thickness_error
+    );
+    assert!(r.completeness_10cm >= 0.93, "completeness\n{t}");
+    let names: Vec<&str> = out
+        .reconstruction
+        .diagnostics
+        .stages
+        .iter()
+        .map(|s| s.name)
+        .collect();
+    assert_eq!(
+        names[..4],
+        spacewise_segment::STAGES,
+        "segmentation stages first"
+    );
+}
+
+#[test]
+fn a_raw_building_without_stations() {
+    let b = generate(&SynthOptions::for_difficulty(105, Difficulty::Medium));
+    check_raw(&b, &Seeds::None, 0.95, 0.03, 0.02);
+}
+
+#[test]
+fn a_raw_building_with_stations() {
+    let b = generate(&SynthOptions::for_difficulty(109, Difficulty::Hard));
+    check_raw(&b, &Seeds::Stations(&b.stations), 0.95, 0.05, 0.03);
+    // The scans alone (stations estimated from each scan's ceiling) do as well.
+    check_raw(&b, &Seeds::Scans(&b.station_of), 0.95, 0.05, 0.03);
+}
+
+#[test]
+fn a_cloud_of_one_room() {
+    // The points of a generated building within 0.4 m of one room's box: the room, its walls
+    // and a little of what lies behind them.
+    let b = generate(&SynthOptions::for_difficulty(101, Difficulty::Easy));
+    let st = b.stations[0];
+    let bbox = |poly: &[[f64; 2]]| {
+        let (mut lo, mut hi) = ([f64::MAX; 2], [f64::MIN; 2]);
+        for p in poly {
+            for k in 0..2 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        (lo, hi)
+    };
+    let room = b
+        .reference
+        .spaces
+        .iter()
+        .find(|s| {
+            let (lo, hi) = bbox(&s.polygon);
+            (lo[0]..hi[0]).contains(&st[0]) && (lo[1]..hi[1]).contains(&st[1])
+        })
+        .expect("the station's room")
+        .clone();
+    let (lo, hi) = bbox(&room.polygon);
+    let raw = b.raw_cloud();
+    let mut c = PointCloud::default();
+    for i in 0..raw.len() {
+        let (x, y) = (raw.x[i], raw.y[i]);
+        if x > lo[0] - 0.4 && x < hi[0] + 0.4 && y > lo[1] - 0.4 && y < hi[1] + 0.4 {
+            c.push([x, y, raw.z[i]], Class::Other, NO_SPACE);
+        }
+    }
+    let mut reference = b.reference.clone();
+    reference.spaces = vec![room];
+    let one = [st];
+    for seeds in [Seeds::None, Seeds::Stations(&one)] {
+        let mut c = c.clone();
+        let out = reconstruct_raw(&mut c, &seeds, &Config::default(), &mut |_| {}).unwrap();
+        assert_eq!(out.segmentation.rooms, 1);
+        assert!(out.segmentation.adjacency.pairs.is_empty());
+        let model = &out.reconstruction.model;
+        assert_eq!(model.spaces.len(), 1);
+        let m = spacewise_eval::match_rooms(&reference, model);
+        assert!(m.len() == 1 && m[0].2 >= 0.93, "room IoU {m:?}");
+        assert!(model.walls.len() >= 4, "{} walls", model.walls.len());
+    }
+}
+
+/// A 6 x 4 m floor and a ceiling at 2.7 m (every 5 cm), and `walls` 2.7 m high around them.
+fn slab_cloud(walls: bool, floor: bool) -> PointCloud {
+    let mut c = PointCloud::default();
+    for i in 0..120 {
+        for j in 0..80 {
+            let (x, y) = (i as f64 * 0.05, j as f64 * 0.05);
+            if floor {
+                c.push([x, y, 0.0], Class::Other, NO_SPACE);
+            }
+            c.push([x, y, 2.7], Class::Other, NO_SPACE);
+        }
+    }
+    if walls {
+        for k in 0..54 {
+            let z = k as f64 * 0.05;
+            for i in 0..120 {
+                c.push([i as f64 * 0.05, 0.0, z], Class::Other, NO_SPACE);
+                c.push([i as f64 * 0.05, 4.0, z], Class::Other, NO_SPACE);
+            }
+            for j in 0..80 {
+                c.push([0.0, j as f64 * 0.05, z], Class::Other, NO_SPACE);
+                c.push([6.0, j as f64 * 0.05, z], Class::Other, NO_SPACE);
+            }
+        }
+    }
+    c
+}
+
+#[test]
+fn clouds_without_walls_or_floor_are_typed_errors() {
+    let p = Config::default().segment;
+    let mut c = slab_cloud(false, true);
+    let before = c.class.clone();
+    let e = segment(&mut c, &Seeds::None, &p).unwrap_err();
+    assert!(matches!(e, SegmentError::NoWalls), "{e}");
+    assert_eq!(c.class, before, "nothing written on failure");
+    let mut c = slab_cloud(true, false);
+    let e = segment(&mut c, &Seeds::None, &p).unwrap_err();
+    assert!(
+        matches!(e, SegmentError::NoFloor | SegmentError::NoCeiling { .. }),
+        "{e}"
+    );
+    let e = segment(&mut PointCloud::default(), &Seeds::None, &p).unwrap_err();
+    assert!(matches!(e, SegmentError::Empty));
+    // The walled room is one room.
+    let mut c = slab_cloud(true, true);
+    assert_eq!(segment(&mut c, &Seeds::None, &p).unwrap().rooms, 1);
+}
+
+// The binary.
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("spacewise-seg-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn run(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_spacewise"))
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
+fn ok(args: &[&str]) -> String {
+    let o = run(args);
+    assert!(
+        o.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+#[test]
+fn an_e57_with_several_scans_is_segmented_from_its_poses() {
+    let d = tmp("e57");
+    let input = d.join("in");
+    ok(&[
+        "synth",
+        "--seed",
+        "104",
+        "--difficulty",
+        "medium",
+        "--raw",
+        "--formats",
+        "e57,ply",
+        "--out",
+        s(&input),
+    ]);
+    let lab = d.join("labelled.ply");
+    let e57 = input.join("cloud.e57");
+    let out = ok(&["segment", "--cloud", s(&e57), "--out", s(&lab)]);
+    assert!(out.contains("stations from the scan poses"), "{out}");
+    let first = std::fs::read(&lab).unwrap();
+    ok(&["segment", "--cloud", s(&e57), "--out", s(&lab)]);
+    assert_eq!(std::fs::read(&lab).unwrap(), first, "deterministic");
+    // Per-point classes against the truth.
+    let json = ok(&[
+        "eval",
+        "--reference",
+        s(&input.join("reference.json")),
+        "--model",
+        s(&input.join("reference.json")),
+        "--truth",
+        s(&input.join("truth.ply")),
+        "--labelled",
+        s(&lab),
+        "--json",
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    for c in &v["classes"]["classes"].as_array().unwrap()[..3] {
+        assert!(c["recall"].as_f64().unwrap() >= 0.95, "{c}");
+        assert!(c["precision"].as_f64().unwrap() >= 0.95, "{c}");
+    }
+    // The labelled cloud goes back into reconstruct as it is; the raw one is segmented.
+    let m = d.join("m");
+    let out = ok(&["reconstruct", "--cloud", s(&lab), "--out", s(&m)]);
+    assert!(!out.contains("segmented"), "{out}");
+    let m2 = d.join("m2");
+    let out = ok(&[
+        "reconstruct",
+        "--cloud",
+        s(&input.join("cloud.ply")),
+        "--out",
+        s(&m2),
+    ]);
+    assert!(
+        out.contains("segmented the cloud (no point has a class)"),
+        "{out}"
+    );
+    for m in [&m, &m2] {
+        let r = ok(&[
+            "eval",
+            "--raw",
+            "--reference",
+            s(&input.join("reference.json")),
+            "--model",
+            s(&m.join("model.json")),
+        ]);
+        let reference = std::fs::read_to_string(input.join("reference.json")).unwrap();
+        let rooms = serde_json::from_str::<serde_json::Value>(&reference).unwrap()["spaces"]
+            .as_array()
+            .unwrap()
+            .len();
+        assert!(
+            r.contains(&format!("rooms found (IoU >= 0.5): {rooms} of {rooms}")),
+            "{r}"
+        );
+    }
+}
+
+#[test]
+fn a_folder_of_scans_and_a_stations_file() {
+    let d = tmp("folder");
+    let b = generate(&SynthOptions::for_difficulty(101, Difficulty::Easy));
+    let raw = b.raw_cloud();
+    let scans = d.join("scans");
+    std::fs::create_dir_all(&scans).unwrap();
+    for k in 0..b.stations.len() as u32 {
+        let mut c = PointCloud::default();
+        for i in (0..raw.len()).filter(|&i| b.station_of[i] == k) {
+            c.push([raw.x[i], raw.y[i], raw.z[i]], Class::Other, NO_SPACE);
+        }
+        let f = std::fs::File::create(scans.join(format!("scan_{k:03}.ply"))).unwrap();
+        spacewise_cloud::ply::write_points(std::io::BufWriter::new(f), &c).unwrap();
+    }
+    let m = d.join("m");
+    let out = ok(&["reconstruct", "--cloud", s(&scans), "--out", s(&m)]);
+    assert!(
+        out.contains(&format!(
+            "one station per file ({} files)",
+            b.stations.len()
+        )),
+        "{out}"
+    );
+    let stations = d.join("stations.csv");
+    let f = std::fs::File::create(&stations).unwrap();
+    spacewise_cloud::stations::write_csv(f, &b.stations).unwrap();
+    let lab = d.join("labelled.laz");
+    let out = ok(&[
+        "segment",
+        "--cloud",
+        s(&scans),
+        "--stations",
+        s(&stations),
+        "--out",
+        s(&lab),
+    ]);
+    assert!(
+        out.contains(&format!("{} rooms", b.reference.spaces.len())),
+        "{out}"
+    );
+    assert!(out.contains("stations from"), "{out}");
+}
+
+#[test]
+fn a_cloud_without_walls_fails_and_writes_nothing() {
+    let d = tmp("nowalls");
+    let cloud = d.join("slabs.ply");
+    let f = std::fs::File::create(&cloud).unwrap();
+    spacewise_cloud::ply::write_points(f, &slab_cloud(false, true)).unwrap();
+    let lab = d.join("labelled.ply");
+    let o = run(&["segment", "--cloud", s(&cloud), "--out", s(&lab)]);
+    assert_eq!(o.status.code(), Some(1));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("slabs.ply: no walls found"), "{e}");
+    assert!(!lab.exists());
+    let m = d.join("m");
+    let o = run(&["reconstruct", "--cloud", s(&cloud), "--out", s(&m)]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("segmentation: no walls found"));
+    assert!(!m.join("model.json").exists());
+    let o = run(&[
+        "segment",
+        "--cloud",
+        s(&cloud),
+        "--out",
+        s(&d.join("x.txt")),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "an output format without classes");
+}
