@@ -343,7 +343,11 @@ fn a_cloud_without_walls_fails_and_writes_nothing() {
     let m = d.join("m");
     let o = run(&["reconstruct", "--cloud", s(&cloud), "--out", s(&m)]);
     assert_eq!(o.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("segmentation: no walls found"));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("slabs.ply: no point has a class, so it was segmented, and no walls found"),
+        "{e}"
+    );
     assert!(!m.join("model.json").exists());
     let o = run(&[
         "segment",

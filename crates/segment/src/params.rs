@@ -74,6 +74,10 @@ pub struct Params {
     /// Without stations, free space narrower than this (m) separates rooms (a door without a
     /// lintel, an opening): regions wider on both sides become rooms of their own.
     pub door_width: f64,
+    /// Floor and ceiling points in gaps of the walls up to this wide (doorways, where the
+    /// walls close when such gaps are bridged) take no room's label: given to the room on
+    /// either side, they would widen it into the wall. 0 turns it off.
+    pub doorway_width: f64,
     /// Rooms smaller than this (m²) join the neighbour they share most boundary with.
     pub min_room_area: f64,
     /// Regions of free space narrower than this (m) everywhere are no rooms (the inside of a
@@ -118,6 +122,7 @@ impl Default for Params {
             wall_closing: 0.1,
             free_closing: 0.3,
             door_width: 1.0,
+            doorway_width: 1.0,
             min_room_area: 1.5,
             min_room_width: 0.8,
             min_ceiling_share: 0.5,
@@ -174,6 +179,7 @@ impl Params {
         within("wall_closing", self.wall_closing, 0.0, 2.0)?;
         within("free_closing", self.free_closing, 0.0, 5.0)?;
         within("door_width", self.door_width, 0.0, 5.0)?;
+        within("doorway_width", self.doorway_width, 0.0, 5.0)?;
         within("min_room_area", self.min_room_area, 0.0, 1000.0)?;
         within("min_room_width", self.min_room_width, 0.0, 10.0)?;
         within("min_ceiling_share", self.min_ceiling_share, 0.0, 1.0)?;

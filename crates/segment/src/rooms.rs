@@ -32,6 +32,9 @@
 //!    neighbour they share most boundary with, smallest first.
 //! 5. **Adjacency.** Every room grows through the walls around it by half `adjacency_max_gap`;
 //!    two rooms whose growths meet along at least `adjacency_min_contact` are adjacent.
+//! 6. **Labels.** Floor and ceiling points take their cell's room, those just inside the wall
+//!    band the nearest room's; those in a doorway (the free space the walls close over when
+//!    gaps up to `doorway_width` are bridged) none, so that no room reaches into a wall.
 
 use crate::grid::{close, components, distance2, grow, Raster, NONE};
 use crate::Params;
@@ -380,6 +383,14 @@ pub fn find(
     // Floor and ceiling points just inside the wall band take the nearest room's label.
     let all = vec![true; r.len()];
     grow(r, &mut label, &all, cells(p.wall_closing).ceil() as u32 + 1);
+    // The floor of a doorway (where the walls close when gaps up to `doorway_width` are
+    // bridged) is no room's: given to the room on either side it would widen it into the wall.
+    let bridged = close(r, &walls, cells(p.doorway_width / 2.0));
+    for k in 0..r.len() {
+        if bridged[k] && !walls[k] {
+            label[k] = NONE;
+        }
+    }
     let station_room = station_piece
         .iter()
         .map(|g| {
