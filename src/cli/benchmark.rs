@@ -31,8 +31,19 @@ pub struct BenchmarkArgs {
     /// rooms matched by overlap, walls, and the time against the labelled run.
     #[arg(long)]
     raw: bool,
+    /// The plans: the generator's classic offices and split plans, or angled ones (a wing at
+    /// 30-45°, diagonal walls).
+    #[arg(long, value_enum, default_value_t = PlansArg::Classic)]
+    plans: PlansArg,
     #[command(flatten)]
     write: WriteArgs,
+}
+
+/// Which plans a benchmark generates.
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum PlansArg {
+    Classic,
+    Angled,
 }
 
 /// What the benchmark writes into `--out`: `benchmark.md` and one folder per building (`b100`,
@@ -60,12 +71,12 @@ pub fn run(a: &BenchmarkArgs) -> Result<()> {
 /// Runs the benchmark, writing each building's models and the table into `tx`; returns the
 /// table.
 fn benchmark(tx: &OutputDir, a: &BenchmarkArgs) -> Result<String> {
-    let (count, first_seed, points) = (a.count, a.first_seed, a.points);
+    let count = a.count;
     let cfg = Config::preset(a.preset.into());
     let bar = indicatif::ProgressBar::new(count as u64);
     let mut rows = Vec::new();
     for k in 0..count {
-        let (seed, d, o) = building(k, count, first_seed, points);
+        let (seed, d, o) = building(k, a);
         let b = spacewise_synth::generate(&o);
         let (rec, secs) = labelled(&b, &cfg, seed, d)?;
         let r = spacewise_eval::evaluate(&b.reference, &rec.model, &Default::default());
@@ -181,22 +192,20 @@ fn openings_table(rows: &[(u64, Difficulty, &spacewise_eval::Report)]) -> String
     md
 }
 
-/// The `k`-th of `count` buildings from `first_seed`: its seed, difficulty (easy to hard in
-/// thirds) and options.
-fn building(
-    k: usize,
-    count: usize,
-    first_seed: u64,
-    points: usize,
-) -> (u64, Difficulty, SynthOptions) {
-    let d = match k * 3 / count.max(1) {
+/// The `k`-th of the `a.count` buildings from `a.first_seed`: its seed, difficulty (easy to
+/// hard in thirds) and options (`a.points`, `a.plans`).
+fn building(k: usize, a: &BenchmarkArgs) -> (u64, Difficulty, SynthOptions) {
+    let d = match k * 3 / a.count.max(1) {
         0 => Difficulty::Easy,
         1 => Difficulty::Medium,
         _ => Difficulty::Hard,
     };
-    let seed = first_seed + k as u64;
+    let seed = a.first_seed + k as u64;
     let mut o = SynthOptions::for_difficulty(seed, d);
-    o.points = points;
+    o.points = a.points;
+    if a.plans == PlansArg::Angled {
+        o.layout = spacewise_synth::LayoutKind::Angled;
+    }
     (seed, d, o)
 }
 
@@ -236,12 +245,12 @@ struct RawRow {
 /// each raw model (`b100/raw.json`, `b100/raw-stations.json`) and the two tables into `tx`;
 /// returns the tables.
 fn raw_benchmark(tx: &OutputDir, a: &BenchmarkArgs) -> Result<String> {
-    let (count, first_seed, points) = (a.count, a.first_seed, a.points);
+    let count = a.count;
     let cfg = Config::preset(a.preset.into());
     let bar = indicatif::ProgressBar::new(2 * count as u64);
     let mut rows: [Vec<RawRow>; 2] = [Vec::new(), Vec::new()];
     for k in 0..count {
-        let (seed, d, o) = building(k, count, first_seed, points);
+        let (seed, d, o) = building(k, a);
         let b = spacewise_synth::generate(&o);
         let (_, labelled_seconds) = labelled(&b, &cfg, seed, d)?;
         let dir = Path::new(&format!("b{seed}")).to_path_buf();

@@ -141,6 +141,10 @@ pub struct Adjust {
     pub snap_range: f64,
     /// Least share of an edge's length that wall points must cover for a wall face.
     pub min_support: f64,
+    /// A room's face lies at least this far (m) inside the line where the next room's floor
+    /// begins (a wall stands between them), so that an edge never snaps to the next room's
+    /// face of their common wall.
+    pub neighbour_gap: f64,
 }
 
 /// Merging common walls (thesis 3.3.1).
@@ -231,6 +235,8 @@ pub struct Cuts {
     pub min_area: f64,
     /// Most cuts per room.
     pub max_cuts: usize,
+    /// How far (m) an edge with no wall behind it is pushed out before cutting.
+    pub extend: f64,
 }
 
 /// Finding doors and windows in the wall points (see `stages/openings.rs`).
@@ -322,6 +328,7 @@ impl Default for Config {
                 mode: AdjustMode::Snap,
                 snap_range: 2.5,
                 min_support: 0.3,
+                neighbour_gap: 0.05,
             },
             merge: Merge {
                 edge_tolerance: 0.5,
@@ -347,6 +354,7 @@ impl Default for Config {
                 max_loss: 0.03,
                 min_area: 0.3,
                 max_cuts: 3,
+                extend: 1.5,
             },
             walls: Walls {
                 thickness_from_faces: true,
@@ -605,6 +613,7 @@ impl Config {
         within("placement.reliability", p.reliability, 0.0, 1.0)?;
         within("adjust.snap_range", a.snap_range, 0.01, 10.0)?;
         within("adjust.min_support", a.min_support, 0.0, 1.0)?;
+        within("adjust.neighbour_gap", a.neighbour_gap, 0.0, 1.0)?;
         within("merge.edge_tolerance", m.edge_tolerance, 0.01, 5.0)?;
         within("merge.min_overlap", m.min_overlap, 0.0, 100.0)?;
         within("merge.collinear_tolerance", m.collinear_tolerance, 0.0, 1.0)?;
@@ -640,6 +649,7 @@ impl Config {
         within("cuts.max_loss", k.max_loss, 0.0, 1.0)?;
         within("cuts.min_area", k.min_area, 0.0, 1e4)?;
         within("cuts.max_cuts", k.max_cuts as f64, 0.0, 100.0)?;
+        within("cuts.extend", k.extend, 0.0, 10.0)?;
         let o = &self.openings;
         within("openings.points_per_cell", o.points_per_cell, 0.5, 1000.0)?;
         within("openings.cell_min", o.cell_min, 0.01, 1.0)?;

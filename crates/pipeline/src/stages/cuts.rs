@@ -16,15 +16,25 @@
 //! its labelled points, and the face nearest them: the cut must leave at most `max_loss` of the
 //! room's points on the far side, and take at least `min_area` off the outline. The outline is
 //! cut by the face's line ([`LinePoly::clip`]), strongest cut first, up to `max_cuts` times.
+//! An edge with no wall face behind it (where the floor's points ended, as in the sparse acute
+//! corner of a room cut by a wall at an angle) is first pushed out by `extend`, so that the wall
+//! that really bounds the room cuts it back; with no such cut the outline stays as it was.
 
+use super::face::{find_face, RoomPoints, Search};
 use crate::config::Cuts as Params;
 use crate::geometry::{quantile, Dir, LinePoly};
 use crate::scene::ClassPoints;
 
 /// The cut outlines; `rooms` are the rooms' labelled points and `ceilings` their ceiling
 /// heights, `frames` the storey's frames and `room_frame` each room's.
+///
+/// `boxes` holds, for a room refinement made notches in, its plain snapped box: cut too, and
+/// taken instead when its cut outline fits the room's points better (a diagonal wall that
+/// refinement had approximated by a staircase of notches).
+#[allow(clippy::too_many_arguments)]
 pub fn cut_rooms(
     outlines: &[LinePoly],
+    boxes: &[Option<LinePoly>],
     rooms: &[Vec<[f64; 2]>],
     ceilings: &[f64],
     walls: &ClassPoints,
@@ -46,20 +56,139 @@ pub fn cut_rooms(
                 .filter(|&&f| (f - own).abs() > 1e-9)
                 .flat_map(|&f| [Dir::new(f), Dir::new(f + std::f64::consts::FRAC_PI_2)])
                 .collect();
-            let mut poly = poly.clone();
-            for _ in 0..p.max_cuts {
-                match best_cut(&poly, &rooms[k], ceilings[k], walls, &storey, own, p) {
-                    Some(next) => {
-                        poly = next;
-                        count += 1;
+            let _span = tracing::debug_span!("room", k).entered();
+            let room_pts = RoomPoints::new(rooms[k].clone());
+            let cut = |start: &LinePoly| -> (LinePoly, usize) {
+                let mut poly = start.clone();
+                let mut n = 0;
+                for _ in 0..p.max_cuts {
+                    match best_cut(
+                        &poly,
+                        &rooms[k],
+                        &room_pts,
+                        ceilings[k],
+                        walls,
+                        &storey,
+                        own,
+                        p,
+                    ) {
+                        Some(next) => {
+                            poly = next;
+                            n += 1;
+                        }
+                        None => break,
                     }
-                    None => break,
+                }
+                (poly, n)
+            };
+            // Edges with no wall behind them may stop short of a wall of another direction
+            // (the floor's sparse acute corner): pushed out, they are cut back by it.
+            // An edge no cut brought back returns to where it was.
+            let cut_extended = |start: &LinePoly| -> (LinePoly, usize) {
+                match extend_free_edges(start, &rooms[k], walls, p) {
+                    Some(ext) => match cut(&ext) {
+                        (c, n) if n > 0 => match pull_back(&c, start, &ext) {
+                            Some(back) if back.is_simple() => (back, n),
+                            _ => cut(start),
+                        },
+                        _ => cut(start),
+                    },
+                    None => cut(start),
+                }
+            };
+            let (mut best, mut n) = cut_extended(poly);
+            if let Some(b) = boxes.get(k).and_then(|b| b.as_ref()) {
+                let (cb, nb) = cut_extended(b);
+                if nb > 0 && fit(&cb, &rooms[k]) > fit(&best, &rooms[k]) {
+                    tracing::debug!("the cut box fits the room better than its notches");
+                    (best, n) = (cb, nb);
                 }
             }
-            poly
+            count += n;
+            best
         })
         .collect();
     (out, count)
+}
+
+/// The outline with its edges that have no wall face behind them moved outward by
+/// `p.extend`; `None` when it has none. (A cut must then bring them back: the face nearest the
+/// room's points is the wall between it and whatever the edge reached into.)
+fn extend_free_edges(
+    poly: &LinePoly,
+    room: &[[f64; 2]],
+    walls: &ClassPoints,
+    p: &Params,
+) -> Option<LinePoly> {
+    if p.extend <= 0.0 {
+        return None;
+    }
+    let pts = RoomPoints::new(room.to_vec());
+    let search = Search {
+        outward: 0.15,
+        inward: 0.15,
+        min_support: 0.3,
+    };
+    let mut ext = poly.clone();
+    let mut moved = false;
+    for (i, e) in poly.edges().iter().enumerate() {
+        let walled = find_face(e, &pts, walls, &search).is_some_and(|f| f.points > 0);
+        if walled {
+            continue;
+        }
+        ext.lines[i].c += e.outward * p.extend;
+        moved = true;
+    }
+    (moved && ext.is_simple()).then_some(ext)
+}
+
+/// `cut` with every line that `extend_free_edges` moved (from `start` to `ext`) and that still
+/// bounds it clipped back to its place in `start`.
+fn pull_back(cut: &LinePoly, start: &LinePoly, ext: &LinePoly) -> Option<LinePoly> {
+    let mut out = cut.clone();
+    for (s, e) in start.lines.iter().zip(&ext.lines) {
+        if s.c == e.c {
+            continue;
+        }
+        let Some(edge) = out
+            .edges()
+            .into_iter()
+            .find(|x| x.dir == e.dir && (x.c - e.c).abs() < 1e-9)
+        else {
+            continue;
+        };
+        // The room lies on the edge's low side when its outward normal is +dir.n.
+        out = out.clip(e.dir, s.c, edge.outward > 0.0)?;
+    }
+    Some(out)
+}
+
+/// How well an outline fits a room's points: intersection over union of the outline and the
+/// 0.2 m cells that hold points.
+fn fit(poly: &LinePoly, room: &[[f64; 2]]) -> f64 {
+    let cell = 0.2;
+    let occupied: std::collections::BTreeSet<(i64, i64)> = room
+        .iter()
+        .map(|q| ((q[0] / cell).floor() as i64, (q[1] / cell).floor() as i64))
+        .collect();
+    let b = poly.bbox();
+    let v = poly.vertices();
+    let (mut inside, mut both) = (0usize, 0usize);
+    let mut i = (b.x0 / cell).floor() as i64;
+    while (i as f64) * cell <= b.x1 {
+        let mut j = (b.y0 / cell).floor() as i64;
+        while (j as f64) * cell <= b.y1 {
+            let c = [(i as f64 + 0.5) * cell, (j as f64 + 0.5) * cell];
+            if spacewise_model::geom::contains(&v, c) {
+                inside += 1;
+                both += occupied.contains(&(i, j)) as usize;
+            }
+            j += 1;
+        }
+        i += 1;
+    }
+    let union = inside + occupied.len() - both;
+    both as f64 / union.max(1) as f64
 }
 
 /// Distance of `q` from the nearest edge line of a polygon (positive inside).
@@ -81,46 +210,41 @@ fn sharpness(pts: &[[f64; 2]], d: &Dir) -> f64 {
     bins.values().map(|v| v * v).sum()
 }
 
-/// The direction along which `pts` lie, measured: their principal axis, then the sharpest
-/// histogram within a degree of it.
+/// The direction along which most of `pts` lie, measured: the sharpest histogram across the
+/// direction, a degree at a time, then within a degree of the best, 0.025° at a time; `None`
+/// when no 1 cm strip along it holds a tenth of the points (no straight face among them).
+/// Unlike a principal axis, a wall's direction is found even when other walls' ends or a
+/// door's reveals lie in the same group.
 fn line_direction(pts: &[[f64; 2]]) -> Option<Dir> {
-    let n = pts.len() as f64;
     if pts.len() < 10 {
         return None;
     }
-    let (mx, my) = pts
-        .iter()
-        .fold((0.0, 0.0), |a, q| (a.0 + q[0] / n, a.1 + q[1] / n));
-    let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
+    let best_of =
+        |angles: &mut dyn Iterator<Item = f64>| {
+            angles.map(|t| (sharpness(pts, &Dir::new(t)), t)).fold(
+                (f64::NEG_INFINITY, 0.0),
+                |a, b| if b.0 > a.0 { b } else { a },
+            )
+        };
+    let (_, coarse) = best_of(&mut (0..180).map(|k| (k as f64).to_radians()));
+    let (_, fine) = best_of(&mut (-40..=40).map(|k| coarse + (k as f64 * 0.025).to_radians()));
+    let d = Dir::new(fine);
+    let mut bins: std::collections::BTreeMap<i64, usize> = std::collections::BTreeMap::new();
     for q in pts {
-        let (dx, dy) = (q[0] - mx, q[1] - my);
-        sxx += dx * dx;
-        sxy += dx * dy;
-        syy += dy * dy;
+        *bins
+            .entry((d.across(*q) / 0.01).floor() as i64)
+            .or_default() += 1;
     }
-    let tr = sxx + syy;
-    let det = sxx * syy - sxy * sxy;
-    let disc = (tr * tr / 4.0 - det).max(0.0).sqrt();
-    let (l1, l2) = (tr / 2.0 + disc, tr / 2.0 - disc);
-    if l1 <= 0.0 || (l1 - l2) / l1 < 0.95 {
-        return None;
-    }
-    let theta = 0.5 * (2.0 * sxy).atan2(sxx - syy);
-    let mut best = (f64::NEG_INFINITY, theta);
-    for k in -40..=40 {
-        let t = theta + (k as f64 * 0.025).to_radians();
-        let s = sharpness(pts, &Dir::new(t));
-        if s > best.0 {
-            best = (s, t);
-        }
-    }
-    Some(Dir::new(best.1))
+    let top = bins.values().copied().max().unwrap_or(0);
+    (top as f64 >= 0.1 * pts.len() as f64).then_some(d)
 }
 
 /// The strongest cut of `poly`, if any.
+#[allow(clippy::too_many_arguments)]
 fn best_cut(
     poly: &LinePoly,
     room: &[[f64; 2]],
+    room_pts: &RoomPoints,
     ceiling: f64,
     walls: &ClassPoints,
     storey: &[Dir],
@@ -173,15 +297,58 @@ fn best_cut(
         if lost < p.min_area || lost > 0.7 * area {
             continue;
         }
-        if best.as_ref().is_none_or(|b| support > b.0) {
+        // The room's floor runs up to the wall that bounds it: most of the new edge has the
+        // room's points just in front of it (a wall reached by pushing an edge into the next
+        // room has that room's floor in front).
+        let fronted = fronted_share(&cut, &d, c, room_pts);
+        if fronted < 0.5 {
             tracing::debug!(
-                "cut at {:.1}°: {lost:.2} m² off, support {support:.2} m",
-                d.theta.to_degrees()
+                "cut at {:.1}° rejected: the room's floor fronts {:.0} % of it",
+                d.theta.to_degrees(),
+                fronted * 100.0
             );
-            best = Some((support, cut));
+            continue;
+        }
+        let score = support * fronted;
+        if best.as_ref().is_none_or(|b| score > b.0) {
+            tracing::debug!(
+                "cut at {:.1}°: {lost:.2} m² off, support {support:.2} m, fronted {:.0} %",
+                d.theta.to_degrees(),
+                fronted * 100.0
+            );
+            best = Some((score, cut));
         }
     }
     best.map(|b| b.1)
+}
+
+/// The share of the cut edge (on the line `d.across = c` of `poly`) that has room points within
+/// 0.6 m in front of it, sampled every 0.1 m.
+fn fronted_share(poly: &LinePoly, d: &Dir, c: f64, room: &RoomPoints) -> f64 {
+    let Some(e) = poly
+        .edges()
+        .into_iter()
+        .find(|e| e.dir == *d && (e.c - c).abs() < 1e-9)
+    else {
+        return 0.0;
+    };
+    let n = ((e.a1 - e.a0) / 0.1).ceil().max(1.0) as usize;
+    let mut fronted = 0;
+    for k in 0..n {
+        let a = e.a0 + (k as f64 + 0.5) * (e.a1 - e.a0) / n as f64;
+        // A box 0.2 m along, 0.6 m deep into the room.
+        let b = d.band(a - 0.1, a + 0.1, c, c - e.outward * 0.6);
+        let mut hit = false;
+        room.grid.for_each_in(&b, |i| {
+            if !hit {
+                let q = room.pts[i];
+                let (s, t) = (d.along(q), (c - d.across(q)) * e.outward);
+                hit = (s - a).abs() <= 0.1 && t > 0.0 && t <= 0.6;
+            }
+        });
+        fronted += hit as usize;
+    }
+    fronted as f64 / n as f64
 }
 
 /// Groups of points within `gap` of each other (cells of `gap` metres, 8-connected).
@@ -329,7 +496,7 @@ mod tests {
             }
         }
         let p = crate::Config::default().cuts;
-        let (cut, n) = cut_rooms(&[poly], &[room], &[2.7], &walls, &[0.0], &[0], &p);
+        let (cut, n) = cut_rooms(&[poly], &[None], &[room], &[2.7], &walls, &[0.0], &[0], &p);
         assert_eq!(n, 1);
         let cut = &cut[0];
         assert_eq!(cut.lines.len(), 5, "{cut:?}");

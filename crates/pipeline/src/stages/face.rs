@@ -52,8 +52,8 @@ impl Neighbours {
     }
 
     /// How far outward from edge `e` of room `own` another room's floor begins (within
-    /// `max`): the near boundary (5 % quantile) of the other rooms' points beyond the edge,
-    /// when at least 20 lie there.
+    /// `max`): the nearest distance from which the other rooms' points beyond the edge stand
+    /// dense (a 5 cm strip holding a third of its even share), when at least 20 lie there.
     pub fn begins(&self, e: &LineEdge, own: usize, max: f64) -> Option<f64> {
         let len = e.a1 - e.a0;
         let m = 0.3f64.min(0.25 * len);
@@ -73,6 +73,19 @@ impl Neighbours {
         });
         if d.len() < 20 {
             return None;
+        }
+        // The nearest distance from which the next 5 cm hold at least a third of the points
+        // they would if the band were evenly covered: stray points do not count.
+        d.sort_by(f64::total_cmp);
+        let dense = (d.len() as f64 * 0.05 / max / 3.0).max(5.0);
+        let mut j = 0;
+        for i in 0..d.len() {
+            while j < d.len() && d[j] < d[i] + 0.05 {
+                j += 1;
+            }
+            if (j - i) as f64 >= dense {
+                return Some(d[i]);
+            }
         }
         quantile(&mut d, 0.05)
     }
@@ -181,6 +194,18 @@ pub fn find_face(
         .map(|k| (k, support(k)))
         .filter(|&(_, s)| s >= search.min_support)
         .collect();
+    // A face stands out of its surroundings on at least one side (the room's side is empty):
+    // a wall of another direction crossing the band makes a plateau instead, high on both.
+    let prominent = |k: usize| -> bool {
+        let mean = |r: std::ops::Range<usize>| {
+            let v: Vec<f64> = r.filter(|&j| j < n).map(|j| smooth[j]).collect();
+            v.iter().sum::<f64>() / v.len().max(1) as f64
+        };
+        let left = if k >= 8 { mean(k - 8..k - 4) } else { 0.0 };
+        let right = mean(k + 5..k + 9);
+        2.0 * left.min(right) <= smooth[k]
+    };
+    let peaks: Vec<(usize, f64)> = peaks.into_iter().filter(|p| prominent(p.0)).collect();
     let best = peaks.iter().map(|p| p.1).fold(0.0, f64::max);
     let peak = peaks.iter().find(|p| p.1 >= best - 0.25).map(|p| p.0);
     if let Some(k) = peak {

@@ -212,6 +212,8 @@ pub fn wall_parameters(
             }
         })
         .collect();
+    // Twice: a wall whose partner was itself short of the joint finds it the second time.
+    join_ends(&mut out, cfg.merge.join_tolerance);
     join_ends(&mut out, cfg.merge.join_tolerance);
     out.retain(|w| w.a1 - w.a0 > 0.05);
     out
@@ -295,10 +297,18 @@ fn join_ends(walls: &mut [FrameWall], tol: f64) {
                     continue;
                 };
                 let sin = v.dir.angle_to(&w.dir).sin();
-                // v's face towards w's body, measured along w's axis.
+                // v's face towards w's body, measured along w's axis; w's end was measured
+                // on one of w's faces (a room's corner), which meet v's face that much
+                // earlier or later when the walls are oblique.
                 let near = s - dir * v.thickness / 2.0 / sin;
-                let miss = (near - a).abs();
-                let reach = w.thickness / 2.0 / sin + tol;
+                let skew = w.thickness / 2.0 * v.dir.angle_to(&w.dir).cos().abs() / sin;
+                let miss = [near, near - skew, near + skew]
+                    .iter()
+                    .map(|n| (n - a).abs())
+                    .fold(f64::INFINITY, f64::min);
+                // v's own end may stop short of the joint by its half thickness too (it was
+                // measured at a face of w or of a third wall meeting there).
+                let reach = (w.thickness + v.thickness) / 2.0 / sin + tol;
                 let covers = t >= v.a0 - reach && t <= v.a1 + reach;
                 if miss <= tol && covers && best.is_none_or(|b| miss < b.0) {
                     best = Some((miss, s));
