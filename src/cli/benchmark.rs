@@ -35,6 +35,10 @@ pub struct BenchmarkArgs {
     /// 30-45°, diagonal walls).
     #[arg(long, value_enum, default_value_t = PlansArg::Classic)]
     plans: PlansArg,
+    /// Whole buildings of 2 to N storeys instead (issue 11): storeys, slabs and each storey's
+    /// walls scored (see `benchmark_storeys.rs`).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(2..=5))]
+    storeys: Option<u64>,
     #[command(flatten)]
     write: WriteArgs,
 }
@@ -58,6 +62,19 @@ fn owned(name: &str) -> bool {
 /// Runs `spacewise benchmark`.
 pub fn run(a: &BenchmarkArgs) -> Result<()> {
     let tx = output::begin(&a.out, Box::new(owned), &a.write)?;
+    if let Some(n) = a.storeys {
+        let md = super::benchmark_storeys::benchmark(
+            &tx,
+            a.count,
+            a.first_seed,
+            a.points,
+            a.preset.into(),
+            n as usize,
+        )?;
+        tx.commit()?;
+        out!("{md}");
+        return Ok(());
+    }
     let md = if a.raw {
         raw_benchmark(&tx, a)?
     } else {
@@ -361,7 +378,7 @@ fn raw_table(rows: &[RawRow]) -> String {
 }
 
 /// A difficulty as the table names it.
-fn name(d: Difficulty) -> &'static str {
+pub fn name(d: Difficulty) -> &'static str {
     match d {
         Difficulty::Easy => "Easy",
         Difficulty::Medium => "Medium",

@@ -385,7 +385,7 @@ fn run_pipeline(
 ) -> Result<spacewise_pipeline::Reconstruction> {
     let points = semantic.len() + spaces.map_or(0, |s| s.len());
     let bar = stage_bar(points, spacewise_pipeline::STAGES.len());
-    let out = spacewise_pipeline::reconstruct_with(
+    let out = spacewise_pipeline::reconstruct_building_with(
         &Input {
             semantic,
             spaces,

@@ -42,8 +42,10 @@ mod run;
 pub mod sanitize;
 pub mod scene;
 pub mod stages;
+pub mod storeys;
 
-pub use config::{AdjustMode, CellTest, Config, Preset};
+pub use config::{AdjustMode, CellTest, Config, LabelClash, Preset};
+pub use storeys::{reconstruct_building, reconstruct_building_with};
 
 use spacewise_cloud::{Adjacency, PointCloud};
 use spacewise_model::{Label, Model};
@@ -77,6 +79,9 @@ pub enum PipelineError {
     /// An unlabelled cloud could not be segmented ([`reconstruct_raw`]).
     #[error("segmentation: {0}")]
     Segment(#[from] spacewise_segment::SegmentError),
+    /// The storeys cannot be told apart, or a label clash is an error (see [`storeys`]).
+    #[error("{0}")]
+    Storeys(String),
 }
 
 /// Timing and a one-line note of one stage.
