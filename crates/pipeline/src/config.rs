@@ -9,7 +9,7 @@
 //! stage allocate without bound, loop for ever or panic.
 
 use serde::{Deserialize, Serialize};
-use spacewise_model::number;
+use spacewise_model::within;
 
 /// All parameters of the pipeline.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -27,6 +27,9 @@ pub struct Config {
     pub walls: Walls,
     pub openings: Openings,
     pub sanitize: Sanitize,
+    /// Classes and spaces found from an unlabelled cloud (`spacewise segment`; see
+    /// `spacewise_segment::Params`), before the pipeline runs.
+    pub segment: spacewise_segment::Params,
     pub storeys: Storeys,
 }
 
@@ -454,6 +457,7 @@ impl Default for Config {
                 extent: 1000.0,
                 max_coordinate: 1e8,
             },
+            segment: spacewise_segment::Params::default(),
             storeys: Storeys {
                 enabled: true,
                 bin: 0.02,
@@ -585,6 +589,7 @@ impl Config {
                 ..d.openings
             },
             sanitize: d.sanitize,
+            segment: d.segment,
             // The thesis reconstructs one storey; a one-storey cloud is one storey here too.
             storeys: d.storeys,
         }
@@ -628,7 +633,7 @@ impl Config {
         let sec = doc
             .get_mut(section)
             .and_then(|s| s.as_table_mut())
-            .ok_or_else(|| format!("--set: no section {section:?} (sections: prepare, orientation, directions, characteristics, placement, adjust, merge, refine, cuts, walls, openings, sanitize, storeys)"))?;
+            .ok_or_else(|| format!("--set: no section {section:?} (sections: prepare, orientation, directions, characteristics, placement, adjust, merge, refine, cuts, walls, openings, sanitize, segment, storeys)"))?;
         let old = sec
             .get(field)
             .ok_or_else(|| format!("--set: section {section} has no key {field:?}"))?
@@ -765,21 +770,7 @@ impl Config {
         within("storeys.max_slab", g.max_slab, g.min_slab, 5.0)?;
         within("storeys.outline_close", g.outline_close, 0.0, 2.0)?;
         within("storeys.outline_simplify", g.outline_simplify, 0.0, 1.0)?;
-        Ok(())
-    }
-}
-
-/// `v` finite and in `[lo, hi]`.
-fn within(key: &str, v: f64, lo: f64, hi: f64) -> Result<(), String> {
-    if v.is_finite() && (lo..=hi).contains(&v) {
-        Ok(())
-    } else {
-        Err(format!(
-            "{key} must be a number from {} to {}, not {}",
-            number(lo),
-            number(hi),
-            number(v)
-        ))
+        self.segment.validate()
     }
 }
 

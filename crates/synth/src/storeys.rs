@@ -70,6 +70,7 @@ pub fn generate_storeys(opts: &SynthOptions, storeys: usize) -> (Building, Stack
 fn stacked(parts: Vec<(Building, SynthOptions)>, stack: &Stack, rng: &mut Rng) -> Building {
     let mut cloud = PointCloud::default();
     let mut seen_from = Vec::new();
+    let (mut stations, mut station_of, mut surface) = (Vec::new(), Vec::new(), Vec::new());
     let mut models = Vec::new();
     let mut adjacency = Adjacency::default();
     let mut rooms = 0u32;
@@ -98,7 +99,11 @@ fn stacked(parts: Vec<(Building, SynthOptions)>, stack: &Stack, rng: &mut Rng) -
                 s,
             );
             seen_from.push(b.seen_from[i] + rooms);
+            station_of.push(b.station_of[i] + stations.len() as u32);
+            surface.push(b.surface[i]);
         }
+        let first_station = stations.len() as u32;
+        stations.extend(b.stations.iter().copied());
         let mut reference = b.reference;
         for s in &mut reference.spaces {
             s.source_label = relabel(&s.source_label);
@@ -125,6 +130,9 @@ fn stacked(parts: Vec<(Building, SynthOptions)>, stack: &Stack, rng: &mut Rng) -
                 rooms + room,
                 cloud.len() - seen_from.len(),
             ));
+            // The stairs: clutter, seen from the storey's first station.
+            station_of.resize(cloud.len(), first_station);
+            surface.resize(cloud.len(), spacewise_cloud::Class::Clutter);
         }
         rooms += reference.spaces.len() as u32;
         models.push(reference);
@@ -134,6 +142,9 @@ fn stacked(parts: Vec<(Building, SynthOptions)>, stack: &Stack, rng: &mut Rng) -
         reference: join(models, stack),
         adjacency,
         seen_from,
+        stations,
+        station_of,
+        surface,
     }
 }
 
