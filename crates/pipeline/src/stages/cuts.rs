@@ -199,15 +199,20 @@ fn depth_inside(poly: &LinePoly, q: [f64; 2]) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
-/// The sharpness of points' histogram across `d` (sum of squared 1 cm bin counts).
-fn sharpness(pts: &[[f64; 2]], d: &Dir) -> f64 {
-    let mut bins: std::collections::BTreeMap<i64, f64> = std::collections::BTreeMap::new();
+/// The points' histogram across `d`: counts per 1 cm strip.
+fn strips(pts: &[[f64; 2]], d: &Dir) -> std::collections::BTreeMap<i64, usize> {
+    let mut bins = std::collections::BTreeMap::new();
     for q in pts {
         *bins
             .entry((d.across(*q) / 0.01).floor() as i64)
-            .or_default() += 1.0;
+            .or_default() += 1;
     }
-    bins.values().map(|v| v * v).sum()
+    bins
+}
+
+/// The sharpness of points' histogram across `d` (sum of squared 1 cm bin counts).
+fn sharpness(pts: &[[f64; 2]], d: &Dir) -> f64 {
+    strips(pts, d).values().map(|&v| (v * v) as f64).sum()
 }
 
 /// The direction along which most of `pts` lie, measured: the sharpest histogram across the
@@ -229,13 +234,7 @@ fn line_direction(pts: &[[f64; 2]]) -> Option<Dir> {
     let (_, coarse) = best_of(&mut (0..180).map(|k| (k as f64).to_radians()));
     let (_, fine) = best_of(&mut (-40..=40).map(|k| coarse + (k as f64 * 0.025).to_radians()));
     let d = Dir::new(fine);
-    let mut bins: std::collections::BTreeMap<i64, usize> = std::collections::BTreeMap::new();
-    for q in pts {
-        *bins
-            .entry((d.across(*q) / 0.01).floor() as i64)
-            .or_default() += 1;
-    }
-    let top = bins.values().copied().max().unwrap_or(0);
+    let top = strips(pts, &d).values().copied().max().unwrap_or(0);
     (top as f64 >= 0.1 * pts.len() as f64).then_some(d)
 }
 
