@@ -259,6 +259,55 @@ impl Ctx {
         ty
     }
 
+    /// A type of one material layer `t` thick: the layer, its set named `name`, the set's usage
+    /// (`axis` AXIS2 for walls, AXIS3 for slabs, the layer starting `offset` from the
+    /// reference line), the element type `entity` with its own attributes `own` assigned to
+    /// `objects`, the set associated with the type and the usage with the objects.
+    #[allow(clippy::too_many_arguments)]
+    fn layered_type(
+        &mut self,
+        entity: &str,
+        name: &str,
+        own: Vec<Value>,
+        objects: &[usize],
+        material: usize,
+        t: f64,
+        axis: &'static str,
+        offset: f64,
+    ) {
+        let layer = self.f.add(
+            "IFCMATERIALLAYER",
+            vec![
+                r(material),
+                f(t),
+                Value::Null,
+                Value::Null,
+                Value::Null,
+                Value::Null,
+                Value::Null,
+            ],
+        );
+        let set = self.f.add(
+            "IFCMATERIALLAYERSET",
+            vec![refs(&[layer]), s(name), Value::Null],
+        );
+        let usage = self.f.add(
+            "IFCMATERIALLAYERSETUSAGE",
+            vec![r(set), e(axis), e("POSITIVE"), f(offset), Value::Null],
+        );
+        let ty = self.element_type(entity, name, own, objects);
+        self.rel(
+            "IFCRELASSOCIATESMATERIAL",
+            &format!("type/{name}/mat"),
+            vec![refs(&[ty]), r(set)],
+        );
+        self.rel(
+            "IFCRELASSOCIATESMATERIAL",
+            &format!("type/{name}/usage"),
+            vec![refs(objects), r(usage)],
+        );
+    }
+
     fn rel(&mut self, kind: &str, what: &str, mut attrs: Vec<Value>) -> usize {
         let mut v = vec![self.guid(what), Value::Null, Value::Null, Value::Null];
         v.append(&mut attrs);
@@ -676,37 +725,16 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
     for ((ext, mm), walls) in &groups {
         let t = walls[0].1;
         let name = format!("{} {mm} mm", if *ext { "Exterior" } else { "Interior" });
-        let layer = c.f.add(
-            "IFCMATERIALLAYER",
-            vec![
-                r(mat),
-                f(t),
-                Value::Null,
-                Value::Null,
-                Value::Null,
-                Value::Null,
-                Value::Null,
-            ],
-        );
-        let set = c.f.add(
-            "IFCMATERIALLAYERSET",
-            vec![refs(&[layer]), s(&name), Value::Null],
-        );
-        let usage = c.f.add(
-            "IFCMATERIALLAYERSETUSAGE",
-            vec![r(set), e("AXIS2"), e("POSITIVE"), f(-t / 2.0), Value::Null],
-        );
         let ids: Vec<usize> = walls.iter().map(|w| w.0).collect();
-        let ty = c.element_type("IFCWALLTYPE", &name, vec![e("STANDARD")], &ids);
-        c.rel(
-            "IFCRELASSOCIATESMATERIAL",
-            &format!("type/{name}/mat"),
-            vec![refs(&[ty]), r(set)],
-        );
-        c.rel(
-            "IFCRELASSOCIATESMATERIAL",
-            &format!("type/{name}/usage"),
-            vec![refs(&ids), r(usage)],
+        c.layered_type(
+            "IFCWALLTYPE",
+            &name,
+            vec![e("STANDARD")],
+            &ids,
+            mat,
+            t,
+            "AXIS2",
+            -t / 2.0,
         );
     }
 
@@ -1109,42 +1137,16 @@ fn slabs(
         for ((roof, mm), slabs) in &groups {
             let t = slabs[0].1;
             let name = format!("{} {mm} mm", if *roof { "Roof slab" } else { "Floor slab" });
-            let layer = c.f.add(
-                "IFCMATERIALLAYER",
-                vec![
-                    r(mat),
-                    f(t),
-                    Value::Null,
-                    Value::Null,
-                    Value::Null,
-                    Value::Null,
-                    Value::Null,
-                ],
-            );
-            let set = c.f.add(
-                "IFCMATERIALLAYERSET",
-                vec![refs(&[layer]), s(&name), Value::Null],
-            );
-            let usage = c.f.add(
-                "IFCMATERIALLAYERSETUSAGE",
-                vec![r(set), e("AXIS3"), e("POSITIVE"), f(0.0), Value::Null],
-            );
             let ids: Vec<usize> = slabs.iter().map(|s| s.0).collect();
-            let ty = c.element_type(
+            c.layered_type(
                 "IFCSLABTYPE",
                 &name,
                 vec![e(if *roof { "ROOF" } else { "FLOOR" })],
                 &ids,
-            );
-            c.rel(
-                "IFCRELASSOCIATESMATERIAL",
-                &format!("type/{name}/mat"),
-                vec![refs(&[ty]), r(set)],
-            );
-            c.rel(
-                "IFCRELASSOCIATESMATERIAL",
-                &format!("type/{name}/usage"),
-                vec![refs(&ids), r(usage)],
+                mat,
+                t,
+                "AXIS3",
+                0.0,
             );
         }
     }
