@@ -209,6 +209,25 @@ impl Ctx {
             vec![r(self.body), s("Body"), s("SweptSolid"), refs(&[solid])],
         )
     }
+    /// The shape of a plan polygon (world coordinates, made local by `place`) extruded up by
+    /// `depth`: a closed polyline profile and its body.
+    fn prism(&mut self, polygon: &[[f64; 2]], place: &Placement, depth: f64) -> usize {
+        let mut pts: Vec<usize> = polygon
+            .iter()
+            .map(|p| self.point2(place.local(*p)))
+            .collect();
+        if let Some(&first) = pts.first() {
+            pts.push(first);
+        }
+        let line = self.f.add("IFCPOLYLINE", vec![refs(&pts)]);
+        let prof = self.f.add(
+            "IFCARBITRARYCLOSEDPROFILEDEF",
+            vec![e("AREA"), Value::Null, r(line)],
+        );
+        let rep = self.body(prof, depth);
+        self.shape(&[rep])
+    }
+
     fn shape(&mut self, reps: &[usize]) -> usize {
         self.f.add(
             "IFCPRODUCTDEFINITIONSHAPE",
@@ -943,24 +962,7 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
             [0.0, 0.0, z_of(k, sp.floor_elevation)],
             None,
         );
-        let mut pts: Vec<usize> = sp
-            .polygon
-            .iter()
-            .map(|p| {
-                let q = place.local(*p);
-                c.point2(q)
-            })
-            .collect();
-        if let Some(&first) = pts.first() {
-            pts.push(first);
-        }
-        let line = c.f.add("IFCPOLYLINE", vec![refs(&pts)]);
-        let prof = c.f.add(
-            "IFCARBITRARYCLOSEDPROFILEDEF",
-            vec![e("AREA"), Value::Null, r(line)],
-        );
-        let rep = c.body(prof, sp.height);
-        let shape = c.shape(&[rep]);
+        let shape = c.prism(&sp.polygon, &place, sp.height);
         let id = c.product(
             "IFCSPACE",
             &format!("space/{}", sp.id),
@@ -1064,24 +1066,7 @@ fn slabs(
         let k = level_of(Some(&sl.storey), sl.top - sl.thickness);
         let bottom = sl.top - sl.thickness - place.origin[2] - levels[k].2;
         let pl = c.placement(Some(storey_pls[k]), [0.0, 0.0, bottom], None);
-        let mut pts: Vec<usize> = sl
-            .polygon
-            .iter()
-            .map(|p| {
-                let q = place.local(*p);
-                c.point2(q)
-            })
-            .collect();
-        if let Some(&first) = pts.first() {
-            pts.push(first);
-        }
-        let line = c.f.add("IFCPOLYLINE", vec![refs(&pts)]);
-        let prof = c.f.add(
-            "IFCARBITRARYCLOSEDPROFILEDEF",
-            vec![e("AREA"), Value::Null, r(line)],
-        );
-        let rep = c.body(prof, sl.thickness);
-        let shape = c.shape(&[rep]);
+        let shape = c.prism(&sl.polygon, place, sl.thickness);
         let roof = sl.kind == SlabKind::Roof;
         let key = format!("slab/{}", sl.id);
         let id = c.product(
