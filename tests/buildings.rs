@@ -250,3 +250,103 @@ fn same_input_same_model() {
     assert_eq!(a, c);
     let _ = PointCloud::default();
 }
+
+/// The stretches of wall between two neighbouring windows that hold a pilaster: wall points
+/// near the ceiling standing 8-25 cm out of the wall's inner face into a room. Each is the wall
+/// and the window pair's (start, end) along its axis.
+fn pilasters_between_windows(b: &spacewise_synth::Building) -> Vec<(String, f64, f64)> {
+    use spacewise_model::{geom, OpeningKind};
+    let m = &b.reference;
+    let mut out = Vec::new();
+    for w in &m.walls {
+        let mut windows: Vec<(f64, f64)> = m
+            .openings
+            .iter()
+            .filter(|o| o.wall == w.id && o.kind == OpeningKind::Window)
+            .map(|o| (o.offset - o.width / 2.0, o.offset + o.width / 2.0))
+            .collect();
+        windows.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let len = w.length();
+        let u = [
+            (w.axis[1][0] - w.axis[0][0]) / len,
+            (w.axis[1][1] - w.axis[0][1]) / len,
+        ];
+        for pair in windows.windows(2) {
+            let (g0, g1) = (pair[0].1, pair[1].0);
+            let mut front = [0usize; 2];
+            for i in 0..b.cloud.len() {
+                if b.cloud.class[i] != spacewise_cloud::Class::Wall
+                    || b.cloud.z[i] < w.base_elevation + w.height - 0.3
+                {
+                    continue;
+                }
+                let d = [b.cloud.x[i] - w.axis[0][0], b.cloud.y[i] - w.axis[0][1]];
+                let (a, s) = (d[0] * u[0] + d[1] * u[1], -d[0] * u[1] + d[1] * u[0]);
+                let out_of_face = s.abs() - w.thickness / 2.0;
+                let room = |side: f64| {
+                    let p = [
+                        w.axis[0][0] + u[0] * a - u[1] * side,
+                        w.axis[0][1] + u[1] * a + u[0] * side,
+                    ];
+                    m.spaces.iter().any(|r| geom::contains(&r.polygon, p))
+                };
+                if a > g0 && a < g1 && (0.08..0.25).contains(&out_of_face) && room(s) {
+                    front[(s > 0.0) as usize] += 1;
+                }
+            }
+            if front.iter().any(|&n| n >= 30) {
+                out.push((w.id.clone(), g0, g1));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn a_room_with_a_pilaster_between_two_windows() {
+    // Pilasters (`synth --pilasters`): piers 0.3-0.5 m wide standing 0.1-0.2 m out of a wall's
+    // face, floor to ceiling, between windows and beside them. The room's edge stays on the
+    // face that carries the wall's length, so the wall keeps its thickness and the room its
+    // area; a pilaster's front taken for the face would be wrong by its depth.
+    let mut o = SynthOptions::for_difficulty(4, Difficulty::Medium);
+    o.pilasters = 1.0;
+    let b = generate(&o);
+    let between = pilasters_between_windows(&b);
+    assert!(
+        !between.is_empty(),
+        "the building has a pilaster between two windows"
+    );
+    let (r, m) = run(&o, &Config::default());
+    check(&r, 0.03, 0.015, 0.01, 0.97, 0.98);
+    for (id, g0, g1) in &between {
+        let w = b.reference.wall(id).unwrap();
+        let mid = (g0 + g1) / 2.0 / w.length();
+        let p = [
+            w.axis[0][0] + (w.axis[1][0] - w.axis[0][0]) * mid,
+            w.axis[0][1] + (w.axis[1][1] - w.axis[0][1]) * mid,
+        ];
+        // The model's wall through the pier's place, within 3 cm of the true axis.
+        let near = m.walls.iter().find(|v| {
+            let len = v.length();
+            let u = [
+                (v.axis[1][0] - v.axis[0][0]) / len,
+                (v.axis[1][1] - v.axis[0][1]) / len,
+            ];
+            let d = [p[0] - v.axis[0][0], p[1] - v.axis[0][1]];
+            let a = d[0] * u[0] + d[1] * u[1];
+            (-d[0] * u[1] + d[1] * u[0]).abs() < 0.03 && a > 0.0 && a < len
+        });
+        let v = near.unwrap_or_else(|| {
+            panic!(
+                "{id}: no model wall within 3 cm at the pilaster\n{}",
+                r.table()
+            )
+        });
+        assert!(
+            (v.thickness - w.thickness).abs() < 0.02,
+            "{id}: thickness {:.3} against {:.3} at the pilaster",
+            v.thickness,
+            w.thickness
+        );
+    }
+}

@@ -35,6 +35,10 @@ pub struct BenchmarkArgs {
     /// 30-45°, diagonal walls).
     #[arg(long, value_enum, default_value_t = PlansArg::Classic)]
     plans: PlansArg,
+    /// Share of window pairs with a pilaster between them (`synth --pilasters`): the same
+    /// buildings with piers standing out of their walls' faces.
+    #[arg(long, default_value_t = 0.0)]
+    pilasters: f64,
     /// Whole buildings of 2 to N storeys instead (issue 11): storeys, slabs and each storey's
     /// walls scored (see `benchmark_storeys.rs`).
     #[arg(long, value_parser = clap::value_parser!(u64).range(2..=5))]
@@ -61,6 +65,9 @@ fn owned(name: &str) -> bool {
 
 /// Runs `spacewise benchmark`.
 pub fn run(a: &BenchmarkArgs) -> Result<()> {
+    if !(0.0..=1.0).contains(&a.pilasters) {
+        anyhow::bail!("--pilasters takes a share from 0 to 1, not {}", a.pilasters);
+    }
     let tx = output::begin(&a.out, Box::new(owned), &a.write)?;
     if let Some(n) = a.storeys {
         let md = super::benchmark_storeys::benchmark(
@@ -220,6 +227,7 @@ fn building(k: usize, a: &BenchmarkArgs) -> (u64, Difficulty, SynthOptions) {
     let seed = a.first_seed + k as u64;
     let mut o = SynthOptions::for_difficulty(seed, d);
     o.points = a.points;
+    o.pilasters = a.pilasters;
     if a.plans == PlansArg::Angled {
         o.layout = spacewise_synth::LayoutKind::Angled;
     }

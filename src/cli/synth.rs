@@ -37,6 +37,10 @@ pub struct SynthArgs {
     /// Range noise (m).
     #[arg(long)]
     noise: Option<f64>,
+    /// Share (0..1) of neighbouring window pairs with a pilaster between them: a pier 0.3-0.5
+    /// m wide standing 0.1-0.2 m out of the wall's face, floor to ceiling (0 by default).
+    #[arg(long)]
+    pilasters: Option<f64>,
     /// Storeys, stacked with slabs between them (each storey a plan of its own, stairs as
     /// clutter); 1 is the one-storey building.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=20))]
@@ -119,6 +123,12 @@ fn synth_options(a: &SynthArgs) -> Result<SynthOptions> {
     }
     if let Some(n) = a.noise {
         o.noise = n;
+    }
+    if let Some(p) = a.pilasters {
+        if !(0.0..=1.0).contains(&p) {
+            bail!("--pilasters takes a share from 0 to 1, not {p}");
+        }
+        o.pilasters = p;
     }
     Ok(o)
 }

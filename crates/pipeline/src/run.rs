@@ -472,76 +472,105 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
         .into_par_iter()
         .enumerate()
         .map(|(k, cand)| {
-        let run = run_ref;
-        let walls = run.walls_in(run.room_frame[k]);
-        let others = Some((&neighbours[run.room_frame[k]], k));
-        let room = face::RoomPoints::new(run.stats[k].points.clone());
-        let label = &run.scene.labels[k];
-        let b = run.rects[k];
-        let snapped = cand.and_then(|mut p| {
-            tracing::debug!("space {label}: refinement cut the box to {:?}", p.vertices());
-            let on_box = |c: f64| [b.x0, b.x1, b.y0, b.y1].iter().any(|v| (v - c).abs() < 1e-9);
-            let inner: Vec<usize> = (0..p.c.len()).filter(|&e| !on_box(p.c[e])).collect();
-            let all: Vec<usize> = (0..p.c.len()).collect();
-            let faces =
-                adjust::snap(&mut p, &all, &room, walls, others, cfg.adjust.snap_range, cfg);
-            // A notch is real only where a wall bounds it.
-            match inner
-                .iter()
-                .find(|&&e| faces[e].is_none_or(|f| f.support < cfg.adjust.min_support))
-            {
-                None if !p.is_simple() => {
-                    tracing::debug!("space {label}: the snapped outline crosses itself; the room stays a box");
-                    None
+            let run = run_ref;
+            let walls = run.walls_in(run.room_frame[k]);
+            let others = Some((&neighbours[run.room_frame[k]], k));
+            let room = face::RoomPoints::new(run.stats[k].points.clone());
+            let label = &run.scene.labels[k];
+            let b = run.rects[k];
+            let snapped = cand.and_then(|p| {
+                tracing::debug!(
+                    "space {label}: refinement cut the box to {:?}",
+                    p.vertices()
+                );
+                let on_box = |c: f64| {
+                    [b.x0, b.x1, b.y0, b.y1]
+                        .iter()
+                        .any(|v| (v - c).abs() < 1e-9)
+                };
+                // The refined outline snapped; a notch is real only where a wall bounds it.
+                let try_snap = |mut p: RectPoly| -> Result<RectPoly, String> {
+                    let inner: Vec<usize> = (0..p.c.len()).filter(|&e| !on_box(p.c[e])).collect();
+                    let all: Vec<usize> = (0..p.c.len()).collect();
+                    let faces = adjust::snap(
+                        &mut p,
+                        &all,
+                        &room,
+                        walls,
+                        others,
+                        cfg.adjust.snap_range,
+                        cfg,
+                    );
+                    match inner
+                        .iter()
+                        .find(|&&e| faces[e].is_none_or(|f| f.support < cfg.adjust.min_support))
+                    {
+                        None if !p.is_simple() => Err("the snapped outline crosses itself".into()),
+                        None => {
+                            p.simplify();
+                            Ok(p)
+                        }
+                        Some(&e) => Err(format!(
+                            "no wall face along notch edge {e} ({:?})",
+                            faces[e]
+                        )),
+                    }
+                };
+                match try_snap(p.clone()) {
+                    Ok(p) => Some(p),
+                    Err(why) => {
+                        // A step of a staircase (a pilaster, a cupboard or a shadow at a notch's
+                        // corner) may be what has no wall: the notch without it, either way.
+                        let inner: Vec<usize> =
+                            (0..p.c.len()).filter(|&e| !on_box(p.c[e])).collect();
+                        let found = without_a_step(&p, &inner)
+                            .into_iter()
+                            .find_map(|v| try_snap(v).ok());
+                        if found.is_none() {
+                            tracing::debug!("space {label}: {why}; the room stays a box");
+                        }
+                        found
+                    }
                 }
-                None => {
-                    p.simplify();
-                    Some(p)
+            });
+            let snap_box = || {
+                let mut p = RectPoly::from_rect(&b);
+                let before = p.c.clone();
+                let faces = adjust::snap(
+                    &mut p,
+                    &[0, 1, 2, 3],
+                    &room,
+                    walls,
+                    others,
+                    cfg.adjust.snap_range,
+                    cfg,
+                );
+                if !p.is_simple() {
+                    p = RectPoly::from_rect(&b);
                 }
-                Some(&e) => {
-                    tracing::debug!("space {label}: no wall face along notch edge {e} ({:?}); the room stays a box", faces[e]);
-                    None
+                tracing::debug!(
+                    "space {label}: edges {:?} -> {:?} ({:?})",
+                    before,
+                    p.c,
+                    faces
+                        .iter()
+                        .map(|f| f.map(|f| (f.points, (f.support * 100.0).round())))
+                        .collect::<Vec<_>>()
+                );
+                p
+            };
+            let is_refined = snapped.is_some();
+            let (p, alternative) = match snapped {
+                Some(p) => {
+                    // The box too: a wall of another direction may cut it better than the notches
+                    // refinement made in its place (see the cuts stage).
+                    (p, Some(to_main(run, k, &snap_box())))
                 }
-            }
-        });
-        let snap_box = || {
-            let mut p = RectPoly::from_rect(&b);
-            let before = p.c.clone();
-            let faces = adjust::snap(
-                &mut p,
-                &[0, 1, 2, 3],
-                &room,
-                walls,
-                others,
-                cfg.adjust.snap_range,
-                cfg,
-            );
-            if !p.is_simple() {
-                p = RectPoly::from_rect(&b);
-            }
-            tracing::debug!(
-                "space {label}: edges {:?} -> {:?} ({:?})",
-                before,
-                p.c,
-                faces
-                    .iter()
-                    .map(|f| f.map(|f| (f.points, (f.support * 100.0).round())))
-                    .collect::<Vec<_>>()
-            );
-            p
-        };
-        let is_refined = snapped.is_some();
-        let (p, alternative) = match snapped {
-            Some(p) => {
-                // The box too: a wall of another direction may cut it better than the notches
-                // refinement made in its place (see the cuts stage).
-                (p, Some(to_main(run, k, &snap_box())))
-            }
-            None => (snap_box(), None),
-        };
-        (to_main(run, k, &p), alternative, is_refined)
-    })
-    .collect();
+                None => (snap_box(), None),
+            };
+            (to_main(run, k, &p), alternative, is_refined)
+        })
+        .collect();
     for (outline, alternative, is_refined) in rows {
         outlines.push(outline);
         boxes.push(alternative);
@@ -552,6 +581,39 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
     Ok(format!(
         "edges snapped to wall faces; {refined} rooms are not rectangles"
     ))
+}
+
+/// The outline `p` with one step of its notches left out: two neighbouring edges of `inner`
+/// removed, so that the edges before and after them meet. Only where the notches have a step
+/// (at least four inner edges); the variants that stay simple, the smaller steps first.
+fn without_a_step(p: &RectPoly, inner: &[usize]) -> Vec<RectPoly> {
+    let n = p.c.len();
+    if inner.len() < 4 || n < 8 {
+        return Vec::new();
+    }
+    let mut out: Vec<(f64, RectPoly)> = Vec::new();
+    for &k in inner {
+        let j = (k + 1) % n;
+        if !inner.contains(&j) {
+            continue;
+        }
+        let (c, first_horizontal) = if j == 0 {
+            (p.c[1..n - 1].to_vec(), !p.first_horizontal)
+        } else {
+            let mut c = p.c.clone();
+            c.drain(k..=j);
+            (c, p.first_horizontal)
+        };
+        let v = RectPoly {
+            first_horizontal,
+            c,
+        };
+        if v.is_simple() {
+            out.push(((v.area() - p.area()).abs(), v));
+        }
+    }
+    out.sort_by(|a, b| a.0.total_cmp(&b.0));
+    out.into_iter().map(|v| v.1).collect()
 }
 
 /// Stage "cuts": walls of other directions that cut a room (a diagonal corner, a wing's joint).
@@ -744,5 +806,33 @@ impl Run<'_> {
         };
         model.connectivity = model.derive_connectivity();
         model
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_staircase_notch_loses_one_step_either_way() {
+        // A 10 x 8 box whose top-right notch has a step: (10,3) (6,3) (6,4) (5,4) (5,8).
+        let p = RectPoly {
+            first_horizontal: true,
+            c: vec![0.0, 10.0, 3.0, 6.0, 4.0, 5.0, 8.0, 0.0],
+        };
+        assert!(p.is_simple());
+        let inner = [2, 3, 4, 5];
+        let v = without_a_step(&p, &inner);
+        let areas: Vec<f64> = v.iter().map(|q| q.area()).collect();
+        // Without the step's riser and tread: the notch from x = 6 (area 80 - 20) or from
+        // x = 5 with its bottom at y = 3 (80 - 25); the other pairs do not stay simple.
+        assert!(areas.contains(&60.0) && areas.contains(&55.0), "{areas:?}");
+        assert!(v.iter().all(|q| q.is_simple() && q.c.len() == 6));
+        // A notch without a step has nothing to leave out.
+        let plain = RectPoly {
+            first_horizontal: true,
+            c: vec![0.0, 10.0, 3.0, 6.0, 8.0, 0.0],
+        };
+        assert!(without_a_step(&plain, &[2, 3]).is_empty());
     }
 }

@@ -17,6 +17,7 @@
 pub mod angled;
 pub mod large;
 pub mod layout;
+pub mod pilasters;
 pub mod rng;
 pub mod scan;
 pub mod storeys;
@@ -72,6 +73,8 @@ pub struct SynthOptions {
     pub clutter: bool,
     /// Share of the windows that a cupboard may stand in front of.
     pub window_furniture: f64,
+    /// Share of neighbouring window pairs with a pilaster between them ([`pilasters`]).
+    pub pilasters: f64,
     pub l_shapes: bool,
     /// Share of rooms with a lower (false) ceiling.
     pub false_ceilings: f64,
@@ -95,6 +98,7 @@ impl Default for SynthOptions {
             mislabel: 0.02,
             clutter: true,
             window_furniture: 0.15,
+            pilasters: 0.0,
             l_shapes: true,
             false_ceilings: 0.15,
             stations_per_room: 2,
@@ -225,6 +229,28 @@ pub fn generate(opts: &SynthOptions) -> Building {
         let plan = angled::AngledPlan::generate(opts, &mut rng);
         let (stations, furniture) = plan.furnish(opts, &mut rng);
         let mut solids = plan.wall_solids();
+        let axes: Vec<pilasters::Axis> = plan
+            .walls
+            .iter()
+            .map(|w| pilasters::Axis {
+                p0: w.p0,
+                p1: w.p1,
+                t: w.t,
+            })
+            .collect();
+        let windows: Vec<(usize, f64, f64)> = plan
+            .openings
+            .iter()
+            .filter(|o| !o.door)
+            .map(|o| (o.wall, o.centre, o.width))
+            .collect();
+        solids.extend(pilasters::pilasters(
+            &plan,
+            &axes,
+            &windows,
+            opts.pilasters,
+            &rng,
+        ));
         solids.extend(furniture);
         let heights: Vec<f64> = plan.rooms.iter().map(|r| r.height).collect();
         return scan_building(
@@ -241,6 +267,31 @@ pub fn generate(opts: &SynthOptions) -> Building {
     let layout = Layout::generate(opts, &mut rng);
     let (stations, furniture) = scan::furnish(&layout, opts, &mut rng);
     let mut solids = scan::wall_solids(&layout);
+    let axes: Vec<pilasters::Axis> = layout
+        .walls
+        .iter()
+        .map(|w| {
+            let (p0, p1) = if w.horizontal {
+                ([w.a0, w.c], [w.a1, w.c])
+            } else {
+                ([w.c, w.a0], [w.c, w.a1])
+            };
+            pilasters::Axis { p0, p1, t: w.t }
+        })
+        .collect();
+    let windows: Vec<(usize, f64, f64)> = layout
+        .openings
+        .iter()
+        .filter(|o| !o.door)
+        .map(|o| (o.wall, o.centre - layout.walls[o.wall].a0, o.width))
+        .collect();
+    solids.extend(pilasters::pilasters(
+        &layout,
+        &axes,
+        &windows,
+        opts.pilasters,
+        &rng,
+    ));
     solids.extend(furniture);
     let heights: Vec<f64> = layout.rooms.iter().map(|r| r.height).collect();
     scan_building(

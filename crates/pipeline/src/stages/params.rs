@@ -82,6 +82,10 @@ fn thesis_thickness(walls: &ClassPoints, w: &WallFaces, c: f64, half: f64) -> Op
     Some((2.0 * mean, pts.len()))
 }
 
+/// The most a wall face's own scatter (m) is taken to be when reveals are measured: three times
+/// the range noise of a scan at 20 m.
+const MAX_SCATTER: f64 = 0.015;
+
 /// Depth of the reveals behind an exterior face.
 ///
 /// Depths are histogrammed in 1 cm bins from 3 cm to `max`; the reveals (jambs, sills,
@@ -99,13 +103,17 @@ fn reveal_depth(walls: &ClassPoints, w: &WallFaces, max: f64) -> Option<(f64, us
     );
     let depth = |p: &(f64, f64)| (p.0 + w.outward * (max - 0.1) / 2.0) * w.outward;
     // The face's own scatter, from the points just in front of it (the room's side has no
-    // reveals): the histogram starts beyond three times that.
+    // reveals): the histogram starts beyond three times that. At most `MAX_SCATTER`: the sides
+    // of a pilaster standing out of the face spread points evenly in front of it, and would
+    // push the start past the reveals.
     let front: Vec<f64> = pts
         .iter()
         .map(depth)
         .filter(|&s| (-0.1..0.0).contains(&s))
         .collect();
-    let sigma = (front.iter().map(|s| s * s).sum::<f64>() / front.len().max(1) as f64).sqrt();
+    let sigma = (front.iter().map(|s| s * s).sum::<f64>() / front.len().max(1) as f64)
+        .sqrt()
+        .min(MAX_SCATTER);
     let bin = 0.01;
     let start = (3.0 * sigma + 0.01).max(0.03);
     if start > max / 2.0 {
