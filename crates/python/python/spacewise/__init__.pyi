@@ -1,0 +1,235 @@
+"""Type stubs of spacewise (the native module spacewise._spacewise)."""
+
+from os import PathLike
+from typing import Any, Literal, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+Label = Union[int, str]
+"""A space label as the input gives it: a number (9) or a name ("Room 1")."""
+StrPath = Union[str, "PathLike[str]"]
+ClassSpec = Union[str, Mapping[str, Union[int, Sequence[int]]]]
+"""A class map as the binary's --classes: "wall=3,floor=1,ceiling=0,clutter=2", or a dict of
+class names (ceiling, floor, wall, clutter, door, window, beam, column, other) to codes."""
+ConfigSpec = Mapping[str, Union[bool, int, float, str, Mapping[str, Union[bool, int, float, str]]]]
+"""Parameters over the preset: {"placement": {"d1": 0.3}} or {"placement.d1": 0.3}."""
+Point2 = Tuple[float, float]
+
+CLASS_CODES: dict[str, int]
+"""The class codes of Cloud.classes and of reconstruct's default: ceiling 0, floor 1,
+clutter 2, wall 3 (the thesis's Table 3.1), door 4, window 5, beam 6, column 7, other 255."""
+
+class SpacewiseError(Exception):
+    """Every error of spacewise: the library's message, naming the file where there is one."""
+
+class ReadError(SpacewiseError):
+    """A cloud, adjacency or model file could not be read (the message names the file and line)."""
+
+class InputError(SpacewiseError):
+    """Arrays or arguments that cannot be used: wrong shape, length or type, unknown names."""
+
+class ConfigError(SpacewiseError):
+    """A configuration key or value the pipeline does not accept."""
+
+class ReconstructError(SpacewiseError):
+    """No model could be made from the points (no wall points, no labelled spaces, ...)."""
+
+class ModelError(SpacewiseError):
+    """A model.json that is not a spacewise model, or holds what no building has."""
+
+class WriteError(SpacewiseError):
+    """An output file could not be written."""
+
+class Cloud:
+    """A point cloud read from a file (or made by synth). Each property is a new array."""
+
+    @property
+    def xyz(self) -> npt.NDArray[np.float64]:
+        """Coordinates, shape (n, 3)."""
+    @property
+    def classes(self) -> npt.NDArray[np.uint8]:
+        """The class of each point in CLASS_CODES."""
+    @property
+    def spaces(self) -> npt.NDArray[np.int64]:
+        """The space of each point: an index into labels, -1 for none."""
+    @property
+    def labels(self) -> list[Label]:
+        """The space labels that spaces indexes."""
+    @property
+    def warnings(self) -> list[str]:
+        """What the reader skipped or mended, naming the file."""
+    @property
+    def unknown_codes(self) -> list[Tuple[str, int]]:
+        """Class codes the class map did not know, with their point counts."""
+    @property
+    def path(self) -> Optional[str]:
+        """The file it was read from."""
+    def __len__(self) -> int: ...
+
+class Space:
+    """A space (room)."""
+
+    id: str
+    source_label: Label
+    polygon: list[Point2]
+    """Counter-clockwise outline (m)."""
+    floor_elevation: float
+    height: float
+    area: float
+    reliability: float
+    storey: Optional[str]
+
+class Wall:
+    """A wall: its axis (joined to its neighbours'), thickness and height."""
+
+    id: str
+    axis: Tuple[Point2, Point2]
+    thickness: float
+    height: float
+    base_elevation: float
+    kind: Literal["interior", "exterior"]
+    spaces: list[str]
+    length: float
+    thickness_source: Optional[Literal["measured", "assumed"]]
+    height_source: Optional[Literal["measured", "assumed"]]
+    storey: Optional[str]
+
+class Opening:
+    """A door or window, placed by its centre's offset along its wall's axis."""
+
+    id: str
+    wall: str
+    kind: Literal["door", "window"]
+    offset: float
+    width: float
+    height: float
+    sill: float
+    spaces: list[str]
+    storey: Optional[str]
+
+class Storey:
+    index: int
+    name: str
+    elevation: float
+    height: float
+
+class Slab:
+    id: str
+    kind: Literal["floor", "roof"]
+    storey: str
+    polygon: list[Point2]
+    top: float
+    thickness: float
+    thickness_source: Literal["measured", "assumed"]
+
+class Model:
+    """A parametric building model, as model.json (schema spacewise.model/1) has it."""
+
+    @property
+    def spaces(self) -> list[Space]: ...
+    @property
+    def walls(self) -> list[Wall]: ...
+    @property
+    def openings(self) -> list[Opening]: ...
+    @property
+    def storeys(self) -> list[Storey]: ...
+    @property
+    def slabs(self) -> list[Slab]: ...
+    @property
+    def adjacency(self) -> list[Tuple[Label, Label]]: ...
+    @property
+    def connectivity(self) -> list[Tuple[str, list[str], bool]]:
+        """(door id, space ids, exterior) per door."""
+    @property
+    def warnings(self) -> list[str]:
+        """The pipeline's warnings and the sanitizer's repairs."""
+    def to_json(self) -> str:
+        """model.json, byte for byte what the binary writes."""
+    @staticmethod
+    def from_json(text: str) -> Model:
+        """Raises ModelError naming the value it refuses."""
+    @staticmethod
+    def read(path: StrPath) -> Model:
+        """Reads a model.json file; raises ReadError or ModelError naming it."""
+    def ifc(self, file_name: str = "model.ifc", crs: str = "EPSG:25832") -> str:
+        """The IFC4 (STEP) text."""
+    def write_ifc(self, path: StrPath, crs: str = "EPSG:25832") -> None:
+        """Writes IFC4 (as spacewise export --ifc)."""
+    def glb(self) -> bytes:
+        """The binary glTF bytes."""
+    def write_glb(self, path: StrPath) -> None:
+        """Writes binary glTF (as spacewise export --glb)."""
+    def plan_svg(self, points: Optional[Cloud] = None, max_points: int = 40000) -> str:
+        """The SVG floor plan, over at most max_points of points."""
+    # Edit operations: being built on another branch; their stubs go here.
+    def __eq__(self, other: object) -> bool: ...
+
+class Synthetic:
+    """A simulated scan and the building it was made of."""
+
+    cloud: Cloud
+    reference: Model
+    adjacency: list[Tuple[Label, Label]]
+    stations: npt.NDArray[np.float64]
+    truth: npt.NDArray[np.uint8]
+
+def read(
+    path: StrPath,
+    *,
+    role: Literal["points", "combined", "semantic", "spaces"] = "points",
+    classes: Optional[ClassSpec] = None,
+    columns: Optional[str] = None,
+    class_field: Optional[str] = None,
+    space_field: Optional[str] = None,
+    max_points: Optional[int] = 25000000,
+    space_from_scan: bool = False,
+) -> Cloud:
+    """Reads a cloud file (text, PLY, LAS/LAZ, PCD, E57, an S3DIS area folder), as
+    spacewise reconstruct --cloud does. Raises ReadError naming the file."""
+
+def read_adjacency(path: StrPath) -> list[Tuple[Label, Label]]:
+    """Reads an adjacency file (CSV matrix or JSON pairs) as label pairs."""
+
+def reconstruct(
+    xyz: Union[npt.ArrayLike, Cloud],
+    classes: Optional[npt.ArrayLike] = None,
+    spaces: Optional[npt.ArrayLike] = None,
+    adjacency: Union[Sequence[Tuple[Label, Label]], npt.ArrayLike, None] = None,
+    preset: Literal["default", "thesis"] = "default",
+    config: Optional[ConfigSpec] = None,
+    *,
+    labels: Optional[Sequence[Label]] = None,
+    class_map: Optional[ClassSpec] = None,
+    space_cloud: Optional[Cloud] = None,
+    stations: Optional[npt.ArrayLike] = None,
+) -> Model:
+    """Reconstructs the model of a storey or building from its points (GIL released).
+
+    xyz (n, 3) float64 is read in place; classes in CLASS_CODES (or class_map); spaces n
+    integers, negative for no space (labels themselves, or indices into labels); adjacency
+    label pairs or a square matrix. Without classes the cloud is segmented first."""
+
+def config(preset: Literal["default", "thesis"] = "default", config: Optional[ConfigSpec] = None) -> str:
+    """The configuration as TOML (spacewise config)."""
+
+def synth(
+    seed: int = 1,
+    difficulty: Literal["easy", "medium", "hard"] = "medium",
+    *,
+    points: Optional[int] = None,
+    layout: Optional[Literal["auto", "offices", "split", "angled"]] = None,
+    rooms: Optional[int] = None,
+    rotation: Optional[float] = None,
+    offset: Optional[Tuple[float, float, float]] = None,
+    labels_on: Optional[Literal["floor", "ceiling", "both"]] = None,
+    noise: Optional[float] = None,
+    storeys: int = 1,
+    raw: bool = False,
+) -> Synthetic:
+    """A simulated scan of a generated building (spacewise synth)."""
+
+def evaluate(reference: Model, model: Model, *, raw: bool = False) -> dict[str, Any]:
+    """Scores model against reference (spacewise eval --json) as a dict."""
