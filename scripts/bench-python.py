@@ -1,10 +1,11 @@
 #!/usr/bin/env python3
 """Benchmarks of the Python package (BENCHMARKS.md, "Python package").
 
-overhead: `spacewise reconstruct --cloud FILE` against the same work from Python (read,
-the arrays, reconstruct from them, model.json, plan.svg, model.ifc, model.glb), each a fresh
-process, interleaved for ROUNDS rounds; prints per-round times and the medians, and checks
-that the two model.json files are equal byte for byte every round.
+overhead: `spacewise reconstruct --cloud FILE` against the same work from Python (read, then
+reconstruct from the numpy arrays, or from the Cloud itself; model.json, plan.svg, model.ifc,
+model.glb), each a fresh process, interleaved for ROUNDS rounds (the order rotating); prints
+per-round times and the medians, and checks that the model.json files are equal byte for byte
+every round.
 
     python scripts/bench-python.py overhead BIN CLOUD [ROUNDS]
 
@@ -29,7 +30,10 @@ import spacewise
 t1 = time.perf_counter()
 c = spacewise.read(sys.argv[1])
 t2 = time.perf_counter()
-m = spacewise.reconstruct(c.xyz, c.classes, c.spaces, labels=c.labels)
+if sys.argv[3] == "arrays":
+    m = spacewise.reconstruct(c.xyz, c.classes, c.spaces, labels=c.labels)
+else:
+    m = spacewise.reconstruct(c)
 t3 = time.perf_counter()
 out = sys.argv[2]
 open(out + "/model.json", "w").write(m.to_json())
@@ -51,33 +55,37 @@ def timed(cmd):
 
 
 def overhead(binary, cloud, rounds):
-    cli_wall, cli_inner, py_wall, py_inner = [], [], [], []
+    inner = {"cli": [], "arrays": [], "cloud": []}
+    wall = {"cli": [], "arrays": [], "cloud": []}
+    kinds = list(inner)
     with tempfile.TemporaryDirectory(prefix="python-bench-") as tmp:
-        a, b = os.path.join(tmp, "cli"), os.path.join(tmp, "py")
-        os.makedirs(b)
         for k in range(rounds):
-            order = [0, 1] if k % 2 == 0 else [1, 0]
-            for which in order:
-                if which == 0:
-                    dt, out = timed([binary, "reconstruct", "--cloud", cloud, "--out", a])
+            for which in kinds[k % 3:] + kinds[: k % 3]:
+                out = os.path.join(tmp, which)
+                os.makedirs(out, exist_ok=True)
+                if which == "cli":
+                    dt, text = timed([binary, "reconstruct", "--cloud", cloud, "--out", out])
                     # read + stages, from the binary's own report
-                    read = float(re.search(r"reading ([0-9.]+) s", out).group(1))
-                    stages = sum(float(x) for x in re.findall(r"^\s+\S+\s+([0-9.]+) ms", out, re.M)) / 1e3
-                    cli_wall.append(dt)
-                    cli_inner.append(read + stages)
-                    print(f"round {k} cli    wall {dt:.2f} s, read+reconstruct {read + stages:.2f} s", flush=True)
+                    read = float(re.search(r"reading ([0-9.]+) s", text).group(1))
+                    stages = sum(float(x) for x in re.findall(r"^\s+\S+\s+([0-9.]+) ms", text, re.M)) / 1e3
+                    t = read + stages
                 else:
-                    dt, out = timed([sys.executable, "-c", PY, cloud, b])
-                    f = dict(zip(out.split()[0::2], map(float, out.split()[1::2])))
-                    py_wall.append(dt)
-                    py_inner.append(f["read"] + f["reconstruct"])
-                    print(f"round {k} python wall {dt:.2f} s, read+reconstruct {f['read'] + f['reconstruct']:.2f} s ({out.strip()})", flush=True)
-            same = open(os.path.join(a, "model.json"), "rb").read() == open(os.path.join(b, "model.json"), "rb").read()
-            assert same, "model.json differs"
+                    dt, text = timed([sys.executable, "-c", PY, cloud, out, which])
+                    f = dict(zip(text.split()[0::2], map(float, text.split()[1::2])))
+                    t = f["read"] + f["reconstruct"]
+                wall[which].append(dt)
+                inner[which].append(t)
+                print(f"round {k} {which:<6} wall {dt:.2f} s, read+reconstruct {t:.2f} s {text.strip() if which != 'cli' else ''}", flush=True)
+            models = {w: open(os.path.join(tmp, w, "model.json"), "rb").read() for w in kinds}
+            assert models["cli"] == models["arrays"] == models["cloud"], "model.json differs"
     med = statistics.median
     print(f"medians over {rounds} interleaved rounds:")
-    print(f"  read+reconstruct: cli {med(cli_inner):.2f} s, python {med(py_inner):.2f} s, overhead {100 * (med(py_inner) / med(cli_inner) - 1):+.1f} %")
-    print(f"  whole process:    cli {med(cli_wall):.2f} s, python {med(py_wall):.2f} s, overhead {100 * (med(py_wall) / med(cli_wall) - 1):+.1f} %")
+    for w in ("arrays", "cloud"):
+        print(f"  python ({w}): read+reconstruct {med(inner[w]):.2f} s against the cli's {med(inner['cli']):.2f} s ({100 * (med(inner[w]) / med(inner['cli']) - 1):+.1f} %); "
+              f"whole process {med(wall[w]):.2f} s against {med(wall['cli']):.2f} s ({100 * (med(wall[w]) / med(wall['cli']) - 1):+.1f} %)")
+    for w in ("arrays", "cloud"):
+        ratios = [p / c for p, c in zip(inner[w], inner["cli"])]
+        print(f"  python ({w}): median of the per-round ratios (read+reconstruct) {100 * (med(ratios) - 1):+.1f} %")
     print("  model.json equal byte for byte in every round")
 
 
@@ -86,27 +94,35 @@ def dask(out, scans, rounds=3, workers=2):
     import dask_batch
     from dask.distributed import Client, LocalCluster
 
-    seq, par = [], []
-    t = time.perf_counter()
-    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
-    client = Client(cluster)
-    client.run(lambda: __import__("spacewise"))
-    startup = time.perf_counter() - t
+    # Two clusters: workers whose pipeline uses every core (rayon's default), and workers of
+    # one rayon thread each (RAYON_NUM_THREADS=1: one storey per core).
+    clients, startup = {}, {}
+    for name, env in (("dask", {}), ("dask-1-thread", {"RAYON_NUM_THREADS": "1"})):
+        t = time.perf_counter()
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None, env=env)
+        clients[name] = Client(cluster)
+        clients[name].run(lambda: __import__("spacewise"))
+        startup[name] = time.perf_counter() - t
+    times = {"sequential": [], **{k: [] for k in clients}}
     for k in range(rounds):
         t = time.perf_counter()
         for p in scans:
             dask_batch.reconstruct_file(p, out)
-        seq.append(time.perf_counter() - t)
-        t = time.perf_counter()
-        dask_batch.run_batch(client, scans, out)
-        par.append(time.perf_counter() - t)
-        print(f"round {k}: sequential {seq[-1]:.2f} s, dask ({workers} workers x 1 thread) {par[-1]:.2f} s", flush=True)
-    client.close()
-    cluster.close()
+        times["sequential"].append(time.perf_counter() - t)
+        for name, client in clients.items():
+            t = time.perf_counter()
+            dask_batch.run_batch(client, scans, out)
+            times[name].append(time.perf_counter() - t)
+        print(f"round {k}: " + ", ".join(f"{n} {v[-1]:.2f} s" for n, v in times.items()), flush=True)
+    for c in clients.values():
+        c.cluster.close()
+        c.close()
     med = statistics.median
     n = len(scans)
-    print(f"cluster start {startup:.1f} s (not counted); medians over {rounds} rounds of {n} storeys:")
-    print(f"  sequential {med(seq):.2f} s ({60 * n / med(seq):.1f} storeys/min), dask {med(par):.2f} s ({60 * n / med(par):.1f} storeys/min), speed-up {med(seq) / med(par):.2f}x")
+    print(f"cluster start {', '.join(f'{k} {v:.1f} s' for k, v in startup.items())} (not counted); medians over {rounds} rounds of {n} storeys, {workers} workers x 1 thread:")
+    seq = med(times["sequential"])
+    for name, v in times.items():
+        print(f"  {name:<14} {med(v):.2f} s ({60 * n / med(v):.1f} storeys/min, {seq / med(v):.2f}x the sequential loop)")
 
 
 if __name__ == "__main__":

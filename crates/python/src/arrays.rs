@@ -123,11 +123,11 @@ fn asarray<'py>(obj: &Bound<'py, PyAny>, dtype: &str) -> PyResult<Bound<'py, PyA
 /// Calls `f` with each value of the one-dimensional integer array `obj` (`what` names it in
 /// errors), which must have `n` values. Integer dtypes are read in place; floats must hold
 /// whole numbers; lists go through numpy.
-fn for_each_int<'py>(
+fn for_each_int<'py, F: FnMut(i64) -> PyResult<()>>(
     obj: &Bound<'py, PyAny>,
     what: &str,
     n: usize,
-    f: &mut dyn FnMut(i64) -> PyResult<()>,
+    f: &mut F,
 ) -> PyResult<()> {
     let check = |len: usize| {
         if len == n {
@@ -212,23 +212,43 @@ pub fn cloud<'py>(
     c.x.reserve_exact(n);
     c.y.reserve_exact(n);
     c.z.reserve_exact(n);
-    for r in v.rows() {
-        c.x.push(r[0]);
-        c.y.push(r[1]);
-        c.z.push(r[2]);
+    match v.as_slice() {
+        // C order, the usual layout: the rows one after the other.
+        Some(flat) => {
+            for p in flat.chunks_exact(3) {
+                c.x.push(p[0]);
+                c.y.push(p[1]);
+                c.z.push(p[2]);
+            }
+        }
+        None => {
+            c.x.extend(v.column(0).iter());
+            c.y.extend(v.column(1).iter());
+            c.z.extend(v.column(2).iter());
+        }
     }
     c.class.reserve_exact(n);
     let mut unknown = std::collections::BTreeMap::<i64, usize>::new();
     match classes {
         // No classes: every point is "other" (an unlabelled scan, to be segmented).
         None => c.class.resize(n, Class::Other),
-        Some(classes) => for_each_int(classes, "classes", n, &mut |k| {
-            if !classes_map.knows(k) {
-                *unknown.entry(k).or_insert(0) += 1;
-            }
-            c.class.push(classes_map.class_of_code(k));
-            Ok(())
-        })?,
+        Some(classes) => {
+            // The class of each small code looked up once (a segmentation's codes are few).
+            let small: Vec<(Class, bool)> = (0..256)
+                .map(|k| (classes_map.class_of_code(k), classes_map.knows(k)))
+                .collect();
+            for_each_int(classes, "classes", n, &mut |k| {
+                let (class, known) = match small.get(k as usize) {
+                    Some(&v) if k >= 0 => v,
+                    _ => (classes_map.class_of_code(k), classes_map.knows(k)),
+                };
+                if !known {
+                    *unknown.entry(k).or_insert(0) += 1;
+                }
+                c.class.push(class);
+                Ok(())
+            })?
+        }
     }
     c.unknown_codes = unknown
         .into_iter()
@@ -246,23 +266,34 @@ pub fn cloud<'py>(
     c.space.reserve_exact(n);
     match spaces.filter(|s| !s.is_none()) {
         None => c.space.resize(n, NO_SPACE),
-        Some(s) => for_each_int(s, "spaces", n, &mut |k| {
-            let i = match (&given, k) {
-                (_, k) if k < 0 => NO_SPACE,
-                (Some(list), k) => {
-                    if k as usize >= list.len() {
-                        return Err(input(format!(
-                            "spaces: {k} is not an index into the {} labels",
-                            list.len()
-                        )));
+        Some(s) => {
+            // The label of the previous point again is the usual case (points come by room).
+            let mut last: Option<(i64, u32)> = None;
+            for_each_int(s, "spaces", n, &mut |k| {
+                let i = match (&given, k) {
+                    (_, k) if k < 0 => NO_SPACE,
+                    (Some(list), k) => {
+                        if k as usize >= list.len() {
+                            return Err(input(format!(
+                                "spaces: {k} is not an index into the {} labels",
+                                list.len()
+                            )));
+                        }
+                        k as u32
                     }
-                    k as u32
-                }
-                (None, k) => c.labels.intern(Label::Int(k)),
-            };
-            c.space.push(i);
-            Ok(())
-        })?,
+                    (None, k) => match last {
+                        Some((l, i)) if l == k => i,
+                        _ => {
+                            let i = c.labels.intern(Label::Int(k));
+                            last = Some((k, i));
+                            i
+                        }
+                    },
+                };
+                c.space.push(i);
+                Ok(())
+            })?
+        }
     }
     Ok(c)
 }
