@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # Installs the independent checkers the tests use on our outputs:
 #   .venv/         IfcOpenShell and pytest (tests/exports.rs checks every IFC with them), and
-#                  numpy, laspy and dask for the Python package's tests (scripts/test-python.sh)
+#                  numpy, laspy, dask and mypy (stubtest) for the Python package's tests (scripts/test-python.sh)
 #   .tools/        the Khronos glTF validator (checks every .glb) and playwright-core
 #   chromium       Debian's headless browser, for report.html (tests/report.rs)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-if [ ! -x .venv/bin/python ] || ! .venv/bin/python -c "import ifcopenshell, pytest, numpy, laspy, dask.distributed" 2>/dev/null; then
+if [ ! -x .venv/bin/python ] || ! .venv/bin/python -c "import ifcopenshell, pytest, numpy, laspy, dask.distributed, mypy" 2>/dev/null; then
     python3 -m venv .venv
-    .venv/bin/pip install --quiet --disable-pip-version-check ifcopenshell pytest numpy laspy "dask[distributed]"
+    .venv/bin/pip install --quiet --disable-pip-version-check ifcopenshell pytest numpy laspy "dask[distributed]" mypy
 fi
 .venv/bin/python -c "import ifcopenshell; print('IfcOpenShell', ifcopenshell.version)"
 if [ ! -d .tools/node_modules/gltf-validator ]; then

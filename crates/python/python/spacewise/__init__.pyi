@@ -1,22 +1,48 @@
 """Type stubs of spacewise (the native module spacewise._spacewise)."""
 
 from os import PathLike
-from typing import Any, Literal, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Literal, Mapping, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
 
 __version__: str
 
-Label = Union[int, str]
+__all__ = [
+    "CLASS_CODES",
+    "Cloud",
+    "ConfigError",
+    "InputError",
+    "Model",
+    "ModelError",
+    "Opening",
+    "ReadError",
+    "ReconstructError",
+    "Slab",
+    "Space",
+    "SpacewiseError",
+    "Storey",
+    "Synthetic",
+    "Wall",
+    "WriteError",
+    "__version__",
+    "config",
+    "evaluate",
+    "read",
+    "read_adjacency",
+    "reconstruct",
+    "synth",
+]
+
+_Label = Union[int, str]
 """A space label as the input gives it: a number (9) or a name ("Room 1")."""
-StrPath = Union[str, "PathLike[str]"]
-ClassSpec = Union[str, Mapping[str, Union[int, Sequence[int]]]]
+_StrPath = Union[str, "PathLike[str]"]
+_ClassSpec = Union[str, Mapping[str, Union[int, Sequence[int]]]]
 """A class map as the binary's --classes: "wall=3,floor=1,ceiling=0,clutter=2", or a dict of
 class names (ceiling, floor, wall, clutter, door, window, beam, column, other) to codes."""
-ConfigSpec = Mapping[str, Union[bool, int, float, str, Mapping[str, Union[bool, int, float, str]]]]
+_ConfigSpec = Mapping[str, Union[bool, int, float, str, Mapping[str, Union[bool, int, float, str]]]]
 """Parameters over the preset: {"placement": {"d1": 0.3}} or {"placement.d1": 0.3}."""
-Point2 = Tuple[float, float]
+_Point2 = Tuple[float, float]
 
 CLASS_CODES: dict[str, int]
 """The class codes of Cloud.classes and of reconstruct's default: ceiling 0, floor 1,
@@ -43,6 +69,7 @@ class ModelError(SpacewiseError):
 class WriteError(SpacewiseError):
     """An output file could not be written."""
 
+@final
 class Cloud:
     """A point cloud read from a file (or made by synth). Each property is a new array."""
 
@@ -56,7 +83,7 @@ class Cloud:
     def spaces(self) -> npt.NDArray[np.int64]:
         """The space of each point: an index into labels, -1 for none."""
     @property
-    def labels(self) -> list[Label]:
+    def labels(self) -> list[_Label]:
         """The space labels that spaces indexes."""
     @property
     def warnings(self) -> list[str]:
@@ -69,12 +96,13 @@ class Cloud:
         """The file it was read from."""
     def __len__(self) -> int: ...
 
+@final
 class Space:
     """A space (room)."""
 
     id: str
-    source_label: Label
-    polygon: list[Point2]
+    source_label: _Label
+    polygon: list[_Point2]
     """Counter-clockwise outline (m)."""
     floor_elevation: float
     height: float
@@ -82,11 +110,12 @@ class Space:
     reliability: float
     storey: Optional[str]
 
+@final
 class Wall:
     """A wall: its axis (joined to its neighbours'), thickness and height."""
 
     id: str
-    axis: Tuple[Point2, Point2]
+    axis: Tuple[_Point2, _Point2]
     thickness: float
     height: float
     base_elevation: float
@@ -97,6 +126,7 @@ class Wall:
     height_source: Optional[Literal["measured", "assumed"]]
     storey: Optional[str]
 
+@final
 class Opening:
     """A door or window, placed by its centre's offset along its wall's axis."""
 
@@ -110,21 +140,24 @@ class Opening:
     spaces: list[str]
     storey: Optional[str]
 
+@final
 class Storey:
     index: int
     name: str
     elevation: float
     height: float
 
+@final
 class Slab:
     id: str
     kind: Literal["floor", "roof"]
     storey: str
-    polygon: list[Point2]
+    polygon: list[_Point2]
     top: float
     thickness: float
     thickness_source: Literal["measured", "assumed"]
 
+@final
 class Model:
     """A parametric building model, as model.json (schema spacewise.model/1) has it."""
 
@@ -139,7 +172,7 @@ class Model:
     @property
     def slabs(self) -> list[Slab]: ...
     @property
-    def adjacency(self) -> list[Tuple[Label, Label]]: ...
+    def adjacency(self) -> list[Tuple[_Label, _Label]]: ...
     @property
     def connectivity(self) -> list[Tuple[str, list[str], bool]]:
         """(door id, space ids, exterior) per door."""
@@ -152,35 +185,36 @@ class Model:
     def from_json(text: str) -> Model:
         """Raises ModelError naming the value it refuses."""
     @staticmethod
-    def read(path: StrPath) -> Model:
+    def read(path: _StrPath) -> Model:
         """Reads a model.json file; raises ReadError or ModelError naming it."""
     def ifc(self, file_name: str = "model.ifc", crs: str = "EPSG:25832") -> str:
         """The IFC4 (STEP) text."""
-    def write_ifc(self, path: StrPath, crs: str = "EPSG:25832") -> None:
+    def write_ifc(self, path: _StrPath, crs: str = "EPSG:25832") -> None:
         """Writes IFC4 (as spacewise export --ifc)."""
     def glb(self) -> bytes:
         """The binary glTF bytes."""
-    def write_glb(self, path: StrPath) -> None:
+    def write_glb(self, path: _StrPath) -> None:
         """Writes binary glTF (as spacewise export --glb)."""
     def plan_svg(self, points: Optional[Cloud] = None, max_points: int = 40000) -> str:
         """The SVG floor plan, over at most max_points of points."""
     # Edit operations: being built on another branch; their stubs go here.
-    def __eq__(self, other: object) -> bool: ...
+    def __eq__(self, value: object, /) -> bool: ...
 
+@final
 class Synthetic:
     """A simulated scan and the building it was made of."""
 
     cloud: Cloud
     reference: Model
-    adjacency: list[Tuple[Label, Label]]
+    adjacency: list[Tuple[_Label, _Label]]
     stations: npt.NDArray[np.float64]
     truth: npt.NDArray[np.uint8]
 
 def read(
-    path: StrPath,
+    path: _StrPath,
     *,
     role: Literal["points", "combined", "semantic", "spaces"] = "points",
-    classes: Optional[ClassSpec] = None,
+    classes: Optional[_ClassSpec] = None,
     columns: Optional[str] = None,
     class_field: Optional[str] = None,
     space_field: Optional[str] = None,
@@ -190,19 +224,19 @@ def read(
     """Reads a cloud file (text, PLY, LAS/LAZ, PCD, E57, an S3DIS area folder), as
     spacewise reconstruct --cloud does. Raises ReadError naming the file."""
 
-def read_adjacency(path: StrPath) -> list[Tuple[Label, Label]]:
+def read_adjacency(path: _StrPath) -> list[Tuple[_Label, _Label]]:
     """Reads an adjacency file (CSV matrix or JSON pairs) as label pairs."""
 
 def reconstruct(
     xyz: Union[npt.ArrayLike, Cloud],
     classes: Optional[npt.ArrayLike] = None,
     spaces: Optional[npt.ArrayLike] = None,
-    adjacency: Union[Sequence[Tuple[Label, Label]], npt.ArrayLike, None] = None,
+    adjacency: Union[Sequence[Tuple[_Label, _Label]], npt.ArrayLike, None] = None,
     preset: Literal["default", "thesis"] = "default",
-    config: Optional[ConfigSpec] = None,
+    config: Optional[_ConfigSpec] = None,
     *,
-    labels: Optional[Sequence[Label]] = None,
-    class_map: Optional[ClassSpec] = None,
+    labels: Optional[Sequence[_Label]] = None,
+    class_map: Optional[_ClassSpec] = None,
     space_cloud: Optional[Cloud] = None,
     stations: Optional[npt.ArrayLike] = None,
 ) -> Model:
@@ -212,7 +246,7 @@ def reconstruct(
     integers, negative for no space (labels themselves, or indices into labels); adjacency
     label pairs or a square matrix. Without classes the cloud is segmented first."""
 
-def config(preset: Literal["default", "thesis"] = "default", config: Optional[ConfigSpec] = None) -> str:
+def config(preset: Literal["default", "thesis"] = "default", config: Optional[_ConfigSpec] = None) -> str:
     """The configuration as TOML (spacewise config)."""
 
 def synth(
