@@ -140,8 +140,9 @@ fn for_each_int<'py, F: FnMut(i64) -> PyResult<()>>(
         ($($t:ty),*) => {$(
             if let Ok(a) = obj.extract::<PyReadonlyArray1<'py, $t>>() {
                 check(a.len())?;
-                for &v in a.as_array().iter() {
-                    f(v as i64)?;
+                match a.as_slice() {
+                    Ok(s) => s.iter().try_for_each(|&v| f(v as i64))?,
+                    Err(_) => a.as_array().iter().try_for_each(|&v| f(v as i64))?,
                 }
                 return Ok(());
             }
