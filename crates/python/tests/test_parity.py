@@ -75,3 +75,17 @@ def test_json_round_trip(storey):
     model = spacewise.reconstruct(spacewise.read(storey / "cloud.ply"))
     again = spacewise.Model.from_json(model.to_json())
     assert again == model and again.to_json() == model.to_json()
+
+
+def test_synth_and_evaluate_equal_cli(binary, storey, tmp_path):
+    import json
+
+    from conftest import run
+
+    s = spacewise.synth(seed=5, points=100_000)
+    assert s.reference.to_json() == (storey / "reference.json").read_text()
+    assert len(s.cloud) == len(spacewise.read(storey / "cloud.ply"))
+    model = spacewise.reconstruct(s.cloud)
+    (tmp_path / "model.json").write_text(model.to_json())
+    cli = json.loads(run(binary, "eval", "--json", "--reference", storey / "reference.json", "--model", tmp_path / "model.json"))
+    assert spacewise.evaluate(s.reference, model) == cli
