@@ -7,7 +7,10 @@ The same `reconstruct_file` runs on a laptop's LocalCluster and on a cluster's w
 worker needs `pip install spacewise` and the files on a shared path). Only paths and a small
 summary travel between scheduler and workers; the points stay in the worker that reads them.
 spacewise releases the GIL while it works, and the pipeline uses every core of its worker
-(rayon), so one thread per worker process is the usual choice.
+(rayon), so one thread per worker process is the usual choice; on a machine of many cores,
+several workers with RAYON_NUM_THREADS set to their share of the cores. On one small machine
+a plain loop is as fast (BENCHMARKS.md: 2 workers on 2 cores ran 8 storeys at 0.88-0.94x the
+loop's rate): the gain is the same code on many machines.
 """
 
 from __future__ import annotations
