@@ -52,8 +52,11 @@ pub struct Level {
     pub coverage: f64,
 }
 
-/// Most floor (and ceiling) points a level search looks at; more are thinned evenly.
+/// Most floor (and ceiling) heights a level search histograms; more are thinned evenly.
 const MAX_LEVEL_POINTS: usize = 2_000_000;
+/// Most points of a class whose plan cells measure a level's area and coverage; more are
+/// thinned evenly (at 0.5 m cells, a storey of 10 000 m² still has several points per cell).
+const MAX_PLAN_POINTS: usize = 250_000;
 /// Most histogram bins; a taller cloud is searched in coarser bins.
 const MAX_BINS: usize = 200_000;
 
@@ -62,16 +65,21 @@ pub fn storey_name(index: usize) -> String {
     format!("Level {index}")
 }
 
-/// Heights (and plan positions) of the points of `class`, at most [`MAX_LEVEL_POINTS`].
-fn class_points(c: &PointCloud, class: Class) -> Vec<[f64; 3]> {
+/// The points of `class`: their heights (at most [`MAX_LEVEL_POINTS`]) and their positions
+/// (at most [`MAX_PLAN_POINTS`]), each thinned evenly.
+fn class_points(c: &PointCloud, class: Class) -> (Vec<f64>, Vec<[f64; 3]>) {
     let idx: Vec<usize> = (0..c.len())
         .filter(|&i| c.class[i] == class && c.z[i].is_finite())
         .collect();
     let step = idx.len().div_ceil(MAX_LEVEL_POINTS).max(1);
-    idx.into_iter()
+    let z = idx.iter().step_by(step).map(|&i| c.z[i]).collect();
+    let step = idx.len().div_ceil(MAX_PLAN_POINTS).max(1);
+    let plan = idx
+        .into_iter()
         .step_by(step)
         .map(|i| [c.x[i], c.y[i], c.z[i]])
-        .collect()
+        .collect();
+    (z, plan)
 }
 
 /// Peaks of the heights `z` in bins of `bin`: (height of the bin's centre, points in it and
@@ -146,10 +154,9 @@ pub fn detect(
 ) -> Result<Vec<Level>, PipelineError> {
     let g = &cfg.storeys;
     let sem = input.semantic;
-    let floor = class_points(sem, Class::Floor);
-    let ceiling = class_points(sem, Class::Ceiling);
-    let walls = class_points(sem, Class::Wall);
-    let fz: Vec<f64> = floor.iter().map(|p| p[2]).collect();
+    let (fz, floor) = class_points(sem, Class::Floor);
+    let (ceiling_z, ceiling) = class_points(sem, Class::Ceiling);
+    let (walls_z, walls) = class_points(sem, Class::Wall);
     let min = ((g.min_share * fz.len() as f64).ceil() as usize).max(cfg.characteristics.min_points);
     let mut levels: Vec<Level> = Vec::new();
     if g.enabled {
@@ -175,7 +182,7 @@ pub fn detect(
         // One storey: its floor where most floor points are, else at the lowest wall point.
         let (z, n) = match peaks(&fz, g.bin, 1, 4.0 * g.band).first() {
             Some(&(at, _)) => refine(&fz, at, g.band),
-            None => (walls.iter().map(|p| p[2]).fold(f64::INFINITY, f64::min), 0),
+            None => (walls_z.iter().copied().fold(f64::INFINITY, f64::min), 0),
         };
         levels.push(Level {
             floor: if z.is_finite() { z } else { 0.0 },
@@ -218,9 +225,9 @@ pub fn detect(
         let hi = levels
             .get(k + 1)
             .map_or(f64::INFINITY, |l| l.floor - g.band);
-        let cz: Vec<f64> = ceiling
+        let cz: Vec<f64> = ceiling_z
             .iter()
-            .map(|p| p[2])
+            .copied()
             .filter(|&z| z > lo && z < hi)
             .collect();
         let need = ((g.ceiling_share * cz.len() as f64).ceil() as usize)
