@@ -4,19 +4,18 @@
 //! clouds without walls or floor.
 
 use spacewise_cloud::{Class, PointCloud, NO_SPACE};
-use spacewise_eval::{class_scores, evaluate, relabel_by_overlap};
+use spacewise_eval::{
+    class_scores, evaluate, evaluate_storeys, relabel_by_overlap, relabel_storeys_by_overlap,
+};
 use spacewise_pipeline::{reconstruct_raw, Config};
 use spacewise_segment::{segment, Seeds, SegmentError};
-use spacewise_synth::{generate, Building, Difficulty, SynthOptions};
+use spacewise_synth::{generate, storeys::generate_storeys, Building, Difficulty, SynthOptions};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-/// Segments and reconstructs the raw cloud of `b`, checking the targets: per-point
-/// precision and recall of wall, floor and ceiling, every room found (IoU ≥ 0.5), room IoU,
-/// wall length, thickness and completeness.
-fn check_raw(b: &Building, seeds: &Seeds, iou: f64, length: f64, thickness: f64) {
-    let mut raw = b.raw_cloud();
-    let out = reconstruct_raw(&mut raw, seeds, &Config::default(), &mut |_| {}).expect("segments");
+/// Per-point precision and recall of wall, floor and ceiling in the segmented `raw` cloud of
+/// `b`, against the generator's truth: at least 0.95 each.
+fn check_classes(b: &Building, raw: &PointCloud) {
     let classes = class_scores(&b.surface, &raw.class);
     for k in [Class::Wall, Class::Floor, Class::Ceiling] {
         let s = classes.of(k).unwrap();
@@ -28,6 +27,15 @@ fn check_raw(b: &Building, seeds: &Seeds, iou: f64, length: f64, thickness: f64)
             s.recall
         );
     }
+}
+
+/// Segments and reconstructs the raw cloud of `b`, checking the targets: per-point
+/// precision and recall of wall, floor and ceiling, every room found (IoU ≥ 0.5), room IoU,
+/// wall length, thickness and completeness.
+fn check_raw(b: &Building, seeds: &Seeds, iou: f64, length: f64, thickness: f64) {
+    let mut raw = b.raw_cloud();
+    let out = reconstruct_raw(&mut raw, seeds, &Config::default(), &mut |_| {}).expect("segments");
+    check_classes(b, &raw);
     let model = relabel_by_overlap(&b.reference, &out.reconstruction.model);
     let r = evaluate(&b.reference, &model, &Default::default());
     let t = r.table();
@@ -74,6 +82,48 @@ fn a_raw_building_with_stations() {
     check_raw(&b, &Seeds::Stations(&b.stations), 0.95, 0.05, 0.03);
     // The scans alone (stations estimated from each scan's ceiling) do as well.
     check_raw(&b, &Seeds::Scans(&b.station_of), 0.95, 0.05, 0.03);
+}
+
+/// Segments and reconstructs the raw cloud of a building of `storeys` storeys, checking that
+/// the slabs cut it into its storeys and each storey's rooms and walls against the issue's
+/// targets (rooms found ≥ 95 %, room IoU ≥ 0.93, wall length error ≤ 0.05 m).
+fn check_raw_storeys(b: &Building, storeys: usize, seeds: &Seeds) {
+    let mut raw = b.raw_cloud();
+    let out = reconstruct_raw(&mut raw, seeds, &Config::default(), &mut |_| {}).expect("segments");
+    assert_eq!(
+        out.segmentation.cuts.len(),
+        storeys - 1,
+        "cut into its storeys"
+    );
+    check_classes(b, &raw);
+    let model = &out.reconstruction.model;
+    assert_eq!(model.storeys.len(), storeys, "{:?}", model.storeys);
+    let model = relabel_storeys_by_overlap(&b.reference, model);
+    let r = evaluate_storeys(&b.reference, &model, &Default::default());
+    assert_eq!(r.storeys_matched, storeys);
+    for s in &r.storeys {
+        let e = &s.report;
+        let t = e.table();
+        let rooms = b.reference.storey_part(&s.name).spaces.len();
+        assert!(
+            e.rooms_found(0.5) as f64 >= 0.95 * rooms as f64,
+            "{}: {} of {rooms} rooms found\n{t}",
+            s.name,
+            e.rooms_found(0.5)
+        );
+        assert!(e.room_iou_mean >= 0.93, "{}: room IoU\n{t}", s.name);
+        assert!(e.length_error <= 0.05, "{}: length\n{t}", s.name);
+        assert!(s.elevation_error.unwrap() <= 0.02, "{}: elevation", s.name);
+    }
+}
+
+#[test]
+fn a_raw_building_of_two_storeys() {
+    let o = SynthOptions::for_difficulty(104, Difficulty::Medium);
+    let (b, _) = generate_storeys(&o, 2);
+    check_raw_storeys(&b, 2, &Seeds::None);
+    // Stations seed each storey's rooms with those standing on it.
+    check_raw_storeys(&b, 2, &Seeds::Stations(&b.stations));
 }
 
 #[test]

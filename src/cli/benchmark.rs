@@ -36,7 +36,7 @@ pub struct BenchmarkArgs {
     #[arg(long, value_enum, default_value_t = PlansArg::Classic)]
     plans: PlansArg,
     /// Whole buildings of 2 to N storeys instead (issue 11): storeys, slabs and each storey's
-    /// walls scored (see `benchmark_storeys.rs`).
+    /// walls scored (see `benchmark_storeys.rs`); with --raw, from their raw clouds.
     #[arg(long, value_parser = clap::value_parser!(u64).range(2..=5))]
     storeys: Option<u64>,
     #[command(flatten)]
@@ -70,6 +70,7 @@ pub fn run(a: &BenchmarkArgs) -> Result<()> {
             a.points,
             a.preset.into(),
             n as usize,
+            a.raw,
         )?;
         tx.commit()?;
         out!("{md}");

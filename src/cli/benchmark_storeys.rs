@@ -14,7 +14,10 @@ use std::time::Instant;
 
 /// Runs the storeys benchmark into `tx` (`benchmark.md`, and `b<seed>/model.json` and
 /// `reference.json` per building); returns the tables. Building `k` has `2 + k mod (N - 1)`
-/// storeys; difficulties easy, medium, hard by thirds as in the one-storey benchmark.
+/// storeys; difficulties easy, medium, hard by thirds as in the one-storey benchmark. With
+/// `raw`, each building is reconstructed from its raw cloud (segmented first, without
+/// stations: `reconstruct_raw`), its rooms matched to the reference's storey by storey by
+/// overlap, and the rooms found are counted.
 pub fn benchmark(
     tx: &OutputDir,
     count: usize,
@@ -22,6 +25,7 @@ pub fn benchmark(
     points: usize,
     preset: Preset,
     storeys: usize,
+    raw: bool,
 ) -> Result<String> {
     let cfg = Config::preset(preset);
     let bar = indicatif::ProgressBar::new(count as u64);
@@ -37,33 +41,65 @@ pub fn benchmark(
         let mut o = SynthOptions::for_difficulty(seed, d);
         o.points = points;
         let (b, _) = spacewise_synth::storeys::generate_storeys(&o, n);
+        let what = || format!("building {seed} ({}, {n} storeys)", name(d));
         let t = Instant::now();
-        let rec = spacewise_pipeline::reconstruct_building(
-            &Input {
-                semantic: &b.cloud,
-                spaces: None,
-                adjacency: Some(&b.adjacency),
-            },
-            &cfg,
-        )
-        .with_context(|| format!("building {seed} ({}, {n} storeys)", name(d)))?;
+        let model = if raw {
+            let mut c = b.raw_cloud();
+            let out = spacewise_pipeline::reconstruct_raw(
+                &mut c,
+                &spacewise_segment::Seeds::None,
+                &cfg,
+                &mut |_| {},
+            )
+            .with_context(|| format!("{}, raw", what()))?;
+            spacewise_eval::relabel_storeys_by_overlap(&b.reference, &out.reconstruction.model)
+        } else {
+            spacewise_pipeline::reconstruct_building(
+                &Input {
+                    semantic: &b.cloud,
+                    spaces: None,
+                    adjacency: Some(&b.adjacency),
+                },
+                &cfg,
+            )
+            .with_context(what)?
+            .model
+        };
         let secs = t.elapsed().as_secs_f64();
-        let r = spacewise_eval::evaluate_storeys(&b.reference, &rec.model, &Default::default());
+        let r = spacewise_eval::evaluate_storeys(&b.reference, &model, &Default::default());
         let dir = Path::new(&format!("b{seed}")).to_path_buf();
-        output::model_json(tx, dir.join("model.json"), &rec.model)?;
+        output::model_json(tx, dir.join("model.json"), &model)?;
         output::model_json(tx, dir.join("reference.json"), &b.reference)?;
-        rows.push((seed, d, n, b.cloud.len(), secs, r));
+        let rooms = (
+            r.storeys
+                .iter()
+                .map(|s| s.report.rooms_found(0.5))
+                .sum::<usize>(),
+            b.reference.spaces.len(),
+        );
+        rows.push((seed, d, n, b.cloud.len(), secs, r, rooms));
         bar.inc(1);
     }
     bar.finish_and_clear();
     let mut md = String::new();
-    md.push_str("| building | difficulty | storeys found | points | max δ elevation (m) | max δ storey height (m) | slabs measured | max δ slab (m) | slab IoU | δ length (m) | δ thickness (m) | δ height (m) | walls matched | room IoU | time (s) |\n");
-    md.push_str("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    // The raw runs' rooms found (IoU ≥ 0.5), a column before the room IoU.
+    let found = |f: String| {
+        if raw {
+            format!("{f} | ")
+        } else {
+            String::new()
+        }
+    };
+    md.push_str(&format!("| building | difficulty | storeys found | points | max δ elevation (m) | max δ storey height (m) | slabs measured | max δ slab (m) | slab IoU | δ length (m) | δ thickness (m) | δ height (m) | walls matched | {}room IoU | time (s) |\n", found("rooms found".into())));
+    md.push_str(&format!(
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|{}---:|---:|\n",
+        found("---:".into())
+    ));
     let max = |v: Vec<f64>| v.into_iter().fold(0.0, f64::max);
     let mut all_storeys = Vec::new();
     let mut slab_errors = Vec::new();
     let mut elev_errors = Vec::new();
-    for (seed, d, n, pts, secs, r) in &rows {
+    for (seed, d, n, pts, secs, r, rooms) in &rows {
         let st: Vec<&spacewise_eval::StoreyScore> = r.storeys.iter().collect();
         let walls: usize = st.iter().map(|s| s.report.walls_matched).sum();
         let wref: usize = st.iter().map(|s| s.report.walls_reference).sum();
@@ -80,7 +116,7 @@ pub fn benchmark(
         slab_errors.extend(slabs.iter().copied());
         elev_errors.extend(st.iter().filter_map(|s| s.elevation_error));
         md.push_str(&format!(
-            "| b{seed} | {} | {}/{n} | {pts} | {:.3} | {:.3} | {}/{} | {} | {} | {:.3} | {:.3} | {:.3} | {walls}/{wref} | {iou:.3} | {secs:.3} |\n",
+            "| b{seed} | {} | {}/{n} | {pts} | {:.3} | {:.3} | {}/{} | {} | {} | {:.3} | {:.3} | {:.3} | {walls}/{wref} | {}{iou:.3} | {secs:.3} |\n",
             name(*d),
             r.storeys_matched,
             max(st.iter().filter_map(|s| s.elevation_error).collect()),
@@ -92,6 +128,7 @@ pub fn benchmark(
             wmean(|r| r.length_error),
             wmean(|r| r.thickness_error),
             wmean(|r| r.height_error),
+            found(format!("{}/{}", rooms.0, rooms.1)),
         ));
         for s in &r.storeys {
             all_storeys.push((*seed, s.clone()));
@@ -107,7 +144,7 @@ pub fn benchmark(
         )
     };
     md.push_str(&format!(
-        "| **all** | | {}/{} | | **{:.3}** (mean {:.4}) | | {}/{} | **{}** (mean {}) | **{:.3}** | **{:.3}** | **{:.3}** | **{:.3}** | | **{:.3}** | |\n",
+        "| **all** | | {}/{} | | **{:.3}** (mean {:.4}) | | {}/{} | **{}** (mean {}) | **{:.3}** | **{:.3}** | **{:.3}** | **{:.3}** | | {}**{:.3}** | |\n",
         rows.iter().map(|r| r.5.storeys_matched).sum::<usize>(),
         rows.iter().map(|r| r.2).sum::<usize>(),
         max(elev_errors.clone()),
@@ -120,6 +157,12 @@ pub fn benchmark(
         col(|r| r.length_error),
         col(|r| r.thickness_error),
         col(|r| r.height_error),
+        found({
+            let (f, t) = rows
+                .iter()
+                .fold((0, 0), |a, r| (a.0 + r.6 .0, a.1 + r.6 .1));
+            format!("**{f}/{t}**")
+        }),
         col(|r| r.room_iou_mean),
     ));
     md.push('\n');

@@ -42,7 +42,7 @@ pub struct EvalArgs {
 pub fn run(a: &EvalArgs) -> Result<()> {
     let (reference, mut model) = (read_model(&a.reference)?, read_model(&a.model)?);
     if a.raw {
-        model = spacewise_eval::relabel_by_overlap(&reference, &model);
+        model = spacewise_eval::relabel_storeys_by_overlap(&reference, &model);
     }
     let r = spacewise_eval::evaluate(&reference, &model, &Default::default());
     let classes = match (&a.truth, &a.labelled) {

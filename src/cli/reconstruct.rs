@@ -6,7 +6,7 @@ use super::input::{class_map, read_cloud, read_model};
 use super::output::{self, WriteArgs};
 use super::preset::PresetArg;
 use super::print::{errln, outln};
-use super::segment::{read_raw, stage_bar, RawArgs};
+use super::segment::{read_raw, stage_bar, storeys_of, RawArgs};
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use spacewise_cloud::{adjacency, ReadOptions, Role};
@@ -285,6 +285,8 @@ pub fn reconstruct(a: &ReconstructArgs) -> Result<Reconstruction> {
         None => None,
     };
     let mut segmented = None;
+    // The stages' times do not add up to the run's (storeys run in parallel): reading is timed.
+    let read_s;
     let (semantic, spaces, out) = if a.cloud.is_empty() {
         let (Some(s), Some(p)) = (&a.semantic, &a.spaces) else {
             bail!("give --cloud FILE, or --semantic FILE and --spaces FILE");
@@ -293,6 +295,7 @@ pub fn reconstruct(a: &ReconstructArgs) -> Result<Reconstruction> {
         let mut so = opts(Role::Spaces);
         so.columns = None;
         let spaces = read_cloud(p, &so, &classes)?;
+        read_s = t0.elapsed().as_secs_f64();
         let out = run_pipeline(a, &cfg, &sem, Some(&spaces), adj.as_ref())?;
         (sem, Some(spaces), out)
     } else {
@@ -302,6 +305,7 @@ pub fn reconstruct(a: &ReconstructArgs) -> Result<Reconstruction> {
             &opts(Role::Points),
             &classes,
         )?;
+        read_s = t0.elapsed().as_secs_f64();
         let why = if a.segment {
             Some("--segment")
         } else {
@@ -339,7 +343,8 @@ pub fn reconstruct(a: &ReconstructArgs) -> Result<Reconstruction> {
                 bar.finish_and_clear();
                 let seg = &raw.segmentation;
                 segmented = Some(format!(
-                    "segmented the cloud ({why}): {} rooms ({}), {} adjacent pairs",
+                    "segmented the cloud ({why}): {}{} rooms ({}), {} adjacent pairs",
+                    storeys_of(seg),
                     seg.rooms,
                     seeds.seeded_by,
                     seg.adjacency.pairs.len()
@@ -348,13 +353,6 @@ pub fn reconstruct(a: &ReconstructArgs) -> Result<Reconstruction> {
             }
         }
     };
-    let read_s = t0.elapsed().as_secs_f64()
-        - out
-            .diagnostics
-            .stages
-            .iter()
-            .map(|s| s.seconds)
-            .sum::<f64>();
     let points = semantic.len() + spaces.as_ref().map_or(0, |s| s.len());
     Ok(Reconstruction {
         model: out.model,

@@ -132,6 +132,11 @@ pub fn read_raw(
     let mut scans = Vec::new();
     for (k, f) in files.iter().enumerate() {
         let c = read_cloud(f, &opts, classes)?;
+        if files.len() == 1 {
+            // One file: its cloud as read (no copy, no scan numbers).
+            cloud = c;
+            break;
+        }
         scans.resize(scans.len() + c.len(), k as u32);
         cloud.append(c);
     }
@@ -209,6 +214,14 @@ pub fn stage_bar(points: usize, n: usize) -> indicatif::ProgressBar {
     bar
 }
 
+/// "N storeys, " for a segmentation of several storeys, else nothing.
+pub fn storeys_of(seg: &spacewise_segment::Segmentation) -> String {
+    match seg.cuts.len() {
+        0 => String::new(),
+        n => format!("{} storeys, ", n + 1),
+    }
+}
+
 /// Runs `spacewise segment`: the output is checked and locked first, the labelled cloud is
 /// written as one unit once the segmentation succeeded (a failed run writes nothing).
 pub fn run(a: &SegmentArgs) -> Result<()> {
@@ -251,7 +264,8 @@ pub fn run(a: &SegmentArgs) -> Result<()> {
     let count = |c| seg.classes.get(&c).copied().unwrap_or(0);
     use spacewise_cloud::Class;
     outln!(
-        "spacewise segment: {} rooms ({}), {} adjacent pairs; {} wall, {} floor, {} ceiling, {} clutter points of {} in {:.2} s (reading {:.2} s)",
+        "spacewise segment: {}{} rooms ({}), {} adjacent pairs; {} wall, {} floor, {} ceiling, {} clutter points of {} in {:.2} s (reading {:.2} s)",
+        storeys_of(&seg),
         seg.rooms,
         seeds.seeded_by,
         seg.adjacency.pairs.len(),

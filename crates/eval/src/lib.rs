@@ -957,6 +957,76 @@ pub struct BuildingReport {
 /// Storeys farther apart than this (m) in elevation do not match.
 pub const STOREY_DISTANCE: f64 = 1.0;
 
+/// The model's storey (index into `ms`) each reference storey (of `rs`) is paired with:
+/// closest elevations first, within [`STOREY_DISTANCE`].
+fn match_storeys(
+    rs: &[(String, f64, f64, Model)],
+    ms: &[(String, f64, f64, Model)],
+) -> Vec<Option<usize>> {
+    let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
+    for (i, r) in rs.iter().enumerate() {
+        for (j, m) in ms.iter().enumerate() {
+            let d = (r.1 - m.1).abs();
+            if d <= STOREY_DISTANCE {
+                pairs.push((d, i, j));
+            }
+        }
+    }
+    pairs.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+    let mut of = vec![None; rs.len()];
+    let mut used = vec![false; ms.len()];
+    for (_, i, j) in pairs {
+        if of[i].is_none() && !used[j] {
+            of[i] = Some(j);
+            used[j] = true;
+        }
+    }
+    of
+}
+
+/// [`relabel_by_overlap`] storey by storey: each storey of `model` relabelled against the
+/// reference storey [`evaluate_storeys`] pairs it with (rooms of different storeys overlap in
+/// plan); rooms of a storey without a partner are labelled `unmatched S<k>`. Models of one
+/// storey each are relabelled as [`relabel_by_overlap`] does. Scoring the result
+/// with [`evaluate_storeys`] matches each storey's rooms by overlap instead of by label.
+pub fn relabel_storeys_by_overlap(reference: &Model, model: &Model) -> Model {
+    if reference.storeys.len() <= 1 && model.storeys.len() <= 1 {
+        return relabel_by_overlap(reference, model);
+    }
+    let rs = storey_parts(reference);
+    let ms = storey_parts(model);
+    let mut new: BTreeMap<&str, Label> = model
+        .spaces
+        .iter()
+        .map(|s| (s.id.as_str(), Label::Text(format!("unmatched {}", s.id))))
+        .collect();
+    let parts: Vec<Model> = match_storeys(&rs, &ms)
+        .into_iter()
+        .enumerate()
+        .filter_map(|(i, j)| Some(relabel_by_overlap(&rs[i].3, &ms[j?].3)))
+        .collect();
+    for s in parts.iter().flat_map(|m| &m.spaces) {
+        if let Some(l) = new.get_mut(s.id.as_str()) {
+            *l = s.source_label.clone();
+        }
+    }
+    let old: BTreeMap<&Label, &str> = model
+        .spaces
+        .iter()
+        .map(|s| (&s.source_label, s.id.as_str()))
+        .collect();
+    let mut out = model.clone();
+    for s in &mut out.spaces {
+        s.source_label = new[s.id.as_str()].clone();
+    }
+    out.adjacency = model
+        .adjacency
+        .iter()
+        .filter_map(|[a, b]| Some([new[old.get(a)?].clone(), new[old.get(b)?].clone()]))
+        .collect();
+    out
+}
+
 /// The storeys of a model, as (name, elevation, height) with the part of the model on each;
 /// a model without storeys is one.
 fn storey_parts(m: &Model) -> Vec<(String, f64, f64, Model)> {
@@ -992,24 +1062,7 @@ fn storey_parts(m: &Model) -> Vec<(String, f64, f64, Model)> {
 pub fn evaluate_storeys(reference: &Model, model: &Model, o: &EvalOptions) -> BuildingReport {
     let rs = storey_parts(reference);
     let ms = storey_parts(model);
-    let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
-    for (i, r) in rs.iter().enumerate() {
-        for (j, m) in ms.iter().enumerate() {
-            let d = (r.1 - m.1).abs();
-            if d <= STOREY_DISTANCE {
-                pairs.push((d, i, j));
-            }
-        }
-    }
-    pairs.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
-    let mut of = vec![None; rs.len()];
-    let mut used = vec![false; ms.len()];
-    for (_, i, j) in pairs {
-        if of[i].is_none() && !used[j] {
-            of[i] = Some(j);
-            used[j] = true;
-        }
-    }
+    let of = match_storeys(&rs, &ms);
     let empty = Model::default();
     let mut storeys = Vec::new();
     let mut slabs = Vec::new();

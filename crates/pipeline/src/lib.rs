@@ -209,10 +209,12 @@ pub struct RawReconstruction {
 }
 
 /// Segments an unlabelled cloud in place (`cfg.segment`; classes and spaces written into
-/// `cloud`, see [`spacewise_segment::segment`]) and reconstructs the model from it with the
-/// segmentation's adjacency. The segmentation's stages come first in the diagnostics (named
-/// `segment ...`), its warnings too (prefixed `segmentation: `). A bad configuration is refused
-/// before anything is written into the cloud.
+/// `cloud`, see [`spacewise_segment::segment`]) and reconstructs the building from it with the
+/// segmentation's adjacency, as [`reconstruct_building`] does a labelled cloud: a cloud of
+/// several storeys is segmented storey by storey (its rooms numbered on), then split at its
+/// storeys again and each reconstructed. The segmentation's stages come first in the
+/// diagnostics (named `segment ...`), its warnings too (prefixed `segmentation: `). A bad
+/// configuration is refused before anything is written into the cloud.
 ///
 /// `progress` is called with each stage's name as it ends: [`spacewise_segment::STAGES`], then
 /// [`STAGES`].
@@ -224,7 +226,7 @@ pub fn reconstruct_raw(
 ) -> Result<RawReconstruction, PipelineError> {
     cfg.validate().map_err(PipelineError::Config)?;
     let seg = spacewise_segment::segment_with(cloud, seeds, &cfg.segment, progress)?;
-    let mut rec = reconstruct_with(
+    let mut rec = reconstruct_building_with(
         &Input {
             semantic: cloud,
             spaces: None,

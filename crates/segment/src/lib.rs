@@ -23,6 +23,11 @@
 //!    between rooms.
 //! 4. Labelling: each floor and ceiling point takes the room of its plan cell.
 //!
+//! A cloud of several storeys is first cut at its slabs ([`storeys`]: bands of heights that
+//! no point fills between a ceiling and the next floor); stages 1 to 3 run storey by storey on
+//! each storey's points (its own sample of at most `max_points`), the rooms numbered on from the
+//! lowest storey, and stage 4 labels every point against its storey's maps.
+//!
 //! Stations come from E57 scan poses, a stations file, or are estimated, one per scan, where a
 //! scan's ceiling points are densest (right above the scanner; [`Seeds::Scans`]).
 //!
@@ -65,6 +70,7 @@ pub mod grid;
 pub mod levels;
 pub mod params;
 pub mod rooms;
+pub mod storeys;
 pub mod walls;
 
 pub use params::Params;
@@ -109,6 +115,12 @@ pub enum SegmentError {
     ScanCount { given: usize, points: usize },
     #[error("invalid segmentation parameters: {0}")]
     Params(String),
+    /// One storey of a cloud of several could not be segmented.
+    #[error("{name}: {source}")]
+    Storey {
+        name: String,
+        source: Box<SegmentError>,
+    },
 }
 
 /// Timing and a one-line note of one stage.
@@ -145,6 +157,8 @@ pub struct Segmentation {
     /// Half-widths (m) of the floor and ceiling bands.
     pub floor_tolerance: f64,
     pub ceiling_tolerance: f64,
+    /// Heights (m) at which the cloud was cut into storeys, lowest first (empty: one storey).
+    pub cuts: Vec<f64>,
     /// Points per class written.
     pub classes: BTreeMap<Class, usize>,
     pub warnings: Vec<String>,
@@ -195,24 +209,72 @@ fn quantile(v: &mut [f64], q: f64) -> f64 {
     *v.select_nth_unstable_by(k, |a, b| a.total_cmp(b)).1
 }
 
-fn stage(
-    stages: &mut Vec<Stage>,
-    progress: &mut dyn FnMut(&'static str),
-    name: &'static str,
-    t: Instant,
-    note: String,
-) {
-    let seconds = t.elapsed().as_secs_f64();
-    tracing::info!(stage = name, ms = seconds * 1e3, "{note}");
-    stages.push(Stage {
-        name,
-        seconds,
-        note,
-    });
-    progress(name);
+/// Every k-th point is sampled so that at most about `max` of `n` are (0: all).
+fn sample_step(n: usize, max: usize) -> usize {
+    if max == 0 {
+        1
+    } else {
+        n.div_ceil(max).max(1)
+    }
+}
+
+/// Stage reports of the storeys: one per stage, times summed, notes joined (prefixed with the
+/// storey's name when there are several); `progress` is called when a stage's last storey is
+/// done.
+struct Stages<'a> {
+    list: Vec<Stage>,
+    parts: usize,
+    progress: &'a mut dyn FnMut(&'static str),
+}
+
+impl Stages<'_> {
+    fn end(&mut self, part: usize, name: &'static str, t: Instant, note: String) {
+        let seconds = t.elapsed().as_secs_f64();
+        let note = if self.parts > 1 {
+            format!("{}: {note}", storey_name(part))
+        } else {
+            note
+        };
+        tracing::info!(stage = name, ms = seconds * 1e3, "{note}");
+        match self.list.iter_mut().find(|s| s.name == name) {
+            Some(s) => {
+                s.seconds += seconds;
+                s.note = format!("{}; {note}", s.note);
+            }
+            None => self.list.push(Stage {
+                name,
+                seconds,
+                note,
+            }),
+        }
+        if part + 1 == self.parts {
+            (self.progress)(name);
+        }
+    }
+}
+
+/// The name of storey `k` (as the pipeline's storeys name them).
+fn storey_name(k: usize) -> String {
+    format!("Level {k}")
+}
+
+/// The maps of one storey (or of the whole cloud), against which its points are labelled.
+struct PartMaps {
+    levels: levels::Levels,
+    raster: grid::Raster,
+    wall: Vec<bool>,
+    map: rooms::RoomMap,
+    stations: Vec<[f64; 3]>,
+    floor_levels: Vec<f64>,
+    ceiling_levels: Vec<f64>,
+    warnings: Vec<String>,
 }
 
 /// [`segment`], calling `progress` with each stage's name as it ends (for progress bars).
+///
+/// A cloud of several storeys (bands of heights no point fills between them: the slabs, see
+/// [`storeys`]) is segmented storey by storey; its rooms are numbered on from the lowest
+/// storey, and the notes and warnings name each storey (`Level 0`, ...).
 pub fn segment_with(
     cloud: &mut PointCloud,
     seeds: &Seeds,
@@ -232,17 +294,196 @@ pub fn segment_with(
             });
         }
     }
-    let mut stages = Vec::new();
-    let mut warnings = Vec::new();
-
-    // The sample the maps are built from, and its robust extent.
+    // The storeys: where the sampled heights leave a slab's gap.
     let t = Instant::now();
-    let step = if p.max_points == 0 {
-        1
+    let mut z: Vec<f64> = (0..n)
+        .step_by(sample_step(n, p.max_points))
+        .map(|i| cloud.z[i])
+        .filter(|v| v.is_finite())
+        .collect();
+    if z.is_empty() {
+        return Err(SegmentError::NotFinite);
+    }
+    let cuts = storeys::cuts(&mut z, p);
+    drop(z);
+    let parts = cuts.len() + 1;
+    let counts = if parts == 1 {
+        vec![n]
     } else {
-        n.div_ceil(p.max_points)
+        let mut c = vec![0; parts];
+        for &v in &cloud.z {
+            c[storeys::part_at(&cuts, v)] += 1;
+        }
+        c
     };
-    let sample: Vec<usize> = (0..n).step_by(step).collect();
+    let mut stages = Stages {
+        list: Vec::new(),
+        parts,
+        progress,
+    };
+    let mut maps = Vec::with_capacity(parts);
+    for (k, &count) in counts.iter().enumerate() {
+        let m = part_maps(cloud, &cuts, k, count, seeds, p, &mut stages, t).map_err(
+            |e| match parts {
+                1 => e,
+                _ => SegmentError::Storey {
+                    name: storey_name(k),
+                    source: Box::new(e),
+                },
+            },
+        )?;
+        maps.push(m);
+    }
+
+    // Every point's class and space.
+    let t = Instant::now();
+    let offsets: Vec<u32> = maps
+        .iter()
+        .scan(0, |o, m| {
+            let at = *o;
+            *o += m.map.rooms as u32;
+            Some(at)
+        })
+        .collect();
+    let rooms: usize = maps.iter().map(|m| m.map.rooms).sum();
+    let labels: Vec<Label> = (1..=rooms as i64).map(Label::Int).collect();
+    let mut table = Labels::default();
+    for l in &labels {
+        table.intern(l.clone());
+    }
+    let (xs, ys, zs) = (&cloud.x, &cloud.y, &cloud.z);
+    cloud
+        .class
+        .par_iter_mut()
+        .zip(cloud.space.par_iter_mut())
+        .enumerate()
+        .for_each(|(i, (class, space))| {
+            let (x, y, z) = (xs[i], ys[i], zs[i]);
+            let part = storeys::part_at(&cuts, z);
+            let m = &maps[part];
+            let k = m.raster.index(x, y);
+            *class = match m.levels.classify(x, y, z) {
+                Some(c) => c,
+                None if k.is_some_and(|k| m.wall[k]) => Class::Wall,
+                None => Class::Clutter,
+            };
+            *space = match (*class, k) {
+                (Class::Floor | Class::Ceiling, Some(k)) if m.map.label[k] != grid::NONE => {
+                    m.map.label[k] + offsets[part]
+                }
+                _ => NO_SPACE,
+            };
+        });
+    cloud.labels = table;
+    cloud.unknown_codes.clear();
+    let classes = cloud.class_histogram();
+    let pairs = maps
+        .iter()
+        .zip(&offsets)
+        .flat_map(|(m, &o)| {
+            let o = o as usize;
+            m.map.pairs.iter().map(move |&(a, b)| (a + o, b + o))
+        })
+        .collect();
+    let adjacency = Adjacency {
+        labels: labels.clone(),
+        pairs,
+        warnings: Vec::new(),
+    };
+    stages.parts = 1;
+    stages.end(
+        0,
+        "segment labels",
+        t,
+        format!(
+            "{} wall, {} floor, {} ceiling, {} clutter points",
+            classes.get(&Class::Wall).unwrap_or(&0),
+            classes.get(&Class::Floor).unwrap_or(&0),
+            classes.get(&Class::Ceiling).unwrap_or(&0),
+            classes.get(&Class::Clutter).unwrap_or(&0)
+        ),
+    );
+    let mut warnings = Vec::new();
+    for (k, m) in maps.iter().enumerate() {
+        for w in &m.warnings {
+            warnings.push(match parts {
+                1 => w.clone(),
+                _ => format!("{}: {w}", storey_name(k)),
+            });
+        }
+    }
+    for w in &warnings {
+        tracing::warn!("{w}");
+    }
+    let sorted = |f: fn(&PartMaps) -> &Vec<f64>| {
+        let mut v: Vec<f64> = maps.iter().flat_map(|m| f(m).iter().copied()).collect();
+        v.sort_by(f64::total_cmp);
+        v
+    };
+    let tolerance = |f: fn(&levels::Levels) -> f64| {
+        maps.iter()
+            .map(|m| f(&m.levels))
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    Ok(Segmentation {
+        rooms,
+        adjacency,
+        station_rooms: maps
+            .iter()
+            .zip(&offsets)
+            .flat_map(|(m, &o)| {
+                m.map
+                    .station_room
+                    .iter()
+                    .map(move |r| r.map(|r| Label::Int(r as i64 + o as i64 + 1)))
+            })
+            .collect(),
+        stations: maps
+            .iter()
+            .flat_map(|m| m.stations.iter().copied())
+            .collect(),
+        areas: maps
+            .iter()
+            .flat_map(|m| m.map.areas.iter().copied())
+            .collect(),
+        floor_levels: sorted(|m| &m.floor_levels),
+        ceiling_levels: sorted(|m| &m.ceiling_levels),
+        floor_tolerance: tolerance(|l| l.floor_tolerance),
+        ceiling_tolerance: tolerance(|l| l.ceiling_tolerance),
+        cuts,
+        classes,
+        warnings,
+        stages: stages.list,
+    })
+}
+
+/// The maps of storey `part` (the points between `cuts` of it; `count` of them): levels, walls
+/// and rooms, built from a sample of at most about `max_points` of its points. The first
+/// storey's `segment levels` stage counts from `t0` (when the storeys were found).
+#[allow(clippy::too_many_arguments)]
+fn part_maps(
+    cloud: &PointCloud,
+    cuts: &[f64],
+    part: usize,
+    count: usize,
+    seeds: &Seeds,
+    p: &Params,
+    stages: &mut Stages,
+    t0: Instant,
+) -> Result<PartMaps, SegmentError> {
+    let mut warnings = Vec::new();
+    // The sample the maps are built from, and its robust extent.
+    let t = if part == 0 { t0 } else { Instant::now() };
+    let n = cloud.len();
+    let step = sample_step(count, p.max_points);
+    let sample: Vec<usize> = if cuts.is_empty() {
+        (0..n).step_by(step).collect()
+    } else {
+        (0..n)
+            .filter(|&i| storeys::part_at(cuts, cloud.z[i]) == part)
+            .step_by(step)
+            .collect()
+    };
     let pts: Vec<[f64; 3]> = sample
         .iter()
         .map(|&i| [cloud.x[i], cloud.y[i], cloud.z[i]])
@@ -278,13 +519,23 @@ pub fn segment_with(
         .par_iter()
         .map(|q| levels.classify(q[0], q[1], q[2]))
         .collect();
-    stage(
-        &mut stages,
-        progress,
+    let storeys = match cuts {
+        [] => String::new(),
+        _ => format!(
+            "{} storeys, cut at {:?} m; ",
+            cuts.len() + 1,
+            cuts.iter()
+                .map(|c| (c * 100.0).round() / 100.0)
+                .collect::<Vec<_>>()
+        ),
+    };
+    stages.end(
+        part,
         "segment levels",
         t,
         format!(
-            "{} of {n} points sampled; floor at {:?} m, ceilings at {:?} m; bands ±{:.3} m (floor), ±{:.3} m (ceiling)",
+            "{}{} of {count} points sampled; floor at {:?} m, ceilings at {:?} m; bands ±{:.3} m (floor), ±{:.3} m (ceiling)",
+            if part == 0 { storeys.as_str() } else { "" },
             pts.len(),
             floor_levels,
             ceiling_levels,
@@ -324,13 +575,14 @@ pub fn segment_with(
     };
     let (ceiling_xy, floor_xy) = (surface(Class::Ceiling), surface(Class::Floor));
     let walls::WallMap { wall, covered } = walls::find(&rest, &ceiling_xy, &raster, &levels, p);
+    drop(rest);
+    drop(ceiling_xy);
     let wall_cells = wall.iter().filter(|&&w| w).count();
     if wall_cells == 0 {
         return Err(SegmentError::NoWalls);
     }
-    stage(
-        &mut stages,
-        progress,
+    stages.end(
+        part,
         "segment walls",
         t,
         format!(
@@ -344,7 +596,11 @@ pub fn segment_with(
     let t = Instant::now();
     let stations: Vec<[f64; 3]> = match seeds {
         Seeds::None => Vec::new(),
-        Seeds::Stations(s) => s.to_vec(),
+        Seeds::Stations(s) => s
+            .iter()
+            .filter(|s| cuts.is_empty() || storeys::part_at(cuts, s[2]) == part)
+            .copied()
+            .collect(),
         Seeds::Scans(scan_of) => estimate_stations(
             &pts,
             &sample,
@@ -355,108 +611,44 @@ pub fn segment_with(
         ),
     };
     let plan: Vec<[f64; 2]> = stations.iter().map(|s| [s[0], s[1]]).collect();
+    // A storey of a building whose stations all stand on other storeys is split at necks.
+    let seeded = !matches!(seeds, Seeds::None) && (cuts.is_empty() || !plan.is_empty());
     let map = rooms::find(
         &raster,
         &wall,
         &covered,
         &floor_xy,
-        (!matches!(seeds, Seeds::None)).then_some(&plan[..]),
+        seeded.then_some(&plan[..]),
         p,
     );
     warnings.extend(map.warnings.iter().cloned());
     if map.rooms == 0 {
         return Err(SegmentError::NoRooms);
     }
-    let labels: Vec<Label> = (1..=map.rooms as i64).map(Label::Int).collect();
-    stage(
-        &mut stages,
-        progress,
+    stages.end(
+        part,
         "segment rooms",
         t,
         format!(
             "{} rooms ({}), {} adjacent pairs",
             map.rooms,
-            match seeds {
-                Seeds::None => "no stations: split at door-width necks".to_string(),
-                _ => format!("seeded by {} stations", stations.len()),
+            if seeded {
+                format!("seeded by {} stations", stations.len())
+            } else {
+                "no stations: split at door-width necks".to_string()
             },
             map.pairs.len()
         ),
     );
-
-    // Every point's class and space.
-    let t = Instant::now();
-    let mut table = Labels::default();
-    for l in &labels {
-        table.intern(l.clone());
-    }
-    let (xs, ys, zs) = (&cloud.x, &cloud.y, &cloud.z);
-    cloud
-        .class
-        .par_iter_mut()
-        .zip(cloud.space.par_iter_mut())
-        .enumerate()
-        .for_each(|(i, (class, space))| {
-            let (x, y, z) = (xs[i], ys[i], zs[i]);
-            let k = raster.index(x, y);
-            let level = if i % step == 0 {
-                sample_class[i / step]
-            } else {
-                levels.classify(x, y, z)
-            };
-            *class = match level {
-                Some(c) => c,
-                None if k.is_some_and(|k| wall[k]) => Class::Wall,
-                None => Class::Clutter,
-            };
-            *space = match (*class, k) {
-                (Class::Floor | Class::Ceiling, Some(k)) if map.label[k] != grid::NONE => {
-                    map.label[k]
-                }
-                _ => NO_SPACE,
-            };
-        });
-    cloud.labels = table;
-    cloud.unknown_codes.clear();
-    let classes = cloud.class_histogram();
-    let adjacency = Adjacency {
-        labels: labels.clone(),
-        pairs: map.pairs.iter().copied().collect(),
-        warnings: Vec::new(),
-    };
-    stage(
-        &mut stages,
-        progress,
-        "segment labels",
-        t,
-        format!(
-            "{} wall, {} floor, {} ceiling, {} clutter points",
-            classes.get(&Class::Wall).unwrap_or(&0),
-            classes.get(&Class::Floor).unwrap_or(&0),
-            classes.get(&Class::Ceiling).unwrap_or(&0),
-            classes.get(&Class::Clutter).unwrap_or(&0)
-        ),
-    );
-    for w in &warnings {
-        tracing::warn!("{w}");
-    }
-    Ok(Segmentation {
-        rooms: map.rooms,
-        adjacency,
-        station_rooms: map
-            .station_room
-            .iter()
-            .map(|r| r.map(|r| labels[r].clone()))
-            .collect(),
+    Ok(PartMaps {
+        levels,
+        raster,
+        wall,
+        map,
         stations,
-        areas: map.areas,
         floor_levels,
         ceiling_levels,
-        floor_tolerance: levels.floor_tolerance,
-        ceiling_tolerance: levels.ceiling_tolerance,
-        classes,
         warnings,
-        stages,
     })
 }
 

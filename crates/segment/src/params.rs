@@ -93,9 +93,16 @@ pub struct Params {
     pub adjacency_min_contact: f64,
     /// A station farther than this (m) from any free space seeds nothing (it lies outside).
     pub station_snap: f64,
-    /// A cloud whose points (but for 0.2 % at each end) span more than this height (m) is not
-    /// one storey: it is refused, to be cropped storey by storey.
+    /// A storey whose points (but for 0.2 % at each end) span more than this height (m) is
+    /// refused (it is not one storey, and no slab between storeys was found to cut it at).
     pub max_height_span: f64,
+    /// A cloud of several storeys is cut in the middle of each band of heights at least this
+    /// high (m) that is (nearly) empty, with at least `min_room_height` of points on each side:
+    /// the slab between a ceiling and the next floor, which no scanner sees into. 0: never cut.
+    pub storey_gap: f64,
+    /// A height bin (`level_bin`) is empty when it holds less than this share of the median of
+    /// the bins holding points (stairs through the slab and stray points leave a few).
+    pub storey_gap_share: f64,
     /// The plan maps hold at most this many cells; a larger storey is mapped with coarser
     /// cells (with a warning).
     pub max_plan_cells: usize,
@@ -130,6 +137,8 @@ impl Default for Params {
             adjacency_min_contact: 0.5,
             station_snap: 1.0,
             max_height_span: 12.0,
+            storey_gap: 0.1,
+            storey_gap_share: 0.05,
             max_plan_cells: 8_000_000,
         }
     }
@@ -192,6 +201,8 @@ impl Params {
         )?;
         within("station_snap", self.station_snap, 0.0, 10.0)?;
         within("max_height_span", self.max_height_span, 1.0, 1000.0)?;
+        within("storey_gap", self.storey_gap, 0.0, 10.0)?;
+        within("storey_gap_share", self.storey_gap_share, 0.0, 1.0)?;
         if !(10_000..=100_000_000).contains(&self.max_plan_cells) {
             return Err(format!(
                 "segment.max_plan_cells must be from 10000 to 1e8, not {}",
