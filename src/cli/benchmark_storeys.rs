@@ -93,7 +93,7 @@ pub fn benchmark(
     md.push_str(&format!("| building | difficulty | storeys found | points | max δ elevation (m) | max δ storey height (m) | slabs measured | max δ slab (m) | slab IoU | δ length (m) | δ thickness (m) | δ height (m) | walls matched | {}room IoU | time (s) |\n", found("rooms found".into())));
     md.push_str(&format!(
         "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|{}---:|---:|\n",
-        found("---:".into())
+        if raw { "---:|" } else { "" }
     ));
     let max = |v: Vec<f64>| v.into_iter().fold(0.0, f64::max);
     let mut all_storeys = Vec::new();

@@ -476,7 +476,7 @@ fn part_maps(
     let t = if part == 0 { t0 } else { Instant::now() };
     let n = cloud.len();
     let step = sample_step(count, p.max_points);
-    let sample: Vec<usize> = if cuts.is_empty() {
+    let mut sample: Vec<usize> = if cuts.is_empty() {
         (0..n).step_by(step).collect()
     } else {
         (0..n)
@@ -484,7 +484,7 @@ fn part_maps(
             .step_by(step)
             .collect()
     };
-    let pts: Vec<[f64; 3]> = sample
+    let mut pts: Vec<[f64; 3]> = sample
         .iter()
         .map(|&i| [cloud.x[i], cloud.y[i], cloud.z[i]])
         .collect();
@@ -498,6 +498,13 @@ fn part_maps(
     let (bx, by, bz) = (axis(0, 0.001), axis(1, 0.001), axis(2, 0.002));
     if [bx, by, bz].iter().flatten().any(|v| !v.is_finite()) {
         return Err(SegmentError::NotFinite);
+    }
+    // No denser than `max_density` over the plan.
+    let most = p.max_density * (bx[1] - bx[0]) * (by[1] - by[0]);
+    if p.max_density > 0.0 && (pts.len() as f64) > most.max(1000.0) {
+        let k = (pts.len() as f64 / most.max(1000.0)).ceil() as usize;
+        sample = sample.into_iter().step_by(k).collect();
+        pts = pts.into_iter().step_by(k).collect();
     }
     if bz[1] - bz[0] > p.max_height_span {
         return Err(SegmentError::TooTall {

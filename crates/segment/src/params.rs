@@ -22,6 +22,12 @@ pub struct Params {
     /// The maps (heights, wall columns, free space) are built from at most about this many
     /// points, every k-th one; every point is then classified against the maps. 0: all points.
     pub max_points: usize,
+    /// At most this many points per m² of a storey's plan (the robust bounding box of its
+    /// points) are sampled; a denser sample is thinned further (every k-th point). The wall
+    /// and room maps' thresholds suit the densities of terrestrial scans thinned to a few
+    /// thousand points per m²; at ten thousand and more, furniture and clutter columns fill
+    /// up like walls and rooms fall apart into pieces. 0: no limit.
+    pub max_density: f64,
     /// Side of the plan cells (m) whose height histograms (summed over the cell and its eight
     /// neighbours) give the candidate floor and ceiling levels.
     pub level_cell: f64,
@@ -112,6 +118,7 @@ impl Default for Params {
     fn default() -> Self {
         Params {
             max_points: 4_000_000,
+            max_density: 3000.0,
             level_cell: 1.0,
             level_bin: 0.02,
             peak_contrast: 3.0,
@@ -161,6 +168,7 @@ impl Params {
                 self.max_points
             ));
         }
+        within("max_density", self.max_density, 0.0, 1e7)?;
         within("level_cell", self.level_cell, 0.1, 10.0)?;
         within("level_bin", self.level_bin, 0.002, 0.2)?;
         within("peak_contrast", self.peak_contrast, 1.0, 100.0)?;
