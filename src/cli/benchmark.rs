@@ -40,7 +40,7 @@ pub struct BenchmarkArgs {
     #[arg(long, default_value_t = 0.0)]
     pilasters: f64,
     /// Whole buildings of 2 to N storeys instead (issue 11): storeys, slabs and each storey's
-    /// walls scored (see `benchmark_storeys.rs`).
+    /// walls scored (see `benchmark_storeys.rs`); with --raw, from their raw clouds.
     #[arg(long, value_parser = clap::value_parser!(u64).range(2..=5))]
     storeys: Option<u64>,
     #[command(flatten)]
@@ -77,6 +77,7 @@ pub fn run(a: &BenchmarkArgs) -> Result<()> {
             a.points,
             a.preset.into(),
             n as usize,
+            a.raw,
         )?;
         tx.commit()?;
         out!("{md}");
