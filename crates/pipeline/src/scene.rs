@@ -165,6 +165,12 @@ pub fn prepare(
                 .into(),
         ));
     }
+    // Every k-th labelled point past `prepare.max_space_points`, as the classes are thinned.
+    let max = cfg.prepare.max_space_points;
+    if max > 0 && pick.len() > max {
+        let k = pick.len().div_ceil(max);
+        pick = pick.into_iter().step_by(k).collect();
+    }
     let mut order: Vec<u32> = pick.iter().map(|&i| sp.space[i]).collect();
     order.sort_unstable();
     order.dedup();
