@@ -59,6 +59,7 @@ pub fn run(a: &DemoArgs, verbose: bool) -> Result<()> {
         max_points: 25_000_000,
         space_from_scan: false,
         reference: Some(tx.staged(input.join("reference.json"))),
+        regularise: false,
         write: a.write.clone(),
     };
     let mut r = reconstruct::reconstruct(&args)?;

@@ -8,6 +8,7 @@ mod benchmark;
 mod benchmark_storeys;
 mod config;
 mod demo;
+mod edit;
 mod eval;
 mod export;
 mod info;
@@ -22,7 +23,7 @@ mod segment;
 mod signals;
 mod synth;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
 #[derive(Parser)]
 #[command(
@@ -55,6 +56,9 @@ enum Command {
     Benchmark(benchmark::BenchmarkArgs),
     /// Write a model.json again as IFC (and glTF), without the cloud.
     Export(export::ExportArgs),
+    /// Edit walls of a model.json (move, thickness, height, remove, split, align, regularise):
+    /// the rooms, openings and junctions follow; every file written again.
+    Edit(Box<edit::EditArgs>),
     /// Count, bound and histogram a cloud (the read-only baseline for timing).
     Info(info::InfoArgs),
     /// Print the configuration (every threshold, as TOML) of a preset.
@@ -63,7 +67,9 @@ enum Command {
 
 /// Runs the command line; returns the exit code.
 pub fn run() -> i32 {
-    let cli = Cli::parse();
+    // The matches are kept: `edit` applies its operations in the order they were given.
+    let matches = Cli::command().get_matches();
+    let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
     signals::install();
     logging::init(cli.verbose);
     let verbose = cli.verbose > 0;
@@ -75,6 +81,10 @@ pub fn run() -> i32 {
         Command::Eval(a) => eval::run(a),
         Command::Benchmark(a) => benchmark::run(a),
         Command::Export(a) => export::run(a),
+        Command::Edit(a) => match matches.subcommand_matches("edit") {
+            Some(m) => edit::run(a, m),
+            None => Err(anyhow::anyhow!("edit: no arguments")),
+        },
         Command::Info(a) => info::run(a),
         Command::Config(a) => config::run(a),
     };

@@ -85,6 +85,10 @@ pub struct ReconstructArgs {
     /// A reference model.json: report.html then shows the accuracy and each wall's misfit.
     #[arg(long, value_name = "FILE")]
     pub reference: Option<PathBuf>,
+    /// Regularise the model: wall types, square corners, one wall across rooms, within the
+    /// `[regularise]` tolerances (`regularise.enabled = true`).
+    #[arg(long)]
+    pub regularise: bool,
     #[command(flatten)]
     pub write: WriteArgs,
 }
@@ -118,7 +122,8 @@ fn build_config(a: &ReconstructArgs) -> Result<(Config, InputSettings)> {
         (a.edge_tolerance, "merge.edge_tolerance"),
         (a.refine_cell, "refine.cell"),
     ];
-    let (cfg, mut input) = config_from(a.preset.into(), &a.params, &flags)?;
+    let (mut cfg, mut input) = config_from(a.preset.into(), &a.params, &flags)?;
+    cfg.regularise.enabled |= a.regularise;
     for (flag, setting) in [
         (&a.classes, &mut input.classes),
         (&a.columns, &mut input.columns),
@@ -503,6 +508,9 @@ impl Reconstruction {
         }
         for s in &d.stages {
             outln!("  {:<16} {:>8.1} ms  {}", s.name, s.seconds * 1e3, s.note);
+        }
+        for c in &d.regularised {
+            outln!("  regularised: {c}");
         }
         for w in d.warnings.iter().chain(repairs) {
             outln!("  warning: {w}");

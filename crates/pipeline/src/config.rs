@@ -31,6 +31,10 @@ pub struct Config {
     /// `spacewise_segment::Params`), before the pipeline runs.
     pub segment: spacewise_segment::Params,
     pub storeys: Storeys,
+    /// Regularisation of the model (`--regularise`; see `spacewise_edit::Regularise`): wall
+    /// types, square corners, one wall across rooms, within its tolerances. Off in both
+    /// presets.
+    pub regularise: spacewise_edit::Regularise,
 }
 
 /// What a label used on two storeys becomes.
@@ -458,6 +462,7 @@ impl Default for Config {
                 max_coordinate: 1e8,
             },
             segment: spacewise_segment::Params::default(),
+            regularise: spacewise_edit::Regularise::default(),
             storeys: Storeys {
                 enabled: true,
                 bin: 0.02,
@@ -590,6 +595,7 @@ impl Config {
             },
             sanitize: d.sanitize,
             segment: d.segment,
+            regularise: d.regularise,
             // The thesis reconstructs one storey; a one-storey cloud is one storey here too.
             storeys: d.storeys,
         }
@@ -633,7 +639,7 @@ impl Config {
         let sec = doc
             .get_mut(section)
             .and_then(|s| s.as_table_mut())
-            .ok_or_else(|| format!("--set: no section {section:?} (sections: prepare, orientation, directions, characteristics, placement, adjust, merge, refine, cuts, walls, openings, sanitize, segment, storeys)"))?;
+            .ok_or_else(|| format!("--set: no section {section:?} (sections: prepare, orientation, directions, characteristics, placement, adjust, merge, refine, cuts, walls, openings, sanitize, segment, storeys, regularise)"))?;
         let old = sec
             .get(field)
             .ok_or_else(|| format!("--set: section {section} has no key {field:?}"))?
@@ -770,6 +776,7 @@ impl Config {
         within("storeys.max_slab", g.max_slab, g.min_slab, 5.0)?;
         within("storeys.outline_close", g.outline_close, 0.0, 2.0)?;
         within("storeys.outline_simplify", g.outline_simplify, 0.0, 1.0)?;
+        self.regularise.validate()?;
         self.segment.validate()
     }
 }

@@ -112,6 +112,8 @@ pub struct Diagnostics {
     /// Rotation of the building frame (degrees) and its origin.
     pub angle_deg: f64,
     pub origin: [f64; 2],
+    /// What `regularise` moved, one line per change (with `regularise.enabled`).
+    pub regularised: Vec<String>,
 }
 
 impl Diagnostics {
@@ -195,6 +197,25 @@ pub fn reconstruct_with(
         ),
     );
     progress("model");
+    let model = if cfg.regularise.enabled {
+        let t = Instant::now();
+        let r = spacewise_edit::regularise(&model, &cfg.regularise)
+            .map_err(|e| PipelineError::Config(e.to_string()))?;
+        run.diag.stage(
+            "regularise",
+            t,
+            format!(
+                "{} changes, {} wall types, ends moved ≤ {:.3} m",
+                r.changes.len(),
+                r.types.len(),
+                r.max_moved
+            ),
+        );
+        run.diag.regularised = r.changes;
+        r.model
+    } else {
+        model
+    };
     Ok(Reconstruction {
         model,
         diagnostics: run.diag,

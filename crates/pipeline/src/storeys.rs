@@ -505,6 +505,9 @@ pub fn reconstruct_building_with(
                 for w in d.warnings {
                     diag.warnings.push(format!("{name}: {w}"));
                 }
+                for c in d.regularised {
+                    diag.regularised.push(format!("{name} (its own ids): {c}"));
+                }
                 for s in d.stages {
                     match diag.stages.iter_mut().find(|x| x.name == s.name) {
                         Some(x) => {

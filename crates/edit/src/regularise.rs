@@ -1,0 +1,483 @@
+//! Regularisation of a measured model: wall thicknesses clustered into a short catalogue of
+//! types, nearly parallel and nearly perpendicular walls squared to their dominant
+//! directions, and nearly collinear pieces of one wall across rooms joined into one wall; the
+//! rooms follow their walls (through [`crate::apply`]'s derivation). Nothing moves farther
+//! than the configured tolerances from where it was measured.
+//!
+//! # Algorithm
+//!
+//! 1. *Types*: the thicknesses, sorted, are cut into the fewest runs no wider than
+//!    `thickness_tolerance` (greedy from the thinnest, which is optimal for covering points by
+//!    intervals); a run of two walls or more is a type, its thickness the length-weighted mean
+//!    (to the millimetre when that stays in the run), and its walls take it. A wall alone keeps
+//!    its own thickness: the data does not support a type.
+//! 2. *Directions*: wall directions modulo 90° are grouped, longest wall first, within
+//!    `angle_tolerance` of a group's length-weighted mean (taken on the angle times four, so
+//!    that walls at right angles agree); each wall is turned about its midpoint onto its
+//!    group's direction (or that plus a multiple of 90°) when neither end moves more than
+//!    `max_shift`.
+//! 3. *Collinear pieces*: two walls of one storey, parallel, whose lines are within
+//!    `collinear_offset`, whose thicknesses are within `thickness_tolerance` and whose ends are
+//!    at most `collinear_gap` apart along the line become one wall (the first's id) on their
+//!    length-weighted line, when no measured end moves more than `max_shift` from it.
+//!
+//! Each step is checked like an edit ([`crate::check`]): a step that would break an invariant
+//! the model kept is left out, with a line saying so.
+
+use crate::check::violations;
+use crate::line::{cross, dot, Line, P};
+use crate::ops::{opening_centres as centres, rederive, set_line, Edited};
+use crate::topology::{axis_line, Side, Topology};
+use crate::EditError;
+use serde::{Deserialize, Serialize};
+use spacewise_model::{geom, within, Model};
+use std::collections::BTreeSet;
+
+/// The tolerances of regularisation (the `[regularise]` section of the configuration).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Regularise {
+    /// Regularise the reconstructed model (`--regularise`); off in both presets, so that the
+    /// model is as measured unless asked.
+    pub enabled: bool,
+    /// Widest run of measured thicknesses (m) that is one wall type: no wall's thickness
+    /// changes by more than this. 0 to 0.2.
+    pub thickness_tolerance: f64,
+    /// Largest angle (degrees) from a dominant direction, or from a right angle to it, that a
+    /// wall is squared by. 0 to 10.
+    pub angle_tolerance: f64,
+    /// Farthest (m) a measured wall end may move (squaring, joining). 0 to 0.5.
+    pub max_shift: f64,
+    /// Largest distance (m) between the lines of two pieces that are one wall. 0 to 0.5.
+    pub collinear_offset: f64,
+    /// Largest gap (m) along the line between the ends of two pieces that are one wall. 0 to 2.
+    pub collinear_gap: f64,
+    /// Distance (m) within which a room edge is on a wall's face, and a wall end on another
+    /// wall's axis, for the rooms to follow their walls. 0.001 to 0.5.
+    pub bind_tolerance: f64,
+}
+
+impl Default for Regularise {
+    fn default() -> Self {
+        Regularise {
+            enabled: false,
+            thickness_tolerance: 0.02,
+            angle_tolerance: 2.0,
+            max_shift: 0.05,
+            collinear_offset: 0.05,
+            collinear_gap: 0.1,
+            bind_tolerance: 0.05,
+        }
+    }
+}
+
+impl Regularise {
+    /// Checks every tolerance's range, naming the key.
+    pub fn validate(&self) -> Result<(), String> {
+        within(
+            "regularise.thickness_tolerance",
+            self.thickness_tolerance,
+            0.0,
+            0.2,
+        )?;
+        within(
+            "regularise.angle_tolerance",
+            self.angle_tolerance,
+            0.0,
+            10.0,
+        )?;
+        within("regularise.max_shift", self.max_shift, 0.0, 0.5)?;
+        within(
+            "regularise.collinear_offset",
+            self.collinear_offset,
+            0.0,
+            0.5,
+        )?;
+        within("regularise.collinear_gap", self.collinear_gap, 0.0, 2.0)?;
+        within("regularise.bind_tolerance", self.bind_tolerance, 0.001, 0.5)
+    }
+}
+
+/// A regularised model and what moved.
+#[derive(Debug, Clone)]
+pub struct Regularised {
+    pub model: Model,
+    /// One line per change (`W3 thickness 0.213 → 0.210 m`, `W5 turned 0.80°, ends moved ≤
+    /// 0.031 m`, `W9 joined into W4, ends moved ≤ 0.012 m`), then the rooms that moved.
+    pub changes: Vec<String>,
+    /// The wall types' thicknesses (m), thinnest first.
+    pub types: Vec<f64>,
+    /// Largest distance (m) a wall end moved from its measured line.
+    pub max_moved: f64,
+}
+
+/// Regularises `m` (see the module's documentation).
+///
+/// ```
+/// use spacewise_edit::{regularise, Regularise};
+/// use spacewise_model::{Model, Wall};
+/// let wall = |id: &str, y: f64, x0: f64, x1: f64, t: f64| Wall { id: id.into(), axis: [[x0, y], [x1, y]],
+///     thickness: t, height: 2.7, base_elevation: 0.0, kind: Default::default(), spaces: vec![],
+///     evidence: None, storey: None };
+/// let mut m = Model::default();
+/// m.walls = vec![wall("W1", 0.0, 0.0, 4.0, 0.20), wall("W2", 0.01, 4.0, 8.0, 0.21), wall("W3", 5.0, 0.0, 8.0, 0.12)];
+/// let r = regularise(&m, &Regularise::default()).unwrap();
+/// assert_eq!(r.model.walls.len(), 2, "W1 and W2 are one wall");
+/// assert_eq!(r.types, vec![0.12, 0.205]);
+/// ```
+pub fn regularise(m: &Model, p: &Regularise) -> Result<Regularised, EditError> {
+    p.validate().map_err(|reason| EditError::Refused {
+        op: "--regularise".into(),
+        reason,
+    })?;
+    let topology = Topology::derive(m, p.bind_tolerance);
+    let given = violations(m, &topology);
+    let mut e = Edited {
+        model: m.clone(),
+        topology,
+        notes: Vec::new(),
+        given,
+    };
+    let mut changes = Vec::new();
+    type Step = fn(&mut Edited, &Regularise, &Model) -> Result<Vec<String>, String>;
+    let steps: [(&str, Step); 3] = [
+        ("wall types", types),
+        ("square", square),
+        ("collinear pieces", collinear),
+    ];
+    for (name, f) in steps {
+        let mut trial = e.clone();
+        let known: BTreeSet<String> = e.given.iter().map(|v| v.key.clone()).collect();
+        let outcome = f(&mut trial, p, m).and_then(|lines| {
+            match violations(&trial.model, &trial.topology)
+                .into_iter()
+                .find(|v| !known.contains(&v.key))
+            {
+                Some(v) => Err(v.message),
+                None => Ok(lines),
+            }
+        });
+        match outcome {
+            Ok(lines) => {
+                changes.extend(lines);
+                e = trial;
+            }
+            Err(why) => changes.push(format!("{name} left out: {why}")),
+        }
+    }
+    let max_moved = moved(m, &e.model);
+    for s in &e.model.spaces {
+        if let Some(o) = m
+            .space(&s.id)
+            .filter(|o| o.polygon.len() == s.polygon.len())
+        {
+            let d = o
+                .polygon
+                .iter()
+                .zip(&s.polygon)
+                .map(|(a, b)| geom::dist(*a, *b))
+                .fold(0.0, f64::max);
+            if d > 5e-4 {
+                changes.push(format!(
+                    "{} corners moved ≤ {d:.3} m (area {:.3} → {:.3} m²)",
+                    s.id, o.area, s.area
+                ));
+            }
+        }
+    }
+    let mut types: Vec<f64> = e.model.walls.iter().map(|w| w.thickness).collect();
+    types.sort_by(f64::total_cmp);
+    types.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    Ok(Regularised {
+        model: e.model,
+        changes,
+        types,
+        max_moved,
+    })
+}
+
+/// The farthest any measured wall end of `was` lies from the line of the wall that has its
+/// id (or absorbed it) in `now`.
+fn moved(was: &Model, now: &Model) -> f64 {
+    let mut worst: f64 = 0.0;
+    for w in &was.walls {
+        let line = now
+            .wall(&w.id)
+            .or_else(|| {
+                now.walls
+                    .iter()
+                    .filter(|n| cross(dir(n), dir(w)).abs() < 1e-6)
+                    .min_by(|a, b| {
+                        let d = |n: &spacewise_model::Wall| {
+                            axis_line(n).map_or(f64::INFINITY, |l| l.offset(w.axis[0]).abs())
+                        };
+                        d(a).total_cmp(&d(b))
+                    })
+            })
+            .and_then(axis_line);
+        if let Some(l) = line {
+            for x in w.axis {
+                worst = worst.max(l.offset(x).abs());
+            }
+        }
+    }
+    worst
+}
+
+fn dir(w: &spacewise_model::Wall) -> P {
+    axis_line(w).map_or([1.0, 0.0], |l| l.d)
+}
+
+/// Step 1: the thicknesses onto their types.
+fn types(e: &mut Edited, p: &Regularise, _: &Model) -> Result<Vec<String>, String> {
+    let mut order: Vec<usize> = (0..e.model.walls.len()).collect();
+    order.sort_by(|&a, &b| {
+        e.model.walls[a]
+            .thickness
+            .total_cmp(&e.model.walls[b].thickness)
+    });
+    let mut lines = Vec::new();
+    let mut start = 0;
+    while start < order.len() {
+        let t0 = e.model.walls[order[start]].thickness;
+        let mut end = start;
+        while end < order.len() && e.model.walls[order[end]].thickness - t0 <= p.thickness_tolerance
+        {
+            end += 1;
+        }
+        let run = &order[start..end];
+        if run.len() >= 2 {
+            let (sw, st) = run.iter().fold((0.0, 0.0), |a, &k| {
+                let w = &e.model.walls[k];
+                let l = w.length().max(1e-3);
+                (a.0 + l, a.1 + l * w.thickness)
+            });
+            let mean = st / sw;
+            let hi = e.model.walls[order[end - 1]].thickness;
+            let mm = (mean * 1000.0).round() / 1000.0;
+            let t = if (t0..=hi).contains(&mm) { mm } else { mean };
+            for &k in run {
+                let w = &mut e.model.walls[k];
+                if (w.thickness - t).abs() > 1e-9 {
+                    lines.push(format!("{} thickness {:.3} → {t:.3} m", w.id, w.thickness));
+                    w.thickness = t;
+                }
+            }
+        }
+        start = end;
+    }
+    let (before, cs) = (e.model.clone(), centres(&e.model));
+    rederive(&before, &mut e.model, &e.topology, &cs)?;
+    Ok(lines)
+}
+
+/// The angle of a direction modulo 90°, in [0, 90°).
+fn quarter(d: P) -> f64 {
+    d[1].atan2(d[0]).rem_euclid(std::f64::consts::FRAC_PI_2)
+}
+
+/// The difference of two angles modulo 90°, in [-45°, 45°).
+fn quarter_diff(a: f64, b: f64) -> f64 {
+    let q = std::f64::consts::FRAC_PI_2;
+    (a - b + q / 2.0).rem_euclid(q) - q / 2.0
+}
+
+/// Step 2: walls turned onto their dominant directions.
+fn square(e: &mut Edited, p: &Regularise, _: &Model) -> Result<Vec<String>, String> {
+    let tol = p.angle_tolerance.to_radians();
+    let mut order: Vec<usize> = (0..e.model.walls.len()).collect();
+    order.sort_by(|&a, &b| {
+        e.model.walls[b]
+            .length()
+            .total_cmp(&e.model.walls[a].length())
+    });
+    // Groups: (sum of length · (cos 4θ, sin 4θ)), members.
+    let mut groups: Vec<([f64; 2], Vec<usize>)> = Vec::new();
+    for &k in &order {
+        let w = &e.model.walls[k];
+        let q = quarter(dir(w));
+        let l = w.length();
+        let mean = |g: &[f64; 2]| g[1].atan2(g[0]).rem_euclid(std::f64::consts::TAU) / 4.0;
+        let at = groups
+            .iter()
+            .position(|g| quarter_diff(q, mean(&g.0)).abs() <= tol);
+        match at {
+            Some(i) => {
+                groups[i].0[0] += l * (4.0 * q).cos();
+                groups[i].0[1] += l * (4.0 * q).sin();
+                groups[i].1.push(k);
+            }
+            None => groups.push(([l * (4.0 * q).cos(), l * (4.0 * q).sin()], vec![k])),
+        }
+    }
+    let mut lines = Vec::new();
+    let mut cs = centres(&e.model);
+    let before = e.model.clone();
+    for (g, members) in &groups {
+        let target = g[1].atan2(g[0]).rem_euclid(std::f64::consts::TAU) / 4.0;
+        for &k in members {
+            let w = &e.model.walls[k];
+            let Some(a) = axis_line(w) else { continue };
+            let turn = -quarter_diff(quarter(a.d), target);
+            if turn.abs() < 1e-9 {
+                continue;
+            }
+            let (s, c) = turn.sin_cos();
+            let d = [c * a.d[0] - s * a.d[1], s * a.d[0] + c * a.d[1]];
+            let mid = a.at(w.length() / 2.0);
+            let shift = (w.length() / 2.0) * turn.sin().abs();
+            if shift > p.max_shift {
+                continue;
+            }
+            lines.push(format!(
+                "{} turned {:.2}°, ends moved ≤ {shift:.3} m",
+                w.id,
+                turn.to_degrees()
+            ));
+            set_line(&mut e.model, k, &Line { p: mid, d }, &mut cs);
+        }
+    }
+    rederive(&before, &mut e.model, &e.topology, &cs)?;
+    Ok(lines)
+}
+
+/// Step 3: collinear pieces joined, one pair at a time.
+fn collinear(e: &mut Edited, p: &Regularise, measured: &Model) -> Result<Vec<String>, String> {
+    let mut lines = Vec::new();
+    while let Some((i, j, line)) = pair(&e.model, p, measured) {
+        lines.push(join(e, i, j, &line)?);
+    }
+    Ok(lines)
+}
+
+/// The first pair of walls that are pieces of one wall, and their common line.
+fn pair(m: &Model, p: &Regularise, measured: &Model) -> Option<(usize, usize, Line)> {
+    let ws = &m.walls;
+    for i in 0..ws.len() {
+        let Some(a) = axis_line(&ws[i]) else { continue };
+        for j in i + 1..ws.len() {
+            let (wi, wj) = (&ws[i], &ws[j]);
+            let Some(b) = axis_line(wj) else { continue };
+            if wi.storey != wj.storey
+                || cross(a.d, b.d).abs() > p.angle_tolerance.to_radians().sin()
+                || (wi.thickness - wj.thickness).abs() > p.thickness_tolerance + 1e-9
+                || (wi.height - wj.height).abs() > 0.1
+                || wi.kind != wj.kind
+            {
+                continue;
+            }
+            if wj
+                .axis
+                .iter()
+                .any(|x| a.offset(*x).abs() > p.collinear_offset)
+            {
+                continue;
+            }
+            let (u0, u1) = (a.along(wj.axis[0]), a.along(wj.axis[1]));
+            let (lo, hi) = (u0.min(u1), u0.max(u1));
+            let gap = (lo - wi.length()).max(-hi);
+            let overlap = hi.min(wi.length()) - lo.max(0.0);
+            if gap > p.collinear_gap || overlap > p.collinear_gap {
+                continue;
+            }
+            let (li, lj) = (wi.length(), wj.length());
+            let off = (a.offset(wj.axis[0]) + a.offset(wj.axis[1])) / 2.0 * lj / (li + lj);
+            let line = a.shifted(off);
+            let far = [wi, wj]
+                .iter()
+                .filter_map(|w| measured.wall(&w.id))
+                .flat_map(|w| w.axis)
+                .map(|x| line.offset(x).abs())
+                .fold(0.0, f64::max);
+            if far <= p.max_shift {
+                return Some((i, j, line));
+            }
+        }
+    }
+    None
+}
+
+/// Joins wall `j` into wall `i` on `line` (wall `i`'s direction): one axis over both, the
+/// room edges, junctions and openings of `j` moved to `i`.
+fn join(e: &mut Edited, i: usize, j: usize, line: &Line) -> Result<String, String> {
+    let mut cs = centres(&e.model);
+    let before = e.model.clone();
+    let m = &mut e.model;
+    let (a, b) = (m.walls[i].clone(), m.walls[j].clone());
+    let flip = dot(dir(&a), dir(&b)) < 0.0;
+    let ends: Vec<(f64, usize, usize)> = [(&a, 0), (&a, 1), (&b, 0), (&b, 1)]
+        .iter()
+        .enumerate()
+        .map(|(n, (w, e))| (line.along(w.axis[*e]), n / 2, *e))
+        .collect();
+    let lo = ends
+        .iter()
+        .min_by(|x, y| x.0.total_cmp(&y.0))
+        .copied()
+        .ok_or("")?;
+    let hi = ends
+        .iter()
+        .max_by(|x, y| x.0.total_cmp(&y.0))
+        .copied()
+        .ok_or("")?;
+    let (la, lb) = (a.length(), b.length());
+    for o in m.openings.iter_mut().filter(|o| o.wall == b.id) {
+        o.wall = a.id.clone();
+    }
+    set_line(m, j, line, &mut cs);
+    let w = &mut m.walls[i];
+    w.axis = [line.at(lo.0), line.at(hi.0)];
+    w.thickness = (a.thickness * la + b.thickness * lb) / (la + lb).max(1e-9);
+    w.height = a.height.max(b.height);
+    for s in &b.spaces {
+        if !w.spaces.contains(s) {
+            w.spaces.push(s.clone());
+        }
+    }
+    let aid = a.id.clone();
+    m.walls.remove(j);
+    // Which (wall, end) became which end of the joined wall.
+    let outer = |n: usize, end: usize| -> Option<usize> {
+        [(lo, 0), (hi, 1)]
+            .iter()
+            .find(|(x, _)| x.1 == n && x.2 == end)
+            .map(|x| x.1)
+    };
+    let t = &mut e.topology;
+    let mut js = Vec::new();
+    for jn in &t.junctions {
+        let mut jn = jn.clone();
+        if jn.wall == a.id || jn.wall == b.id {
+            let n = usize::from(jn.wall == b.id);
+            match outer(n, jn.end) {
+                Some(end) => {
+                    jn.wall = aid.clone();
+                    jn.end = end;
+                }
+                None => continue,
+            }
+        }
+        if jn.on == b.id {
+            jn.on = aid.clone();
+        }
+        if jn.on != jn.wall {
+            js.push(jn);
+        }
+    }
+    t.junctions = js;
+    for refs in t.edges.values_mut() {
+        for r in refs.iter_mut().flatten() {
+            if r.wall == b.id {
+                r.wall = aid.clone();
+                if flip {
+                    r.side = match r.side {
+                        Side::Left => Side::Right,
+                        Side::Right => Side::Left,
+                    };
+                }
+            }
+        }
+    }
+    rederive(&before, m, t, &cs)?;
+    Ok(format!("{} joined into {}", b.id, a.id))
+}
