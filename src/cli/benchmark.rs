@@ -39,6 +39,15 @@ pub struct BenchmarkArgs {
     /// walls scored (see `benchmark_storeys.rs`).
     #[arg(long, value_parser = clap::value_parser!(u64).range(2..=5))]
     storeys: Option<u64>,
+    /// Regularise every model too (`[regularise]` of the preset, enabled) and add a table of
+    /// the figures without and with it: thickness error, wall types against the distinct true
+    /// thicknesses, what moved (issue 12).
+    #[arg(long)]
+    regularise: bool,
+    /// Parameters over the preset (`--config FILE`, `--set section.key=value`), as
+    /// `reconstruct` takes them.
+    #[command(flatten)]
+    params: super::reconstruct::ParamArgs,
     #[command(flatten)]
     write: WriteArgs,
 }
@@ -89,15 +98,32 @@ pub fn run(a: &BenchmarkArgs) -> Result<()> {
 /// table.
 fn benchmark(tx: &OutputDir, a: &BenchmarkArgs) -> Result<String> {
     let count = a.count;
-    let cfg = Config::preset(a.preset.into());
+    let (cfg, _) = super::reconstruct::config_from(a.preset.into(), &a.params, &[])?;
     let bar = indicatif::ProgressBar::new(count as u64);
     let mut rows = Vec::new();
+    let mut regularised = Vec::new();
     for k in 0..count {
         let (seed, d, o) = building(k, a);
         let b = spacewise_synth::generate(&o);
         let (rec, secs) = labelled(&b, &cfg, seed, d)?;
         let r = spacewise_eval::evaluate(&b.reference, &rec.model, &Default::default());
         let dir = Path::new(&format!("b{seed}")).to_path_buf();
+        if a.regularise {
+            let g = spacewise_edit::regularise(&rec.model, &cfg.regularise)
+                .with_context(|| format!("building {seed}"))?;
+            let rg = spacewise_eval::evaluate(&b.reference, &g.model, &Default::default());
+            output::model_json(tx, dir.join("regularised.json"), &g.model)?;
+            regularised.push(RegRow {
+                seed,
+                truth: types(&b.reference),
+                before: types(&rec.model),
+                after: g.types.len(),
+                moved: g.max_moved,
+                walls: (rec.model.walls.len(), g.model.walls.len()),
+                r: r.clone(),
+                rg,
+            });
+        }
         output::model_json(tx, dir.join("model.json"), &rec.model)?;
         output::model_json(tx, dir.join("reference.json"), &b.reference)?;
         rows.push((
@@ -149,8 +175,77 @@ fn benchmark(tx: &OutputDir, a: &BenchmarkArgs) -> Result<String> {
     md.push_str(&openings_table(
         &rows.iter().map(|r| (r.0, r.1, &r.7)).collect::<Vec<_>>(),
     ));
+    if a.regularise {
+        md.push('\n');
+        md.push_str(&regularise_table(&regularised));
+    }
     write_file(tx, "benchmark.md", |w| w.write_all(md.as_bytes()))?;
     Ok(md)
+}
+
+/// One building's model without and with regularisation.
+struct RegRow {
+    seed: u64,
+    /// Distinct thicknesses of the reference's walls, of the model's, and the types after.
+    truth: usize,
+    before: usize,
+    after: usize,
+    /// Farthest a wall end moved (m).
+    moved: f64,
+    /// Walls without and with.
+    walls: (usize, usize),
+    r: spacewise_eval::Report,
+    rg: spacewise_eval::Report,
+}
+
+/// The distinct wall thicknesses of a model (to the millimetre).
+fn types(m: &spacewise_model::Model) -> usize {
+    let mut t: Vec<i64> = m
+        .walls
+        .iter()
+        .map(|w| (w.thickness * 1000.0).round() as i64)
+        .collect();
+    t.sort_unstable();
+    t.dedup();
+    t.len()
+}
+
+/// The regularisation table: per building, the figures without → with.
+fn regularise_table(rows: &[RegRow]) -> String {
+    let mut md = String::new();
+    md.push_str("| building | true thicknesses | thicknesses → wall types | walls | δ thickness (m) | δ length (m) | completeness 10 cm | room IoU | ends moved ≤ (m) |\n");
+    md.push_str("|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    let n = rows.len().max(1) as f64;
+    let mut avg = [0.0; 8];
+    for g in rows {
+        let (r, q) = (&g.r, &g.rg);
+        md.push_str(&format!(
+            "| b{} | {} | {} → {} | {} → {} | {:.4} → {:.4} | {:.3} → {:.3} | {:.3} → {:.3} | {:.3} → {:.3} | {:.3} |\n",
+            g.seed, g.truth, g.before, g.after, g.walls.0, g.walls.1,
+            r.thickness_error, q.thickness_error, r.length_error, q.length_error,
+            r.completeness_10cm, q.completeness_10cm, r.room_iou_mean, q.room_iou_mean, g.moved
+        ));
+        for (k, v) in [
+            r.thickness_error,
+            q.thickness_error,
+            r.length_error,
+            q.length_error,
+            r.completeness_10cm,
+            q.completeness_10cm,
+            r.room_iou_mean,
+            q.room_iou_mean,
+        ]
+        .iter()
+        .enumerate()
+        {
+            avg[k] += v / n;
+        }
+    }
+    md.push_str(&format!(
+        "| **average** | | | | **{:.4} → {:.4}** | **{:.3} → {:.3}** | **{:.3} → {:.3}** | **{:.3} → {:.3}** | |\n",
+        avg[0], avg[1], avg[2], avg[3], avg[4], avg[5], avg[6], avg[7]
+    ));
+    md
 }
 
 /// Doors and windows per building and per difficulty (pooled: matched over found and over

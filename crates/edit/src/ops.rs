@@ -278,7 +278,7 @@ pub(crate) fn step(e: &mut Edited, op: &Op, tol: f64) -> Result<(), String> {
         }
         Op::Remove { .. } | Op::Split { .. } => {}
     }
-    rederive(&before, m, &e.topology, &centres)?;
+    rederive(&before, m, &e.topology, &centres, &[])?;
     Ok(())
 }
 
@@ -321,23 +321,30 @@ pub(crate) fn rederive(
     m: &mut Model,
     t: &Topology,
     centres: &BTreeMap<String, P>,
+    force: &[&str],
 ) -> Result<(), String> {
-    // The walls whose line or thickness changed: only their ends, their junctions and the
-    // room corners on their faces are derived again (the rest keeps its digits).
+    // The walls whose line or thickness changed (and those in `force`): only their ends,
+    // their junctions and the room corners on their faces are derived again (the rest keeps
+    // its digits, and a measured room stays as measured where its walls did not move).
     let changed: BTreeSet<String> = m
         .walls
         .iter()
-        .filter(|w| match before.wall(&w.id) {
-            None => true,
-            Some(b) => {
-                w.thickness != b.thickness
-                    || match (axis_line(w), axis_line(b)) {
-                        (Some(l), Some(o)) => {
-                            l.offset(o.p).abs() > 1e-12
-                                || crate::line::cross(l.d, o.d).abs() > 1e-12
+        .filter(|w| {
+            match before
+                .wall(&w.id)
+                .filter(|_| !force.contains(&w.id.as_str()))
+            {
+                None => true,
+                Some(b) => {
+                    w.thickness != b.thickness
+                        || match (axis_line(w), axis_line(b)) {
+                            (Some(l), Some(o)) => {
+                                l.offset(o.p).abs() > 1e-12
+                                    || crate::line::cross(l.d, o.d).abs() > 1e-12
+                            }
+                            _ => true,
                         }
-                        _ => true,
-                    }
+                }
             }
         })
         .map(|w| w.id.clone())
@@ -401,19 +408,11 @@ pub(crate) fn rederive(
                 })
                 .or_else(|| Line::through(old[i], old[(i + 1) % n]))
         };
-        // A corner is derived again when a face it is on moved, or when it is off one of its
-        // faces by more than twice the file's rounding (a join or a removal put it there).
+        // A corner is derived again when a face it is on moved.
         let stays = |i: usize| -> bool {
-            [(i + n - 1) % n, i].iter().all(|&e| match &refs[e] {
-                None => true,
-                Some(r) => {
-                    !changed.contains(&r.wall)
-                        && walls
-                            .get(r.wall.as_str())
-                            .and_then(|w| face_line(w, r.side))
-                            .is_some_and(|f| f.offset(old[i]).abs() <= 2e-4)
-                }
-            })
+            [(i + n - 1) % n, i]
+                .iter()
+                .all(|&e| refs[e].as_ref().is_none_or(|r| !changed.contains(&r.wall)))
         };
         let mut poly = Vec::with_capacity(n);
         for (i, &corner) in old.iter().enumerate() {

@@ -30,7 +30,7 @@ use crate::ops::{opening_centres as centres, rederive, set_line, Edited};
 use crate::topology::{axis_line, Side, Topology};
 use crate::EditError;
 use serde::{Deserialize, Serialize};
-use spacewise_model::{geom, within, Model};
+use spacewise_model::{geom, within, Model, WallKind};
 use std::collections::BTreeSet;
 
 /// The tolerances of regularisation (the `[regularise]` section of the configuration).
@@ -40,9 +40,13 @@ pub struct Regularise {
     /// Regularise the reconstructed model (`--regularise`); off in both presets, so that the
     /// model is as measured unless asked.
     pub enabled: bool,
-    /// Widest run of measured thicknesses (m) that is one wall type: no wall's thickness
-    /// changes by more than this. 0 to 0.2.
+    /// Widest run of measured thicknesses (m) of interior walls that is one wall type: no
+    /// wall's thickness changes by more than this. Below the default preset's 1 cm measuring
+    /// step, so that only walls measured alike become a type. 0 to 0.2.
     pub thickness_tolerance: f64,
+    /// The same for exterior walls, wider: a storey's envelope is mostly one wall type, seen
+    /// from inside only. 0 to 0.2.
+    pub exterior_tolerance: f64,
     /// Largest angle (degrees) from a dominant direction, or from a right angle to it, that a
     /// wall is squared by. 0 to 10.
     pub angle_tolerance: f64,
@@ -52,6 +56,10 @@ pub struct Regularise {
     pub collinear_offset: f64,
     /// Largest gap (m) along the line between the ends of two pieces that are one wall. 0 to 2.
     pub collinear_gap: f64,
+    /// Largest difference (m) between the measured thicknesses of two pieces that are one
+    /// wall: pieces on one line are one wall measured twice, so more may differ than between
+    /// walls of one type. 0 to 0.2.
+    pub collinear_thickness: f64,
     /// Distance (m) within which a room edge is on a wall's face, and a wall end on another
     /// wall's axis, for the rooms to follow their walls. 0.001 to 0.5.
     pub bind_tolerance: f64,
@@ -61,11 +69,13 @@ impl Default for Regularise {
     fn default() -> Self {
         Regularise {
             enabled: false,
-            thickness_tolerance: 0.02,
+            thickness_tolerance: 0.005,
+            exterior_tolerance: 0.03,
             angle_tolerance: 2.0,
             max_shift: 0.05,
             collinear_offset: 0.05,
             collinear_gap: 0.1,
+            collinear_thickness: 0.03,
             bind_tolerance: 0.05,
         }
     }
@@ -86,6 +96,12 @@ impl Regularise {
             0.0,
             10.0,
         )?;
+        within(
+            "regularise.exterior_tolerance",
+            self.exterior_tolerance,
+            0.0,
+            0.2,
+        )?;
         within("regularise.max_shift", self.max_shift, 0.0, 0.5)?;
         within(
             "regularise.collinear_offset",
@@ -94,6 +110,12 @@ impl Regularise {
             0.5,
         )?;
         within("regularise.collinear_gap", self.collinear_gap, 0.0, 2.0)?;
+        within(
+            "regularise.collinear_thickness",
+            self.collinear_thickness,
+            0.0,
+            0.2,
+        )?;
         within("regularise.bind_tolerance", self.bind_tolerance, 0.001, 0.5)
     }
 }
@@ -132,6 +154,7 @@ pub fn regularise(m: &Model, p: &Regularise) -> Result<Regularised, EditError> {
     })?;
     let topology = Topology::derive(m, p.bind_tolerance);
     let given = violations(m, &topology);
+    let known: BTreeSet<String> = given.iter().map(|v| v.key.clone()).collect();
     let mut e = Edited {
         model: m.clone(),
         topology,
@@ -139,30 +162,41 @@ pub fn regularise(m: &Model, p: &Regularise) -> Result<Regularised, EditError> {
         given,
     };
     let mut changes = Vec::new();
-    type Step = fn(&mut Edited, &Regularise, &Model) -> Result<Vec<String>, String>;
-    let steps: [(&str, Step); 3] = [
-        ("wall types", types),
-        ("square", square),
-        ("collinear pieces", collinear),
-    ];
-    for (name, f) in steps {
+    let attempt = |e: &mut Edited, c: &Change, changes: &mut Vec<String>| -> bool {
         let mut trial = e.clone();
-        let known: BTreeSet<String> = e.given.iter().map(|v| v.key.clone()).collect();
-        let outcome = f(&mut trial, p, m).and_then(|lines| {
+        let done = change(&mut trial, c).and_then(|line| {
             match violations(&trial.model, &trial.topology)
                 .into_iter()
                 .find(|v| !known.contains(&v.key))
             {
                 Some(v) => Err(v.message),
-                None => Ok(lines),
+                None => Ok(line),
             }
         });
-        match outcome {
-            Ok(lines) => {
-                changes.extend(lines);
-                e = trial;
+        match done {
+            Ok(line) => {
+                changes.push(line);
+                *e = trial;
+                true
             }
-            Err(why) => changes.push(format!("{name} left out: {why}")),
+            Err(why) => {
+                changes.push(format!("{} left out: {why}", c.wall()));
+                false
+            }
+        }
+    };
+    for c in type_changes(&e.model, p) {
+        attempt(&mut e, &c, &mut changes);
+    }
+    for c in square_changes(&e.model, p) {
+        attempt(&mut e, &c, &mut changes);
+    }
+    let mut rejected: BTreeSet<(String, String)> = BTreeSet::new();
+    while let Some(c) = pair(&e.model, p, m, &rejected) {
+        if !attempt(&mut e, &c, &mut changes) {
+            if let Change::Join { a, b, .. } = &c {
+                rejected.insert((a.clone(), b.clone()));
+            }
         }
     }
     let max_moved = moved(m, &e.model);
@@ -228,47 +262,120 @@ fn dir(w: &spacewise_model::Wall) -> P {
     axis_line(w).map_or([1.0, 0.0], |l| l.d)
 }
 
-/// Step 1: the thicknesses onto their types.
-fn types(e: &mut Edited, p: &Regularise, _: &Model) -> Result<Vec<String>, String> {
-    let mut order: Vec<usize> = (0..e.model.walls.len()).collect();
-    order.sort_by(|&a, &b| {
-        e.model.walls[a]
-            .thickness
-            .total_cmp(&e.model.walls[b].thickness)
-    });
-    let mut lines = Vec::new();
-    let mut start = 0;
-    while start < order.len() {
-        let t0 = e.model.walls[order[start]].thickness;
-        let mut end = start;
-        while end < order.len() && e.model.walls[order[end]].thickness - t0 <= p.thickness_tolerance
-        {
-            end += 1;
+/// One change regularisation proposes; each is made and checked on its own.
+enum Change {
+    Thickness {
+        wall: String,
+        to: f64,
+    },
+    Turn {
+        wall: String,
+        line: Line,
+        turn: f64,
+        shift: f64,
+    },
+    Join {
+        a: String,
+        b: String,
+        line: Line,
+    },
+}
+
+impl Change {
+    fn wall(&self) -> &str {
+        match self {
+            Change::Thickness { wall, .. } | Change::Turn { wall, .. } => wall,
+            Change::Join { b, .. } => b,
         }
-        let run = &order[start..end];
-        if run.len() >= 2 {
-            let (sw, st) = run.iter().fold((0.0, 0.0), |a, &k| {
-                let w = &e.model.walls[k];
-                let l = w.length().max(1e-3);
-                (a.0 + l, a.1 + l * w.thickness)
-            });
-            let mean = st / sw;
-            let hi = e.model.walls[order[end - 1]].thickness;
-            let mm = (mean * 1000.0).round() / 1000.0;
-            let t = if (t0..=hi).contains(&mm) { mm } else { mean };
-            for &k in run {
-                let w = &mut e.model.walls[k];
-                if (w.thickness - t).abs() > 1e-9 {
-                    lines.push(format!("{} thickness {:.3} → {t:.3} m", w.id, w.thickness));
-                    w.thickness = t;
+    }
+}
+
+/// Makes one change and derives the rest again; returns its line for the report.
+fn change(e: &mut Edited, c: &Change) -> Result<String, String> {
+    let index = |m: &Model, id: &str| m.walls.iter().position(|w| w.id == id).ok_or("no wall");
+    let before = e.model.clone();
+    let mut cs = centres(&e.model);
+    let line = match c {
+        Change::Thickness { wall, to } => {
+            let k = index(&e.model, wall)?;
+            let from = e.model.walls[k].thickness;
+            e.model.walls[k].thickness = *to;
+            format!("{wall} thickness {from:.3} → {to:.3} m")
+        }
+        Change::Turn {
+            wall,
+            line,
+            turn,
+            shift,
+        } => {
+            let k = index(&e.model, wall)?;
+            set_line(&mut e.model, k, line, &mut cs);
+            format!(
+                "{wall} turned {:.3}°, ends moved ≤ {shift:.4} m",
+                turn.to_degrees()
+            )
+        }
+        Change::Join { a, b, line } => {
+            let (i, j) = (index(&e.model, a)?, index(&e.model, b)?);
+            return join(e, i, j, line);
+        }
+    };
+    rederive(&before, &mut e.model, &e.topology, &cs, &[])?;
+    Ok(line)
+}
+
+/// Step 1: each wall's thickness onto its type: interior and exterior walls apart, each kind
+/// with its tolerance.
+fn type_changes(m: &Model, p: &Regularise) -> Vec<Change> {
+    let ws = &m.walls;
+    let mut out = Vec::new();
+    for (kind, tol) in [
+        (WallKind::Interior, p.thickness_tolerance),
+        (WallKind::Exterior, p.exterior_tolerance),
+    ] {
+        let mut order: Vec<usize> = (0..ws.len()).filter(|&k| ws[k].kind == kind).collect();
+        order.sort_by(|&a, &b| ws[a].thickness.total_cmp(&ws[b].thickness));
+        let mut start = 0;
+        while start < order.len() {
+            let t0 = ws[order[start]].thickness;
+            let mut end = start;
+            while end < order.len() && ws[order[end]].thickness - t0 <= tol + 1e-9 {
+                end += 1;
+            }
+            let run = &order[start..end];
+            if run.len() >= 2 {
+                let (sw, st) = run.iter().fold((0.0, 0.0), |a, &k| {
+                    let w = weight(&ws[k]);
+                    (a.0 + w, a.1 + w * ws[k].thickness)
+                });
+                let mean = st / sw;
+                let hi = ws[order[end - 1]].thickness;
+                let mm = (mean * 1000.0).round() / 1000.0;
+                let to = if (t0..=hi).contains(&mm) { mm } else { mean };
+                for &k in run {
+                    if (ws[k].thickness - to).abs() > 1e-9 {
+                        out.push(Change::Thickness {
+                            wall: ws[k].id.clone(),
+                            to,
+                        });
+                    }
                 }
             }
+            start = end;
         }
-        start = end;
     }
-    let (before, cs) = (e.model.clone(), centres(&e.model));
-    rederive(&before, &mut e.model, &e.topology, &cs)?;
-    Ok(lines)
+    out
+}
+
+/// How much a wall's measured thickness counts in its type's (and a joined wall's): the
+/// points it was measured from, or (assumed, or without evidence) its length in centimetres.
+fn weight(w: &spacewise_model::Wall) -> f64 {
+    match &w.evidence {
+        Some(e) if e.thickness_source == spacewise_model::Source::Measured && e.points > 0 => {
+            e.points as f64
+        }
+        _ => 100.0 * w.length().max(1e-3),
+    }
 }
 
 /// The angle of a direction modulo 90°, in [0, 90°).
@@ -282,76 +389,67 @@ fn quarter_diff(a: f64, b: f64) -> f64 {
     (a - b + q / 2.0).rem_euclid(q) - q / 2.0
 }
 
-/// Step 2: walls turned onto their dominant directions.
-fn square(e: &mut Edited, p: &Regularise, _: &Model) -> Result<Vec<String>, String> {
+/// Step 2: walls turned onto their dominant directions (turns that move an end less than a
+/// file's rounding, 0.1 mm, are not made).
+fn square_changes(m: &Model, p: &Regularise) -> Vec<Change> {
     let tol = p.angle_tolerance.to_radians();
-    let mut order: Vec<usize> = (0..e.model.walls.len()).collect();
-    order.sort_by(|&a, &b| {
-        e.model.walls[b]
-            .length()
-            .total_cmp(&e.model.walls[a].length())
-    });
+    let ws = &m.walls;
+    let mut order: Vec<usize> = (0..ws.len()).collect();
+    order.sort_by(|&a, &b| ws[b].length().total_cmp(&ws[a].length()));
     // Groups: (sum of length · (cos 4θ, sin 4θ)), members.
     let mut groups: Vec<([f64; 2], Vec<usize>)> = Vec::new();
+    let mean = |g: &[f64; 2]| g[1].atan2(g[0]).rem_euclid(std::f64::consts::TAU) / 4.0;
     for &k in &order {
-        let w = &e.model.walls[k];
-        let q = quarter(dir(w));
-        let l = w.length();
-        let mean = |g: &[f64; 2]| g[1].atan2(g[0]).rem_euclid(std::f64::consts::TAU) / 4.0;
-        let at = groups
+        let q = quarter(dir(&ws[k]));
+        let l = ws[k].length();
+        let v = [l * (4.0 * q).cos(), l * (4.0 * q).sin()];
+        match groups
             .iter()
-            .position(|g| quarter_diff(q, mean(&g.0)).abs() <= tol);
-        match at {
+            .position(|g| quarter_diff(q, mean(&g.0)).abs() <= tol)
+        {
             Some(i) => {
-                groups[i].0[0] += l * (4.0 * q).cos();
-                groups[i].0[1] += l * (4.0 * q).sin();
+                groups[i].0 = [groups[i].0[0] + v[0], groups[i].0[1] + v[1]];
                 groups[i].1.push(k);
             }
-            None => groups.push(([l * (4.0 * q).cos(), l * (4.0 * q).sin()], vec![k])),
+            None => groups.push((v, vec![k])),
         }
     }
-    let mut lines = Vec::new();
-    let mut cs = centres(&e.model);
-    let before = e.model.clone();
+    let mut out = Vec::new();
     for (g, members) in &groups {
-        let target = g[1].atan2(g[0]).rem_euclid(std::f64::consts::TAU) / 4.0;
+        let target = mean(g);
         for &k in members {
-            let w = &e.model.walls[k];
+            let w = &ws[k];
             let Some(a) = axis_line(w) else { continue };
             let turn = -quarter_diff(quarter(a.d), target);
-            if turn.abs() < 1e-9 {
+            let shift = (w.length() / 2.0) * turn.sin().abs();
+            if shift < 1e-4 || shift > p.max_shift {
                 continue;
             }
             let (s, c) = turn.sin_cos();
             let d = [c * a.d[0] - s * a.d[1], s * a.d[0] + c * a.d[1]];
-            let mid = a.at(w.length() / 2.0);
-            let shift = (w.length() / 2.0) * turn.sin().abs();
-            if shift > p.max_shift {
-                continue;
-            }
-            lines.push(format!(
-                "{} turned {:.2}°, ends moved ≤ {shift:.3} m",
-                w.id,
-                turn.to_degrees()
-            ));
-            set_line(&mut e.model, k, &Line { p: mid, d }, &mut cs);
+            out.push(Change::Turn {
+                wall: w.id.clone(),
+                line: Line {
+                    p: a.at(w.length() / 2.0),
+                    d,
+                },
+                turn,
+                shift,
+            });
         }
     }
-    rederive(&before, &mut e.model, &e.topology, &cs)?;
-    Ok(lines)
+    out
 }
 
-/// Step 3: collinear pieces joined, one pair at a time.
-fn collinear(e: &mut Edited, p: &Regularise, measured: &Model) -> Result<Vec<String>, String> {
-    let mut lines = Vec::new();
-    while let Some((i, j, line)) = pair(&e.model, p, measured) {
-        lines.push(join(e, i, j, &line)?);
-    }
-    Ok(lines)
-}
-
-/// The first pair of walls that are pieces of one wall, and their common line.
-fn pair(m: &Model, p: &Regularise, measured: &Model) -> Option<(usize, usize, Line)> {
+/// Step 3: the first pair of walls (not `rejected`) that are pieces of one wall, and their
+/// common line. Pieces of one wall meeting at a junction may overlap by a thickness (each
+/// runs to the axis of the wall it meets); an interior piece may continue an exterior one.
+fn pair(
+    m: &Model,
+    p: &Regularise,
+    measured: &Model,
+    rejected: &BTreeSet<(String, String)>,
+) -> Option<Change> {
     let ws = &m.walls;
     for i in 0..ws.len() {
         let Some(a) = axis_line(&ws[i]) else { continue };
@@ -359,10 +457,10 @@ fn pair(m: &Model, p: &Regularise, measured: &Model) -> Option<(usize, usize, Li
             let (wi, wj) = (&ws[i], &ws[j]);
             let Some(b) = axis_line(wj) else { continue };
             if wi.storey != wj.storey
+                || rejected.contains(&(wi.id.clone(), wj.id.clone()))
                 || cross(a.d, b.d).abs() > p.angle_tolerance.to_radians().sin()
-                || (wi.thickness - wj.thickness).abs() > p.thickness_tolerance + 1e-9
+                || (wi.thickness - wj.thickness).abs() > p.collinear_thickness + 1e-9
                 || (wi.height - wj.height).abs() > 0.1
-                || wi.kind != wj.kind
             {
                 continue;
             }
@@ -377,7 +475,7 @@ fn pair(m: &Model, p: &Regularise, measured: &Model) -> Option<(usize, usize, Li
             let (lo, hi) = (u0.min(u1), u0.max(u1));
             let gap = (lo - wi.length()).max(-hi);
             let overlap = hi.min(wi.length()) - lo.max(0.0);
-            if gap > p.collinear_gap || overlap > p.collinear_gap {
+            if gap > p.collinear_gap || overlap > p.collinear_gap + wi.thickness.max(wj.thickness) {
                 continue;
             }
             let (li, lj) = (wi.length(), wj.length());
@@ -390,7 +488,11 @@ fn pair(m: &Model, p: &Regularise, measured: &Model) -> Option<(usize, usize, Li
                 .map(|x| line.offset(x).abs())
                 .fold(0.0, f64::max);
             if far <= p.max_shift {
-                return Some((i, j, line));
+                return Some(Change::Join {
+                    a: wi.id.clone(),
+                    b: wj.id.clone(),
+                    line,
+                });
             }
         }
     }
@@ -420,14 +522,14 @@ fn join(e: &mut Edited, i: usize, j: usize, line: &Line) -> Result<String, Strin
         .max_by(|x, y| x.0.total_cmp(&y.0))
         .copied()
         .ok_or("")?;
-    let (la, lb) = (a.length(), b.length());
     for o in m.openings.iter_mut().filter(|o| o.wall == b.id) {
         o.wall = a.id.clone();
     }
     set_line(m, j, line, &mut cs);
     let w = &mut m.walls[i];
     w.axis = [line.at(lo.0), line.at(hi.0)];
-    w.thickness = (a.thickness * la + b.thickness * lb) / (la + lb).max(1e-9);
+    let (wa, wb) = (weight(&a), weight(&b));
+    w.thickness = (a.thickness * wa + b.thickness * wb) / (wa + wb);
     w.height = a.height.max(b.height);
     for s in &b.spaces {
         if !w.spaces.contains(s) {
@@ -478,6 +580,14 @@ fn join(e: &mut Edited, i: usize, j: usize, line: &Line) -> Result<String, Strin
             }
         }
     }
-    rederive(&before, m, t, &cs)?;
+    let sides: BTreeSet<Side> = t.spaces_of(&aid).into_iter().map(|s| s.1).collect();
+    if let Some(w) = m.walls.iter_mut().find(|w| w.id == aid) {
+        w.kind = if sides.len() == 2 {
+            WallKind::Interior
+        } else {
+            WallKind::Exterior
+        };
+    }
+    rederive(&before, m, t, &cs, &[aid.as_str()])?;
     Ok(format!("{} joined into {}", b.id, a.id))
 }
