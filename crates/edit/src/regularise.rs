@@ -6,23 +6,26 @@
 //!
 //! # Algorithm
 //!
-//! 1. *Types*: the thicknesses, sorted, are cut into the fewest runs no wider than
-//!    `thickness_tolerance` (greedy from the thinnest, which is optimal for covering points by
-//!    intervals); a run of two walls or more is a type, its thickness the length-weighted mean
-//!    (to the millimetre when that stays in the run), and its walls take it. A wall alone keeps
-//!    its own thickness: the data does not support a type.
+//! 1. *Types*: interior and exterior walls apart, the thicknesses, sorted, are cut into the
+//!    fewest runs no wider than `thickness_tolerance` (`exterior_tolerance` for exterior
+//!    walls; greedy from the thinnest, which is optimal for covering points by intervals); a
+//!    run of two walls or more is a type, its thickness the mean weighted by the points each
+//!    was measured from (to the millimetre when that stays in the run), and its walls take it.
+//!    A wall alone keeps its own thickness: the data does not support a type.
 //! 2. *Directions*: wall directions modulo 90° are grouped, longest wall first, within
 //!    `angle_tolerance` of a group's length-weighted mean (taken on the angle times four, so
 //!    that walls at right angles agree); each wall is turned about its midpoint onto its
 //!    group's direction (or that plus a multiple of 90°) when neither end moves more than
-//!    `max_shift`.
+//!    `max_shift` (nor less than 0.1 mm, a file's rounding).
 //! 3. *Collinear pieces*: two walls of one storey, parallel, whose lines are within
-//!    `collinear_offset`, whose thicknesses are within `thickness_tolerance` and whose ends are
-//!    at most `collinear_gap` apart along the line become one wall (the first's id) on their
-//!    length-weighted line, when no measured end moves more than `max_shift` from it.
+//!    `collinear_offset`, whose thicknesses are within `collinear_thickness` and whose ends
+//!    are at most `collinear_gap` apart (or overlap by at most that plus a thickness: each
+//!    piece runs to the axis of the wall it meets) become one wall (the first's id, the
+//!    better-measured piece's thickness) on their length-weighted line, when no measured end
+//!    is farther than `max_shift` from it; interior when it has rooms on both sides.
 //!
-//! Each step is checked like an edit ([`crate::check`]): a step that would break an invariant
-//! the model kept is left out, with a line saying so.
+//! Each change is made and checked on its own like an edit ([`crate::check`]): a change that
+//! would break an invariant the model kept is left out, with a line saying why.
 
 use crate::check::violations;
 use crate::line::{cross, dot, Line, P};
@@ -31,7 +34,7 @@ use crate::topology::{axis_line, Side, Topology};
 use crate::EditError;
 use serde::{Deserialize, Serialize};
 use spacewise_model::{geom, within, Model, WallKind};
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 
 /// The tolerances of regularisation (the `[regularise]` section of the configuration).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -192,14 +195,18 @@ pub fn regularise(m: &Model, p: &Regularise) -> Result<Regularised, EditError> {
         attempt(&mut e, &c, &mut changes);
     }
     let mut rejected: BTreeSet<(String, String)> = BTreeSet::new();
+    let mut into: BTreeMap<String, String> = BTreeMap::new();
     while let Some(c) = pair(&e.model, p, m, &rejected) {
-        if !attempt(&mut e, &c, &mut changes) {
-            if let Change::Join { a, b, .. } = &c {
+        let made = attempt(&mut e, &c, &mut changes);
+        if let Change::Join { a, b, .. } = &c {
+            if made {
+                into.insert(b.clone(), a.clone());
+            } else {
                 rejected.insert((a.clone(), b.clone()));
             }
         }
     }
-    let max_moved = moved(m, &e.model);
+    let max_moved = moved(m, &e.model, &into);
     for s in &e.model.spaces {
         if let Some(o) = m
             .space(&s.id)
@@ -230,26 +237,16 @@ pub fn regularise(m: &Model, p: &Regularise) -> Result<Regularised, EditError> {
     })
 }
 
-/// The farthest any measured wall end of `was` lies from the line of the wall that has its
-/// id (or absorbed it) in `now`.
-fn moved(was: &Model, now: &Model) -> f64 {
+/// The farthest any measured wall end of `was` lies from the line of its wall in `now` (or
+/// of the wall it was joined into, following `into`).
+fn moved(was: &Model, now: &Model, into: &BTreeMap<String, String>) -> f64 {
     let mut worst: f64 = 0.0;
     for w in &was.walls {
-        let line = now
-            .wall(&w.id)
-            .or_else(|| {
-                now.walls
-                    .iter()
-                    .filter(|n| cross(dir(n), dir(w)).abs() < 1e-6)
-                    .min_by(|a, b| {
-                        let d = |n: &spacewise_model::Wall| {
-                            axis_line(n).map_or(f64::INFINITY, |l| l.offset(w.axis[0]).abs())
-                        };
-                        d(a).total_cmp(&d(b))
-                    })
-            })
-            .and_then(axis_line);
-        if let Some(l) = line {
+        let mut id = &w.id;
+        while let Some(n) = into.get(id) {
+            id = n;
+        }
+        if let Some(l) = now.wall(id).and_then(axis_line) {
             for x in w.axis {
                 worst = worst.max(l.offset(x).abs());
             }
@@ -528,8 +525,10 @@ fn join(e: &mut Edited, i: usize, j: usize, line: &Line) -> Result<String, Strin
     set_line(m, j, line, &mut cs);
     let w = &mut m.walls[i];
     w.axis = [line.at(lo.0), line.at(hi.0)];
-    let (wa, wb) = (weight(&a), weight(&b));
-    w.thickness = (a.thickness * wa + b.thickness * wb) / (wa + wb);
+    // The better-supported piece's thickness: a measured value, so a join adds no type.
+    if weight(&b) > weight(&a) {
+        w.thickness = b.thickness;
+    }
     w.height = a.height.max(b.height);
     for s in &b.spaces {
         if !w.spaces.contains(s) {
