@@ -148,7 +148,8 @@ pub struct Regularised {
 /// m.walls = vec![wall("W1", 0.0, 0.0, 4.0, 0.20), wall("W2", 0.01, 4.0, 8.0, 0.21), wall("W3", 5.0, 0.0, 8.0, 0.12)];
 /// let r = regularise(&m, &Regularise::default()).unwrap();
 /// assert_eq!(r.model.walls.len(), 2, "W1 and W2 are one wall");
-/// assert_eq!(r.types, vec![0.12, 0.205]);
+/// // One wall, with the better-measured piece's thickness (equal lengths: the first's).
+/// assert_eq!(r.types, vec![0.12, 0.2]);
 /// ```
 pub fn regularise(m: &Model, p: &Regularise) -> Result<Regularised, EditError> {
     p.validate().map_err(|reason| EditError::Refused {
