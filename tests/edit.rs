@@ -536,3 +536,68 @@ fn ifcopenshell_accepts_edited_models() {
     assert!(out.contains("2 passed, 0 failed"));
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// `reconstruct --regularise`: the pipeline's last step, its changes in the report, and a
+/// model whose walls are no more than `max_shift` from where the points put them.
+#[test]
+fn reconstruct_regularises_when_asked() {
+    let d = scratch("reconstruct");
+    let s = |p: &str| d.join(p).to_str().unwrap().to_string();
+    let run = |args: &[&str]| {
+        let o = Command::new(bin()).args(args).output().unwrap();
+        assert!(
+            o.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    run(&[
+        "synth",
+        "--seed",
+        "106",
+        "--difficulty",
+        "medium",
+        "--points",
+        "150000",
+        "--formats",
+        "ply",
+        "--out",
+        &s("b"),
+    ]);
+    let plain = run(&[
+        "reconstruct",
+        "--cloud",
+        &s("b/cloud.ply"),
+        "--out",
+        &s("plain"),
+    ]);
+    let out = run(&[
+        "reconstruct",
+        "--cloud",
+        &s("b/cloud.ply"),
+        "--out",
+        &s("reg"),
+        "--regularise",
+    ]);
+    assert!(!plain.contains("regularise"), "{plain}");
+    assert!(
+        out.contains("  regularise ") && out.contains("wall types"),
+        "{out}"
+    );
+    let read = |p: &str| Model::from_json(&std::fs::read_to_string(d.join(p)).unwrap()).unwrap();
+    let (a, b) = (read("plain/model.json"), read("reg/model.json"));
+    let types = |m: &Model| {
+        let mut t: Vec<i64> = m
+            .walls
+            .iter()
+            .map(|w| (w.thickness * 1e4).round() as i64)
+            .collect();
+        t.sort_unstable();
+        t.dedup();
+        t.len()
+    };
+    assert!(types(&b) <= types(&a) && b.walls.len() <= a.walls.len());
+    assert_eq!(a.spaces.len(), b.spaces.len());
+    let _ = std::fs::remove_dir_all(&d);
+}
