@@ -587,16 +587,7 @@ fn reconstruct_regularises_when_asked() {
     );
     let read = |p: &str| Model::from_json(&std::fs::read_to_string(d.join(p)).unwrap()).unwrap();
     let (a, b) = (read("plain/model.json"), read("reg/model.json"));
-    let types = |m: &Model| {
-        let mut t: Vec<i64> = m
-            .walls
-            .iter()
-            .map(|w| (w.thickness * 1e4).round() as i64)
-            .collect();
-        t.sort_unstable();
-        t.dedup();
-        t.len()
-    };
+    let types = |m: &Model| spacewise_edit::regularise::wall_types(m).len();
     assert!(types(&b) <= types(&a) && b.walls.len() <= a.walls.len());
     assert_eq!(a.spaces.len(), b.spaces.len());
     let _ = std::fs::remove_dir_all(&d);

@@ -6,6 +6,7 @@ use super::preset::PresetArg;
 use super::print::out;
 use anyhow::{Context, Result};
 use clap::Args;
+use spacewise_edit::regularise::wall_types;
 use spacewise_export::outputs::OutputDir;
 use spacewise_pipeline::{Config, Input};
 use spacewise_synth::{Difficulty, SynthOptions};
@@ -115,8 +116,8 @@ fn benchmark(tx: &OutputDir, a: &BenchmarkArgs) -> Result<String> {
             output::model_json(tx, dir.join("regularised.json"), &g.model)?;
             regularised.push(RegRow {
                 seed,
-                truth: types(&b.reference),
-                before: types(&rec.model),
+                truth: wall_types(&b.reference).len(),
+                before: wall_types(&rec.model).len(),
                 after: g.types.len(),
                 moved: g.max_moved,
                 walls: (rec.model.walls.len(), g.model.walls.len()),
@@ -196,18 +197,6 @@ struct RegRow {
     walls: (usize, usize),
     r: spacewise_eval::Report,
     rg: spacewise_eval::Report,
-}
-
-/// The distinct wall thicknesses of a model (to the millimetre).
-fn types(m: &spacewise_model::Model) -> usize {
-    let mut t: Vec<i64> = m
-        .walls
-        .iter()
-        .map(|w| (w.thickness * 1000.0).round() as i64)
-        .collect();
-    t.sort_unstable();
-    t.dedup();
-    t.len()
 }
 
 /// The regularisation table: per building, the figures without → with.

@@ -227,15 +227,34 @@ pub fn regularise(m: &Model, p: &Regularise) -> Result<Regularised, EditError> {
             }
         }
     }
-    let mut types: Vec<f64> = e.model.walls.iter().map(|w| w.thickness).collect();
-    types.sort_by(f64::total_cmp);
-    types.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    let types = wall_types(&e.model);
     Ok(Regularised {
         model: e.model,
         changes,
         types,
         max_moved,
     })
+}
+
+/// The distinct wall thicknesses of a model (to 0.1 mm, as `model.json` has them), thinnest
+/// first: its catalogue of wall types.
+///
+/// ```
+/// use spacewise_model::{Model, Wall};
+/// let wall = |t: f64| Wall { id: "W".into(), axis: [[0.0, 0.0], [1.0, 0.0]], thickness: t, height: 3.0,
+///     base_elevation: 0.0, kind: Default::default(), spaces: vec![], evidence: None, storey: None };
+/// let m = Model { walls: vec![wall(0.2), wall(0.12), wall(0.20001)], ..Model::default() };
+/// assert_eq!(spacewise_edit::regularise::wall_types(&m), vec![0.12, 0.2]);
+/// ```
+pub fn wall_types(m: &Model) -> Vec<f64> {
+    let mut t: Vec<i64> = m
+        .walls
+        .iter()
+        .map(|w| (w.thickness * 1e4).round() as i64)
+        .collect();
+    t.sort_unstable();
+    t.dedup();
+    t.into_iter().map(|v| v as f64 / 1e4).collect()
 }
 
 /// The farthest any measured wall end of `was` lies from the line of its wall in `now` (or
