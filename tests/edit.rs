@@ -180,7 +180,7 @@ fn op_of(m: &Model, kind: u8, wall: usize, v: f64, frac: f64) -> Op {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 160, failure_persistence: None, ..ProptestConfig::default() })]
 
     #[test]
     fn random_edits_keep_every_invariant(

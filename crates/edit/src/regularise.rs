@@ -127,7 +127,7 @@ impl Regularise {
 #[derive(Debug, Clone)]
 pub struct Regularised {
     pub model: Model,
-    /// One line per change (`W3 thickness 0.213 → 0.210 m`, `W5 turned 0.80°, ends moved ≤
+    /// One line per change (`W3 thickness 0.2130 → 0.2100 m`, `W5 turned 0.80°, ends moved ≤
     /// 0.031 m`, `W9 joined into W4, ends moved ≤ 0.012 m`), then the rooms that moved.
     pub changes: Vec<String>,
     /// The wall types' thicknesses (m), thinnest first.
@@ -317,7 +317,7 @@ fn change(e: &mut Edited, c: &Change) -> Result<String, String> {
             let k = index(&e.model, wall)?;
             let from = e.model.walls[k].thickness;
             e.model.walls[k].thickness = *to;
-            format!("{wall} thickness {from:.3} → {to:.3} m")
+            format!("{wall} thickness {from:.4} → {to:.4} m")
         }
         Change::Turn {
             wall,
