@@ -196,7 +196,12 @@ proptest! {
                     invariants(&m, &e.model).map_err(|e| TestCaseError::fail(format!("{op}: {e}")))?;
                     m = e.model;
                 }
-                Err(e) => prop_assert!(e.to_string().starts_with(&op.to_string()), "{e}"),
+                Err(e) => {
+                    // A refusal names its operation; a new height (2.2-3.2 m) is never refused,
+                    // so the test sees edits applied, not only refused.
+                    prop_assert!(e.to_string().starts_with(&op.to_string()), "{e}");
+                    prop_assert!(!matches!(op, Op::Height { .. }), "a height edit refused: {e}");
+                }
             }
         }
     }

@@ -38,7 +38,7 @@ pub struct BenchmarkArgs {
     plans: PlansArg,
     /// Share of window pairs with a pilaster between them (`synth --pilasters`): the same
     /// buildings with piers standing out of their walls' faces.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, value_parser = super::synth::share)]
     pilasters: f64,
     /// Whole buildings of 2 to N storeys instead (issue 11): storeys, slabs and each storey's
     /// walls scored (see `benchmark_storeys.rs`); with --raw, from their raw clouds.
@@ -75,9 +75,6 @@ fn owned(name: &str) -> bool {
 
 /// Runs `spacewise benchmark`.
 pub fn run(a: &BenchmarkArgs) -> Result<()> {
-    if !(0.0..=1.0).contains(&a.pilasters) {
-        anyhow::bail!("--pilasters takes a share from 0 to 1, not {}", a.pilasters);
-    }
     let tx = output::begin(&a.out, Box::new(owned), &a.write)?;
     if let Some(n) = a.storeys {
         let md = super::benchmark_storeys::benchmark(

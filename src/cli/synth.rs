@@ -39,7 +39,7 @@ pub struct SynthArgs {
     noise: Option<f64>,
     /// Share (0..1) of neighbouring window pairs with a pilaster between them: a pier 0.3-0.5
     /// m wide standing 0.1-0.2 m out of the wall's face, floor to ceiling (0 by default).
-    #[arg(long)]
+    #[arg(long, value_parser = share)]
     pilasters: Option<f64>,
     /// Storeys, stacked with slabs between them (each storey a plan of its own, stairs as
     /// clutter); 1 is the one-storey building.
@@ -79,6 +79,14 @@ enum LabelsArg {
     Floor,
     Ceiling,
     Both,
+}
+
+/// A share from 0 to 1 (`--pilasters`).
+pub fn share(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if (0.0..=1.0).contains(&v) => Ok(v),
+        _ => Err(format!("takes a share from 0 to 1, not {s}")),
+    }
 }
 
 fn synth_options(a: &SynthArgs) -> Result<SynthOptions> {
@@ -125,9 +133,6 @@ fn synth_options(a: &SynthArgs) -> Result<SynthOptions> {
         o.noise = n;
     }
     if let Some(p) = a.pilasters {
-        if !(0.0..=1.0).contains(&p) {
-            bail!("--pilasters takes a share from 0 to 1, not {p}");
-        }
         o.pilasters = p;
     }
     Ok(o)

@@ -489,9 +489,9 @@ fn new_wall_id(m: &Model) -> String {
         .filter_map(|w| w.id.strip_prefix('W').and_then(|d| d.parse::<u64>().ok()))
         .max()
         .unwrap_or(0);
-    let mut k = n + 1;
+    let mut k = n.saturating_add(1);
     while m.walls.iter().any(|w| w.id == format!("W{k}")) {
-        k += 1;
+        k = k.wrapping_add(1);
     }
     format!("W{k}")
 }

@@ -57,7 +57,11 @@ type ClassTest = fn(Class) -> bool;
 
 /// Every `k`-th index for which `keep` holds, `k` chosen so that at most `max` remain (0: all).
 fn thin(n: usize, keep: impl Fn(usize) -> bool + Sync, max: usize) -> Vec<usize> {
-    let all: Vec<usize> = (0..n).filter(|&i| keep(i)).collect();
+    every_kth((0..n).filter(|&i| keep(i)).collect(), max)
+}
+
+/// Every k-th of `all`, so that at most `max` remain (0: all of them).
+fn every_kth(all: Vec<usize>, max: usize) -> Vec<usize> {
     if max == 0 || all.len() <= max {
         return all;
     }
@@ -166,11 +170,7 @@ pub fn prepare(
         ));
     }
     // Every k-th labelled point past `prepare.max_space_points`, as the classes are thinned.
-    let max = cfg.prepare.max_space_points;
-    if max > 0 && pick.len() > max {
-        let k = pick.len().div_ceil(max);
-        pick = pick.into_iter().step_by(k).collect();
-    }
+    let pick = every_kth(pick, cfg.prepare.max_space_points);
     let mut order: Vec<u32> = pick.iter().map(|&i| sp.space[i]).collect();
     order.sort_unstable();
     order.dedup();

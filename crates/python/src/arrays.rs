@@ -259,11 +259,12 @@ pub fn cloud<'py>(
         .filter(|l| !l.is_none())
         .map(|l| l.try_iter()?.map(|x| label(&x?)).collect::<PyResult<_>>())
         .transpose()?;
-    if let Some(list) = &given {
-        for l in list {
-            c.labels.intern(l.clone());
-        }
-    }
+    // Each label's id in the cloud's table (a label given twice is one space).
+    let ids: Vec<u32> = given
+        .iter()
+        .flatten()
+        .map(|l| c.labels.intern(l.clone()))
+        .collect();
     c.space.reserve_exact(n);
     match spaces.filter(|s| !s.is_none()) {
         None => c.space.resize(n, NO_SPACE),
@@ -280,7 +281,7 @@ pub fn cloud<'py>(
                                 list.len()
                             )));
                         }
-                        k as u32
+                        ids[k as usize]
                     }
                     (None, k) => match last {
                         Some((l, i)) if l == k => i,

@@ -139,7 +139,7 @@ pub fn evaluate<'py>(
     let json = py.detach(|| {
         let relabelled;
         let m = if raw {
-            relabelled = spacewise_eval::relabel_by_overlap(r, m);
+            relabelled = spacewise_eval::relabel_storeys_by_overlap(r, m);
             &relabelled
         } else {
             m

@@ -20,6 +20,16 @@ def binary() -> pathlib.Path:
     return ROOT / "target" / "release" / "spacewise"
 
 
+def need(module: str):
+    """The module, or the test skipped without it; under CI (the CI variable set) a missing
+    module fails the test, as the Rust tests fail without their checkers."""
+    if os.environ.get("CI"):
+        import importlib
+
+        return importlib.import_module(module)
+    return pytest.importorskip(module)
+
+
 def run(binary, *args, **kw):
     """Runs the binary; fails the test with its stderr when it fails."""
     r = subprocess.run([str(binary), *map(str, args)], capture_output=True, text=True, **kw)

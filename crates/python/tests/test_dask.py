@@ -7,13 +7,13 @@ import sys
 import pytest
 
 import spacewise
-from conftest import run
+from conftest import run, need
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "examples"))
 
 
 def test_dask_batch_of_four_storeys(binary, tmp_path):
-    distributed = pytest.importorskip("dask.distributed")
+    distributed = need("dask.distributed")
     import dask_batch
 
     scans = []

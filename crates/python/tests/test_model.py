@@ -3,6 +3,7 @@
 import pytest
 
 import spacewise
+from conftest import need
 
 
 @pytest.fixture(scope="module")
@@ -28,7 +29,7 @@ def test_typed_elements(model):
 
 
 def test_ifc_opens_in_ifcopenshell_with_the_walls(model, tmp_path):
-    ifcopenshell = pytest.importorskip("ifcopenshell")
+    ifcopenshell = need("ifcopenshell")
     model.write_ifc(tmp_path / "m.ifc")
     f = ifcopenshell.open(str(tmp_path / "m.ifc"))
     walls = f.by_type("IfcWall")

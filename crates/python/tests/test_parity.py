@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import spacewise
-from conftest import cli_reconstruct
+from conftest import cli_reconstruct, need
 
 FILES = ["cloud.txt", "cloud.ply", "cloud.las", "cloud.laz", "cloud.pcd", "cloud.e57", "s3dis/Area_1"]
 
@@ -63,7 +63,7 @@ def test_config_and_class_map_as_the_flags(binary, storey, tmp_path):
 
 
 def test_laspy_arrays_equal_cli(binary, storey, tmp_path):
-    laspy = pytest.importorskip("laspy")
+    laspy = need("laspy")
     las = laspy.read(storey / "cloud.las")
     xyz = np.column_stack([las.x, las.y, las.z])
     model = spacewise.reconstruct(xyz, np.asarray(las.classification), np.asarray(las.space))

@@ -5,10 +5,11 @@ import subprocess
 import sys
 
 import pytest
+from conftest import need
 
 
 def test_stubs_match_the_module():
-    pytest.importorskip("mypy")
+    need("mypy")
     r = subprocess.run(
         [sys.executable, "-m", "mypy.stubtest", "spacewise", "--ignore-disjoint-bases"],
         capture_output=True, text=True,
@@ -17,7 +18,7 @@ def test_stubs_match_the_module():
 
 
 def test_a_wrong_call_is_caught(tmp_path):
-    pytest.importorskip("mypy")
+    need("mypy")
     p = tmp_path / "use.py"
     p.write_text(
         "import numpy as np, spacewise\n"
