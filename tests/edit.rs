@@ -6,12 +6,14 @@
 //! changes its two rooms' areas by 0.3 × its length and nothing else; `spacewise edit` writes
 //! nothing on a bad operation; and IfcOpenShell accepts an edited model's IFC.
 
+mod common;
+
 use geo::{Area, BooleanOps};
 use proptest::prelude::*;
 use spacewise_edit::{apply, Op};
 use spacewise_model::{geom, Model, Wall, WallKind};
 use spacewise_synth::{LayoutKind, SynthOptions};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::Command;
 use std::sync::OnceLock;
 
@@ -473,25 +475,12 @@ fn split_and_remove(m: &Model) -> [String; 2] {
     panic!("no wall to split and remove");
 }
 
-fn python() -> Option<PathBuf> {
-    if let Ok(p) = std::env::var("SPACEWISE_PYTHON") {
-        return Some(PathBuf::from(p));
-    }
-    let venv = Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/python");
-    venv.exists().then_some(venv)
-}
-
 /// IfcOpenShell on edited models (`scripts/check_ifc.py`, as `tests/exports.rs` runs it): a
 /// classic plan with a wall moved, one split and a piece removed, an angled plan with a wall
 /// moved and thickened, both regularised.
 #[test]
 fn ifcopenshell_accepts_edited_models() {
-    let Some(py) = python() else {
-        assert!(
-            std::env::var("CI").is_err(),
-            "CI must provide IfcOpenShell: run scripts/setup-checkers.sh"
-        );
-        eprintln!("IfcOpenShell not installed: run scripts/setup-checkers.sh to check edited IFC");
+    let Some(py) = common::ifc_python("edited IFC") else {
         return;
     };
     let d = scratch("ifc");
@@ -529,16 +518,8 @@ fn ifcopenshell_accepts_edited_models() {
         pairs.push(out.join("model.json"));
         pairs.push(out.join("model.ifc"));
     }
-    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/check_ifc.py");
-    let o = Command::new(py).arg(script).args(&pairs).output().unwrap();
-    let out = String::from_utf8_lossy(&o.stdout);
-    println!("{out}");
-    assert!(
-        o.status.success(),
-        "{out}{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    assert!(out.contains("2 passed, 0 failed"));
+    assert_eq!(pairs.len(), 4);
+    common::check_ifc(&py, &pairs);
     let _ = std::fs::remove_dir_all(&d);
 }
 

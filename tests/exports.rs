@@ -6,16 +6,9 @@
 //! The tools live in `.venv` and `.tools` (`scripts/setup-checkers.sh`, which `.ci/run` calls;
 //! or `$SPACEWISE_PYTHON`). Without them the test says so, and passes only outside CI.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
-fn python() -> Option<PathBuf> {
-    if let Ok(p) = std::env::var("SPACEWISE_PYTHON") {
-        return Some(PathBuf::from(p));
-    }
-    let venv = Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/python");
-    venv.exists().then_some(venv)
-}
+use std::process::Command;
 
 fn run(args: &[&str]) {
     let o = Command::new(env!("CARGO_BIN_EXE_spacewise"))
@@ -54,14 +47,7 @@ fn reconstruct_and_export(dir: &str, pairs: &mut Vec<String>) {
 
 #[test]
 fn ifcopenshell_accepts_our_ifc() {
-    let Some(py) = python() else {
-        assert!(
-            std::env::var("CI").is_err(),
-            "CI must provide IfcOpenShell: run scripts/setup-ifcopenshell.sh"
-        );
-        eprintln!(
-            "IfcOpenShell not installed: run scripts/setup-ifcopenshell.sh to check the IFC output"
-        );
+    let Some(py) = common::ifc_python("the IFC output") else {
         return;
     };
     let d = std::env::temp_dir().join(format!("spacewise-ifc-{}", std::process::id()));
@@ -115,16 +101,7 @@ fn ifcopenshell_accepts_our_ifc() {
     assert!(ifc.contains(".FLOOR.") && ifc.contains(".ROOF."));
     let ifc = std::fs::read_to_string(d.join("b22/out/model.ifc")).unwrap();
     assert!(ifc.contains("IFCMAPCONVERSION") && ifc.contains("IFCPROJECTEDCRS('EPSG:25832'"));
-    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/check_ifc.py");
-    let o = Command::new(py).arg(script).args(&pairs).output().unwrap();
-    let out = String::from_utf8_lossy(&o.stdout);
-    println!("{out}");
-    assert!(
-        o.status.success(),
-        "{out}{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    assert!(out.contains(&format!("{} passed, 0 failed", pairs.len() / 2)));
+    common::check_ifc(&py, &pairs);
 }
 
 #[test]
