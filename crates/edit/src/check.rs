@@ -6,7 +6,6 @@
 //! reconstructed model may already hold some, such as a room a few centimetres off its wall):
 //! it fails on a new one, never on what it was given.
 
-use crate::line::segments_cross;
 use crate::topology::{face_line, Topology};
 use geo::{Area, BooleanOps, BoundingRect};
 use spacewise_model::{geom, Model, Wall};
@@ -48,20 +47,10 @@ pub fn wall_body(w: &Wall) -> Option<Vec<[f64; 2]>> {
     Some(vec![r.p, r.at(len), l.at(len), l.p])
 }
 
-/// Whether a polygon is simple (no two edges that are not neighbours cross).
+/// Whether a polygon is simple: no two edges that are not neighbours meet, as the writers'
+/// sanitizer has it ([`geom::crosses_itself`]), so that an edit never makes a room it drops.
 pub fn simple(poly: &[[f64; 2]]) -> bool {
-    let n = poly.len();
-    for i in 0..n {
-        for j in i + 1..n {
-            if j == i + 1 || (i == 0 && j == n - 1) {
-                continue;
-            }
-            if segments_cross(poly[i], poly[(i + 1) % n], poly[j], poly[(j + 1) % n], 1e-9) {
-                return false;
-            }
-        }
-    }
-    true
+    !geom::crosses_itself(poly)
 }
 
 fn overlaps(a: &geo::Polygon<f64>, b: &geo::Polygon<f64>) -> f64 {

@@ -86,20 +86,6 @@ impl Line {
     }
 }
 
-/// Whether segments `ab` and `cd` cross at a point interior to both (farther than `eps` from
-/// their ends).
-pub fn segments_cross(a: P, b: P, c: P, d: P, eps: f64) -> bool {
-    let (r, s) = (sub(b, a), sub(d, c));
-    let den = cross(r, s);
-    if den.abs() < 1e-12 {
-        return false;
-    }
-    let t = cross(sub(c, a), s) / den;
-    let u = cross(sub(c, a), r) / den;
-    let (lr, ls) = (r[0].hypot(r[1]), s[0].hypot(s[1]));
-    t * lr > eps && (1.0 - t) * lr > eps && u * ls > eps && (1.0 - u) * ls > eps
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -112,19 +98,5 @@ mod tests {
         assert_eq!(a.offset([5.0, 0.3]), 0.3);
         assert_eq!(a.shifted(0.5).offset([0.0, 0.0]), -0.5);
         assert!(a.meet(&a.shifted(1.0)).is_none());
-        assert!(segments_cross(
-            [0.0, 0.0],
-            [2.0, 2.0],
-            [0.0, 2.0],
-            [2.0, 0.0],
-            1e-9
-        ));
-        assert!(!segments_cross(
-            [0.0, 0.0],
-            [1.0, 0.0],
-            [1.0, 0.0],
-            [1.0, 1.0],
-            1e-9
-        ));
     }
 }

@@ -22,7 +22,8 @@
 //!
 //! A model that needs none of this comes back unchanged (and its files byte for byte as before).
 
-use spacewise_model::{geom, Label, Model, Space, Wall};
+use spacewise_model::geom::{self, crosses_itself};
+use spacewise_model::{Label, Model, Space, Wall};
 use std::collections::{BTreeMap, BTreeSet};
 
 /// Walls, polygon edges and openings shorter than this (m) are degenerate.
@@ -543,75 +544,6 @@ fn area_about_first(poly: &[[f64; 2]]) -> f64 {
     let o = poly[0];
     let local: Vec<[f64; 2]> = poly.iter().map(|p| [p[0] - o[0], p[1] - o[1]]).collect();
     geom::area(&local)
-}
-
-/// Whether two edges of the closed polygon that are not neighbours meet (cross or touch), or two
-/// neighbours overlap.
-fn crosses_itself(poly: &[[f64; 2]]) -> bool {
-    let n = poly.len();
-    let o = poly[0];
-    let p: Vec<[f64; 2]> = poly.iter().map(|q| [q[0] - o[0], q[1] - o[1]]).collect();
-    let edge = |i: usize| (p[i], p[(i + 1) % n]);
-    for i in 0..n {
-        let (a, b) = edge(i);
-        let (lo, hi) = (
-            [a[0].min(b[0]), a[1].min(b[1])],
-            [a[0].max(b[0]), a[1].max(b[1])],
-        );
-        for j in i + 1..n {
-            let (c, d) = edge(j);
-            if c[0].max(d[0]) < lo[0]
-                || c[0].min(d[0]) > hi[0]
-                || c[1].max(d[1]) < lo[1]
-                || c[1].min(d[1]) > hi[1]
-            {
-                continue;
-            }
-            let neighbours = j == i + 1 || (i == 0 && j == n - 1);
-            if neighbours {
-                // They share a vertex; they cross only by folding back over each other, which
-                // `simplify` has taken out, unless the polygon is a triangle folded flat.
-                continue;
-            }
-            if segments_meet(a, b, c, d) {
-                return true;
-            }
-        }
-    }
-    false
-}
-
-/// Whether the closed segments ab and cd have a point in common.
-fn segments_meet(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> bool {
-    let orient = |p: [f64; 2], q: [f64; 2], r: [f64; 2]| {
-        let v = (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]);
-        if v > 0.0 {
-            1
-        } else if v < 0.0 {
-            -1
-        } else {
-            0
-        }
-    };
-    let on = |p: [f64; 2], q: [f64; 2], r: [f64; 2]| {
-        r[0] >= p[0].min(q[0])
-            && r[0] <= p[0].max(q[0])
-            && r[1] >= p[1].min(q[1])
-            && r[1] <= p[1].max(q[1])
-    };
-    let (o1, o2, o3, o4) = (
-        orient(a, b, c),
-        orient(a, b, d),
-        orient(c, d, a),
-        orient(c, d, b),
-    );
-    if o1 != o2 && o3 != o4 && o1 * o2 <= 0 && o3 * o4 <= 0 {
-        return true;
-    }
-    (o1 == 0 && on(a, b, c))
-        || (o2 == 0 && on(a, b, d))
-        || (o3 == 0 && on(c, d, a))
-        || (o4 == 0 && on(c, d, b))
 }
 
 #[cfg(test)]
