@@ -75,14 +75,18 @@ fn owned(name: &str) -> bool {
 
 /// Runs `spacewise benchmark`.
 pub fn run(a: &BenchmarkArgs) -> Result<()> {
+    if a.regularise && (a.storeys.is_some() || a.raw) {
+        anyhow::bail!("--regularise adds its table to the labelled one-storey benchmark: leave out --storeys and --raw");
+    }
     let tx = output::begin(&a.out, Box::new(owned), &a.write)?;
     if let Some(n) = a.storeys {
+        let (cfg, _) = super::reconstruct::config_from(a.preset.into(), &a.params, &[])?;
         let md = super::benchmark_storeys::benchmark(
             &tx,
-            a.count,
-            a.first_seed,
+            a.first_seed..a.first_seed + a.count as u64,
             a.points,
-            a.preset.into(),
+            &cfg,
+            a.pilasters,
             n as usize,
             a.raw,
         )?;
@@ -353,7 +357,7 @@ struct RawRow {
 /// returns the tables.
 fn raw_benchmark(tx: &OutputDir, a: &BenchmarkArgs) -> Result<String> {
     let count = a.count;
-    let cfg = Config::preset(a.preset.into());
+    let (cfg, _) = super::reconstruct::config_from(a.preset.into(), &a.params, &[])?;
     let bar = indicatif::ProgressBar::new(2 * count as u64);
     let mut rows: [Vec<RawRow>; 2] = [Vec::new(), Vec::new()];
     for k in 0..count {

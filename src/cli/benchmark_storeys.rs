@@ -7,7 +7,7 @@ use super::benchmark::name;
 use super::output::{self, write_file};
 use anyhow::{Context, Result};
 use spacewise_export::outputs::OutputDir;
-use spacewise_pipeline::{Config, Input, Preset};
+use spacewise_pipeline::{Config, Input};
 use spacewise_synth::{Difficulty, SynthOptions};
 use std::path::Path;
 use std::time::Instant;
@@ -17,17 +17,18 @@ use std::time::Instant;
 /// storeys; difficulties easy, medium, hard by thirds as in the one-storey benchmark. With
 /// `raw`, each building is reconstructed from its raw cloud (segmented first, without
 /// stations: `reconstruct_raw`), its rooms matched to the reference's storey by storey by
-/// overlap, and the rooms found are counted.
+/// overlap, and the rooms found are counted. The buildings are those of `seeds`. `cfg` is the preset with `--config` and `--set`
+/// over it; `pilasters` as `synth --pilasters`.
 pub fn benchmark(
     tx: &OutputDir,
-    count: usize,
-    first_seed: u64,
+    seeds: std::ops::Range<u64>,
     points: usize,
-    preset: Preset,
+    cfg: &Config,
+    pilasters: f64,
     storeys: usize,
     raw: bool,
 ) -> Result<String> {
-    let cfg = Config::preset(preset);
+    let count = (seeds.end - seeds.start) as usize;
     let bar = indicatif::ProgressBar::new(count as u64);
     let mut rows = Vec::new();
     for k in 0..count {
@@ -36,10 +37,11 @@ pub fn benchmark(
             1 => Difficulty::Medium,
             _ => Difficulty::Hard,
         };
-        let seed = first_seed + k as u64;
+        let seed = seeds.start + k as u64;
         let n = 2 + k % (storeys.max(2) - 1);
         let mut o = SynthOptions::for_difficulty(seed, d);
         o.points = points;
+        o.pilasters = pilasters;
         let (b, _) = spacewise_synth::storeys::generate_storeys(&o, n);
         let what = || format!("building {seed} ({}, {n} storeys)", name(d));
         let t = Instant::now();
@@ -48,7 +50,7 @@ pub fn benchmark(
             let out = spacewise_pipeline::reconstruct_raw(
                 &mut c,
                 &spacewise_segment::Seeds::None,
-                &cfg,
+                cfg,
                 &mut |_| {},
             )
             .with_context(|| format!("{}, raw", what()))?;
@@ -60,7 +62,7 @@ pub fn benchmark(
                     spaces: None,
                     adjacency: Some(&b.adjacency),
                 },
-                &cfg,
+                cfg,
             )
             .with_context(what)?
             .model
