@@ -6,7 +6,9 @@
 //! points are histogrammed by their distance across the edge (1 cm bins). A wall face is a peak
 //! whose points near the top of the walls (the highest 0.3 m) cover at least `min_support` of
 //! the band's length (in 0.25 m pieces): walls reach the ceiling, cabinets and mislabelled
-//! furniture do not. Of the peaks whose support is within 0.25 of the best one, the room's own
+//! furniture do not. A piece counts only where the wall points end at the face: a wall of
+//! another direction crossing the band (at a room's acute corner) holds points in the same piece
+//! 10 cm inside the room too, so its points near the edge are no face. Of the peaks whose support is within 0.25 of the best one, the room's own
 //! face is the innermost: going outward from the room's interior it is the first wall met,
 //! whatever lies beyond (the wall's other face, the next room, labels leaked through a door). A
 //! wall that runs along only part of the band (a neighbour's wall reached by stretched extents)
@@ -124,6 +126,9 @@ fn band(e: &LineEdge, a0: f64, a1: f64, s0: f64, s1: f64) -> Rect {
         .band(a0, a1, e.c + e.outward * s0, e.c + e.outward * s1)
 }
 
+/// How far inside a face a crossing wall is looked for (m).
+const INWARD: f64 = 0.1;
+
 /// A point as (along the edge, distance outward from it).
 fn along_and_across(e: &LineEdge, p: [f64; 2]) -> (f64, f64) {
     (e.dir.along(p), (e.dir.across(p) - e.c) * e.outward)
@@ -159,9 +164,15 @@ pub fn find_face(
         return None;
     }
     let (lo, hi) = (-search.inward, search.outward);
-    let wb = band(e, a0, a1, lo, hi);
+    // The wall points up to `INWARD` beyond the search's inner end tell the crossing walls
+    // (below), whatever the search's width.
+    let bin = 0.01;
+    let inward = (INWARD / bin).round() as usize;
+    let lo_x = lo - inward as f64 * bin;
+    let wb = band(e, a0, a1, lo_x, hi);
     let mut ws: Vec<(f64, f64)> = Vec::new();
     let mut zs: Vec<f64> = Vec::new();
+    let mut inner: Vec<((f64, f64), f64)> = Vec::new();
     walls.grid.for_each_in(&wb, |i| {
         let p = walls.xy[i];
         if wb.contains(p) {
@@ -169,21 +180,29 @@ pub fn find_face(
             if in_band(q, a0, a1, lo, hi) {
                 ws.push(q);
                 zs.push(walls.z[i]);
+            } else if in_band(q, a0, a1, lo_x, lo) {
+                inner.push((q, walls.z[i]));
             }
         }
     });
     let top = quantile(&mut zs.clone(), 0.98).unwrap_or(0.0) - 0.3;
-    let bin = 0.01;
     let n = ((hi - lo) / bin).ceil() as usize + 1;
     let pieces = (((a1 - a0) / 0.25).ceil() as usize).max(1);
+    let piece = |a: f64| (((a - a0) / 0.25) as usize).min(pieces - 1);
     let mut count = vec![0.0f64; n];
-    let mut hit = vec![false; n * pieces];
+    // Bins from `lo_x`: the first `inward` of them lie inside the search's inner end.
+    let mut hit = vec![false; (n + inward) * pieces];
     for (&(a, s), &z) in ws.iter().zip(&zs) {
         let k = (((s - lo) / bin) as usize).min(n - 1);
         count[k] += 1.0;
         if z >= top {
-            let piece = (((a - a0) / 0.25) as usize).min(pieces - 1);
-            hit[k * pieces + piece] = true;
+            hit[(k + inward) * pieces + piece(a)] = true;
+        }
+    }
+    for &((a, s), z) in &inner {
+        let k = (((s - lo_x) / bin) as usize).min(inward - 1);
+        if z >= top {
+            hit[k * pieces + piece(a)] = true;
         }
     }
     let smooth: Vec<f64> = (0..n)
@@ -193,9 +212,18 @@ pub fn find_face(
                 + if k + 1 < n { count[k + 1] } else { 0.0 }
         })
         .collect();
+    // Whether wall points near the top hit piece `p` within a bin of the bin `j` bins inward
+    // of bin `k` (the search's bins count from `lo`).
+    let hit_near = |k: usize, j: usize, p: usize| -> bool {
+        let k = k + inward - j;
+        (k.saturating_sub(1)..=(k + 1).min(n + inward - 1)).any(|q| hit[q * pieces + p])
+    };
+    // A piece is a face's only where the wall points end there: a wall of another direction
+    // crossing the band (at a room's acute corner, say) hits the same piece `INWARD` inside
+    // the room too, and its points there are no face.
     let support = |k: usize| -> f64 {
         let covered = (0..pieces)
-            .filter(|&p| (k.saturating_sub(1)..=(k + 1).min(n - 1)).any(|q| hit[q * pieces + p]))
+            .filter(|&p| hit_near(k, 0, p) && !hit_near(k, inward, p))
             .count();
         covered as f64 / pieces as f64
     };
@@ -280,6 +308,52 @@ pub fn find_face(
 mod tests {
     use super::*;
     use crate::geometry::{Rect, RectPoly};
+
+    #[test]
+    fn walls_crossing_an_edge_are_no_face() {
+        // A room's acute corner: the box's bottom edge (y = 0, x 0..2.4) lies across two walls
+        // that meet 0.25 m below it at 20° to the edge, each a line of points from the floor to the
+        // ceiling. Near the edge their points spread along it, but they cross it: 10 cm inside
+        // the room the same pieces hold wall points.
+        let mut floor = Vec::new();
+        for i in 0..240 {
+            for j in 0..200 {
+                floor.push([i as f64 * 0.01 + 0.005, j as f64 * 0.01 + 0.005]);
+            }
+        }
+        let (mut wxy, mut wz) = (Vec::new(), Vec::new());
+        let t = 20f64.to_radians().tan();
+        for k in 0..2000 {
+            let y = -0.25 + k as f64 * 0.0003;
+            for x in [1.2 - (y + 0.25) / t, 1.2 + (y + 0.25) / t] {
+                for h in 0..10 {
+                    wxy.push([x, y]);
+                    wz.push(h as f64 * 0.3);
+                }
+            }
+        }
+        let walls = ClassPoints {
+            grid: Grid::new(&wxy, 0.5),
+            xy: wxy,
+            z: wz,
+        };
+        let room = RoomPoints::new(floor);
+        let poly = RectPoly::from_rect(&Rect {
+            x0: 0.0,
+            y0: 0.0,
+            x1: 2.4,
+            y1: 2.0,
+        });
+        // A narrow search (the last round of adjustment's): without seeing inside the room, the
+        // walls' points near the edge would make a face.
+        let search = Search {
+            outward: 0.05,
+            inward: 0.05,
+            min_support: 0.3,
+        };
+        let f = find_face(&poly.edge(0).into(), &room, &walls, &search);
+        assert!(f.is_none_or(|f| f.points == 0), "{f:?}");
+    }
 
     #[test]
     fn snaps_an_edge_to_the_wall_face() {
