@@ -5,6 +5,7 @@
 
 use spacewise_cloud::PointCloud;
 use spacewise_eval::{evaluate, Report};
+use spacewise_model::WallKind;
 use spacewise_pipeline::{reconstruct, Config, Input};
 use spacewise_synth::{generate, Difficulty, SynthOptions};
 
@@ -175,6 +176,37 @@ fn wing_at_an_angle_with_a_diagonal_store_and_a_chamfer() {
         );
         check(&r, 0.05, 0.02, 0.01, 0.97, 0.97);
         assert!(r.correctness_10cm >= 0.95, "{}", r.table());
+    }
+}
+
+#[test]
+fn the_wings_exterior_wall_reaches_the_joint() {
+    // At the joint of the angled seed-302 plan a room of the wing's frame has an acute tip
+    // along the main block's exterior wall. Its box's bottom edge cuts the tip off; both
+    // crossing walls there once made a false face for it, and pushing it out with the room's
+    // other free edges made every cut front too little of the room, so the exterior wall stopped
+    // 1.3 m short (and its neighbour 1.1 m).
+    let mut o = SynthOptions::for_difficulty(302, Difficulty::Medium);
+    o.layout = spacewise_synth::LayoutKind::Angled;
+    let (r, _) = run(&o, &Config::default());
+    let reference = reference_of(&o);
+    for w in reference
+        .walls
+        .iter()
+        .filter(|w| w.kind == WallKind::Exterior)
+    {
+        let m = r
+            .walls
+            .iter()
+            .find(|m| m.reference == w.id)
+            .expect("scored");
+        assert!(
+            m.length_error < 0.1,
+            "exterior wall {}: length off by {:.3} m\n{}",
+            w.id,
+            m.length_error,
+            r.table()
+        );
     }
 }
 

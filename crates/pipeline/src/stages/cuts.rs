@@ -84,17 +84,39 @@ pub fn cut_rooms(
             // Edges with no wall behind them may stop short of a wall of another direction
             // (the floor's sparse acute corner): pushed out, they are cut back by it.
             // An edge no cut brought back returns to where it was.
+            // All free edges pushed at once first; when that brings none back (the edges
+            // pushed past a wall make its cut front the next room's floor), each on its own.
             let cut_extended = |start: &LinePoly| -> (LinePoly, usize) {
-                match extend_free_edges(start, &rooms[k], walls, p) {
-                    Some(ext) => match cut(&ext) {
-                        (c, n) if n > 0 => match pull_back(&c, start, &ext) {
-                            Some(back) if back.is_simple() => (back, n),
-                            _ => cut(start),
-                        },
-                        _ => cut(start),
-                    },
-                    None => cut(start),
+                let free = free_edges(start, &rooms[k], walls);
+                let try_ext = |which: &[usize]| -> Option<(LinePoly, usize)> {
+                    let ext = extend(start, which, p)?;
+                    match cut(&ext) {
+                        (c, n) if n > 0 => pull_back(&c, start, &ext)
+                            .filter(LinePoly::is_simple)
+                            .map(|back| (back, n)),
+                        _ => None,
+                    }
+                };
+                if let Some(r) = try_ext(&free) {
+                    return r;
                 }
+                if free.len() > 1 {
+                    let mut one: Option<(LinePoly, usize)> = None;
+                    for &i in &free {
+                        if let Some(r) = try_ext(&[i]) {
+                            if one
+                                .as_ref()
+                                .is_none_or(|b| fit(&r.0, &rooms[k]) > fit(&b.0, &rooms[k]))
+                            {
+                                one = Some(r);
+                            }
+                        }
+                    }
+                    if let Some(r) = one {
+                        return r;
+                    }
+                }
+                cut(start)
             };
             let (mut best, mut n) = cut_extended(poly);
             if let Some(b) = boxes.get(k).and_then(|b| b.as_ref()) {
@@ -111,38 +133,39 @@ pub fn cut_rooms(
     (out, count)
 }
 
-/// The outline with its edges that have no wall face behind them moved outward by
-/// `p.extend`; `None` when it has none. (A cut must then bring them back: the face nearest the
-/// room's points is the wall between it and whatever the edge reached into.)
-fn extend_free_edges(
-    poly: &LinePoly,
-    room: &[[f64; 2]],
-    walls: &ClassPoints,
-    p: &Params,
-) -> Option<LinePoly> {
-    if p.extend <= 0.0 {
-        return None;
-    }
+/// The edges of `poly` with no wall face behind them.
+fn free_edges(poly: &LinePoly, room: &[[f64; 2]], walls: &ClassPoints) -> Vec<usize> {
     let pts = RoomPoints::new(room.to_vec());
     let search = Search {
         outward: 0.15,
         inward: 0.15,
         min_support: 0.3,
     };
-    let mut ext = poly.clone();
-    let mut moved = false;
-    for (i, e) in poly.edges().iter().enumerate() {
-        let walled = find_face(e, &pts, walls, &search).is_some_and(|f| f.points > 0);
-        if walled {
-            continue;
-        }
-        ext.lines[i].c += e.outward * p.extend;
-        moved = true;
-    }
-    (moved && ext.is_simple()).then_some(ext)
+    poly.edges()
+        .iter()
+        .enumerate()
+        .filter(|(_, e)| find_face(e, &pts, walls, &search).is_none_or(|f| f.points == 0))
+        .map(|(i, _)| i)
+        .collect()
 }
 
-/// `cut` with every line that `extend_free_edges` moved (from `start` to `ext`) and that still
+/// The outline with the edges `which` (free ones, `free_edges`) moved outward by `p.extend`;
+/// `None` when there are none or the outline would cross itself. (A cut must then bring them
+/// back: the face nearest the room's points is the wall between it and whatever the edge
+/// reached into.)
+fn extend(poly: &LinePoly, which: &[usize], p: &Params) -> Option<LinePoly> {
+    if p.extend <= 0.0 || which.is_empty() {
+        return None;
+    }
+    let edges = poly.edges();
+    let mut ext = poly.clone();
+    for &i in which {
+        ext.lines[i].c += edges[i].outward * p.extend;
+    }
+    ext.is_simple().then_some(ext)
+}
+
+/// `cut` with every line that `extend` moved (from `start` to `ext`) and that still
 /// bounds it clipped back to its place in `start`.
 fn pull_back(cut: &LinePoly, start: &LinePoly, ext: &LinePoly) -> Option<LinePoly> {
     let mut out = cut.clone();
