@@ -84,39 +84,41 @@ pub fn cut_rooms(
             // Edges with no wall behind them may stop short of a wall of another direction
             // (the floor's sparse acute corner): pushed out, they are cut back by it.
             // An edge no cut brought back returns to where it was.
-            // All free edges pushed at once first; when that brings none back (the edges
-            // pushed past a wall make its cut front the next room's floor), each on its own.
+            let try_ext = |base: &LinePoly, which: &[usize]| -> Option<(LinePoly, usize)> {
+                let ext = extend(base, which, p)?;
+                match cut(&ext) {
+                    (c, n) if n > 0 => pull_back(&c, base, &ext)
+                        .filter(LinePoly::is_simple)
+                        .map(|back| (back, n)),
+                    _ => None,
+                }
+            };
+            // All free edges pushed at once first. When that brings none back (pushed past a
+            // wall, every cut fronts the next rooms' floor too), each in turn on its own, on
+            // the outline the ones before it left.
             let cut_extended = |start: &LinePoly| -> (LinePoly, usize) {
                 let free = free_edges(start, &rooms[k], walls);
-                let try_ext = |which: &[usize]| -> Option<(LinePoly, usize)> {
-                    let ext = extend(start, which, p)?;
-                    match cut(&ext) {
-                        (c, n) if n > 0 => pull_back(&c, start, &ext)
-                            .filter(LinePoly::is_simple)
-                            .map(|back| (back, n)),
-                        _ => None,
-                    }
-                };
-                if let Some(r) = try_ext(&free) {
+                if let Some(r) = try_ext(start, &free) {
                     return r;
                 }
+                let (mut current, mut n) = (start.clone(), 0);
                 if free.len() > 1 {
-                    let mut one: Option<(LinePoly, usize)> = None;
-                    for &i in &free {
-                        if let Some(r) = try_ext(&[i]) {
-                            if one
-                                .as_ref()
-                                .is_none_or(|b| fit(&r.0, &rooms[k]) > fit(&b.0, &rooms[k]))
-                            {
-                                one = Some(r);
-                            }
+                    for line in free.iter().map(|&i| start.lines[i]) {
+                        let Some(i) = current.lines.iter().position(|l| *l == line) else {
+                            continue;
+                        };
+                        if let Some((c, m)) = try_ext(&current, &[i]) {
+                            (current, n) = (c, n + m);
                         }
                     }
-                    if let Some(r) = one {
-                        return r;
-                    }
                 }
-                cut(start)
+                if n > 0 {
+                    // And the cuts the outline they left still needs.
+                    let (c, m) = cut(&current);
+                    (c, n + m)
+                } else {
+                    cut(start)
+                }
             };
             let (mut best, mut n) = cut_extended(poly);
             if let Some(b) = boxes.get(k).and_then(|b| b.as_ref()) {
@@ -149,7 +151,8 @@ fn free_edges(poly: &LinePoly, room: &[[f64; 2]], walls: &ClassPoints) -> Vec<us
         .collect()
 }
 
-/// The outline with the edges `which` (free ones, `free_edges`) moved outward by `p.extend`;
+/// The outline with the edges `which` (free ones, `free_edges`) moved outward by `p.extend`
+/// (or less, see below);
 /// `None` when there are none or the outline would cross itself. (A cut must then bring them
 /// back: the face nearest the room's points is the wall between it and whatever the edge
 /// reached into.)
@@ -158,9 +161,21 @@ fn extend(poly: &LinePoly, which: &[usize], p: &Params) -> Option<LinePoly> {
         return None;
     }
     let edges = poly.edges();
+    let n = poly.lines.len();
     let mut ext = poly.clone();
     for &i in which {
-        ext.lines[i].c += edges[i].outward * p.extend;
+        // Where its neighbours meet beyond the edge (a cut that came before has closed the
+        // corner), it is pushed only most of the way there: further it would vanish.
+        let (a, b) = (poly.lines[(i + n - 1) % n], poly.lines[(i + 1) % n]);
+        let room = a.dir.meet(a.c, &b.dir, b.c).map(|(s, _)| {
+            let q = a.dir.point(s, a.c);
+            (edges[i].dir.across(q) - edges[i].c) * edges[i].outward
+        });
+        let push = match room {
+            Some(r) if r > 0.0 => p.extend.min(0.9 * r),
+            _ => p.extend,
+        };
+        ext.lines[i].c += edges[i].outward * push;
     }
     ext.is_simple().then_some(ext)
 }
@@ -473,6 +488,45 @@ fn face_across(
 mod tests {
     use super::*;
     use crate::geometry::{Grid, Rect, RectPoly};
+
+    #[test]
+    fn a_free_edge_is_pushed_short_of_where_its_neighbours_meet() {
+        // A 4 x 4 m box whose top-right corner a 45° cut (x + y = 5) has taken: the top edge
+        // runs from x = 0 to 1 only, and its neighbours (x = 0 and the cut) meet 1 m above it.
+        let d = Dir::new(135f64.to_radians());
+        let poly = LinePoly::from_rectpoly(
+            &RectPoly::from_rect(&Rect {
+                x0: 0.0,
+                y0: 0.0,
+                x1: 4.0,
+                y1: 4.0,
+            }),
+            0.0,
+        )
+        .clip(
+            d,
+            d.across([2.5, 2.5]),
+            d.across([0.0, 0.0]) < d.across([2.5, 2.5]),
+        )
+        .unwrap();
+        let edges = poly.edges();
+        let top = (0..edges.len())
+            .find(|&i| edges[i].dir.is_axis() && (edges[i].c.abs() - 4.0).abs() < 1e-9)
+            .unwrap();
+        let p = crate::Config::default().cuts;
+        assert!(p.extend > 1.0);
+        let ext = extend(&poly, &[top], &p).expect("pushed");
+        assert!(ext.is_simple());
+        let e = ext.edges()[top];
+        assert!(
+            ((e.c - edges[top].c) * e.outward - 0.9).abs() < 1e-9,
+            "{e:?}"
+        );
+        // Pushed all the way it would have vanished, the outline crossing itself.
+        let mut far = poly.clone();
+        far.lines[top].c += edges[top].outward * p.extend;
+        assert!(!far.is_simple());
+    }
 
     #[test]
     fn a_diagonal_wall_cuts_a_rooms_corner() {
