@@ -489,26 +489,29 @@ mod tests {
     use super::*;
     use crate::geometry::{Grid, Rect, RectPoly};
 
+    /// The box from the origin to (`x1`, `y1`) as a polygon of lines.
+    fn boxed(x1: f64, y1: f64) -> LinePoly {
+        let r = Rect {
+            x0: 0.0,
+            y0: 0.0,
+            x1,
+            y1,
+        };
+        LinePoly::from_rectpoly(&RectPoly::from_rect(&r), 0.0)
+    }
+
     #[test]
     fn a_free_edge_is_pushed_short_of_where_its_neighbours_meet() {
         // A 4 x 4 m box whose top-right corner a 45° cut (x + y = 5) has taken: the top edge
         // runs from x = 0 to 1 only, and its neighbours (x = 0 and the cut) meet 1 m above it.
         let d = Dir::new(135f64.to_radians());
-        let poly = LinePoly::from_rectpoly(
-            &RectPoly::from_rect(&Rect {
-                x0: 0.0,
-                y0: 0.0,
-                x1: 4.0,
-                y1: 4.0,
-            }),
-            0.0,
-        )
-        .clip(
-            d,
-            d.across([2.5, 2.5]),
-            d.across([0.0, 0.0]) < d.across([2.5, 2.5]),
-        )
-        .unwrap();
+        let poly = boxed(4.0, 4.0)
+            .clip(
+                d,
+                d.across([2.5, 2.5]),
+                d.across([0.0, 0.0]) < d.across([2.5, 2.5]),
+            )
+            .unwrap();
         let edges = poly.edges();
         let top = (0..edges.len())
             .find(|&i| edges[i].dir.is_axis() && (edges[i].c.abs() - 4.0).abs() < 1e-9)
@@ -532,15 +535,7 @@ mod tests {
     fn a_diagonal_wall_cuts_a_rooms_corner() {
         // A 6 x 4 m room; a 45° wall 0.12 m thick cuts its top-right corner through (6, 2.2)
         // and (4.2, 4), faces 6 cm either side of that line.
-        let poly = LinePoly::from_rectpoly(
-            &RectPoly::from_rect(&Rect {
-                x0: 0.0,
-                y0: 0.0,
-                x1: 6.0,
-                y1: 4.0,
-            }),
-            0.0,
-        );
+        let poly = boxed(6.0, 4.0);
         let d = Dir::new(135f64.to_radians());
         let c0 = d.across([6.0, 2.2]);
         let mut xy = Vec::new();
