@@ -186,7 +186,22 @@ fn the_wings_exterior_wall_reaches_the_joint() {
     // crossing walls there once made a false face for it, and pushing it out with the room's
     // other free edges made every cut front too little of the room, so the exterior wall stopped
     // 1.3 m short (and its neighbour 1.1 m).
-    let mut o = SynthOptions::for_difficulty(302, Difficulty::Medium);
+    exterior_walls_within(302, Difficulty::Medium, 0.1);
+}
+
+#[test]
+fn a_room_stops_at_the_exterior_corner_of_the_joint() {
+    // Seed 330 (hard: rotated, georeferenced, noisy): at the joint a room of the main block's
+    // frame has an obtuse exterior corner, one of its walls in the room's own direction and the
+    // other oblique. Its box's free edge, pushed out for the oblique cut, was left where the cut
+    // and the room's side met outside the building, 1.2-1.8 m past the corner.
+    exterior_walls_within(330, Difficulty::Hard, 0.1);
+}
+
+/// Asserts that every exterior wall of the angled plan of `seed` is within `tolerance` of its
+/// reference length.
+fn exterior_walls_within(seed: u64, d: Difficulty, tolerance: f64) {
+    let mut o = SynthOptions::for_difficulty(seed, d);
     o.layout = spacewise_synth::LayoutKind::Angled;
     let (r, _) = run(&o, &Config::default());
     let reference = reference_of(&o);
@@ -201,8 +216,8 @@ fn the_wings_exterior_wall_reaches_the_joint() {
             .find(|m| m.reference == w.id)
             .expect("scored");
         assert!(
-            m.length_error < 0.1,
-            "exterior wall {}: length off by {:.3} m\n{}",
+            m.length_error < tolerance,
+            "seed {seed}: exterior wall {}: length off by {:.3} m\n{}",
             w.id,
             m.length_error,
             r.table()

@@ -22,7 +22,7 @@
 
 use super::face::{find_face, RoomPoints, Search};
 use crate::config::Cuts as Params;
-use crate::geometry::{quantile, Dir, LinePoly};
+use crate::geometry::{quantile, Dir, Grid, LineEdge, LinePoly};
 use crate::scene::ClassPoints;
 
 /// The cut outlines; `rooms` are the rooms' labelled points and `ceilings` their ceiling
@@ -87,7 +87,7 @@ pub fn cut_rooms(
             let try_ext = |base: &LinePoly, which: &[usize]| -> Option<(LinePoly, usize)> {
                 let ext = extend(base, which, p)?;
                 match cut(&ext) {
-                    (c, n) if n > 0 => pull_back(&c, base, &ext)
+                    (c, n) if n > 0 => pull_back(&c, base, &ext, walls)
                         .filter(LinePoly::is_simple)
                         .map(|back| (back, n)),
                     _ => None,
@@ -180,23 +180,52 @@ fn extend(poly: &LinePoly, which: &[usize], p: &Params) -> Option<LinePoly> {
     ext.is_simple().then_some(ext)
 }
 
-/// `cut` with every line that `extend` moved (from `start` to `ext`) and that still
-/// bounds it clipped back to its place in `start`.
-fn pull_back(cut: &LinePoly, start: &LinePoly, ext: &LinePoly) -> Option<LinePoly> {
+/// `cut` with every line that `extend` moved (from `start` to `ext`) clipped back to its place
+/// in `start` where no cut brought it back: where it still bounds `cut`, or where the cuts
+/// closed the outline beyond it along lines with no wall there (under half their length with
+/// wall points on them: outside the building, past an exterior corner whose other wall runs in
+/// the room's own direction and so is no cut). An acute corner the floor hardly reaches is
+/// closed by the walls themselves.
+fn pull_back(
+    cut: &LinePoly,
+    start: &LinePoly,
+    ext: &LinePoly,
+    walls: &ClassPoints,
+) -> Option<LinePoly> {
+    let start_edges = start.edges();
     let mut out = cut.clone();
-    for (s, e) in start.lines.iter().zip(&ext.lines) {
+    for ((s, e), se) in start.lines.iter().zip(&ext.lines).zip(&start_edges) {
         if s.c == e.c {
             continue;
         }
-        let Some(edge) = out
+        // The room lies on the edge's low side when its outward normal is +dir.n.
+        let low = se.outward > 0.0;
+        let bounds = out
             .edges()
             .into_iter()
-            .find(|x| x.dir == e.dir && (x.c - e.c).abs() < 1e-9)
-        else {
-            continue;
-        };
-        // The room lies on the edge's low side when its outward normal is +dir.n.
-        out = out.clip(e.dir, s.c, edge.outward > 0.0)?;
+            .any(|x| x.dir == e.dir && (x.c - e.c).abs() < 1e-9);
+        if !bounds {
+            let Some(beyond) = out.clip(e.dir, s.c, !low) else {
+                continue;
+            };
+            let (mut walled, mut all) = (0, 0);
+            for x in beyond.edges() {
+                if !(x.dir == s.dir && (x.c - s.c).abs() < 1e-9) {
+                    // On the edge's line or just behind it (5 cm in front to 15 cm behind).
+                    let (w, n) =
+                        samples_with_points(&x, &walls.xy, &walls.grid, 0.05, (-0.05, 0.15));
+                    (walled, all) = (walled + w, all + n);
+                }
+            }
+            if 2 * walled >= all {
+                continue;
+            }
+            tracing::debug!(
+                "{walled} of {all} samples walled on {:.2} m² beyond a pushed edge: pulled back",
+                beyond.area()
+            );
+        }
+        out = out.clip(e.dir, s.c, low)?;
     }
     Some(out)
 }
@@ -369,23 +398,41 @@ fn fronted_share(poly: &LinePoly, d: &Dir, c: f64, room: &RoomPoints) -> f64 {
     else {
         return 0.0;
     };
+    // A box 0.2 m along, 0.6 m deep into the room.
+    let (hits, n) = samples_with_points(&e, &room.pts, &room.grid, 0.1, (-0.6, -1e-12));
+    hits as f64 / n as f64
+}
+
+/// Samples every 0.1 m along an edge, and how many of them have points of `pts` within `half`
+/// along and between `outward.0` and `outward.1` outward of it.
+fn samples_with_points(
+    e: &LineEdge,
+    pts: &[[f64; 2]],
+    grid: &Grid,
+    half: f64,
+    outward: (f64, f64),
+) -> (usize, usize) {
     let n = ((e.a1 - e.a0) / 0.1).ceil().max(1.0) as usize;
-    let mut fronted = 0;
+    let mut hits = 0;
     for k in 0..n {
         let a = e.a0 + (k as f64 + 0.5) * (e.a1 - e.a0) / n as f64;
-        // A box 0.2 m along, 0.6 m deep into the room.
-        let b = d.band(a - 0.1, a + 0.1, c, c - e.outward * 0.6);
+        let b = e.dir.band(
+            a - half,
+            a + half,
+            e.c + e.outward * outward.0,
+            e.c + e.outward * outward.1,
+        );
         let mut hit = false;
-        room.grid.for_each_in(&b, |i| {
+        grid.for_each_in(&b, |i| {
             if !hit {
-                let q = room.pts[i];
-                let (s, t) = (d.along(q), (c - d.across(q)) * e.outward);
-                hit = (s - a).abs() <= 0.1 && t > 0.0 && t <= 0.6;
+                let q = pts[i];
+                let (s, t) = (e.dir.along(q), (e.dir.across(q) - e.c) * e.outward);
+                hit = (s - a).abs() <= half && t >= outward.0 && t <= outward.1;
             }
         });
-        fronted += hit as usize;
+        hits += hit as usize;
     }
-    fronted as f64 / n as f64
+    (hits, n)
 }
 
 /// Groups of points within `gap` of each other (cells of `gap` metres, 8-connected).
