@@ -26,13 +26,17 @@ import time
 PY = r"""
 import sys, time
 t0 = time.perf_counter()
+import numpy  # whoever has arrays has numpy loaded: not the call's cost
 import spacewise
 t1 = time.perf_counter()
 c = spacewise.read(sys.argv[1])
 t2 = time.perf_counter()
 if sys.argv[3] == "arrays":
-    m = spacewise.reconstruct(c.xyz, c.classes, c.spaces, labels=c.labels)
+    xyz, classes, spaces, labels = c.xyz, c.classes, c.spaces, c.labels
+    tg = time.perf_counter()
+    m = spacewise.reconstruct(xyz, classes, spaces, labels=labels)
 else:
+    tg = t2
     m = spacewise.reconstruct(c)
 t3 = time.perf_counter()
 out = sys.argv[2]
@@ -41,7 +45,7 @@ open(out + "/plan.svg", "w").write(m.plan_svg(c))
 m.write_ifc(out + "/model.ifc")
 m.write_glb(out + "/model.glb")
 t4 = time.perf_counter()
-print(f"import {t1 - t0:.3f} read {t2 - t1:.3f} reconstruct {t3 - t2:.3f} write {t4 - t3:.3f}")
+print(f"import {t1 - t0:.3f} read {t2 - t1:.3f} reconstruct {t3 - t2:.3f} write {t4 - t3:.3f} getters {tg - t2:.3f}")
 """
 
 

@@ -1,16 +1,17 @@
 //! `spacewise.read` and `Cloud`: a cloud file read by `spacewise_cloud::read_path` (every
 //! format the binary reads), its columns offered as numpy arrays.
 
-use crate::arrays::{self, code_of, labels_list};
+use crate::arrays::{self, labels_list};
 use crate::errors;
-use numpy::{PyArray1, PyArray2, PyArrayMethods};
+use crate::points;
+use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyList;
-use spacewise_cloud::{ClassMap, PointCloud, ReadOptions, Role, NO_SPACE};
+use spacewise_cloud::{ClassMap, PointCloud, ReadOptions, Role};
 use std::path::PathBuf;
 
-/// A point cloud read from a file (or made by `synth`): coordinates, a class and a space per
-/// point. The arrays are made on each access (copies of the library's columns).
+/// A point cloud read from a file (or made by `synth`, or of arrays): coordinates, a class and
+/// a space per point. The arrays are made on each access (copies of the library's columns).
 #[pyclass(frozen, module = "spacewise")]
 pub struct Cloud {
     pub inner: PointCloud,
@@ -20,33 +21,44 @@ pub struct Cloud {
 
 #[pymethods]
 impl Cloud {
-    /// The coordinates, float64 of shape (n, 3), in the file's (world) coordinates.
+    /// A cloud of arrays, as `reconstruct` takes them: `xyz` (n, 3), `classes` (n codes of
+    /// `class_map`, `CLASS_CODES` by default; None: no point has a class), `spaces` (n
+    /// integers, negative for no space: the labels themselves, or indices into `labels`).
+    /// The points are copied once into the library's columns (see `reconstruct`).
+    #[new]
+    #[pyo3(signature = (xyz, classes = None, spaces = None, *, labels = None, class_map = None))]
+    fn new(
+        xyz: &Bound<'_, PyAny>,
+        classes: Option<&Bound<'_, PyAny>>,
+        spaces: Option<&Bound<'_, PyAny>>,
+        labels: Option<&Bound<'_, PyAny>>,
+        class_map: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Cloud> {
+        let map = arrays::class_map(class_map, arrays::array_codes)?;
+        let labels = arrays::labels(labels)?;
+        let inner = points::cloud(xyz, classes, spaces, labels.as_deref(), &map)?;
+        Ok(Cloud { inner, path: None })
+    }
+
+    /// The coordinates, float64 of shape (n, 3), in the file's (world) coordinates; in
+    /// Fortran order (each column contiguous, as the library stores them), so that giving
+    /// them back to `reconstruct` copies whole columns.
     #[getter]
     fn xyz<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let c = &self.inner;
-        let mut v = Vec::with_capacity(3 * c.len());
-        for i in 0..c.len() {
-            v.extend([c.x[i], c.y[i], c.z[i]]);
-        }
-        PyArray1::from_vec(py, v).reshape([c.len(), 3])
+        points::xyz(py, &self.inner)
     }
 
     /// The class of each point, uint8 in `spacewise.CLASS_CODES` (the thesis's 0 ceiling,
     /// 1 floor, 2 furniture, 3 wall; 4 door, 5 window, 6 beam, 7 column, 255 other).
     #[getter]
     fn classes<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u8>> {
-        PyArray1::from_vec(py, self.inner.class.iter().map(|&c| code_of(c)).collect())
+        points::class_codes(py, &self.inner.class)
     }
 
     /// The space of each point, int64: an index into `labels`, -1 for no space.
     #[getter]
     fn spaces<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
-        let s = self.inner.space.iter();
-        PyArray1::from_vec(
-            py,
-            s.map(|&s| if s == NO_SPACE { -1 } else { s as i64 })
-                .collect(),
-        )
+        points::space_indices(py, &self.inner.space)
     }
 
     /// The space labels (int or str) that `spaces` indexes.

@@ -9,7 +9,8 @@
 //! hierarchy ([`errors`]).
 //!
 //! - [`cloud`]: `read` and `Cloud` (numpy columns of a read file);
-//! - [`arrays`]: numpy arrays, labels, adjacency and class maps into the library's types;
+//! - [`points`]: numpy arrays into the library's `PointCloud` and its columns back out;
+//! - [`arrays`]: labels, adjacency and class maps into the library's types;
 //! - [`reconstruct`]: `reconstruct` and its configuration;
 //! - [`model`]: `Model` and its typed elements, `model.json`, IFC, glTF, SVG;
 //! - [`scores`]: `synth` and `evaluate`.
@@ -18,6 +19,7 @@ mod arrays;
 mod cloud;
 mod errors;
 mod model;
+mod points;
 mod reconstruct;
 mod scores;
 

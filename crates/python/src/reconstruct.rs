@@ -6,11 +6,12 @@ use crate::arrays;
 use crate::cloud::Cloud;
 use crate::errors::{self, ConfigError, ReconstructError};
 use crate::model::Model;
-use numpy::{PyReadonlyArray2, PyUntypedArrayMethods};
+use crate::points;
+use numpy::ndarray::Ix2;
+use numpy::PyUntypedArrayMethods;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyString};
 use spacewise_cloud::PointCloud;
-use spacewise_model::Label;
 use spacewise_pipeline::{Config, Input, PipelineError, Preset};
 use std::path::PathBuf;
 
@@ -84,17 +85,10 @@ fn pipeline_error(e: PipelineError, file: Option<&PathBuf>) -> PyErr {
 
 /// Stations as an (n, 3) float64 array.
 fn stations(obj: &Bound<'_, PyAny>) -> PyResult<Vec<[f64; 3]>> {
-    let a = obj
-        .extract::<PyReadonlyArray2<'_, f64>>()
-        .or_else(|_| {
-            obj.py()
-                .import("numpy")?
-                .call_method1("asarray", (obj, "float64"))?
-                .extract::<PyReadonlyArray2<'_, f64>>()
-        })
-        .map_err(|_| errors::input("stations must be an array of shape (n, 3)"))?;
+    let shape_error = || errors::input("stations must be an array of shape (n, 3)");
+    let a = arrays::float64::<Ix2>(obj).ok_or_else(shape_error)?;
     if a.shape()[1] != 3 {
-        return Err(errors::input("stations must be an array of shape (n, 3)"));
+        return Err(shape_error());
     }
     Ok(a.as_array()
         .rows()
@@ -136,28 +130,37 @@ pub fn reconstruct<'py>(
     stations: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Model> {
     let cfg = build_config(preset, config)?;
+    let given_labels = arrays::labels(labels)?;
     let given = xyz.cast::<Cloud>().ok();
-    let made;
-    let (cloud, file): (&PointCloud, Option<&PathBuf>) = match given {
-        Some(c) => {
+    // A cloud of arrays is this call's own (segmented in place when it has no classes); a
+    // `Cloud` is the caller's, read as it is.
+    let mut made = match given {
+        Some(_) => {
             if classes.is_some() || spaces.is_some() || labels.is_some() {
                 return Err(errors::input(
                     "reconstruct(cloud): the Cloud carries its classes and spaces; give arrays or a Cloud, not both",
                 ));
             }
-            (&c.get().inner, c.get().path.as_ref())
+            None
         }
         None => {
             let map = arrays::class_map(class_map, arrays::array_codes)?;
             let classes = classes.filter(|c| !c.is_none());
-            made = arrays::cloud(xyz, classes, spaces, labels, &map)?;
-            (&made, None)
+            let spaces = spaces.filter(|s| !s.is_none());
+            Some(points::cloud(
+                xyz,
+                classes,
+                spaces,
+                given_labels.as_deref(),
+                &map,
+            )?)
         }
     };
-    let given_labels: Option<Vec<Label>> = labels
-        .filter(|l| !l.is_none())
-        .map(|l| l.try_iter()?.map(|x| arrays::label(&x?)).collect())
-        .transpose()?;
+    let (cloud, file): (&PointCloud, Option<&PathBuf>) = match (&given, &made) {
+        (Some(c), _) => (&c.get().inner, c.get().path.as_ref()),
+        (None, Some(m)) => (m, None),
+        (None, None) => unreachable!("arrays make a cloud"),
+    };
     let adj = adjacency
         .filter(|a| !a.is_none())
         .map(|a| arrays::adjacency(a, given_labels.as_deref(), cloud))
@@ -173,10 +176,11 @@ pub fn reconstruct<'py>(
             "stations: the cloud is labelled, so there is nothing to seed",
         ));
     }
+    let given = given.as_ref().map(|c| &c.get().inner);
     let out = py.detach(|| match unlabelled {
         None => spacewise_pipeline::reconstruct_building_with(
             &Input {
-                semantic: cloud,
+                semantic: given.or(made.as_ref()).expect("a cloud"),
                 spaces: space_cloud,
                 adjacency: adj.as_ref(),
             },
@@ -188,8 +192,18 @@ pub fn reconstruct<'py>(
                 Some(s) => spacewise_segment::Seeds::Stations(s),
                 None => spacewise_segment::Seeds::None,
             };
-            let mut raw = cloud.clone();
-            spacewise_pipeline::reconstruct_raw(&mut raw, &seeds, &cfg, &mut |_| {})
+            // The segmentation writes each point's class and space: into the cloud of arrays
+            // itself, into a copy of a caller's `Cloud`.
+            let mut copy;
+            let raw = match (&mut made, given) {
+                (Some(m), _) => m,
+                (None, Some(g)) => {
+                    copy = g.clone();
+                    &mut copy
+                }
+                (None, None) => unreachable!("arrays make a cloud"),
+            };
+            spacewise_pipeline::reconstruct_raw(raw, &seeds, &cfg, &mut |_| {})
                 .map(|r| r.reconstruction)
         }
     });

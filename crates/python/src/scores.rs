@@ -2,7 +2,7 @@
 //! `spacewise.evaluate` (a model scored against a reference, `spacewise_eval`), as the
 //! binary's `synth` and `eval --json` make them.
 
-use crate::arrays::{code_of, pair_list};
+use crate::arrays::pair_list;
 use crate::cloud::Cloud;
 use crate::errors;
 use crate::model::Model;
@@ -103,7 +103,6 @@ pub fn synth(
     let reference = Model::written(&b.reference, Vec::new())?;
     let pairs = pair_list(py, &b.adjacency.label_pairs())?;
     let stations: Vec<f64> = b.stations.iter().flatten().copied().collect();
-    let truth = b.surface.iter().map(|&c| code_of(c)).collect();
     let cloud = if raw { b.raw_cloud() } else { b.cloud };
     Ok(Synthetic {
         cloud: Py::new(
@@ -118,7 +117,7 @@ pub fn synth(
         stations: PyArray1::from_vec(py, stations)
             .reshape([b.stations.len(), 3])?
             .unbind(),
-        truth: PyArray1::from_vec(py, truth).unbind(),
+        truth: crate::points::class_codes(py, &b.surface).unbind(),
     })
 }
 

@@ -85,3 +85,51 @@ def test_synth_and_evaluate(scan):
     assert "thickness" in flat and "length" in flat
     assert spacewise.CLASS_CODES["wall"] == 3 and spacewise.CLASS_CODES["ceiling"] == 0
     assert "[placement]" in spacewise.config("thesis")
+
+
+def test_cloud_of_arrays_gives_its_arrays_back(scan):
+    c = scan.cloud
+    assert c.xyz.flags["F_CONTIGUOUS"] and c.xyz.shape == (len(c), 3)
+    made = spacewise.Cloud(c.xyz, c.classes, c.spaces, labels=c.labels)
+    assert made.path is None and len(made) == len(c)
+    assert np.array_equal(made.xyz, c.xyz) and np.array_equal(made.classes, c.classes)
+    assert np.array_equal(made.spaces, c.spaces) and made.labels == c.labels
+    # C order, the rows interleaved, is laid into the same columns.
+    again = spacewise.Cloud(np.ascontiguousarray(c.xyz), c.classes, c.spaces, labels=c.labels)
+    assert np.array_equal(again.xyz, c.xyz)
+    assert spacewise.reconstruct(made).to_json() == spacewise.reconstruct(c).to_json()
+    # Without classes or spaces: every point "other" (255), in no space (-1).
+    bare = spacewise.Cloud(c.xyz)
+    assert set(np.unique(bare.classes)) == {255} and set(np.unique(bare.spaces)) == {-1}
+
+
+def test_space_values_of_every_dtype_and_size():
+    xyz = np.zeros((8, 3))
+    classes = np.array([3, 3, 1, 1, 0, 0, 2, 2], dtype=np.uint8)
+    values = [5, 5, -1, 70_000, 5, 2**40, -7, 70_000]
+    # Labels interned in order of first appearance, small ones and large alike.
+    expect_labels = [5, 70_000, 2**40]
+    expect = [0, 0, -1, 1, 0, 2, -1, 1]
+    c = spacewise.Cloud(xyz, classes, np.array(values, dtype=np.int64))
+    assert c.labels == expect_labels and c.spaces.tolist() == expect
+    for dtype in (np.int8, np.int16, np.int32, np.uint8, np.uint16, np.uint32, np.uint64, np.float32, np.float64):
+        small = np.array([5, 5, -1, 9, 5, 7, -1, 9]).astype(dtype) if np.issubdtype(dtype, np.signedinteger) or dtype in (np.float32, np.float64) else np.array([5, 5, 0, 9, 5, 7, 0, 9]).astype(dtype)
+        c = spacewise.Cloud(xyz, classes, small)
+        got = [c.labels[i] if i >= 0 else -1 for i in c.spaces]
+        assert got == [int(v) if v >= 0 else -1 for v in small.tolist()], dtype
+    # A strided view is read as its values.
+    longer = np.repeat(np.array(values, dtype=np.int64), 2)
+    assert spacewise.Cloud(xyz, classes, longer[::2]).spaces.tolist() == expect
+    with pytest.raises(spacewise.InputError, match="not an index into the 2 labels"):
+        spacewise.Cloud(xyz, classes, np.array([0, 1, 2, 0, 0, 0, 0, 0]), labels=["a", "b"])
+    with pytest.raises(spacewise.InputError, match="too large"):
+        spacewise.Cloud(xyz, classes, np.array([2**63] * 8, dtype=np.uint64))
+
+
+def test_unknown_class_codes_are_counted():
+    xyz = np.zeros((6, 3))
+    c = spacewise.Cloud(xyz, np.array([3, 9, 9, 300, -2, 1], dtype=np.int32))
+    assert dict(c.unknown_codes) == {"9": 2, "300": 1, "-2": 1}
+    assert c.classes.tolist() == [3, 255, 255, 255, 255, 1]
+    m = spacewise.Cloud(xyz, np.array([13, 9, 9, 300, 300, 11]), class_map={"wall": 13, "floor": 11, "clutter": 300})
+    assert m.classes.tolist() == [3, 255, 255, 2, 2, 1] and dict(m.unknown_codes) == {"9": 2}

@@ -71,11 +71,25 @@ class WriteError(SpacewiseError):
 
 @final
 class Cloud:
-    """A point cloud read from a file (or made by synth). Each property is a new array."""
+    """A point cloud read from a file (or made by synth, or of arrays). Each property is a new
+    array (a copy of the library's column)."""
+
+    def __new__(
+        cls,
+        xyz: npt.ArrayLike,
+        classes: Optional[npt.ArrayLike] = None,
+        spaces: Optional[npt.ArrayLike] = None,
+        *,
+        labels: Optional[Sequence[_Label]] = None,
+        class_map: Optional[_ClassSpec] = None,
+    ) -> Cloud:
+        """A cloud of arrays, as reconstruct takes them (the points copied once into the
+        library's columns): to reconstruct from, or to draw with Model.plan_svg."""
 
     @property
     def xyz(self) -> npt.NDArray[np.float64]:
-        """Coordinates, shape (n, 3)."""
+        """Coordinates, shape (n, 3), in Fortran order (each column contiguous, as the library
+        stores them)."""
     @property
     def classes(self) -> npt.NDArray[np.uint8]:
         """The class of each point in CLASS_CODES."""
