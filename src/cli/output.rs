@@ -5,13 +5,13 @@
 //! before it, never a mixture, and a failed or interrupted run leaves nothing behind.
 
 use super::print::errln;
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use clap::Args;
 use spacewise_cloud::PointCloud;
+use spacewise_export::ifc::IfcOptions;
 use spacewise_export::outputs::{Options, OutputDir, Owned};
 use spacewise_model::Model;
-use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Duration;
 
 /// The flags of every command that writes files.
@@ -68,9 +68,9 @@ pub fn model_files(
     cloud: Option<&PointCloud>,
     crs: &str,
 ) -> Result<(Model, Vec<String>)> {
-    let clean = spacewise_export::sanitize::sanitize(model);
-    let json = clean.model.to_json();
-    let m = Model::from_json(&json).context("the model does not read back")?;
+    let written =
+        spacewise_export::sanitize::written(model).context("the model does not read back")?;
+    let (m, json) = (written.model, written.json);
     write_file(tx, "model.json", |w| w.write_all(json.as_bytes()))?;
     let svg = spacewise_export::svg::plan(&m, cloud, 40_000);
     write_file(tx, "plan.svg", |w| w.write_all(svg.as_bytes()))?;
@@ -78,42 +78,13 @@ pub fn model_files(
     write_file(tx, "model.ifc", |w| w.write_all(ifc.as_bytes()))?;
     let glb = spacewise_export::glb::write(&m);
     write_file(tx, "model.glb", |w| w.write_all(&glb))?;
-    Ok((m, clean.repairs))
+    Ok((m, written.repairs))
 }
 
-/// Writes single files (`export --ifc`, `eval --report`) beside whatever their folders hold:
-/// one transaction per folder, begun in the folders' order (two runs never wait on each other
-/// crosswise), committed together at the end (in sequence: files in two folders are not one
-/// unit).
+/// Writes single files (`export --ifc`, `eval --report`) beside whatever their folders hold
+/// (`spacewise_export::outputs::write_files`).
 pub fn write_files(files: &[(&Path, Vec<u8>)], w: &WriteArgs) -> Result<()> {
-    let mut by_dir: BTreeMap<PathBuf, Vec<(String, &[u8])>> = BTreeMap::new();
-    for (path, bytes) in files {
-        let Some(name) = path.file_name().map(|n| n.to_string_lossy().into_owned()) else {
-            bail!("{}: is not a file name", path.display());
-        };
-        let dir = match path.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
-        let names = by_dir.entry(std::path::absolute(&dir)?).or_default();
-        if names.iter().any(|(n, _)| *n == name) {
-            bail!("{}: given twice", path.display());
-        }
-        names.push((name, bytes));
-    }
-    let mut txs = Vec::new();
-    for (dir, files) in &by_dir {
-        let names: Vec<String> = files.iter().map(|(n, _)| n.clone()).collect();
-        let tx = OutputDir::files(dir, &names, &options(w))?;
-        for (name, bytes) in files {
-            write_file(&tx, name, |w| w.write_all(bytes))?;
-        }
-        txs.push(tx);
-    }
-    for tx in txs {
-        tx.commit()?;
-    }
-    Ok(())
+    Ok(spacewise_export::outputs::write_files(files, &options(w))?)
 }
 
 /// Writes `model` (sanitized) as the `model.json` file `rel`; returns the sanitizer's repairs.
@@ -126,10 +97,5 @@ pub fn model_json(tx: &OutputDir, rel: impl AsRef<Path>, model: &Model) -> Resul
 /// The IFC4 text of `model`, named `file_name` in its header, georeferenced models with the
 /// projected CRS `crs`.
 pub fn ifc_text(model: &Model, file_name: &str, crs: &str) -> String {
-    let opts = spacewise_export::ifc::IfcOptions {
-        crs_name: crs.to_string(),
-        file_name: file_name.to_string(),
-        ..Default::default()
-    };
-    spacewise_export::ifc::write(model, &opts)
+    spacewise_export::ifc::write(model, &IfcOptions::named(file_name, crs))
 }

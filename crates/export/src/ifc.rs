@@ -55,6 +55,18 @@ impl Default for IfcOptions {
     }
 }
 
+impl IfcOptions {
+    /// The options every command writes with: `file_name` in the header, georeferenced models
+    /// in the projected CRS `crs`, the rest by default.
+    pub fn named(file_name: &str, crs: &str) -> IfcOptions {
+        IfcOptions {
+            crs_name: crs.to_string(),
+            file_name: file_name.to_string(),
+            ..Default::default()
+        }
+    }
+}
+
 /// Seconds since 1970 as `YYYY-MM-DDThh:mm:ss` (UTC).
 fn iso8601(secs: i64) -> String {
     let days = secs.div_euclid(86_400);

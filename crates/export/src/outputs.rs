@@ -587,6 +587,61 @@ impl Drop for OutputDir {
     }
 }
 
+/// Writes single files (`spacewise export --ifc`, `eval --report`, the Python package's
+/// `write_ifc`) beside whatever their folders hold: one [`OutputDir::files`] transaction per
+/// folder, begun in the folders' order (two runs never wait on each other crosswise),
+/// committed together at the end (in sequence: files in two folders are not one unit).
+///
+/// ```
+/// use spacewise_export::outputs::{write_files, Options};
+/// let dir = std::env::temp_dir().join(format!("spacewise-write-files-doc-{}", std::process::id()));
+/// std::fs::create_dir_all(&dir).unwrap();
+/// let (a, b) = (dir.join("a.txt"), dir.join("b.txt"));
+/// write_files(&[(a.as_path(), b"one"), (b.as_path(), b"two")], &Options::default()).unwrap();
+/// assert_eq!(std::fs::read_to_string(&b).unwrap(), "two");
+/// assert!(write_files(&[(a.as_path(), b"1"), (a.as_path(), b"2")], &Options::default()).is_err());
+/// # std::fs::remove_dir_all(&dir).unwrap();
+/// ```
+pub fn write_files<B: AsRef<[u8]>>(
+    files: &[(&Path, B)],
+    opts: &Options,
+) -> Result<(), OutputError> {
+    let mut by_dir: BTreeMap<PathBuf, Vec<(String, &[u8])>> = BTreeMap::new();
+    for (path, bytes) in files {
+        let bad = |what| OutputError::BadName {
+            path: path.to_path_buf(),
+            what,
+        };
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .ok_or_else(|| bad("is not a file name"))?;
+        let dir = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        let dir = std::path::absolute(&dir).map_err(io_err("resolve", &dir))?;
+        let names = by_dir.entry(dir).or_default();
+        if names.iter().any(|(n, _)| *n == name) {
+            return Err(bad("given twice"));
+        }
+        names.push((name, bytes.as_ref()));
+    }
+    let mut txs = Vec::new();
+    for (dir, files) in &by_dir {
+        let names: Vec<String> = files.iter().map(|(n, _)| n.clone()).collect();
+        let tx = OutputDir::files(dir, &names, opts)?;
+        for (name, bytes) in files {
+            tx.write(name, |w| w.write_all(bytes))?;
+        }
+        txs.push(tx);
+    }
+    for tx in txs {
+        tx.commit()?;
+    }
+    Ok(())
+}
+
 fn is_root() -> bool {
     // SAFETY: geteuid has no preconditions and cannot fail.
     unsafe { libc::geteuid() == 0 }

@@ -23,7 +23,7 @@
 //! A model that needs none of this comes back unchanged (and its files byte for byte as before).
 
 use spacewise_model::geom::{self, crosses_itself};
-use spacewise_model::{Label, Model, Space, Wall};
+use spacewise_model::{Label, Model, ModelError, Space, Wall};
 use std::collections::{BTreeMap, BTreeSet};
 
 /// Walls, polygon edges and openings shorter than this (m) are degenerate.
@@ -51,10 +51,47 @@ pub struct Sanitized {
     pub repairs: Vec<String>,
 }
 
+/// A model as the writers write it ([`written`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Written {
+    /// The sanitized model as its `model.json` holds it (numbers rounded to 0.1 mm), so that
+    /// every file written from it agrees with `model.json` to the digit.
+    pub model: Model,
+    /// Its `model.json`.
+    pub json: String,
+    /// The sanitizer's lines ([`Sanitized::repairs`]), to be reported as warnings.
+    pub repairs: Vec<String>,
+}
+
+/// The model every output is written from: sanitized, as `model.json`, and read back from it
+/// (what `spacewise reconstruct` and `edit` write, and what the Python package's `reconstruct`
+/// returns). Fails only if the sanitized model does not read back (its error), which would be a
+/// bug.
+///
+/// ```
+/// use spacewise_model::{Model, Wall};
+/// let mut m = Model::default();
+/// m.walls.push(Wall { id: "W1".into(), axis: [[0.0, 0.0], [4.000_04, 0.0]], thickness: 0.2,
+///     height: 2.7, base_elevation: 0.0, kind: Default::default(), spaces: vec![], evidence: None, storey: None });
+/// let w = spacewise_export::sanitize::written(&m).unwrap();
+/// assert_eq!(w.model.walls[0].axis[1][0], 4.0, "rounded as model.json has it");
+/// assert_eq!(w.json, w.model.to_json());
+/// ```
+pub fn written(m: &Model) -> Result<Written, ModelError> {
+    let clean = sanitize(m);
+    let json = clean.model.to_json();
+    let model = Model::from_json(&json)?;
+    Ok(Written {
+        model,
+        json,
+        repairs: clean.repairs,
+    })
+}
+
 /// The model with every degenerate element dropped or repaired (see the module documentation).
 ///
 /// ```
-/// use spacewise_model::{Label, Model, Space, Wall};
+/// use spacewise_model::{Label, Model, ModelError, Space, Wall};
 /// let mut m = Model::default();
 /// m.spaces.push(Space::new("S1", Label::Int(1), vec![[0.0, 0.0], [4.0, 0.0], [4.0, 3.0], [0.0, 3.0]], 0.0, 0.0));
 /// m.walls.push(Wall { id: "W1".into(), axis: [[0.0, 0.0], [4.0, 0.0]], thickness: 0.2, height: 2.6,

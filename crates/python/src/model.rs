@@ -11,7 +11,8 @@ use crate::cloud::Cloud;
 use crate::errors::{self, ModelError};
 use pyo3::prelude::*;
 use pyo3::types::PyList;
-use spacewise_export::outputs::{Options, OutputDir};
+use spacewise_export::ifc::{self, IfcOptions};
+use spacewise_export::outputs::{write_files, Options, OutputError};
 use spacewise_model as m;
 use std::path::{Path, PathBuf};
 
@@ -26,36 +27,23 @@ pub struct Model {
 }
 
 impl Model {
-    /// The model as the binary writes it: sanitized and read back from its `model.json`; the
-    /// sanitizer's repairs follow `warnings`.
+    /// The model as the binary writes it (`spacewise_export::sanitize::written`): sanitized and
+    /// read back from its `model.json`; the sanitizer's repairs follow `warnings`.
     pub fn written(model: &m::Model, mut warnings: Vec<String>) -> PyResult<Model> {
-        let clean = spacewise_export::sanitize::sanitize(model);
-        let json = clean.model.to_json();
-        let inner = m::Model::from_json(&json)
+        let w = spacewise_export::sanitize::written(model)
             .map_err(|e| ModelError::new_err(format!("the model does not read back: {e}")))?;
-        warnings.extend(clean.repairs);
-        Ok(Model { inner, warnings })
+        warnings.extend(w.repairs);
+        Ok(Model {
+            inner: w.model,
+            warnings,
+        })
     }
 }
 
 /// Writes `bytes` as the file `path` (beside whatever its folder holds), as the binary's
 /// `export` does: staged, then put in place whole.
-fn write_file(path: &Path, bytes: &[u8]) -> Result<(), String> {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .ok_or_else(|| format!("{}: is not a file name", path.display()))?;
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let dir = std::path::absolute(&dir).map_err(|e| format!("{}: {e}", path.display()))?;
-    let run = || -> Result<(), spacewise_export::outputs::OutputError> {
-        let tx = OutputDir::files(&dir, std::slice::from_ref(&name), &Options::default())?;
-        tx.write(&name, |w| w.write_all(bytes))?;
-        tx.commit()
-    };
-    run().map_err(|e| e.to_string())
+fn write_file(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    write_files(&[(path, bytes)], &Options::default())
 }
 
 /// The file name written into an IFC header: the file's own name.
@@ -144,15 +132,8 @@ impl Model {
     /// projected CRS `crs`.
     #[pyo3(signature = (file_name = "model.ifc", crs = "EPSG:25832"))]
     fn ifc(&self, py: Python<'_>, file_name: &str, crs: &str) -> String {
-        py.detach(|| {
-            let clean = spacewise_export::sanitize::sanitize(&self.inner);
-            let opts = spacewise_export::ifc::IfcOptions {
-                crs_name: crs.to_string(),
-                file_name: file_name.to_string(),
-                ..Default::default()
-            };
-            spacewise_export::ifc::write(&clean.model, &opts)
-        })
+        // The writers sanitize the model themselves.
+        py.detach(|| ifc::write(&self.inner, &IfcOptions::named(file_name, crs)))
     }
 
     /// Writes the model as IFC4 to `path` (as `spacewise export --ifc PATH`).
@@ -165,19 +146,14 @@ impl Model {
 
     /// The binary glTF (`.glb`) bytes.
     fn glb<'py>(&self, py: Python<'py>) -> Bound<'py, pyo3::types::PyBytes> {
-        let bytes = py.detach(|| {
-            spacewise_export::glb::write(&spacewise_export::sanitize::sanitize(&self.inner).model)
-        });
+        let bytes = py.detach(|| spacewise_export::glb::write(&self.inner));
         pyo3::types::PyBytes::new(py, &bytes)
     }
 
     /// Writes the model as binary glTF to `path` (as `spacewise export --glb PATH`).
     fn write_glb(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
-        py.detach(|| {
-            let clean = spacewise_export::sanitize::sanitize(&self.inner);
-            write_file(&path, &spacewise_export::glb::write(&clean.model))
-        })
-        .map_err(errors::write)
+        py.detach(|| write_file(&path, &spacewise_export::glb::write(&self.inner)))
+            .map_err(errors::write)
     }
 
     /// The SVG floor plan; with `points`, drawn over at most `max_points` of them (as
@@ -190,10 +166,7 @@ impl Model {
         max_points: usize,
     ) -> String {
         let cloud = points.as_ref().map(|c| &c.inner);
-        py.detach(|| {
-            let clean = spacewise_export::sanitize::sanitize(&self.inner);
-            spacewise_export::svg::plan(&clean.model, cloud, max_points)
-        })
+        py.detach(|| spacewise_export::svg::plan(&self.inner, cloud, max_points))
     }
 
     // Edit operations (moving a wall, merging or splitting spaces, ...) are being built in the
