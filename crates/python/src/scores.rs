@@ -32,9 +32,11 @@ pub struct Synthetic {
 /// `noise` (m), leaking labels, mislabels and outliers by `difficulty` ("easy", "medium",
 /// "hard"). `points` is about the number of points, `rotation` the plan's angle (degrees),
 /// `offset` (x, y, z) a georeferenced origin, `labels_on` "floor", "ceiling" or "both".
-/// `raw` gives the cloud as a scanner does: coordinates only. Deterministic per seed.
+/// `pilasters` is the share (0 to 1) of neighbouring window pairs with a pier standing out of
+/// the wall between them (and beside them), as `--pilasters SHARE`. `raw` gives the cloud as a
+/// scanner does: coordinates only. Deterministic per seed.
 #[pyfunction]
-#[pyo3(signature = (seed = 1, difficulty = "medium", *, points = None, layout = None, rooms = None, rotation = None, offset = None, labels_on = None, noise = None, storeys = 1, raw = false))]
+#[pyo3(signature = (seed = 1, difficulty = "medium", *, points = None, layout = None, rooms = None, rotation = None, offset = None, labels_on = None, noise = None, pilasters = None, storeys = 1, raw = false))]
 #[allow(clippy::too_many_arguments)]
 pub fn synth(
     py: Python<'_>,
@@ -47,6 +49,7 @@ pub fn synth(
     offset: Option<(f64, f64, f64)>,
     labels_on: Option<&str>,
     noise: Option<f64>,
+    pilasters: Option<f64>,
     storeys: usize,
     raw: bool,
 ) -> PyResult<Synthetic> {
@@ -95,6 +98,14 @@ pub fn synth(
     }
     if let Some(n) = noise {
         o.noise = n;
+    }
+    if let Some(p) = pilasters {
+        if !(0.0..=1.0).contains(&p) {
+            return Err(errors::input(format!(
+                "pilasters {p}: takes a share from 0 to 1"
+            )));
+        }
+        o.pilasters = p;
     }
     if !(1..=20).contains(&storeys) {
         return Err(errors::input(format!("storeys {storeys}: use 1 to 20")));

@@ -89,3 +89,17 @@ def test_synth_and_evaluate_equal_cli(binary, storey, tmp_path):
     (tmp_path / "model.json").write_text(model.to_json())
     cli = json.loads(run(binary, "eval", "--json", "--reference", storey / "reference.json", "--model", tmp_path / "model.json"))
     assert spacewise.evaluate(s.reference, model) == cli
+
+
+def test_synth_pilasters_as_the_flag(binary, tmp_path):
+    from conftest import run
+
+    s = spacewise.synth(seed=4, points=60_000, pilasters=1.0)
+    run(binary, "synth", "--seed", 4, "--points", 60_000, "--pilasters", 1, "--formats", "ply", "--out", tmp_path)
+    assert s.reference.to_json() == (tmp_path / "reference.json").read_text()
+    cli = spacewise.read(tmp_path / "cloud.ply")
+    assert np.array_equal(s.cloud.xyz, cli.xyz) and np.array_equal(s.cloud.classes, cli.classes)
+    plain = spacewise.synth(seed=4, points=60_000)
+    assert not np.array_equal(plain.cloud.xyz, s.cloud.xyz), "the piers are scanned"
+    with pytest.raises(spacewise.InputError, match="pilasters"):
+        spacewise.synth(seed=4, points=60_000, pilasters=1.5)

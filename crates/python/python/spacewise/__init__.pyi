@@ -274,10 +274,12 @@ def synth(
     offset: Optional[Tuple[float, float, float]] = None,
     labels_on: Optional[Literal["floor", "ceiling", "both"]] = None,
     noise: Optional[float] = None,
+    pilasters: Optional[float] = None,
     storeys: int = 1,
     raw: bool = False,
 ) -> Synthetic:
-    """A simulated scan of a generated building (spacewise synth)."""
+    """A simulated scan of a generated building (spacewise synth); pilasters is the share
+    (0 to 1) of neighbouring window pairs with a pier between them (--pilasters SHARE)."""
 
 def evaluate(reference: Model, model: Model, *, raw: bool = False) -> dict[str, Any]:
     """Scores model against reference (spacewise eval --json) as a dict."""
