@@ -43,6 +43,12 @@ create_exception!(
 );
 create_exception!(
     spacewise,
+    EditError,
+    SpacewiseError,
+    "An edit that cannot be made: an operation that is not one, names an unknown wall, cannot be done or would break an invariant of the model (the message names the operation)."
+);
+create_exception!(
+    spacewise,
     WriteError,
     SpacewiseError,
     "An output file could not be written (the message names it)."
@@ -57,6 +63,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ConfigError", py.get_type::<ConfigError>())?;
     m.add("ReconstructError", py.get_type::<ReconstructError>())?;
     m.add("ModelError", py.get_type::<ModelError>())?;
+    m.add("EditError", py.get_type::<EditError>())?;
     m.add("WriteError", py.get_type::<WriteError>())?;
     Ok(())
 }

@@ -13,10 +13,12 @@
 //! - [`arrays`]: labels, adjacency and class maps into the library's types;
 //! - [`reconstruct`]: `reconstruct` and its configuration;
 //! - [`model`]: `Model` and its typed elements, `model.json`, IFC, glTF, SVG;
+//! - [`edit`]: `Model.edit`, its typed shorthands and `Model.regularise` (`spacewise_edit`);
 //! - [`scores`]: `synth` and `evaluate`.
 
 mod arrays;
 mod cloud;
+mod edit;
 mod errors;
 mod model;
 mod points;

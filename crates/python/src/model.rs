@@ -8,9 +8,11 @@
 
 use crate::arrays::{label_py, pair_list};
 use crate::cloud::Cloud;
+use crate::edit;
 use crate::errors::{self, ModelError};
 use pyo3::prelude::*;
 use pyo3::types::PyList;
+use spacewise_edit::Op;
 use spacewise_export::ifc::{self, IfcOptions};
 use spacewise_export::outputs::{write_files, Options, OutputError};
 use spacewise_model as m;
@@ -24,6 +26,10 @@ pub struct Model {
     /// The pipeline's warnings and the sanitizer's repairs, one sentence each.
     #[pyo3(get)]
     pub warnings: Vec<String>,
+    /// What the edit that made this model did besides what it was asked, and what
+    /// regularising it changed, one line each (empty for a model not made by an edit).
+    #[pyo3(get)]
+    pub notes: Vec<String>,
 }
 
 impl Model {
@@ -36,6 +42,7 @@ impl Model {
         Ok(Model {
             inner: w.model,
             warnings,
+            notes: Vec::new(),
         })
     }
 }
@@ -51,6 +58,13 @@ fn file_name(path: &Path) -> String {
     path.file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default()
+}
+
+impl Model {
+    /// A new model with the one operation `op` applied (the default tolerances).
+    fn one(&self, py: Python<'_>, op: Op) -> PyResult<Model> {
+        edit::apply(py, self, &[op], false, "default", None)
+    }
 }
 
 #[pymethods]
@@ -111,6 +125,7 @@ impl Model {
         Ok(Model {
             inner,
             warnings: Vec::new(),
+            notes: Vec::new(),
         })
     }
 
@@ -125,6 +140,7 @@ impl Model {
         Ok(Model {
             inner,
             warnings: Vec::new(),
+            notes: Vec::new(),
         })
     }
 
@@ -169,9 +185,87 @@ impl Model {
         py.detach(|| spacewise_export::svg::plan(&self.inner, cloud, max_points))
     }
 
-    // Edit operations (moving a wall, merging or splitting spaces, ...) are being built in the
-    // library on another branch; they belong here as methods that call them on `self.inner`
-    // and keep `warnings`, with their stubs in `spacewise/__init__.pyi`.
+    /// A new model with the edit operations `ops` applied in order, as `spacewise edit` does:
+    /// a list of operations, or a string of lines as its --ops file has them (`#` comments):
+    /// "move W3:0.30" (shift the wall's axis along its left normal, m; the rooms it bounds
+    /// follow), "thickness W3:0.2", "height W3:2.9", "remove W3" (an interior wall with one
+    /// room on each side: they become one), "split W3:1.5" (at this distance from axis[0]; the
+    /// second piece gets a new id), "align W3:W5" (onto another's axis line). `regularise`
+    /// regularises after them (wall types, square corners, one wall across rooms), with the
+    /// `[regularise]` tolerances of `preset` and `config` (as `reconstruct` takes them).
+    ///
+    /// Raises EditError naming the operation when one is not an operation, names an unknown
+    /// wall, cannot be done or would break an invariant; the model is not changed.
+    #[pyo3(signature = (ops, *, regularise = false, preset = "default", config = None))]
+    fn edit(
+        &self,
+        py: Python<'_>,
+        ops: &Bound<'_, PyAny>,
+        regularise: bool,
+        preset: &str,
+        config: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Model> {
+        let ops = edit::parse(ops)?;
+        edit::apply(py, self, &ops, regularise, preset, config)
+    }
+
+    /// A new model with the wall's axis moved by `by` metres along its left normal (left of
+    /// axis[0] → axis[1]), the rooms it bounds following it (`edit(["move WALL:BY"])`).
+    fn move_wall(&self, py: Python<'_>, wall: String, by: f64) -> PyResult<Model> {
+        self.one(py, Op::Move { wall, by })
+    }
+
+    /// A new model with the wall `thickness` metres thick, its axis where it is.
+    fn set_wall_thickness(&self, py: Python<'_>, wall: String, thickness: f64) -> PyResult<Model> {
+        self.one(
+            py,
+            Op::Thickness {
+                wall,
+                value: thickness,
+            },
+        )
+    }
+
+    /// A new model with the wall `height` metres high.
+    fn set_wall_height(&self, py: Python<'_>, wall: String, height: f64) -> PyResult<Model> {
+        self.one(
+            py,
+            Op::Height {
+                wall,
+                value: height,
+            },
+        )
+    }
+
+    /// A new model without the interior wall, the room on each side of it made one.
+    fn remove_wall(&self, py: Python<'_>, wall: String) -> PyResult<Model> {
+        self.one(py, Op::Remove { wall })
+    }
+
+    /// A new model with the wall split in two at `at` metres from axis[0] (the second piece
+    /// gets a new id).
+    fn split_wall(&self, py: Python<'_>, wall: String, at: f64) -> PyResult<Model> {
+        self.one(py, Op::Split { wall, at })
+    }
+
+    /// A new model with the wall put onto the axis line of `onto` (parallel within 10°).
+    fn align_wall(&self, py: Python<'_>, wall: String, onto: String) -> PyResult<Model> {
+        self.one(py, Op::Align { wall, onto })
+    }
+
+    /// A new model regularised as `spacewise edit --regularise` does it: measured walls put
+    /// onto a short catalogue of wall types, square corners, collinear pieces joined, rooms
+    /// following their walls, within the `[regularise]` tolerances of `preset` and `config`.
+    /// Its `notes` list each change.
+    #[pyo3(signature = (*, preset = "default", config = None))]
+    fn regularise(
+        &self,
+        py: Python<'_>,
+        preset: &str,
+        config: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Model> {
+        edit::apply(py, self, &[], true, preset, config)
+    }
 
     fn __repr__(&self) -> String {
         format!(

@@ -12,6 +12,7 @@ __all__ = [
     "CLASS_CODES",
     "Cloud",
     "ConfigError",
+    "EditError",
     "InputError",
     "Model",
     "ModelError",
@@ -65,6 +66,10 @@ class ReconstructError(SpacewiseError):
 
 class ModelError(SpacewiseError):
     """A model.json that is not a spacewise model, or holds what no building has."""
+
+class EditError(SpacewiseError):
+    """An edit that cannot be made (not an operation, an unknown wall, or one that would break
+    an invariant of the model): the message names the operation."""
 
 class WriteError(SpacewiseError):
     """An output file could not be written."""
@@ -193,6 +198,10 @@ class Model:
     @property
     def warnings(self) -> list[str]:
         """The pipeline's warnings and the sanitizer's repairs."""
+    @property
+    def notes(self) -> list[str]:
+        """What the edit that made this model did besides what it was asked, and what
+        regularising it changed (empty for a model not made by an edit)."""
     def to_json(self) -> str:
         """model.json, byte for byte what the binary writes."""
     @staticmethod
@@ -211,7 +220,38 @@ class Model:
         """Writes binary glTF (as spacewise export --glb)."""
     def plan_svg(self, points: Optional[Cloud] = None, max_points: int = 40000) -> str:
         """The SVG floor plan, over at most max_points of points."""
-    # Edit operations: being built on another branch; their stubs go here.
+    def edit(
+        self,
+        ops: Union[str, Sequence[str]],
+        *,
+        regularise: bool = False,
+        preset: Literal["default", "thesis"] = "default",
+        config: Optional[_ConfigSpec] = None,
+    ) -> Model:
+        """A new model with the operations applied in order, as spacewise edit does:
+        "move W3:0.30", "thickness W3:0.2", "height W3:2.9", "remove W3", "split W3:1.5",
+        "align W3:W5" (a list, or lines as an --ops file). Raises EditError naming the
+        operation that cannot be done; the model is not changed."""
+    def move_wall(self, wall: str, by: float) -> Model:
+        """The wall's axis moved by `by` m along its left normal; its rooms follow."""
+    def set_wall_thickness(self, wall: str, thickness: float) -> Model:
+        """The wall made `thickness` m thick, its axis kept."""
+    def set_wall_height(self, wall: str, height: float) -> Model:
+        """The wall made `height` m high."""
+    def remove_wall(self, wall: str) -> Model:
+        """The interior wall removed, the rooms either side of it made one."""
+    def split_wall(self, wall: str, at: float) -> Model:
+        """The wall split at `at` m from axis[0]; the second piece gets a new id."""
+    def align_wall(self, wall: str, onto: str) -> Model:
+        """The wall put onto the axis line of `onto` (parallel within 10 degrees)."""
+    def regularise(
+        self,
+        *,
+        preset: Literal["default", "thesis"] = "default",
+        config: Optional[_ConfigSpec] = None,
+    ) -> Model:
+        """Wall types, square corners, collinear pieces joined (spacewise edit --regularise);
+        notes lists each change."""
     def __eq__(self, value: object, /) -> bool: ...
 
 @final
