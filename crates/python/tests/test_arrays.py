@@ -74,6 +74,10 @@ def test_unlabelled_cloud_is_segmented():
     assert set(np.unique(raw.cloud.classes)) == {255}
     model = spacewise.reconstruct(raw.cloud.xyz, stations=raw.stations)
     assert len(model.spaces) >= 2 and model.walls
+    # The arrays' own cloud is segmented in place; a Cloud, the caller's, through a copy: the
+    # same model, and the Cloud is left unlabelled.
+    assert spacewise.reconstruct(raw.cloud, stations=raw.stations).to_json() == model.to_json()
+    assert set(np.unique(raw.cloud.classes)) == {255}
 
 
 def test_synth_and_evaluate(scan):
