@@ -9,10 +9,12 @@
 //!   `memcpy`s of a Fortran-ordered one such as `Cloud.xyz`); contiguous integer arrays of
 //!   classes and spaces are read in place, a class looked up in a 256-entry table per point, a
 //!   space label in a dense table when it is a small integer (the hash table only for the
-//!   others). Other dtypes, strided arrays and lists are converted by numpy first.
+//!   others). Other dtypes, strided arrays and lists are converted by numpy first. The GIL is
+//!   held meanwhile: the arrays are the caller's, and another thread could write them.
 //! - out of the library: `Cloud.xyz` is the three columns one after the other in one new
 //!   buffer, handed to numpy without a further copy and shaped `(n, 3)` in Fortran order (each
-//!   column contiguous); `classes` and `spaces` are new vectors handed over the same way.
+//!   column contiguous); `classes` and `spaces` are new vectors handed over the same way. The
+//!   GIL is released while they are filled (a `Cloud` never changes).
 
 use crate::arrays::{float64, OTHER};
 use crate::errors::input;
@@ -64,7 +66,7 @@ fn collected<T>(n: usize, iter: impl Iterator<Item = T>) -> Vec<T> {
 }
 
 /// An integer dtype read in place.
-trait Code: Copy + Send + Sync {
+trait Code: Copy {
     fn code(self) -> i64;
 }
 
@@ -80,18 +82,10 @@ trait Visit {
 }
 
 /// `v` over the values of the one-dimensional integer array `obj` (`what` names it in errors),
-/// which must have `n` values: contiguous arrays of an integer dtype in place (without the GIL),
-/// the rest converted to int64 first (floats must hold whole numbers).
-fn visit_ints<V: Visit + Send>(
-    obj: &Bound<'_, PyAny>,
-    what: &str,
-    n: usize,
-    v: V,
-) -> PyResult<V::Out>
-where
-    V::Out: Send,
-{
-    let py = obj.py();
+/// which must have `n` values: contiguous arrays of an integer dtype in place, the rest
+/// converted to int64 first (floats must hold whole numbers). The GIL stays held while a
+/// caller's array is read, so that no Python thread writes it meanwhile.
+fn visit_ints<V: Visit>(obj: &Bound<'_, PyAny>, what: &str, n: usize, v: V) -> PyResult<V::Out> {
     let check = |len: usize| {
         if len == n {
             Ok(())
@@ -104,10 +98,10 @@ where
             if let Ok(a) = obj.extract::<PyReadonlyArray1<'_, $t>>() {
                 check(a.len())?;
                 if let Ok(s) = a.as_slice() {
-                    return Ok(py.detach(|| v.visit(s)));
+                    return Ok(v.visit(s));
                 }
                 let s: Vec<$t> = a.as_array().to_vec();
-                return Ok(py.detach(|| v.visit(&s)));
+                return Ok(v.visit(&s));
             }
         )*};
     }
@@ -124,7 +118,7 @@ where
             .iter()
             .map(|&k| i64::try_from(k).map_err(|_| input(format!("{what}: {k} is too large"))))
             .collect::<PyResult<Vec<i64>>>()?;
-        return Ok(py.detach(|| v.visit(&s)));
+        return Ok(v.visit(&s));
     }
     let floats = float64::<Ix1>(obj).ok_or_else(not_ints)?;
     check(floats.len())?;
@@ -139,7 +133,7 @@ where
             }
         })
         .collect::<PyResult<Vec<i64>>>()?;
-    Ok(py.detach(|| v.visit(&s)))
+    Ok(v.visit(&s))
 }
 
 /// Class codes into classes through a table of the codes 0 to 255; unknown codes counted.
@@ -309,7 +303,7 @@ pub fn cloud<'py>(
     let a = coordinates(xyz)?;
     let v = a.as_array();
     let n = v.nrows();
-    let [x, y, z] = xyz.py().detach(|| columns(v));
+    let [x, y, z] = columns(v);
     let mut c = PointCloud {
         x,
         y,
