@@ -13,6 +13,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyString};
 use spacewise_cloud::PointCloud;
 use spacewise_pipeline::{Config, Input, PipelineError, Preset};
+use std::borrow::Cow;
 use std::path::PathBuf;
 
 /// One value of a configuration mapping as the text of `section.key=value`.
@@ -132,55 +133,46 @@ pub fn reconstruct<'py>(
     let cfg = build_config(preset, config)?;
     let given_labels = arrays::labels(labels)?;
     let given = xyz.cast::<Cloud>().ok();
+    let given = given.as_ref().map(|c| c.get());
     // A cloud of arrays is this call's own (segmented in place when it has no classes); a
-    // `Cloud` is the caller's, read as it is.
-    let mut made = match given {
-        Some(_) => {
+    // `Cloud` is the caller's, read as it is (and copied to be segmented).
+    let mut cloud: Cow<'_, PointCloud> = match given {
+        Some(c) => {
             if classes.is_some() || spaces.is_some() || labels.is_some() {
                 return Err(errors::input(
                     "reconstruct(cloud): the Cloud carries its classes and spaces; give arrays or a Cloud, not both",
                 ));
             }
-            None
+            Cow::Borrowed(&c.inner)
         }
         None => {
             let map = arrays::class_map(class_map, arrays::array_codes)?;
             let classes = classes.filter(|c| !c.is_none());
             let spaces = spaces.filter(|s| !s.is_none());
-            Some(points::cloud(
-                xyz,
-                classes,
-                spaces,
-                given_labels.as_deref(),
-                &map,
-            )?)
+            let labels = given_labels.as_deref();
+            Cow::Owned(points::cloud(xyz, classes, spaces, labels, &map)?)
         }
     };
-    let (cloud, file): (&PointCloud, Option<&PathBuf>) = match (&given, &made) {
-        (Some(c), _) => (&c.get().inner, c.get().path.as_ref()),
-        (None, Some(m)) => (m, None),
-        (None, None) => unreachable!("arrays make a cloud"),
-    };
+    let file = given.and_then(|c| c.path.as_ref());
     let adj = adjacency
         .filter(|a| !a.is_none())
-        .map(|a| arrays::adjacency(a, given_labels.as_deref(), cloud))
+        .map(|a| arrays::adjacency(a, given_labels.as_deref(), &cloud))
         .transpose()?;
     let seeds = stations.map(self::stations).transpose()?;
     let space_cloud = space_cloud.as_ref().map(|c| &c.inner);
     let unlabelled = match space_cloud {
         Some(_) => None,
-        None => spacewise_segment::unlabelled(cloud),
+        None => spacewise_segment::unlabelled(&cloud),
     };
     if unlabelled.is_none() && seeds.is_some() {
         return Err(errors::input(
             "stations: the cloud is labelled, so there is nothing to seed",
         ));
     }
-    let given = given.as_ref().map(|c| &c.get().inner);
     let out = py.detach(|| match unlabelled {
         None => spacewise_pipeline::reconstruct_building_with(
             &Input {
-                semantic: given.or(made.as_ref()).expect("a cloud"),
+                semantic: &cloud,
                 spaces: space_cloud,
                 adjacency: adj.as_ref(),
             },
@@ -194,15 +186,7 @@ pub fn reconstruct<'py>(
             };
             // The segmentation writes each point's class and space: into the cloud of arrays
             // itself, into a copy of a caller's `Cloud`.
-            let mut copy;
-            let raw = match (&mut made, given) {
-                (Some(m), _) => m,
-                (None, Some(g)) => {
-                    copy = g.clone();
-                    &mut copy
-                }
-                (None, None) => unreachable!("arrays make a cloud"),
-            };
+            let raw = cloud.to_mut();
             spacewise_pipeline::reconstruct_raw(raw, &seeds, &cfg, &mut |_| {})
                 .map(|r| r.reconstruction)
         }
