@@ -100,8 +100,11 @@ fn stations(obj: &Bound<'_, PyAny>) -> PyResult<Vec<[f64; 3]>> {
 
 /// Reconstructs the parametric model of a storey or a building from its points.
 ///
-/// `xyz`: coordinates, shape (n, 3) (float64 is read in place; other dtypes are converted),
-/// or a `Cloud` from `read` (then `classes`, `spaces` and `labels` stay None). `classes`: n
+/// `xyz`: coordinates, shape (n, 3), or a `Cloud` from `read` (then `classes`, `spaces` and
+/// `labels` stay None; nothing is copied). Arrays of float64 coordinates and of integer
+/// classes and spaces are read in place and copied once into the library's columns (a
+/// Fortran-ordered `xyz`, as `Cloud.xyz` is, column by column); other dtypes and lists are
+/// converted by numpy first. `classes`: n
 /// class codes, the thesis's by default (0 ceiling, 1 floor, 2 furniture, 3 wall; see
 /// `CLASS_CODES`), or as `class_map` says (the binary's --classes: "wall=6,floor=2,..." or a
 /// dict). `spaces`: n integers, negative for no space; they are the space labels themselves,

@@ -296,7 +296,8 @@ def reconstruct(
 ) -> Model:
     """Reconstructs the model of a storey or building from its points (GIL released).
 
-    xyz (n, 3) float64 is read in place; classes in CLASS_CODES (or class_map); spaces n
+    xyz (n, 3) float64 and integer classes and spaces are read in place and copied once into
+    the library's columns (a Cloud: not copied); classes in CLASS_CODES (or class_map); spaces n
     integers, negative for no space (labels themselves, or indices into labels); adjacency
     label pairs or a square matrix. Without classes the cloud is segmented first."""
 
