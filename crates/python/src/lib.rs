@@ -9,15 +9,19 @@
 //! hierarchy ([`errors`]).
 //!
 //! - [`cloud`]: `read` and `Cloud` (numpy columns of a read file);
-//! - [`arrays`]: numpy arrays, labels, adjacency and class maps into the library's types;
+//! - [`points`]: numpy arrays into the library's `PointCloud` and its columns back out;
+//! - [`arrays`]: labels, adjacency and class maps into the library's types;
 //! - [`reconstruct`]: `reconstruct` and its configuration;
 //! - [`model`]: `Model` and its typed elements, `model.json`, IFC, glTF, SVG;
+//! - [`edit`]: `Model.edit`, its typed shorthands and `Model.regularise` (`spacewise_edit`);
 //! - [`scores`]: `synth` and `evaluate`.
 
 mod arrays;
 mod cloud;
+mod edit;
 mod errors;
 mod model;
+mod points;
 mod reconstruct;
 mod scores;
 

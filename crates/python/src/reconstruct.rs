@@ -6,12 +6,14 @@ use crate::arrays;
 use crate::cloud::Cloud;
 use crate::errors::{self, ConfigError, ReconstructError};
 use crate::model::Model;
-use numpy::{PyReadonlyArray2, PyUntypedArrayMethods};
+use crate::points;
+use numpy::ndarray::Ix2;
+use numpy::PyUntypedArrayMethods;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyString};
 use spacewise_cloud::PointCloud;
-use spacewise_model::Label;
 use spacewise_pipeline::{Config, Input, PipelineError, Preset};
+use std::borrow::Cow;
 use std::path::PathBuf;
 
 /// One value of a configuration mapping as the text of `section.key=value`.
@@ -84,17 +86,10 @@ fn pipeline_error(e: PipelineError, file: Option<&PathBuf>) -> PyErr {
 
 /// Stations as an (n, 3) float64 array.
 fn stations(obj: &Bound<'_, PyAny>) -> PyResult<Vec<[f64; 3]>> {
-    let a = obj
-        .extract::<PyReadonlyArray2<'_, f64>>()
-        .or_else(|_| {
-            obj.py()
-                .import("numpy")?
-                .call_method1("asarray", (obj, "float64"))?
-                .extract::<PyReadonlyArray2<'_, f64>>()
-        })
-        .map_err(|_| errors::input("stations must be an array of shape (n, 3)"))?;
+    let shape_error = || errors::input("stations must be an array of shape (n, 3)");
+    let a = arrays::float64::<Ix2>(obj).ok_or_else(shape_error)?;
     if a.shape()[1] != 3 {
-        return Err(errors::input("stations must be an array of shape (n, 3)"));
+        return Err(shape_error());
     }
     Ok(a.as_array()
         .rows()
@@ -105,8 +100,11 @@ fn stations(obj: &Bound<'_, PyAny>) -> PyResult<Vec<[f64; 3]>> {
 
 /// Reconstructs the parametric model of a storey or a building from its points.
 ///
-/// `xyz`: coordinates, shape (n, 3) (float64 is read in place; other dtypes are converted),
-/// or a `Cloud` from `read` (then `classes`, `spaces` and `labels` stay None). `classes`: n
+/// `xyz`: coordinates, shape (n, 3), or a `Cloud` from `read` (then `classes`, `spaces` and
+/// `labels` stay None; nothing is copied). Arrays of float64 coordinates and of integer
+/// classes and spaces are read in place and copied once into the library's columns (a
+/// Fortran-ordered `xyz`, as `Cloud.xyz` is, column by column); other dtypes and lists are
+/// converted by numpy first. `classes`: n
 /// class codes, the thesis's by default (0 ceiling, 1 floor, 2 furniture, 3 wall; see
 /// `CLASS_CODES`), or as `class_map` says (the binary's --classes: "wall=6,floor=2,..." or a
 /// dict). `spaces`: n integers, negative for no space; they are the space labels themselves,
@@ -136,37 +134,38 @@ pub fn reconstruct<'py>(
     stations: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Model> {
     let cfg = build_config(preset, config)?;
+    let given_labels = arrays::labels(labels)?;
     let given = xyz.cast::<Cloud>().ok();
-    let made;
-    let (cloud, file): (&PointCloud, Option<&PathBuf>) = match given {
+    let given = given.as_ref().map(|c| c.get());
+    // A cloud of arrays is this call's own (segmented in place when it has no classes); a
+    // `Cloud` is the caller's, read as it is (and copied to be segmented).
+    let mut cloud: Cow<'_, PointCloud> = match given {
         Some(c) => {
             if classes.is_some() || spaces.is_some() || labels.is_some() {
                 return Err(errors::input(
                     "reconstruct(cloud): the Cloud carries its classes and spaces; give arrays or a Cloud, not both",
                 ));
             }
-            (&c.get().inner, c.get().path.as_ref())
+            Cow::Borrowed(&c.inner)
         }
         None => {
             let map = arrays::class_map(class_map, arrays::array_codes)?;
             let classes = classes.filter(|c| !c.is_none());
-            made = arrays::cloud(xyz, classes, spaces, labels, &map)?;
-            (&made, None)
+            let spaces = spaces.filter(|s| !s.is_none());
+            let labels = given_labels.as_deref();
+            Cow::Owned(points::cloud(xyz, classes, spaces, labels, &map)?)
         }
     };
-    let given_labels: Option<Vec<Label>> = labels
-        .filter(|l| !l.is_none())
-        .map(|l| l.try_iter()?.map(|x| arrays::label(&x?)).collect())
-        .transpose()?;
+    let file = given.and_then(|c| c.path.as_ref());
     let adj = adjacency
         .filter(|a| !a.is_none())
-        .map(|a| arrays::adjacency(a, given_labels.as_deref(), cloud))
+        .map(|a| arrays::adjacency(a, given_labels.as_deref(), &cloud))
         .transpose()?;
     let seeds = stations.map(self::stations).transpose()?;
     let space_cloud = space_cloud.as_ref().map(|c| &c.inner);
     let unlabelled = match space_cloud {
         Some(_) => None,
-        None => spacewise_segment::unlabelled(cloud),
+        None => spacewise_segment::unlabelled(&cloud),
     };
     if unlabelled.is_none() && seeds.is_some() {
         return Err(errors::input(
@@ -176,7 +175,7 @@ pub fn reconstruct<'py>(
     let out = py.detach(|| match unlabelled {
         None => spacewise_pipeline::reconstruct_building_with(
             &Input {
-                semantic: cloud,
+                semantic: &cloud,
                 spaces: space_cloud,
                 adjacency: adj.as_ref(),
             },
@@ -188,8 +187,10 @@ pub fn reconstruct<'py>(
                 Some(s) => spacewise_segment::Seeds::Stations(s),
                 None => spacewise_segment::Seeds::None,
             };
-            let mut raw = cloud.clone();
-            spacewise_pipeline::reconstruct_raw(&mut raw, &seeds, &cfg, &mut |_| {})
+            // The segmentation writes each point's class and space: into the cloud of arrays
+            // itself, into a copy of a caller's `Cloud`.
+            let raw = cloud.to_mut();
+            spacewise_pipeline::reconstruct_raw(raw, &seeds, &cfg, &mut |_| {})
                 .map(|r| r.reconstruction)
         }
     });
