@@ -289,7 +289,8 @@ pub struct Cuts {
     pub enabled: bool,
     /// Wall points this far (m) inside an outline's edges are not its own walls'.
     pub margin: f64,
-    /// Only wall points within this height (m) below the room's ceiling count: walls reach it.
+    /// Only wall points within this height (m) below the room's ceiling count: walls reach it,
+    /// cupboards (up to about 2.1 m) stop short of it.
     pub top_band: f64,
     /// Fewest such points for a cut.
     pub min_points: usize,
@@ -415,7 +416,9 @@ impl Default for Config {
             cuts: Cuts {
                 enabled: true,
                 margin: 0.15,
-                top_band: 0.5,
+                // Tall cupboards stand 1.7-2.1 m high: in a 2.3 m room 0.5 took their fronts for
+                // walls (angled b311); 0.25 and less lose walls whose top is barely seen (b306).
+                top_band: 0.3,
                 min_points: 30,
                 snap_angle: 2.0,
                 min_length: 0.8,
