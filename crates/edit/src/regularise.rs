@@ -23,6 +23,15 @@
 //!    piece runs to the axis of the wall it meets) become one wall (the first's id, the
 //!    better-measured piece's thickness) on their length-weighted line, when no measured end
 //!    is farther than `max_shift` from it; interior when it has rooms on both sides.
+//! 4. *Pieces not joined*: two pieces that step 3 could not join (their lines farther apart
+//!    than `collinear_offset`, or a join would move an end farther than `max_shift`) are still
+//!    one wall when their bodies overlap across the line (the lines closer than half their
+//!    thicknesses together: two walls cannot stand in one another) and they meet along it as
+//!    in step 3. Their lines stay as measured; each piece takes the best-supported piece's
+//!    thickness (a measured value, so no new type), within `collinear_thickness` of its own
+//!    measurement: a short, poorly seen piece (a room edge snapped to the wall's far face
+//!    puts its axis half a thickness off and its face gap wrong) joins the type of the wall it
+//!    belongs to instead of making one of its own.
 //!
 //! Each change is made and checked on its own like an edit ([`crate::check`]): a change that
 //! would break an invariant the model kept is left out, with a line saying why.
@@ -33,7 +42,7 @@ use crate::ops::{opening_centres as centres, rederive, set_line, Edited};
 use crate::topology::{axis_line, Side, Topology};
 use crate::EditError;
 use serde::{Deserialize, Serialize};
-use spacewise_model::{geom, within, Model, WallKind};
+use spacewise_model::{geom, within, Model, Wall, WallKind};
 use std::collections::{BTreeMap, BTreeSet};
 
 /// The tolerances of regularisation (the `[regularise]` section of the configuration).
@@ -207,6 +216,9 @@ pub fn regularise(m: &Model, p: &Regularise) -> Result<Regularised, EditError> {
             }
         }
     }
+    for c in piece_changes(&e.model, p, m) {
+        attempt(&mut e, &c, &mut changes);
+    }
     let max_moved = moved(m, &e.model, &into);
     for s in &e.model.spaces {
         if let Some(o) = m
@@ -275,15 +287,18 @@ fn moved(was: &Model, now: &Model, into: &BTreeMap<String, String>) -> f64 {
     worst
 }
 
-fn dir(w: &spacewise_model::Wall) -> P {
+fn dir(w: &Wall) -> P {
     axis_line(w).map_or([1.0, 0.0], |l| l.d)
 }
 
 /// One change regularisation proposes; each is made and checked on its own.
 enum Change {
+    /// A new thickness: its type's, or (`with`) that of the better-supported piece of the
+    /// same wall.
     Thickness {
         wall: String,
         to: f64,
+        with: Option<String>,
     },
     Turn {
         wall: String,
@@ -313,11 +328,14 @@ fn change(e: &mut Edited, c: &Change) -> Result<String, String> {
     let before = e.model.clone();
     let mut cs = centres(&e.model);
     let line = match c {
-        Change::Thickness { wall, to } => {
+        Change::Thickness { wall, to, with } => {
             let k = index(&e.model, wall)?;
             let from = e.model.walls[k].thickness;
             e.model.walls[k].thickness = *to;
-            format!("{wall} thickness {from:.4} → {to:.4} m")
+            match with {
+                Some(w) => format!("{wall} thickness {from:.4} → {to:.4} m (one wall with {w})"),
+                None => format!("{wall} thickness {from:.4} → {to:.4} m"),
+            }
         }
         Change::Turn {
             wall,
@@ -374,6 +392,7 @@ fn type_changes(m: &Model, p: &Regularise) -> Vec<Change> {
                         out.push(Change::Thickness {
                             wall: ws[k].id.clone(),
                             to,
+                            with: None,
                         });
                     }
                 }
@@ -386,7 +405,7 @@ fn type_changes(m: &Model, p: &Regularise) -> Vec<Change> {
 
 /// How much a wall's measured thickness counts in its type's (and a joined wall's): the
 /// points it was measured from, or (assumed, or without evidence) its length in centimetres.
-fn weight(w: &spacewise_model::Wall) -> f64 {
+fn weight(w: &Wall) -> f64 {
     match &w.evidence {
         Some(e) if e.thickness_source == spacewise_model::Source::Measured && e.points > 0 => {
             e.points as f64
@@ -458,6 +477,30 @@ fn square_changes(m: &Model, p: &Regularise) -> Vec<Change> {
     out
 }
 
+/// Whether wall `b` is a piece of the same wall as `a`: same storey, parallel (within
+/// `angle_tolerance`), thicknesses within `collinear_thickness`, heights within 0.1 m, both of
+/// `b`'s axis ends within `across` of `a`'s line, and their ends at most `collinear_gap` apart
+/// along it (or overlapping by at most that plus a thickness: each piece runs to the axis of
+/// the wall it meets).
+fn pieces(a: &Wall, b: &Wall, p: &Regularise, across: f64) -> bool {
+    let (Some(la), Some(lb)) = (axis_line(a), axis_line(b)) else {
+        return false;
+    };
+    if a.storey != b.storey
+        || cross(la.d, lb.d).abs() > p.angle_tolerance.to_radians().sin()
+        || (a.thickness - b.thickness).abs() > p.collinear_thickness + 1e-9
+        || (a.height - b.height).abs() > 0.1
+        || b.axis.iter().any(|x| la.offset(*x).abs() > across)
+    {
+        return false;
+    }
+    let (u0, u1) = (la.along(b.axis[0]), la.along(b.axis[1]));
+    let (lo, hi) = (u0.min(u1), u0.max(u1));
+    let gap = (lo - a.length()).max(-hi);
+    let overlap = hi.min(a.length()) - lo.max(0.0);
+    gap <= p.collinear_gap && overlap <= p.collinear_gap + a.thickness.max(b.thickness)
+}
+
 /// Step 3: the first pair of walls (not `rejected`) that are pieces of one wall, and their
 /// common line. Pieces of one wall meeting at a junction may overlap by a thickness (each
 /// runs to the axis of the wall it meets); an interior piece may continue an exterior one.
@@ -470,29 +513,11 @@ fn pair(
     let ws = &m.walls;
     for i in 0..ws.len() {
         let Some(a) = axis_line(&ws[i]) else { continue };
-        for j in i + 1..ws.len() {
-            let (wi, wj) = (&ws[i], &ws[j]);
-            let Some(b) = axis_line(wj) else { continue };
-            if wi.storey != wj.storey
-                || rejected.contains(&(wi.id.clone(), wj.id.clone()))
-                || cross(a.d, b.d).abs() > p.angle_tolerance.to_radians().sin()
-                || (wi.thickness - wj.thickness).abs() > p.collinear_thickness + 1e-9
-                || (wi.height - wj.height).abs() > 0.1
+        for wj in &ws[i + 1..] {
+            let wi = &ws[i];
+            if rejected.contains(&(wi.id.clone(), wj.id.clone()))
+                || !pieces(wi, wj, p, p.collinear_offset)
             {
-                continue;
-            }
-            if wj
-                .axis
-                .iter()
-                .any(|x| a.offset(*x).abs() > p.collinear_offset)
-            {
-                continue;
-            }
-            let (u0, u1) = (a.along(wj.axis[0]), a.along(wj.axis[1]));
-            let (lo, hi) = (u0.min(u1), u0.max(u1));
-            let gap = (lo - wi.length()).max(-hi);
-            let overlap = hi.min(wi.length()) - lo.max(0.0);
-            if gap > p.collinear_gap || overlap > p.collinear_gap + wi.thickness.max(wj.thickness) {
                 continue;
             }
             let (li, lj) = (wi.length(), wj.length());
@@ -514,6 +539,61 @@ fn pair(
         }
     }
     None
+}
+
+/// Step 4: pieces of one wall that could not be joined (their lines farther apart than
+/// `collinear_offset` or a join would move an end by more than `max_shift`, but their bodies
+/// overlap across the line: two walls cannot stand in one another, so they are one wall
+/// measured twice) take the best-supported piece's thickness ([`weight`]), as a join does;
+/// none farther than `collinear_thickness` from its measured thickness (in `measured`), nor so
+/// far that a face moves by more than `max_shift`. Chains of pieces are one group.
+fn piece_changes(m: &Model, p: &Regularise, measured: &Model) -> Vec<Change> {
+    let ws = &m.walls;
+    let mut group: Vec<usize> = (0..ws.len()).collect();
+    fn root(g: &mut [usize], mut k: usize) -> usize {
+        while g[k] != k {
+            g[k] = g[g[k]];
+            k = g[k];
+        }
+        k
+    }
+    for i in 0..ws.len() {
+        for j in i + 1..ws.len() {
+            let across = (ws[i].thickness + ws[j].thickness) / 2.0;
+            if pieces(&ws[i], &ws[j], p, across) {
+                let (a, b) = (root(&mut group, i), root(&mut group, j));
+                group[a.max(b)] = a.min(b);
+            }
+        }
+    }
+    let mut best: BTreeMap<usize, usize> = BTreeMap::new();
+    for k in 0..ws.len() {
+        let g = root(&mut group, k);
+        let b = best.entry(g).or_insert(k);
+        if weight(&ws[k]) > weight(&ws[*b]) {
+            *b = k;
+        }
+    }
+    let mut out = Vec::new();
+    for k in 0..ws.len() {
+        let b = best[&root(&mut group, k)];
+        let to = ws[b].thickness;
+        let was = measured
+            .wall(&ws[k].id)
+            .map_or(ws[k].thickness, |w| w.thickness);
+        if b != k
+            && (ws[k].thickness - to).abs() > 1e-9
+            && (was - to).abs() <= p.collinear_thickness + 1e-9
+            && (ws[k].thickness - to).abs() / 2.0 <= p.max_shift
+        {
+            out.push(Change::Thickness {
+                wall: ws[k].id.clone(),
+                to,
+                with: Some(ws[b].id.clone()),
+            });
+        }
+    }
+    out
 }
 
 /// Joins wall `j` into wall `i` on `line` (wall `i`'s direction): one axis over both, the
@@ -609,4 +689,66 @@ fn join(e: &mut Edited, i: usize, j: usize, line: &Line) -> Result<String, Strin
     }
     rederive(&before, m, t, &cs, &[aid.as_str()])?;
     Ok(format!("{} joined into {}", b.id, a.id))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use spacewise_model::{Evidence, Source};
+
+    fn wall(id: &str, y: f64, x: [f64; 2], t: f64, points: usize) -> Wall {
+        Wall {
+            id: id.into(),
+            axis: [[x[0], y], [x[1], y]],
+            thickness: t,
+            height: 2.7,
+            base_elevation: 0.0,
+            kind: WallKind::Interior,
+            spaces: vec![],
+            evidence: Some(Evidence {
+                thickness_source: Source::Measured,
+                height_source: Source::Measured,
+                points,
+                residual: 0.008,
+            }),
+            storey: None,
+        }
+    }
+
+    /// Step 4: a short, poorly seen piece whose axis lies 0.108 m off its wall's (beyond
+    /// `collinear_offset` and, joined, more than `max_shift` from its ends) takes the
+    /// better-supported piece's thickness; its line stays. Pieces whose bodies do not overlap
+    /// across (two thin walls side by side), or whose thicknesses are farther apart than
+    /// `collinear_thickness`, keep theirs.
+    #[test]
+    fn pieces_of_one_wall_that_cannot_be_joined_share_its_thickness() {
+        let p = Regularise::default();
+        let m = Model {
+            walls: vec![
+                wall("W1", 0.0, [5.13, 15.74], 0.22, 13_690),
+                wall("W2", -0.108, [0.0, 5.13], 0.20, 2_373),
+            ],
+            ..Model::default()
+        };
+        let r = regularise(&m, &p).unwrap();
+        assert_eq!(r.model.walls.len(), 2, "not joined: {:?}", r.changes);
+        assert_eq!(r.model.walls[1].thickness, 0.22);
+        assert_eq!(r.model.walls[1].axis, m.walls[1].axis, "its line stays");
+        assert_eq!(r.types, vec![0.22]);
+        assert!(
+            r.changes
+                .contains(&"W2 thickness 0.2000 → 0.2200 m (one wall with W1)".to_string()),
+            "{:?}",
+            r.changes
+        );
+        // Side by side (0.108 m apart, bodies 0.08 m thick): two walls.
+        let mut thin = m.clone();
+        thin.walls[0].thickness = 0.09;
+        thin.walls[1].thickness = 0.08;
+        assert_eq!(regularise(&thin, &p).unwrap().types, vec![0.08, 0.09]);
+        // Measured 0.04 m apart: more than one wall measured twice.
+        let mut far = m.clone();
+        far.walls[1].thickness = 0.18;
+        assert_eq!(regularise(&far, &p).unwrap().types, vec![0.18, 0.22]);
+    }
 }
