@@ -196,6 +196,15 @@ proptest! {
             match apply(&m, std::slice::from_ref(&op), TOL) {
                 Ok(e) => {
                     invariants(&m, &e.model).map_err(|e| TestCaseError::fail(format!("{op}: {e}")))?;
+                    // `apply` checks only what the edit touched: the whole model's check finds
+                    // nothing new either.
+                    let known: Vec<&str> = e.given.iter().map(|v| v.key.as_str()).collect();
+                    let new: Vec<String> = spacewise_edit::check::violations(&e.model, &e.topology)
+                        .into_iter()
+                        .filter(|v| !known.contains(&v.key.as_str()))
+                        .map(|v| v.message)
+                        .collect();
+                    prop_assert!(new.is_empty(), "{op}: {new:?}");
                     m = e.model;
                 }
                 Err(e) => {

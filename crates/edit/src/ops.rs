@@ -3,7 +3,7 @@
 //! from their walls' faces, areas, openings' offsets, the walls' spaces, adjacency and door
 //! connectivity), and refuses an operation that breaks an invariant ([`crate::check`]).
 
-use crate::check::{gpoly, violations, Violation};
+use crate::check::{gpoly, violations, violations_in, Touched, Violation};
 use crate::line::{dot, left, Line, P};
 use crate::topology::{axis_line, face_line, space_edges, EdgeRef, Side, Topology};
 use crate::EditError;
@@ -198,9 +198,12 @@ pub fn apply(m: &Model, ops: &[Op], tol: f64) -> Result<Edited, EditError> {
             op: op.to_string(),
             reason,
         };
+        let (model, topology) = (e.model.clone(), e.topology.clone());
         step(&mut e, op, tol).map_err(refused)?;
+        // Only what the operation touched can break an invariant the model kept.
+        let touched = Touched::between(&model, &topology, &e.model, &e.topology);
         let known: BTreeSet<&str> = e.given.iter().map(|v| v.key.as_str()).collect();
-        if let Some(v) = violations(&e.model, &e.topology)
+        if let Some(v) = violations_in(&e.model, &e.topology, Some(&touched))
             .into_iter()
             .find(|v| !known.contains(v.key.as_str()))
         {

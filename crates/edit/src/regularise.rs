@@ -33,10 +33,11 @@
 //!    puts its axis half a thickness off and its face gap wrong) joins the type of the wall it
 //!    belongs to instead of making one of its own.
 //!
-//! Each change is made and checked on its own like an edit ([`crate::check`]): a change that
-//! would break an invariant the model kept is left out, with a line saying why.
+//! Each change is made and checked on its own like an edit ([`crate::check`], on the rooms,
+//! walls and openings it touched): a change that would break an invariant the model kept is
+//! left out, with a line saying why.
 
-use crate::check::violations;
+use crate::check::{violations, violations_in, Touched};
 use crate::line::{cross, dot, Line, P};
 use crate::ops::{opening_centres as centres, rederive, set_line, Edited};
 use crate::topology::{axis_line, Side, Topology};
@@ -178,7 +179,8 @@ pub fn regularise(m: &Model, p: &Regularise) -> Result<Regularised, EditError> {
     let attempt = |e: &mut Edited, c: &Change, changes: &mut Vec<String>| -> bool {
         let mut trial = e.clone();
         let done = change(&mut trial, c).and_then(|line| {
-            match violations(&trial.model, &trial.topology)
+            let touched = Touched::between(&e.model, &e.topology, &trial.model, &trial.topology);
+            match violations_in(&trial.model, &trial.topology, Some(&touched))
                 .into_iter()
                 .find(|v| !known.contains(&v.key))
             {
