@@ -197,29 +197,35 @@ pub fn reconstruct_with(
         ),
     );
     progress("model");
-    let model = if cfg.regularise.enabled {
-        let t = Instant::now();
-        let r = spacewise_edit::regularise(&model, &cfg.regularise)
-            .map_err(|e| PipelineError::Config(e.to_string()))?;
-        run.diag.stage(
-            "regularise",
-            t,
-            format!(
-                "{} changes, {} wall types, ends moved ≤ {:.3} m",
-                r.changes.len(),
-                r.types.len(),
-                r.max_moved
-            ),
-        );
-        run.diag.regularised = r.changes;
-        r.model
-    } else {
-        model
-    };
+    let model = regularised(model, cfg, &mut run.diag)?;
     Ok(Reconstruction {
         model,
         diagnostics: run.diag,
     })
+}
+
+/// The `regularise` step, with `regularise.enabled` (else the model as it is): its stage
+/// report and its changes in `diag`. [`reconstruct_with`] runs it on its model, and
+/// [`reconstruct_building_with`] once on the joined storeys (their final ids in the changes).
+fn regularised(model: Model, cfg: &Config, diag: &mut Diagnostics) -> Result<Model, PipelineError> {
+    if !cfg.regularise.enabled {
+        return Ok(model);
+    }
+    let t = Instant::now();
+    let r = spacewise_edit::regularise(&model, &cfg.regularise)
+        .map_err(|e| PipelineError::Config(e.to_string()))?;
+    diag.stage(
+        "regularise",
+        t,
+        format!(
+            "{} changes, {} wall types, ends moved ≤ {:.3} m",
+            r.changes.len(),
+            r.types.len(),
+            r.max_moved
+        ),
+    );
+    diag.regularised = r.changes;
+    Ok(r.model)
 }
 
 /// What [`reconstruct_raw`] made: the segmentation (its labels are in the cloud) and the model.

@@ -483,6 +483,9 @@ pub fn reconstruct_building_with(
         })
         .collect();
     let found_s = t.elapsed().as_secs_f64();
+    // Regularised once, when the storeys are joined (their final ids in its report).
+    let mut each = cfg.clone();
+    each.regularise.enabled = false;
     let runs: Vec<Result<Reconstruction, PipelineError>> = parts
         .par_iter()
         .zip(adjacencies.par_iter())
@@ -493,7 +496,7 @@ pub fn reconstruct_building_with(
                     spaces: sp.as_ref(),
                     adjacency: adj.as_ref(),
                 },
-                cfg,
+                &each,
             )
         })
         .collect();
@@ -511,9 +514,6 @@ pub fn reconstruct_building_with(
                 let d = r.diagnostics;
                 for w in d.warnings {
                     diag.warnings.push(format!("{name}: {w}"));
-                }
-                for c in d.regularised {
-                    diag.regularised.push(format!("{name} (its own ids): {c}"));
                 }
                 for s in d.stages {
                     match diag.stages.iter_mut().find(|x| x.name == s.name) {
@@ -550,7 +550,7 @@ pub fn reconstruct_building_with(
     for s in crate::STAGES {
         progress(s);
     }
-    let model = join(models, &kept_levels);
+    let model = crate::regularised(join(models, &kept_levels), cfg, &mut diag)?;
     let mut r = Reconstruction {
         model,
         diagnostics: diag,
