@@ -12,7 +12,10 @@ use geo::{Area, BooleanOps};
 use proptest::prelude::*;
 use spacewise_edit::{apply, Op};
 use spacewise_model::{geom, Model, Wall, WallKind};
-use spacewise_synth::{LayoutKind, SynthOptions};
+use spacewise_pipeline::{reconstruct_building, Config, Input};
+use spacewise_synth::storeys::generate_storeys;
+use spacewise_synth::{Difficulty, LayoutKind, SynthOptions};
+use std::collections::BTreeSet;
 use std::path::PathBuf;
 use std::process::Command;
 use std::sync::OnceLock;
@@ -55,11 +58,15 @@ fn dir(w: &Wall) -> [f64; 2] {
     ]
 }
 
+/// Signed distance of `p` from the axis line of `w` (positive on its left).
+fn offset(w: &Wall, p: [f64; 2]) -> f64 {
+    let d = dir(w);
+    -d[1] * (p[0] - w.axis[0][0]) + d[0] * (p[1] - w.axis[0][1])
+}
+
 /// Distance of `p` from the face of `w` on either side, the nearer.
 fn face_distance(w: &Wall, p: [f64; 2]) -> f64 {
-    let d = dir(w);
-    let off = -d[1] * (p[0] - w.axis[0][0]) + d[0] * (p[1] - w.axis[0][1]);
-    (off.abs() - w.thickness / 2.0).abs()
+    (offset(w, p).abs() - w.thickness / 2.0).abs()
 }
 
 /// Whether the edge `p → q` lies on a face of some wall (parallel, both ends within `tol`).
@@ -249,7 +256,7 @@ fn length_on(m: &Model, s: &str, w: &Wall) -> f64 {
 /// them. On rectilinear plans (one of them rotated), every interior wall between two rooms.
 #[test]
 fn moving_an_interior_wall_changes_its_two_rooms_by_its_length() {
-    let mut tested = 0;
+    let (mut tested, mut slid) = (0, 0);
     for m in [
         reference(3, false, 0.0),
         reference(101, false, 0.0),
@@ -316,12 +323,23 @@ fn moving_an_interior_wall_changes_its_two_rooms_by_its_length() {
                     (o.thickness, o.height, &o.spaces),
                     (n.thickness, n.height, &n.spaces)
                 );
-                for p in n.axis {
-                    assert!(
-                        face_distance(o, p) - o.thickness / 2.0 < 1e-9,
-                        "{} left its line",
-                        o.id
-                    );
+                // Each end stays where it was, but an end that met the moved wall (on its axis,
+                // not parallel to it): that one slides along its own line onto the moved
+                // wall's new axis.
+                let (moved_was, moved_now) = (w, e.model.wall(&w.id).unwrap());
+                let crosses = (dir(o)[0] * d[1] - dir(o)[1] * d[0]).abs() > 0.02;
+                for k in 0..2 {
+                    let (was, now) = (o.axis[k], n.axis[k]);
+                    let u = d[0] * (was[0] - w.axis[0][0]) + d[1] * (was[1] - w.axis[0][1]);
+                    let met = crosses
+                        && offset(moved_was, was).abs() < TOL
+                        && (-TOL..=w.length() + TOL).contains(&u);
+                    assert!(offset(o, now).abs() < 1e-9, "{} left its line", o.id);
+                    assert_eq!(was != now, met, "{}'s end {k}, {} moved", o.id, w.id);
+                    if met {
+                        assert!(offset(moved_now, now).abs() < 1e-9, "{}'s end {k}", o.id);
+                        slid += 1;
+                    }
                 }
             }
             for o in &m.openings {
@@ -338,6 +356,7 @@ fn moving_an_interior_wall_changes_its_two_rooms_by_its_length() {
         }
     }
     assert!(tested >= 8, "only {tested} walls could be moved");
+    assert!(slid >= 8, "only {slid} wall ends followed the moved walls");
 }
 
 fn bin() -> &'static str {
@@ -442,9 +461,14 @@ fn the_command_applies_operations_in_order_and_writes_nothing_on_a_bad_one() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
-/// A split of an interior wall where another wall meets it, and the removal of a piece that
-/// then has one room on each side (as `--split` and `--remove` arguments).
-fn split_and_remove(m: &Model) -> [String; 2] {
+/// The first `f(wall, at, the model split there, its second piece)` that is `Some`, over
+/// the interior walls of `m` split where another wall's end meets them, `margin` or more from
+/// their ends.
+fn first_split<T>(
+    m: &Model,
+    margin: f64,
+    mut f: impl FnMut(&str, f64, &Model, &str) -> Option<T>,
+) -> Option<T> {
     for w in m.walls.iter().filter(|w| w.kind == WallKind::Interior) {
         let d = dir(w);
         for o in &m.walls {
@@ -452,8 +476,8 @@ fn split_and_remove(m: &Model) -> [String; 2] {
                 let u = d[0] * (p[0] - w.axis[0][0]) + d[1] * (p[1] - w.axis[0][1]);
                 if o.id == w.id
                     || face_distance(w, p) > w.thickness / 2.0 + 1e-6
-                    || u < 0.5
-                    || u > w.length() - 0.5
+                    || u < margin
+                    || u > w.length() - margin
                 {
                     continue;
                 }
@@ -465,23 +489,34 @@ fn split_and_remove(m: &Model) -> [String; 2] {
                     continue;
                 };
                 let second = e.model.walls.last().unwrap().id.clone();
-                for piece in [w.id.clone(), second] {
-                    if apply(
-                        &e.model,
-                        &[Op::Remove {
-                            wall: piece.clone(),
-                        }],
-                        TOL,
-                    )
-                    .is_ok()
-                    {
-                        return [format!("{}:{u}", w.id), piece];
-                    }
+                if let Some(t) = f(&w.id, u, &e.model, &second) {
+                    return Some(t);
                 }
             }
         }
     }
-    panic!("no wall to split and remove");
+    None
+}
+
+/// A split of an interior wall where another wall meets it, and the removal of a piece that
+/// then has one room on each side (as `--split` and `--remove` arguments).
+fn split_and_remove(m: &Model) -> [String; 2] {
+    first_split(m, 0.5, |w, u, split, second| {
+        [w.to_string(), second.to_string()]
+            .into_iter()
+            .find(|piece| {
+                apply(
+                    split,
+                    &[Op::Remove {
+                        wall: piece.clone(),
+                    }],
+                    TOL,
+                )
+                .is_ok()
+            })
+            .map(|piece| [format!("{w}:{u}"), piece])
+    })
+    .expect("no wall to split and remove")
 }
 
 /// IfcOpenShell on edited models (`scripts/check_ifc.py`, as `tests/exports.rs` runs it): a
@@ -532,58 +567,208 @@ fn ifcopenshell_accepts_edited_models() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
-/// `reconstruct --regularise`: the pipeline's last step, its changes in the report, and a
-/// model whose walls are no more than `max_shift` from where the points put them.
+/// The walls of `m` by storey that `r` changed (thickness, line) or joined away.
+fn changed_storeys(m: &Model, r: &Model) -> BTreeSet<String> {
+    m.walls
+        .iter()
+        .filter(|w| {
+            r.wall(&w.id)
+                .is_none_or(|n| n.thickness != w.thickness || n.axis != w.axis)
+        })
+        .filter_map(|w| w.storey.clone())
+        .collect()
+}
+
+/// `regularise.enabled` in the pipeline runs the step once, on the whole building with its
+/// final ids: a building of two storeys, and one of one storey, reconstructed with it are
+/// exactly the building reconstructed without it and then regularised (walls, rooms,
+/// openings and the report's lines), with one `regularise` stage; without it nothing is
+/// regularised. Run per storey (as it was), the lines carried each storey's own ids and the
+/// types were each storey's.
 #[test]
-fn reconstruct_regularises_when_asked() {
-    let d = scratch("reconstruct");
-    let s = |p: &str| d.join(p).to_str().unwrap().to_string();
-    let run = |args: &[&str]| {
-        let o = Command::new(bin()).args(args).output().unwrap();
-        assert!(
-            o.status.success(),
-            "{args:?}: {}",
-            String::from_utf8_lossy(&o.stderr)
+fn reconstruct_regularises_the_joined_building_once() {
+    for storeys in [2, 1] {
+        let mut o = SynthOptions::for_difficulty(106, Difficulty::Medium);
+        o.points = 150_000;
+        let (b, _) = generate_storeys(&o, storeys);
+        let input = Input {
+            semantic: &b.cloud,
+            spaces: None,
+            adjacency: Some(&b.adjacency),
+        };
+        let mut cfg = Config::default();
+        let plain = reconstruct_building(&input, &cfg).unwrap();
+        cfg.regularise.enabled = true;
+        let reg = reconstruct_building(&input, &cfg).unwrap();
+        let want = spacewise_edit::regularise(&plain.model, &cfg.regularise).unwrap();
+        let stages = |r: &spacewise_pipeline::Reconstruction| {
+            r.diagnostics
+                .stages
+                .iter()
+                .filter(|s| s.name == "regularise")
+                .count()
+        };
+        assert_eq!(plain.model.storeys.len(), storeys);
+        assert_eq!((stages(&plain), stages(&reg)), (0, 1), "{storeys} storeys");
+        assert!(plain.diagnostics.regularised.is_empty());
+        assert_eq!(
+            reg.diagnostics.regularised, want.changes,
+            "{storeys} storeys"
         );
-        String::from_utf8_lossy(&o.stdout).into_owned()
-    };
-    run(&[
-        "synth",
-        "--seed",
-        "106",
-        "--difficulty",
-        "medium",
-        "--points",
-        "150000",
-        "--formats",
-        "ply",
-        "--out",
-        &s("b"),
-    ]);
-    let plain = run(&[
-        "reconstruct",
-        "--cloud",
-        &s("b/cloud.ply"),
-        "--out",
-        &s("plain"),
-    ]);
-    let out = run(&[
-        "reconstruct",
-        "--cloud",
-        &s("b/cloud.ply"),
-        "--out",
-        &s("reg"),
-        "--regularise",
-    ]);
-    assert!(!plain.contains("regularise"), "{plain}");
+        assert_eq!(reg.model.walls, want.model.walls);
+        assert_eq!(reg.model.spaces, want.model.spaces);
+        assert_eq!(reg.model.openings, want.model.openings);
+        // Not vacuous: walls of every storey were regularised, and the lines name them by the
+        // building's ids (a wall of Level 1 by its number after Level 0's walls).
+        let on = changed_storeys(&plain.model, &reg.model);
+        assert_eq!(on.len(), storeys, "regularised on {on:?}");
+        for line in &reg.diagnostics.regularised {
+            let id = line.split_whitespace().next().unwrap();
+            assert!(
+                plain.model.wall(id).is_some() || plain.model.space(id).is_some(),
+                "{line}: no {id} in the building"
+            );
+        }
+        if storeys == 2 {
+            let first = plain
+                .model
+                .walls
+                .iter()
+                .filter(|w| w.storey.as_deref() == Some("Level 0"))
+                .count();
+            assert!(
+                reg.diagnostics.regularised.iter().any(|l| {
+                    l.split_whitespace()
+                        .next()
+                        .and_then(|id| plain.model.wall(id))
+                        .is_some_and(|w| w.storey.as_deref() == Some("Level 1"))
+                }),
+                "no line names a wall of Level 1 (ids after W{first})"
+            );
+        }
+    }
+}
+
+/// An interior wall split where another wall meets it, whose second piece can then be moved
+/// by `by`: the wall, the split distance and the second piece's id.
+fn split_and_move(m: &Model, by: f64) -> Option<(String, f64, String)> {
+    first_split(m, 1.0, |w, u, split, second| {
+        let shift = Op::Move {
+            wall: second.to_string(),
+            by,
+        };
+        apply(split, &[shift], TOL)
+            .is_ok()
+            .then(|| (w.to_string(), u, second.to_string()))
+    })
+}
+
+/// Regularise on a model perturbed on purpose, as a measurement errs: the generator's exact
+/// reference, then two interior walls' thicknesses set 2 mm either side of one value (no
+/// other wall within 1 cm of it) and a wall split where another meets it with its second
+/// piece moved 2 cm off the line. Regularised, the two walls are one type again within 5 mm
+/// of their measurements, the pieces one wall again on a line between them, and no measured
+/// end is farther than `max_shift` from its wall's line.
+#[test]
+fn regularise_undoes_a_perturbation_within_its_bounds() {
+    let m = reference(3, false, 0.0);
+    let p = spacewise_edit::Regularise::default();
+    let interior: Vec<&Wall> = m
+        .walls
+        .iter()
+        .filter(|w| w.kind == WallKind::Interior)
+        .collect();
+    let (piece_of, at, second) = split_and_move(&m, 0.02).expect("a wall to split");
+    let wall = interior
+        .iter()
+        .find(|w| {
+            w.id != piece_of
+                && interior
+                    .iter()
+                    .all(|o| o.id == w.id || (o.thickness - w.thickness).abs() > 0.01)
+        })
+        .expect("a wall to jitter")
+        .id
+        .clone();
+    let t = m.wall(&wall).unwrap().thickness;
+    let other = interior
+        .iter()
+        .filter(|o| o.id != wall && o.id != piece_of)
+        .min_by(|a, b| (a.thickness - t).abs().total_cmp(&(b.thickness - t).abs()))
+        .unwrap()
+        .id
+        .clone();
+    let ops = [
+        Op::Thickness {
+            wall: wall.clone(),
+            value: t + 0.002,
+        },
+        Op::Thickness {
+            wall: other.clone(),
+            value: t - 0.002,
+        },
+        Op::Split {
+            wall: piece_of.clone(),
+            at,
+        },
+        Op::Move {
+            wall: second.clone(),
+            by: 0.02,
+        },
+    ];
+    let measured = apply(&m, &ops, TOL).expect("the perturbation").model;
+    let r = spacewise_edit::regularise(&measured, &p).unwrap();
+    let g = &r.model;
+    // One type again, within the tolerance of each measurement.
+    let (a, b) = (g.wall(&wall).unwrap(), g.wall(&other).unwrap());
+    assert_eq!(a.thickness, b.thickness, "{:?}", r.changes);
+    for id in [&wall, &other] {
+        let was = measured.wall(id).unwrap().thickness;
+        let now = g.wall(id).unwrap().thickness;
+        assert!((now - was).abs() <= p.thickness_tolerance + 1e-9, "{id}");
+        assert!(
+            r.changes
+                .contains(&format!("{id} thickness {was:.4} → {now:.4} m")),
+            "{id}: {:?}",
+            r.changes
+        );
+    }
+    // The pieces one wall again, on a line between the two pieces' lines.
+    assert!(g.wall(&second).is_none(), "{:?}", r.changes);
     assert!(
-        out.contains("  regularise ") && out.contains("wall types"),
-        "{out}"
+        r.changes
+            .contains(&format!("{second} joined into {piece_of}")),
+        "{:?}",
+        r.changes
     );
-    let read = |p: &str| Model::from_json(&std::fs::read_to_string(d.join(p)).unwrap()).unwrap();
-    let (a, b) = (read("plain/model.json"), read("reg/model.json"));
-    let types = |m: &Model| spacewise_edit::regularise::wall_types(m).len();
-    assert!(types(&b) <= types(&a) && b.walls.len() <= a.walls.len());
-    assert_eq!(a.spaces.len(), b.spaces.len());
-    let _ = std::fs::remove_dir_all(&d);
+    let joined = g.wall(&piece_of).unwrap();
+    let original = m.wall(&piece_of).unwrap();
+    let left = offset(measured.wall(&piece_of).unwrap(), joined.axis[0]);
+    assert!(
+        left.abs() > 1e-4 && left.abs() < 0.02,
+        "the joined line at {left}"
+    );
+    assert!(
+        (joined.length() - original.length()).abs() < 1e-6,
+        "{} m long, was {} m",
+        joined.length(),
+        original.length()
+    );
+    assert_eq!(g.walls.len(), m.walls.len());
+    // No measured end farther than max_shift from its wall's line (the second piece's from
+    // the wall it was joined into).
+    for w in &measured.walls {
+        let id = if w.id == second { &piece_of } else { &w.id };
+        let now = g.wall(id).unwrap();
+        for x in w.axis {
+            assert!(
+                offset(now, x).abs() <= p.max_shift + 1e-9,
+                "{}'s end {x:?} is {} m from {}'s line",
+                w.id,
+                offset(now, x),
+                now.id
+            );
+        }
+    }
+    assert!(r.max_moved <= p.max_shift && r.max_moved > 0.005);
 }
