@@ -325,6 +325,65 @@ pub fn violations_in(m: &Model, t: &Topology, only: Option<&Touched>) -> Vec<Vio
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::{apply, Op};
+    use spacewise_model::{Label, WallKind};
+
+    /// A wall that no room's edge is on, moved into a room: only the wall is touched, and the
+    /// room it now crosses is found by the touched wall's side of the check.
+    #[test]
+    fn a_touched_wall_is_checked_against_the_rooms_it_did_not_bound() {
+        let wall = |id: &str, a: [f64; 2], b: [f64; 2]| Wall {
+            id: id.into(),
+            axis: [a, b],
+            thickness: 0.2,
+            height: 2.7,
+            base_elevation: 0.0,
+            kind: WallKind::Interior,
+            spaces: vec![],
+            evidence: None,
+            storey: None,
+        };
+        let m = Model {
+            walls: vec![
+                wall("W1", [0.0, 0.0], [4.0, 0.0]),
+                wall("W2", [6.0, 0.5], [6.0, 2.5]),
+            ],
+            spaces: vec![Space::new(
+                "S1",
+                Label::Int(1),
+                vec![[0.1, 0.1], [3.9, 0.1], [3.9, 2.9], [0.1, 2.9]],
+                0.0,
+                2.7,
+            )],
+            ..Model::default()
+        };
+        // W2 runs up (+y): its left is -x.
+        let far = Op::Move {
+            wall: "W2".into(),
+            by: 4.0,
+        };
+        let t = Topology::derive(&m, 0.05);
+        let mut moved = m.clone();
+        moved.walls[1].axis = [[2.0, 0.5], [2.0, 2.5]];
+        let touched = Touched::between(&m, &t, &moved, &t);
+        assert_eq!(touched.walls, BTreeSet::from(["W2".to_string()]));
+        assert!(touched.spaces.is_empty());
+        let found = violations_in(&moved, &t, Some(&touched));
+        assert_eq!(found.len(), 1, "{found:?}");
+        assert_eq!(found[0].key, "cross S1 W2");
+        let e = apply(&m, &[far], 0.05).unwrap_err().to_string();
+        assert!(e.contains("room S1 would cross wall W2"), "{e}");
+        // Moved by 1 m it stays outside the room.
+        assert!(apply(
+            &m,
+            &[Op::Move {
+                wall: "W2".into(),
+                by: 1.0
+            }],
+            0.05
+        )
+        .is_ok());
+    }
 
     #[test]
     fn simple_polygons() {
