@@ -216,8 +216,10 @@ pub fn apply(m: &Model, ops: &[Op], tol: f64) -> Result<Edited, EditError> {
 /// Each opening's centre in the plan, to keep it where it is (or move it with its wall).
 pub(crate) fn opening_centres(m: &Model) -> BTreeMap<String, P> {
     let mut out = BTreeMap::new();
+    let walls: BTreeMap<&str, &spacewise_model::Wall> =
+        m.walls.iter().map(|w| (w.id.as_str(), w)).collect();
     for o in &m.openings {
-        if let Some(l) = m.wall(&o.wall).and_then(axis_line) {
+        if let Some(l) = walls.get(o.wall.as_str()).and_then(|w| axis_line(w)) {
             out.insert(o.id.clone(), l.at(o.offset));
         }
     }
@@ -329,12 +331,14 @@ pub(crate) fn rederive(
     // The walls whose line or thickness changed (and those in `force`): only their ends,
     // their junctions and the room corners on their faces are derived again (the rest keeps
     // its digits, and a measured room stays as measured where its walls did not move).
+    let was: BTreeMap<&str, &spacewise_model::Wall> =
+        before.walls.iter().map(|w| (w.id.as_str(), w)).collect();
     let changed: BTreeSet<String> = m
         .walls
         .iter()
         .filter(|w| {
-            match before
-                .wall(&w.id)
+            match was
+                .get(w.id.as_str())
                 .filter(|_| !force.contains(&w.id.as_str()))
             {
                 None => true,
@@ -458,15 +462,18 @@ pub(crate) fn rederive(
         }
     }
     // Openings where they were along their (moved) walls.
-    let start = |m: &Model, id: &str| m.wall(id).map(|w| w.axis[0]);
+    let openings: BTreeMap<&str, &spacewise_model::Opening> =
+        before.openings.iter().map(|o| (o.id.as_str(), o)).collect();
+    let start_was = |id: &str| was.get(id).map(|w| w.axis[0]);
+    let start_now = |id: &str| walls.get(id).map(|w| w.axis[0]);
     let redo: BTreeSet<String> = m
         .openings
         .iter()
         .filter(|o| {
-            let was = before.openings.iter().find(|b| b.id == o.id);
+            let was = openings.get(o.id.as_str());
             changed.contains(&o.wall)
                 || was.is_none_or(|b| b.wall != o.wall)
-                || start(before, &o.wall) != start(m, &o.wall)
+                || start_was(&o.wall) != start_now(&o.wall)
         })
         .map(|o| o.id.clone())
         .collect();
