@@ -3,7 +3,7 @@
 //! from their walls' faces, areas, openings' offsets, the walls' spaces, adjacency and door
 //! connectivity), and refuses an operation that breaks an invariant ([`crate::check`]).
 
-use crate::check::{gpoly, violations, Violation};
+use crate::check::{gpoly, violations, violations_in, Touched, Violation};
 use crate::line::{dot, left, Line, P};
 use crate::topology::{axis_line, face_line, space_edges, EdgeRef, Side, Topology};
 use crate::EditError;
@@ -198,9 +198,12 @@ pub fn apply(m: &Model, ops: &[Op], tol: f64) -> Result<Edited, EditError> {
             op: op.to_string(),
             reason,
         };
+        let (model, topology) = (e.model.clone(), e.topology.clone());
         step(&mut e, op, tol).map_err(refused)?;
+        // Only what the operation touched can break an invariant the model kept.
+        let touched = Touched::between(&model, &topology, &e.model, &e.topology);
         let known: BTreeSet<&str> = e.given.iter().map(|v| v.key.as_str()).collect();
-        if let Some(v) = violations(&e.model, &e.topology)
+        if let Some(v) = violations_in(&e.model, &e.topology, Some(&touched))
             .into_iter()
             .find(|v| !known.contains(v.key.as_str()))
         {
@@ -213,8 +216,10 @@ pub fn apply(m: &Model, ops: &[Op], tol: f64) -> Result<Edited, EditError> {
 /// Each opening's centre in the plan, to keep it where it is (or move it with its wall).
 pub(crate) fn opening_centres(m: &Model) -> BTreeMap<String, P> {
     let mut out = BTreeMap::new();
+    let walls: BTreeMap<&str, &spacewise_model::Wall> =
+        m.walls.iter().map(|w| (w.id.as_str(), w)).collect();
     for o in &m.openings {
-        if let Some(l) = m.wall(&o.wall).and_then(axis_line) {
+        if let Some(l) = walls.get(o.wall.as_str()).and_then(|w| axis_line(w)) {
             out.insert(o.id.clone(), l.at(o.offset));
         }
     }
@@ -326,12 +331,14 @@ pub(crate) fn rederive(
     // The walls whose line or thickness changed (and those in `force`): only their ends,
     // their junctions and the room corners on their faces are derived again (the rest keeps
     // its digits, and a measured room stays as measured where its walls did not move).
+    let was: BTreeMap<&str, &spacewise_model::Wall> =
+        before.walls.iter().map(|w| (w.id.as_str(), w)).collect();
     let changed: BTreeSet<String> = m
         .walls
         .iter()
         .filter(|w| {
-            match before
-                .wall(&w.id)
+            match was
+                .get(w.id.as_str())
                 .filter(|_| !force.contains(&w.id.as_str()))
             {
                 None => true,
@@ -455,15 +462,18 @@ pub(crate) fn rederive(
         }
     }
     // Openings where they were along their (moved) walls.
-    let start = |m: &Model, id: &str| m.wall(id).map(|w| w.axis[0]);
+    let openings: BTreeMap<&str, &spacewise_model::Opening> =
+        before.openings.iter().map(|o| (o.id.as_str(), o)).collect();
+    let start_was = |id: &str| was.get(id).map(|w| w.axis[0]);
+    let start_now = |id: &str| walls.get(id).map(|w| w.axis[0]);
     let redo: BTreeSet<String> = m
         .openings
         .iter()
         .filter(|o| {
-            let was = before.openings.iter().find(|b| b.id == o.id);
+            let was = openings.get(o.id.as_str());
             changed.contains(&o.wall)
                 || was.is_none_or(|b| b.wall != o.wall)
-                || start(before, &o.wall) != start(m, &o.wall)
+                || start_was(&o.wall) != start_now(&o.wall)
         })
         .map(|o| o.id.clone())
         .collect();
