@@ -52,21 +52,62 @@ pub struct Scene {
     pub rooms: Vec<Vec<[f64; 2]>>,
 }
 
-/// Whether a class belongs to one of the scene's point sets.
-type ClassTest = fn(Class) -> bool;
+/// Points per chunk of the parallel passes of [`thin_kinds`].
+const CHUNK: usize = 1 << 16;
 
-/// Every `k`-th index for which `keep` holds, `k` chosen so that at most `max` remain (0: all).
-fn thin(n: usize, keep: impl Fn(usize) -> bool + Sync, max: usize) -> Vec<usize> {
-    every_kth((0..n).filter(|&i| keep(i)).collect(), max)
-}
-
-/// Every k-th of `all`, so that at most `max` remain (0: all of them).
-fn every_kth(all: Vec<usize>, max: usize) -> Vec<usize> {
-    if max == 0 || all.len() <= max {
-        return all;
-    }
-    let k = all.len().div_ceil(max);
-    all.into_iter().step_by(k).collect()
+/// The indices `0..n` of each kind, every k-th of them kept with k chosen so that at most
+/// `max` remain (0: all), for several `(kind, max)` requests at once: `kinds(i)` is the bit set
+/// of the kinds point `i` belongs to (bit `k` for kind `k`, at most 8 kinds). One parallel pass
+/// lists each chunk's points of each kind; each request then keeps every k-th of them, each
+/// chunk knowing the rank its first point of the kind has, so that the result is the sequential
+/// filter's, in order, whatever the threads. Shared by storey detection and `prepare`, which
+/// each split the whole cloud.
+pub(crate) fn thin_kinds(
+    n: usize,
+    kinds: impl Fn(usize) -> u8 + Sync,
+    requests: &[(usize, usize)],
+) -> Vec<Vec<usize>> {
+    let wanted = requests.iter().fold(0u8, |m, &(k, _)| m | (1 << k));
+    // Per chunk and kind, the points' offsets from the chunk's start.
+    let lists: Vec<[Vec<u32>; 8]> = (0..n.div_ceil(CHUNK))
+        .into_par_iter()
+        .map(|c| {
+            let mut l: [Vec<u32>; 8] = Default::default();
+            for (o, i) in (c * CHUNK..((c + 1) * CHUNK).min(n)).enumerate() {
+                let mut b = kinds(i) & wanted;
+                while b != 0 {
+                    l[b.trailing_zeros() as usize].push(o as u32);
+                    b &= b - 1;
+                }
+            }
+            l
+        })
+        .collect();
+    requests
+        .iter()
+        .map(|&(k, max)| {
+            let total: usize = lists.iter().map(|l| l[k].len()).sum();
+            let step = if max == 0 || total <= max {
+                1
+            } else {
+                total.div_ceil(max)
+            };
+            let mut out = Vec::with_capacity(total.div_ceil(step));
+            let mut rank = 0;
+            for (c, l) in lists.iter().enumerate() {
+                // The first of the chunk's points whose rank is a multiple of the step.
+                let skip = (step - rank % step) % step;
+                out.extend(
+                    l[k].iter()
+                        .skip(skip)
+                        .step_by(step)
+                        .map(|&o| c * CHUNK + o as usize),
+                );
+                rank += l[k].len();
+            }
+            out
+        })
+        .collect()
 }
 
 /// Splits the input by class and space, estimates the frame and moves everything into it.
@@ -95,21 +136,39 @@ pub fn prepare(
     let bounds = sem.bounds().unwrap();
     let origin = [bounds[0][0].floor(), bounds[0][1].floor()];
     let pc = &cfg.prepare;
-    // The classes' point indices (each class thinned on its own), found in parallel.
-    let kinds: [(ClassTest, usize); 5] = [
-        (|c| c == Class::Wall, pc.max_wall_points),
-        (|c| c == Class::Floor, pc.max_surface_points),
-        (|c| c == Class::Ceiling, pc.max_surface_points),
-        (|c| c == Class::Clutter, pc.max_wall_points),
-        (
-            |c| matches!(c, Class::Door | Class::Window),
-            pc.max_wall_points,
-        ),
-    ];
-    let idx: Vec<Vec<usize>> = kinds
-        .par_iter()
-        .map(|(keep, max)| thin(sem.len(), |i| keep(sem.class[i]), *max))
-        .collect();
+    // The classes' point indices (each class thinned on its own), and with no space-wise
+    // cloud the labelled floor and ceiling points, in one parallel split.
+    let kind = |c: Class| -> u8 {
+        match c {
+            Class::Wall => 1,
+            Class::Floor => 2,
+            Class::Ceiling => 4,
+            Class::Clutter => 8,
+            Class::Door | Class::Window => 16,
+            _ => 0,
+        }
+    };
+    let own_spaces = input.spaces.is_none();
+    let mut idx = thin_kinds(
+        sem.len(),
+        |i| {
+            let b = kind(sem.class[i]);
+            if own_spaces && b & 6 != 0 && sem.space[i] != NO_SPACE {
+                b | 32
+            } else {
+                b
+            }
+        },
+        &[
+            (0, pc.max_wall_points),
+            (1, pc.max_surface_points),
+            (2, pc.max_surface_points),
+            (3, pc.max_wall_points),
+            (4, pc.max_wall_points),
+            (5, pc.max_space_points),
+        ],
+    );
+    let own_pick = idx.pop().unwrap();
     if idx[0].is_empty() {
         return Err(PipelineError::NoWalls);
     }
@@ -147,19 +206,26 @@ pub fn prepare(
     // Space-labelled points: the space-wise cloud, or the floor/ceiling points of a combined one.
     let sp = input.spaces.unwrap_or(sem);
     let labelled = |i: usize| sp.space[i] != NO_SPACE;
-    let use_class = input.spaces.is_none()
+    let use_class = own_spaces
         || sp
             .class
             .iter()
             .any(|c| matches!(c, Class::Floor | Class::Ceiling));
-    let mut pick: Vec<usize> = (0..sp.len())
-        .filter(|&i| {
+    let max = cfg.prepare.max_space_points;
+    let only = |test: &(dyn Fn(usize) -> bool + Sync)| {
+        thin_kinds(sp.len(), |i| test(i) as u8, &[(0, max)]).remove(0)
+    };
+    // Every k-th labelled point past `prepare.max_space_points`, as the classes are thinned.
+    let mut pick = if own_spaces {
+        own_pick
+    } else {
+        only(&|i| {
             labelled(i) && (!use_class || matches!(sp.class[i], Class::Floor | Class::Ceiling))
         })
-        .collect();
+    };
     if pick.is_empty() {
-        pick = (0..sp.len()).filter(|&i| labelled(i)).collect();
-        if !pick.is_empty() && input.spaces.is_none() {
+        pick = only(&labelled);
+        if !pick.is_empty() && own_spaces {
             diag.warn("no floor or ceiling point carries a space label; using every labelled point for the rooms".into());
         }
     }
@@ -169,8 +235,6 @@ pub fn prepare(
                 .into(),
         ));
     }
-    // Every k-th labelled point past `prepare.max_space_points`, as the classes are thinned.
-    let pick = every_kth(pick, cfg.prepare.max_space_points);
     let mut order: Vec<u32> = pick.iter().map(|&i| sp.space[i]).collect();
     order.sort_unstable();
     order.dedup();
@@ -198,4 +262,39 @@ pub fn prepare(
         labels: labels.into_iter().map(|(l, _)| l).collect(),
         rooms,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn thin_kinds_is_the_sequential_filter_thinned() {
+        // Kinds over several chunks, with points in two kinds and in none.
+        let n = 3 * CHUNK + 1234;
+        let kinds = |i: usize| -> u8 {
+            let h = (i as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15) >> 59;
+            (h as u8 & 7) | if i.is_multiple_of(7) { 32 } else { 0 }
+        };
+        let requests = [
+            (0, 0),
+            (0, 1000),
+            (1, 77_777),
+            (2, 10),
+            (5, 1 << 30),
+            (3, 5),
+        ];
+        let got = thin_kinds(n, kinds, &requests);
+        for (r, &(k, max)) in requests.iter().enumerate() {
+            let all: Vec<usize> = (0..n).filter(|&i| (kinds(i) >> k) & 1 == 1).collect();
+            let want: Vec<usize> = if max == 0 || all.len() <= max {
+                all
+            } else {
+                let step = all.len().div_ceil(max);
+                all.into_iter().step_by(step).collect()
+            };
+            assert_eq!(got[r], want, "request {r}");
+            assert!(max == 0 || got[r].len() <= max);
+        }
+    }
 }

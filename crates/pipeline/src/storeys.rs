@@ -34,7 +34,8 @@ use crate::{
 use rayon::prelude::*;
 use spacewise_cloud::{Adjacency, Class, PointCloud, NO_SPACE};
 use spacewise_model::{Label, Model, Slab, SlabKind, Source, Storey};
-use std::collections::{BTreeMap, BTreeSet};
+use std::collections::{BTreeMap, BTreeSet, HashSet};
+use std::hash::BuildHasherDefault;
 use std::time::Instant;
 
 /// A storey found in the points.
@@ -65,21 +66,52 @@ pub fn storey_name(index: usize) -> String {
     format!("Level {index}")
 }
 
-/// The points of `class`: their heights (at most [`MAX_LEVEL_POINTS`]) and their positions
-/// (at most [`MAX_PLAN_POINTS`]), each thinned evenly.
-fn class_points(c: &PointCloud, class: Class) -> (Vec<f64>, Vec<[f64; 3]>) {
-    let idx: Vec<usize> = (0..c.len())
-        .filter(|&i| c.class[i] == class && c.z[i].is_finite())
-        .collect();
-    let step = idx.len().div_ceil(MAX_LEVEL_POINTS).max(1);
-    let z = idx.iter().step_by(step).map(|&i| c.z[i]).collect();
-    let step = idx.len().div_ceil(MAX_PLAN_POINTS).max(1);
-    let plan = idx
-        .into_iter()
-        .step_by(step)
-        .map(|i| [c.x[i], c.y[i], c.z[i]])
-        .collect();
-    (z, plan)
+/// The class of point `i` as a bit of [`crate::scene::thin_kinds`]' sets: floor 1, ceiling 2,
+/// wall 4 (points with a height that is not finite in none).
+fn kind_of(c: &PointCloud, i: usize) -> u8 {
+    if !c.z[i].is_finite() {
+        return 0;
+    }
+    match c.class[i] {
+        Class::Floor => 1,
+        Class::Ceiling => 2,
+        Class::Wall => 4,
+        _ => 0,
+    }
+}
+
+/// The points of the floor, the ceiling and the walls (in that order): their heights (at most
+/// [`MAX_LEVEL_POINTS`]; the walls' are not needed but where there is no floor, see
+/// [`lowest_wall`]) and their positions (at most [`MAX_PLAN_POINTS`]), each thinned evenly, in
+/// one parallel split of the cloud.
+#[allow(clippy::type_complexity)]
+fn class_points(c: &PointCloud) -> [(Vec<f64>, Vec<[f64; 3]>); 3] {
+    let requests = [
+        (0, MAX_LEVEL_POINTS),
+        (0, MAX_PLAN_POINTS),
+        (1, MAX_LEVEL_POINTS),
+        (1, MAX_PLAN_POINTS),
+        (2, MAX_PLAN_POINTS),
+    ];
+    let idx = crate::scene::thin_kinds(c.len(), |i| kind_of(c, i), &requests);
+    let heights = |k: usize| idx[k].par_iter().map(|&i| c.z[i]).collect();
+    let plan = |k: usize| {
+        idx[k]
+            .par_iter()
+            .map(|&i| [c.x[i], c.y[i], c.z[i]])
+            .collect()
+    };
+    [
+        (heights(0), plan(1)),
+        (heights(2), plan(3)),
+        (Vec::new(), plan(4)),
+    ]
+}
+
+/// The lowest of the wall points' heights (at most [`MAX_LEVEL_POINTS`] of them, thinned evenly).
+fn lowest_wall(c: &PointCloud) -> f64 {
+    let idx = crate::scene::thin_kinds(c.len(), |i| kind_of(c, i), &[(2, MAX_LEVEL_POINTS)]);
+    idx[0].iter().map(|&i| c.z[i]).fold(f64::INFINITY, f64::min)
 }
 
 /// Peaks of the heights `z` in bins of `bin`: (height of the bin's centre, points in it and
@@ -139,8 +171,33 @@ fn refine(z: &[f64], at: f64, band: f64) -> (f64, usize) {
     (near[m], near.len())
 }
 
+/// A multiplicative hash (Fx's) for plan cells: the default SipHash would be most of the cost of
+/// collecting a few hundred thousand points' cells.
+#[derive(Default)]
+struct CellHasher(u64);
+
+impl std::hash::Hasher for CellHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(b as u64);
+        }
+    }
+    fn write_u64(&mut self, v: u64) {
+        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+    fn write_i64(&mut self, v: i64) {
+        self.write_u64(v as u64);
+    }
+}
+
+/// A set of plan cells.
+type CellSet = HashSet<(i64, i64), BuildHasherDefault<CellHasher>>;
+
 /// Plan cells (of `cell`) that the points hold.
-fn cells<'a>(pts: impl Iterator<Item = &'a [f64; 3]>, cell: f64) -> BTreeSet<(i64, i64)> {
+fn cells<'a>(pts: impl Iterator<Item = &'a [f64; 3]>, cell: f64) -> CellSet {
     pts.map(|p| ((p[0] / cell).floor() as i64, (p[1] / cell).floor() as i64))
         .collect()
 }
@@ -154,9 +211,7 @@ pub fn detect(
 ) -> Result<Vec<Level>, PipelineError> {
     let g = &cfg.storeys;
     let sem = input.semantic;
-    let (fz, floor) = class_points(sem, Class::Floor);
-    let (ceiling_z, ceiling) = class_points(sem, Class::Ceiling);
-    let (walls_z, walls) = class_points(sem, Class::Wall);
+    let [(fz, floor), (ceiling_z, ceiling), (_, walls)] = class_points(sem);
     let min = ((g.min_share * fz.len() as f64).ceil() as usize).max(cfg.characteristics.min_points);
     let mut levels: Vec<Level> = Vec::new();
     if g.enabled {
@@ -182,7 +237,7 @@ pub fn detect(
         // One storey: its floor where most floor points are, else at the lowest wall point.
         let (z, n) = match peaks(&fz, g.bin, 1, 4.0 * g.band).first() {
             Some(&(at, _)) => refine(&fz, at, g.band),
-            None => (walls_z.iter().copied().fold(f64::INFINITY, f64::min), 0),
+            None => (lowest_wall(sem), 0),
         };
         levels.push(Level {
             floor: if z.is_finite() { z } else { 0.0 },
