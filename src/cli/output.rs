@@ -68,17 +68,46 @@ pub fn model_files(
     cloud: Option<&PointCloud>,
     crs: &str,
 ) -> Result<(Model, Vec<String>)> {
+    model_files_and(tx, model, cloud, crs, |_, _| Ok(Vec::new()))
+}
+
+/// [`model_files`], and after them the files `more` makes of that model and the repairs (name
+/// and bytes). The texts are made on threads of their own, side by side (`more`'s too), and
+/// written in this order once all are made.
+pub fn model_files_and(
+    tx: &OutputDir,
+    model: &Model,
+    cloud: Option<&PointCloud>,
+    crs: &str,
+    more: impl FnOnce(&Model, &[String]) -> Result<Vec<(&'static str, Vec<u8>)>> + Send,
+) -> Result<(Model, Vec<String>)> {
     let clean = spacewise_export::sanitize::sanitize(model);
     let json = clean.model.to_json();
     let m = Model::from_json(&json).context("the model does not read back")?;
     write_file(tx, "model.json", |w| w.write_all(json.as_bytes()))?;
-    let svg = spacewise_export::svg::plan(&m, cloud, 40_000);
-    write_file(tx, "plan.svg", |w| w.write_all(svg.as_bytes()))?;
-    let ifc = ifc_text(&m, "model.ifc", crs);
-    write_file(tx, "model.ifc", |w| w.write_all(ifc.as_bytes()))?;
-    let glb = spacewise_export::glb::write(&m);
-    write_file(tx, "model.glb", |w| w.write_all(&glb))?;
-    Ok((m, clean.repairs))
+    let repairs = clean.repairs;
+    let (files, extra) = std::thread::scope(|s| {
+        let svg = s.spawn(|| spacewise_export::svg::plan(&m, cloud, 40_000).into_bytes());
+        let ifc = s.spawn(|| ifc_text(&m, "model.ifc", crs).into_bytes());
+        let extra = s.spawn(|| more(&m, &repairs));
+        let glb = spacewise_export::glb::write(&m);
+        let join = |h: std::thread::ScopedJoinHandle<'_, Vec<u8>>| {
+            h.join().unwrap_or_else(|e| std::panic::resume_unwind(e))
+        };
+        let files = [
+            ("plan.svg", join(svg)),
+            ("model.ifc", join(ifc)),
+            ("model.glb", glb),
+        ];
+        let extra = extra
+            .join()
+            .unwrap_or_else(|e| std::panic::resume_unwind(e));
+        (files, extra)
+    });
+    for (name, bytes) in files.into_iter().chain(extra?) {
+        write_file(tx, name, |w| w.write_all(&bytes))?;
+    }
+    Ok((m, repairs))
 }
 
 /// Writes single files (`export --ifc`, `eval --report`) beside whatever their folders hold:

@@ -409,17 +409,37 @@ impl Reconstruction {
     /// Writes the model's files and `report.html` into `tx`; the model becomes the one
     /// `model.json` holds. Returns the sanitizer's repairs.
     pub fn write(&mut self, tx: &OutputDir, a: &ReconstructArgs) -> Result<Vec<String>> {
-        let (model, repairs) = output::model_files(tx, &self.model, Some(&self.semantic), &a.crs)?;
+        let this = &*self;
+        let (model, repairs) = output::model_files_and(
+            tx,
+            &self.model,
+            Some(&self.semantic),
+            &a.crs,
+            |model, repairs| {
+                let t = Instant::now();
+                let html = this.report_html(model, a, repairs)?;
+                tracing::info!(
+                    "made {} ({} bytes) in {:.1} ms",
+                    tx.final_path("report.html").display(),
+                    html.len(),
+                    t.elapsed().as_secs_f64() * 1e3
+                );
+                Ok(vec![("report.html", html.into_bytes())])
+            },
+        )?;
         self.model = model;
-        self.write_report(tx, a, &repairs)?;
         Ok(repairs)
     }
 
-    /// `report.html` beside the other outputs: the model over the thinned points, the warnings,
-    /// the stage timings and, with `--reference`, the accuracy.
-    fn write_report(&self, tx: &OutputDir, a: &ReconstructArgs, repairs: &[String]) -> Result<()> {
-        let t = Instant::now();
-        let (model, d) = (&self.model, &self.diagnostics);
+    /// `report.html` of `model` (the one `model.json` holds): the model over the thinned
+    /// points, the warnings, the stage timings and, with `--reference`, the accuracy.
+    fn report_html(
+        &self,
+        model: &Model,
+        a: &ReconstructArgs,
+        repairs: &[String],
+    ) -> Result<String> {
+        let d = &self.diagnostics;
         let reference = a.reference.as_deref().map(read_model).transpose()?;
         let scores = reference
             .as_ref()
@@ -448,15 +468,7 @@ impl Reconstruction {
         if let (Some(model), Some(scores)) = (&reference, &scores) {
             input.reference = Some(spacewise_report::Reference { model, scores });
         }
-        let html = spacewise_report::html(&input);
-        output::write_file(tx, "report.html", |w| w.write_all(html.as_bytes()))?;
-        tracing::info!(
-            "wrote {} ({} bytes) in {:.1} ms",
-            tx.final_path("report.html").display(),
-            html.len(),
-            t.elapsed().as_secs_f64() * 1e3
-        );
-        Ok(())
+        Ok(spacewise_report::html(&input))
     }
 
     /// Prints the report: Table 3.4 on stderr under `-v`, then the counts, the stages, the
