@@ -95,17 +95,24 @@ impl<'a> Clean<'a> {
             }
         };
         let mut clean_cloud = |c: &'a PointCloud, what: &str| -> Cow<'a, PointCloud> {
-            let counts: Counts = (0..c.len())
+            // Chunks checked without branches first (no point at fault, as in almost every
+            // cloud: nothing to count), the points of the others classified one by one.
+            const CHUNK: usize = 1 << 14;
+            let counts: Counts = (0..c.len().div_ceil(CHUNK))
                 .into_par_iter()
-                .fold(
-                    || [0; 4],
-                    |mut n: Counts, i| {
+                .map(|k| {
+                    let r = k * CHUNK..((k + 1) * CHUNK).min(c.len());
+                    if all_good(c, r.clone(), centre, s.max_coordinate, s.extent) {
+                        return [0; 4];
+                    }
+                    let mut n: Counts = [0; 4];
+                    for i in r {
                         if let Some(f) = fault(c, i) {
                             n[f as usize] += 1;
                         }
-                        n
-                    },
-                )
+                    }
+                    n
+                })
                 .reduce(|| [0; 4], |a, b| std::array::from_fn(|k| a[k] + b[k]));
             if counts.iter().all(|&n| n == 0) {
                 return Cow::Borrowed(c);
@@ -139,6 +146,28 @@ impl<'a> Clean<'a> {
             adjacency: self.adjacency.as_deref(),
         }
     }
+}
+
+/// Whether no point of `r` is at fault: each coordinate within `max` of zero and `extent` of
+/// the centre (a coordinate that is not finite is neither), and the space index a label's or
+/// none. The same test as the faults', without a branch per point.
+fn all_good(
+    c: &PointCloud,
+    r: std::ops::Range<usize>,
+    centre: [f64; 3],
+    max: f64,
+    extent: f64,
+) -> bool {
+    let labels = c.labels.len();
+    let near = |col: &[f64], m: f64| {
+        col[r.clone()].iter().fold(true, |ok, &v| {
+            ok & (v.abs() <= max) & ((v - m).abs() <= extent)
+        })
+    };
+    let spaces = c.space[r.clone()].iter().fold(true, |ok, &s| {
+        ok & ((s == NO_SPACE) | ((s as usize) < labels))
+    });
+    near(&c.x, centre[0]) && near(&c.y, centre[1]) && near(&c.z, centre[2]) && spaces
 }
 
 fn check_columns(c: &PointCloud, what: &str) -> Result<(), PipelineError> {
