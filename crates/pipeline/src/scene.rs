@@ -180,18 +180,15 @@ pub fn prepare(
         cfg.orientation.angle_deg.to_radians()
     };
     let frame = Frame { origin, angle };
-    let rot = Frame {
-        origin: [0.0, 0.0],
-        angle,
-    };
+    // `Frame { origin: [0.0, 0.0], angle }.to_local`, its sine and cosine taken once, not per
+    // point (the same numbers).
+    let (sin, cos) = angle.sin_cos();
+    let rot = |p: [f64; 2]| [cos * p[0] + sin * p[1], -sin * p[0] + cos * p[1]];
     let class_points = |k: usize| -> ClassPoints {
         let xy: Vec<[f64; 2]> = if k == 0 {
-            wall_shifted.par_iter().map(|&p| rot.to_local(p)).collect()
+            wall_shifted.par_iter().map(|&p| rot(p)).collect()
         } else {
-            idx[k]
-                .par_iter()
-                .map(|&i| rot.to_local(shifted(i)))
-                .collect()
+            idx[k].par_iter().map(|&i| rot(shifted(i))).collect()
         };
         let z: Vec<f64> = idx[k].par_iter().map(|&i| sem.z[i]).collect();
         ClassPoints::new(xy, z)
@@ -249,7 +246,7 @@ pub fn prepare(
     }
     let mut rooms = vec![Vec::new(); labels.len()];
     for &i in &pick {
-        let p = rot.to_local([sp.x[i] - origin[0], sp.y[i] - origin[1]]);
+        let p = rot([sp.x[i] - origin[0], sp.y[i] - origin[1]]);
         rooms[slot[sp.space[i] as usize]].push(p);
     }
     Ok(Scene {
