@@ -28,14 +28,14 @@
 //! does it; it gets its storey and slabs.
 
 use crate::config::{LabelClash, Storeys as StoreyConfig};
+use crate::geometry::CellSet;
 use crate::{
     reconstruct_with, Config, Diagnostics, Input, PipelineError, Reconstruction, StageReport,
 };
 use rayon::prelude::*;
 use spacewise_cloud::{Adjacency, Class, PointCloud, NO_SPACE};
 use spacewise_model::{Label, Model, Slab, SlabKind, Source, Storey};
-use std::collections::{BTreeMap, BTreeSet, HashSet};
-use std::hash::BuildHasherDefault;
+use std::collections::{BTreeMap, BTreeSet};
 use std::time::Instant;
 
 /// A storey found in the points.
@@ -171,33 +171,8 @@ fn refine(z: &[f64], at: f64, band: f64) -> (f64, usize) {
     (near[m], near.len())
 }
 
-/// A multiplicative hash (Fx's) for plan cells: the default SipHash would be most of the cost of
-/// collecting a few hundred thousand points' cells.
-#[derive(Default)]
-struct CellHasher(u64);
-
-impl std::hash::Hasher for CellHasher {
-    fn finish(&self) -> u64 {
-        self.0
-    }
-    fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.write_u64(b as u64);
-        }
-    }
-    fn write_u64(&mut self, v: u64) {
-        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
-    }
-    fn write_i64(&mut self, v: i64) {
-        self.write_u64(v as u64);
-    }
-}
-
-/// A set of plan cells.
-type CellSet = HashSet<(i64, i64), BuildHasherDefault<CellHasher>>;
-
 /// Plan cells (of `cell`) that the points hold.
-fn cells<'a>(pts: impl Iterator<Item = &'a [f64; 3]>, cell: f64) -> CellSet {
+fn cells<'a>(pts: impl Iterator<Item = &'a [f64; 3]>, cell: f64) -> CellSet<(i64, i64)> {
     pts.map(|p| ((p[0] / cell).floor() as i64, (p[1] / cell).floor() as i64))
         .collect()
 }

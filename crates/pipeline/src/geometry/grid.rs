@@ -1,7 +1,42 @@
 //! A uniform grid over points for fast box queries, and flood fills over grids of cells.
 
 use super::Rect;
-use std::collections::VecDeque;
+use std::collections::{HashMap, HashSet, VecDeque};
+use std::hash::BuildHasherDefault;
+
+/// A multiplicative hash (Fx's) for maps and sets keyed by cells and indices: the default
+/// SipHash was most of the cost of counting a few hundred thousand points per cell. Nothing
+/// depends on the maps' order (their keys are sorted where an order matters).
+#[derive(Debug, Default, Clone, Copy)]
+pub struct CellHasher(u64);
+
+impl std::hash::Hasher for CellHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(b as u64);
+        }
+    }
+    fn write_u64(&mut self, v: u64) {
+        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+    fn write_i64(&mut self, v: i64) {
+        self.write_u64(v as u64);
+    }
+    fn write_u32(&mut self, v: u32) {
+        self.write_u64(v as u64);
+    }
+    fn write_usize(&mut self, v: usize) {
+        self.write_u64(v as u64);
+    }
+}
+
+/// A hash map with [`CellHasher`].
+pub type CellMap<K, V> = HashMap<K, V, BuildHasherDefault<CellHasher>>;
+/// A hash set with [`CellHasher`].
+pub type CellSet<K> = HashSet<K, BuildHasherDefault<CellHasher>>;
 
 /// A uniform grid over points for fast box queries.
 #[derive(Debug, Clone)]

@@ -14,7 +14,7 @@ mod rect;
 mod rectpoly;
 
 pub use dir::Dir;
-pub use grid::{largest_component, neighbours4, Grid};
+pub use grid::{largest_component, neighbours4, CellHasher, CellMap, CellSet, Grid};
 pub use linepoly::{Line, LineEdge, LinePoly};
 pub use quantile::quantile;
 pub use rect::{axis_points, Rect};

@@ -16,9 +16,9 @@
 //! `1 - extent_trim` quantiles of x and y, so a few stray points cannot stretch a room.
 
 use crate::config::Characteristics as Params;
-use crate::geometry::{quantile, Rect};
+use crate::geometry::{quantile, CellMap, CellSet, Rect};
 use rayon::prelude::*;
-use std::collections::{HashMap, HashSet, VecDeque};
+use std::collections::VecDeque;
 
 /// One row of Table 3.4.
 #[derive(Debug, Clone, PartialEq)]
@@ -43,17 +43,17 @@ pub fn remove_leaks(rooms: &[Vec<[f64; 2]>], p: &Params) -> Vec<Vec<[f64; 2]>> {
         )
     };
     // Each room's points per cell, the rooms in parallel.
-    let counts: Vec<HashMap<(i64, i64), u32>> = rooms
+    let counts: Vec<CellMap<(i64, i64), u32>> = rooms
         .par_iter()
         .map(|pts| {
-            let mut n: HashMap<(i64, i64), u32> = HashMap::new();
+            let mut n: CellMap<(i64, i64), u32> = CellMap::default();
             for q in pts {
                 *n.entry(cell(q)).or_insert(0) += 1;
             }
             n
         })
         .collect();
-    let mut best: HashMap<(i64, i64), u32> = HashMap::new();
+    let mut best: CellMap<(i64, i64), u32> = CellMap::default();
     for n in &counts {
         for (&ij, &c) in n {
             let b = best.entry(ij).or_insert(0);
@@ -64,13 +64,13 @@ pub fn remove_leaks(rooms: &[Vec<[f64; 2]>], p: &Params) -> Vec<Vec<[f64; 2]>> {
         .par_iter()
         .zip(&counts)
         .map(|(pts, counts)| {
-            let kept: HashMap<(i64, i64), u32> = counts
+            let kept: CellMap<(i64, i64), u32> = counts
                 .iter()
                 .filter(|(ij, &c)| c as f64 >= p.leak_majority * best[ij] as f64)
                 .map(|(&ij, &c)| (ij, c))
                 .collect();
             // Connected groups (8-neighbourhood) of kept cells, weighed by their points.
-            let mut seen: HashSet<(i64, i64)> = HashSet::new();
+            let mut seen: CellSet<(i64, i64)> = CellSet::default();
             let mut groups: Vec<(u64, Vec<(i64, i64)>)> = Vec::new();
             let mut keys: Vec<(i64, i64)> = kept.keys().copied().collect();
             keys.sort_unstable();
@@ -96,7 +96,7 @@ pub fn remove_leaks(rooms: &[Vec<[f64; 2]>], p: &Params) -> Vec<Vec<[f64; 2]>> {
                 groups.push((weight, cells));
             }
             let top = groups.iter().map(|g| g.0).max().unwrap_or(0);
-            let keep: HashSet<(i64, i64)> = groups
+            let keep: CellSet<(i64, i64)> = groups
                 .into_iter()
                 .filter(|g| g.0 * 4 >= top)
                 .flat_map(|g| g.1)
@@ -188,7 +188,7 @@ pub fn split_by_walls(
         .par_iter()
         .map(|pts| pts.iter().map(region_of).collect())
         .collect();
-    let mut votes: std::collections::HashMap<u32, Vec<usize>> = std::collections::HashMap::new();
+    let mut votes: CellMap<u32, Vec<usize>> = CellMap::default();
     for (r, l) in labels.iter().enumerate() {
         for g in l.iter().flatten() {
             let v = votes.entry(*g).or_insert_with(|| vec![0; rooms.len()]);
@@ -198,7 +198,7 @@ pub fn split_by_walls(
     // Owner: the space with the largest share of its own points in the region (a leak is a
     // small share of the leaking space's points, a room's own floor most of them).
     let totals: Vec<f64> = rooms.iter().map(|p| p.len().max(1) as f64).collect();
-    let owner: std::collections::HashMap<u32, usize> = votes
+    let owner: CellMap<u32, usize> = votes
         .iter()
         .map(|(g, v)| {
             (
