@@ -43,14 +43,16 @@ type Cells = BTreeMap<(i64, i64), Vec<usize>>;
 
 /// The votes of the wall cells.
 fn votes(walls: &[[f64; 2]], p: &Params) -> (Vec<Vote>, Cells) {
-    let mut cells: Cells = BTreeMap::new();
+    // Gathered in a hash map (a B-tree entry per point was most of the stage), then ordered.
+    let mut by_cell: crate::geometry::CellMap<(i64, i64), Vec<usize>> = Default::default();
     for (i, q) in walls.iter().enumerate() {
         let k = (
             (q[0] / p.cell).floor() as i64,
             (q[1] / p.cell).floor() as i64,
         );
-        cells.entry(k).or_default().push(i);
+        by_cell.entry(k).or_default().push(i);
     }
+    let cells: Cells = by_cell.into_iter().collect();
     let mut out = Vec::new();
     for idx in cells.values() {
         if idx.len() < 10 {
