@@ -75,19 +75,25 @@ impl Grid {
             let j = (((p[1] - y0) / cell) as usize).min(ny - 1);
             j * nx + i
         };
+        // Each point's cell, once (in parallel for large sets; nx * ny < 2^28).
+        let cells: Vec<u32> = if pts.len() >= 1 << 16 {
+            use rayon::prelude::*;
+            pts.par_iter().map(|p| cell_of(p) as u32).collect()
+        } else {
+            pts.iter().map(|p| cell_of(p) as u32).collect()
+        };
         let mut count = vec![0u32; nx * ny + 1];
-        for p in pts {
-            count[cell_of(p) + 1] += 1;
+        for &c in &cells {
+            count[c as usize + 1] += 1;
         }
         for k in 1..count.len() {
             count[k] += count[k - 1];
         }
         let mut fill = count.clone();
         let mut items = vec![0u32; pts.len()];
-        for (i, p) in pts.iter().enumerate() {
-            let c = cell_of(p);
-            items[fill[c] as usize] = i as u32;
-            fill[c] += 1;
+        for (i, &c) in cells.iter().enumerate() {
+            items[fill[c as usize] as usize] = i as u32;
+            fill[c as usize] += 1;
         }
         Grid {
             cell,
