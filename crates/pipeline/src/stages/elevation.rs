@@ -20,6 +20,19 @@ fn inside_z(pts: &ClassPoints, poly: &[[f64; 2]], r: &Rect) -> Vec<f64> {
     z
 }
 
+/// The heights of the wall points in `r`, gathered into `wz` the first time they are asked for.
+fn around<'a>(wz: &'a mut Option<Vec<f64>>, walls: &ClassPoints, r: &Rect) -> &'a mut Vec<f64> {
+    wz.get_or_insert_with(|| {
+        let mut z = Vec::new();
+        walls.grid.for_each_in(r, |i| {
+            if r.contains(walls.xy[i]) {
+                z.push(walls.z[i]);
+            }
+        });
+        z
+    })
+}
+
 /// Elevations of every room; `warn` receives what had to be assumed.
 pub fn elevations(
     polys: &[LinePoly],
@@ -36,20 +49,17 @@ pub fn elevations(
             let v = poly.vertices();
             let b = poly.bbox();
             let grown = Rect { x0: b.x0 - 0.3, y0: b.y0 - 0.3, x1: b.x1 + 0.3, y1: b.y1 + 0.3 };
-            let mut wz = Vec::new();
-            walls.grid.for_each_in(&grown, |i| {
-                if grown.contains(walls.xy[i]) {
-                    wz.push(walls.z[i]);
-                }
-            });
+            // The wall points' heights around the room, gathered only where a room has no
+            // floor or no ceiling points (a quantile does not depend on their order).
+            let mut wz: Option<Vec<f64>> = None;
             let f = quantile(&mut inside_z(floor, &v, &b), 0.5)
-                .or_else(|| quantile(&mut wz, 0.01))
+                .or_else(|| quantile(around(&mut wz, walls, &grown), 0.01))
                 .or_else(|| *storey_floor.get_or_init(|| quantile(&mut floor.z.clone(), 0.5)))
                 .unwrap_or(0.0);
             let mut warning = None;
             let c = match quantile(&mut inside_z(ceiling, &v, &b), 0.5) {
                 Some(c) => c,
-                None => match quantile(&mut wz, 0.99) {
+                None => match quantile(around(&mut wz, walls, &grown), 0.99) {
                     Some(c) if c > f + 1.0 => c,
                     _ => {
                         warning = Some("no ceiling or wall points above the room; assuming a 2.7 m ceiling".into());
