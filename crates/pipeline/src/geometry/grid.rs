@@ -1,7 +1,42 @@
 //! A uniform grid over points for fast box queries, and flood fills over grids of cells.
 
 use super::Rect;
-use std::collections::VecDeque;
+use std::collections::{HashMap, HashSet, VecDeque};
+use std::hash::BuildHasherDefault;
+
+/// A multiplicative hash (Fx's) for maps and sets keyed by cells and indices: the default
+/// SipHash was most of the cost of counting a few hundred thousand points per cell. Nothing
+/// depends on the maps' order (their keys are sorted where an order matters).
+#[derive(Debug, Default, Clone, Copy)]
+pub struct CellHasher(u64);
+
+impl std::hash::Hasher for CellHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(b as u64);
+        }
+    }
+    fn write_u64(&mut self, v: u64) {
+        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+    fn write_i64(&mut self, v: i64) {
+        self.write_u64(v as u64);
+    }
+    fn write_u32(&mut self, v: u32) {
+        self.write_u64(v as u64);
+    }
+    fn write_usize(&mut self, v: usize) {
+        self.write_u64(v as u64);
+    }
+}
+
+/// A hash map with [`CellHasher`].
+pub type CellMap<K, V> = HashMap<K, V, BuildHasherDefault<CellHasher>>;
+/// A hash set with [`CellHasher`].
+pub type CellSet<K> = HashSet<K, BuildHasherDefault<CellHasher>>;
 
 /// A uniform grid over points for fast box queries.
 #[derive(Debug, Clone)]
@@ -40,19 +75,25 @@ impl Grid {
             let j = (((p[1] - y0) / cell) as usize).min(ny - 1);
             j * nx + i
         };
+        // Each point's cell, once (in parallel for large sets; nx * ny < 2^28).
+        let cells: Vec<u32> = if pts.len() >= 1 << 16 {
+            use rayon::prelude::*;
+            pts.par_iter().map(|p| cell_of(p) as u32).collect()
+        } else {
+            pts.iter().map(|p| cell_of(p) as u32).collect()
+        };
         let mut count = vec![0u32; nx * ny + 1];
-        for p in pts {
-            count[cell_of(p) + 1] += 1;
+        for &c in &cells {
+            count[c as usize + 1] += 1;
         }
         for k in 1..count.len() {
             count[k] += count[k - 1];
         }
         let mut fill = count.clone();
         let mut items = vec![0u32; pts.len()];
-        for (i, p) in pts.iter().enumerate() {
-            let c = cell_of(p);
-            items[fill[c] as usize] = i as u32;
-            fill[c] += 1;
+        for (i, &c) in cells.iter().enumerate() {
+            items[fill[c as usize] as usize] = i as u32;
+            fill[c as usize] += 1;
         }
         Grid {
             cell,
