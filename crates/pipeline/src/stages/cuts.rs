@@ -19,6 +19,12 @@
 //! An edge with no wall face behind it (where the floor's points ended, as in the sparse acute
 //! corner of a room cut by a wall at an angle) is first pushed out by `extend`, so that the wall
 //! that really bounds the room cuts it back; with no such cut the outline stays as it was.
+//! All free edges are pushed at once first; when that brings none back (each cut's line then
+//! runs past the room's other sides and fronts too little of its floor) they are pushed one at
+//! a time, each on the outline the ones before left, and only most of the way to where its
+//! neighbours meet. A pushed edge that the cuts closed the outline beyond is pulled back when
+//! the lines closing it have no wall along most of them (outside the building, past an exterior
+//! corner whose other wall runs in the room's own frame).
 
 use super::face::{find_face, RoomPoints, Search};
 use crate::config::Cuts as Params;
