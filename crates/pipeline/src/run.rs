@@ -739,7 +739,15 @@ impl Run<'_> {
             .iter()
             .enumerate()
             .map(|(k, p)| {
-                let poly: Vec<[f64; 2]> = p.vertices().into_iter().map(|v| f.to_world(v)).collect();
+                let mut poly: Vec<[f64; 2]> =
+                    p.vertices().into_iter().map(|v| f.to_world(v)).collect();
+                // A vertex within a millimetre of the one before it (a notch step of no depth)
+                // is dropped: an edge that short reads as the outline crossing itself.
+                let near = |a: &[f64; 2], b: &[f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]) < 1e-3;
+                poly.dedup_by(|b, a| near(a, b));
+                while poly.len() > 3 && near(&poly[0], &poly[poly.len() - 1]) {
+                    poly.pop();
+                }
                 let e = self.elev[k];
                 let h = crate::config::quantise(
                     e.ceiling - e.floor,
