@@ -103,7 +103,7 @@ pub fn cut_rooms(
             // wall, every cut fronts the next rooms' floor too), each in turn on its own, on
             // the outline the ones before it left.
             let cut_extended = |start: &LinePoly| -> (LinePoly, usize) {
-                let free = free_edges(start, &rooms[k], walls);
+                let free = free_edges(start, &room_pts, walls);
                 if let Some(r) = try_ext(start, &free) {
                     return r;
                 }
@@ -142,8 +142,7 @@ pub fn cut_rooms(
 }
 
 /// The edges of `poly` with no wall face behind them.
-fn free_edges(poly: &LinePoly, room: &[[f64; 2]], walls: &ClassPoints) -> Vec<usize> {
-    let pts = RoomPoints::new(room.to_vec());
+fn free_edges(poly: &LinePoly, room: &RoomPoints, walls: &ClassPoints) -> Vec<usize> {
     let search = Search {
         outward: 0.15,
         inward: 0.15,
@@ -152,7 +151,7 @@ fn free_edges(poly: &LinePoly, room: &[[f64; 2]], walls: &ClassPoints) -> Vec<us
     poly.edges()
         .iter()
         .enumerate()
-        .filter(|(_, e)| find_face(e, &pts, walls, &search).is_none_or(|f| f.points == 0))
+        .filter(|(_, e)| find_face(e, room, walls, &search).is_none_or(|f| f.points == 0))
         .map(|(i, _)| i)
         .collect()
 }
