@@ -309,18 +309,20 @@ mod tests {
     use super::*;
     use crate::geometry::{Rect, RectPoly};
 
+    /// Floor points every centimetre, `nx` by `ny` of them from the origin.
+    fn floor_grid(nx: usize, ny: usize) -> Vec<[f64; 2]> {
+        (0..nx)
+            .flat_map(|i| (0..ny).map(move |j| [i as f64 * 0.01 + 0.005, j as f64 * 0.01 + 0.005]))
+            .collect()
+    }
+
     #[test]
     fn walls_crossing_an_edge_are_no_face() {
         // A room's acute corner: the box's bottom edge (y = 0, x 0..2.4) lies across two walls
         // that meet 0.25 m below it at 20° to the edge, each a line of points from the floor to the
         // ceiling. Near the edge their points spread along it, but they cross it: 10 cm inside
         // the room the same pieces hold wall points.
-        let mut floor = Vec::new();
-        for i in 0..240 {
-            for j in 0..200 {
-                floor.push([i as f64 * 0.01 + 0.005, j as f64 * 0.01 + 0.005]);
-            }
-        }
+        let floor = floor_grid(240, 200);
         let (mut wxy, mut wz) = (Vec::new(), Vec::new());
         let t = 20f64.to_radians().tan();
         for k in 0..2000 {
@@ -359,12 +361,7 @@ mod tests {
     fn snaps_an_edge_to_the_wall_face() {
         // Floor points of a 4 x 3 m room up to x = 4.0; a wall face at x = 4.0 with points
         // spread 3 mm; the far face of a 0.1 m wall at 4.1.
-        let mut floor = Vec::new();
-        for i in 0..400 {
-            for j in 0..300 {
-                floor.push([i as f64 * 0.01 + 0.005, j as f64 * 0.01 + 0.005]);
-            }
-        }
+        let floor = floor_grid(400, 300);
         let mut wxy = Vec::new();
         for j in 0..300 {
             let d = ((j % 7) as f64 - 3.0) * 0.001;
