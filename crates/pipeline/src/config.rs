@@ -213,6 +213,10 @@ pub struct Adjust {
     /// begins (a wall stands between them), so that an edge never snaps to the next room's
     /// face of their common wall.
     pub neighbour_gap: f64,
+    /// A wall face is supported only where wall points reach within this height (m) of the
+    /// room's ceiling (median of its ceiling points): walls reach the ceiling, cupboards (up
+    /// to about 2.1 m) stop short of it.
+    pub top_band: f64,
 }
 
 /// Merging common walls (thesis 3.3.1).
@@ -398,6 +402,7 @@ impl Default for Config {
                 snap_range: 2.5,
                 min_support: 0.3,
                 neighbour_gap: 0.05,
+                top_band: 0.3,
             },
             merge: Merge {
                 edge_tolerance: 0.5,
@@ -708,6 +713,7 @@ impl Config {
         within("adjust.snap_range", a.snap_range, 0.01, 10.0)?;
         within("adjust.min_support", a.min_support, 0.0, 1.0)?;
         within("adjust.neighbour_gap", a.neighbour_gap, 0.0, 1.0)?;
+        within("adjust.top_band", a.top_band, 0.0, 10.0)?;
         within("merge.edge_tolerance", m.edge_tolerance, 0.01, 5.0)?;
         within("merge.min_overlap", m.min_overlap, 0.0, 100.0)?;
         within("merge.collinear_tolerance", m.collinear_tolerance, 0.0, 1.0)?;

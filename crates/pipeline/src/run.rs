@@ -478,6 +478,14 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
             let room = face::RoomPoints::new(run.stats[k].points.clone());
             let label = &run.scene.labels[k];
             let b = run.rects[k];
+            // The room's ceiling: a face's support is counted near it (a tall cupboard's
+            // front along a wall stops short of it).
+            let ceiling = adjust::ceiling_over(
+                &room,
+                &run.scene.ceiling,
+                &to_main(run, k, &RectPoly::from_rect(&b)).bbox(),
+                run.frames[run.room_frame[k]],
+            );
             let snapped = cand.and_then(|p| {
                 tracing::debug!(
                     "space {label}: refinement cut the box to {:?}",
@@ -499,6 +507,7 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
                         walls,
                         others,
                         cfg.adjust.snap_range,
+                        ceiling,
                         cfg,
                     );
                     match inner
@@ -543,6 +552,7 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
                     walls,
                     others,
                     cfg.adjust.snap_range,
+                    ceiling,
                     cfg,
                 );
                 if !p.is_simple() {

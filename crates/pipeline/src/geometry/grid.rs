@@ -106,6 +106,16 @@ impl Grid {
         }
     }
 
+    /// Whether the cell holding `p` holds points (false outside the grid).
+    pub fn occupied(&self, p: [f64; 2]) -> bool {
+        let (i, j) = ((p[0] - self.x0) / self.cell, (p[1] - self.y0) / self.cell);
+        if !(i >= 0.0 && j >= 0.0 && (i as usize) < self.nx && (j as usize) < self.ny) {
+            return false;
+        }
+        let c = j as usize * self.nx + i as usize;
+        self.start[c + 1] > self.start[c]
+    }
+
     /// Calls `f` with the index of every point in cells touching the box (a superset of it).
     pub fn for_each_in(&self, r: &Rect, mut f: impl FnMut(usize)) {
         if self.items.is_empty() {

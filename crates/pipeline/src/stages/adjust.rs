@@ -7,7 +7,7 @@
 
 use super::face::{find_face, Face, Neighbours, RoomPoints, Search};
 use crate::config::Config;
-use crate::geometry::{Rect, RectPoly};
+use crate::geometry::{quantile, Rect, RectPoly};
 use crate::scene::ClassPoints;
 
 /// Moves facing edges of adjacent rooms to the middle of the gap between them.
@@ -50,9 +50,11 @@ pub fn midpoint(rects: &mut [Rect], neighbours: &[Vec<usize>], tolerance: f64) {
 /// sees the first's corrected neighbours), then a fine pass.
 /// Returns the faces found, by edge.
 ///
+/// `ceiling` is the room's ceiling height, when known (see [`Search::ceiling`]).
 /// With `others` (every room's points, and this room's index), an edge never moves outward
 /// past where the next room's floor begins: a wall further out bounds that room, not this one
 /// (a room shaped by a wall of another direction, whose box reaches past it).
+#[allow(clippy::too_many_arguments)]
 pub fn snap(
     poly: &mut RectPoly,
     edges: &[usize],
@@ -60,6 +62,7 @@ pub fn snap(
     walls: &ClassPoints,
     others: Option<(&Neighbours, usize)>,
     range: f64,
+    ceiling: Option<f64>,
     cfg: &Config,
 ) -> Vec<Option<Face>> {
     let mut faces = vec![None; poly.c.len()];
@@ -76,6 +79,8 @@ pub fn snap(
                 outward,
                 inward: r.min(0.45 * depth_behind(poly, k)),
                 min_support: cfg.adjust.min_support,
+                ceiling,
+                top_band: cfg.adjust.top_band,
             };
             if let Some(f) = find_face(&e, room, walls, &search) {
                 poly.c[k] = f.coord;
@@ -84,6 +89,32 @@ pub fn snap(
         }
     }
     faces
+}
+
+/// A room's ceiling height: the median height of the ceiling points (main frame, in the box
+/// `area` of the main frame) that lie over the room's own labelled points (`room`, in its frame
+/// at `angle` radians from the main one), in the 0.5 m cells of the room's index. Over the
+/// room's points only: the room's box may reach over a neighbour with another ceiling (the
+/// room in a corner cut by a diagonal wall). `None` without such points.
+pub fn ceiling_over(
+    room: &RoomPoints,
+    ceiling: &ClassPoints,
+    area: &Rect,
+    angle: f64,
+) -> Option<f64> {
+    let (s, c) = (-angle).sin_cos();
+    let mut z = Vec::new();
+    ceiling.grid.for_each_in(area, |i| {
+        let p = ceiling.xy[i];
+        if area.contains(p)
+            && room
+                .grid
+                .occupied([c * p[0] - s * p[1], s * p[0] + c * p[1]])
+        {
+            z.push(ceiling.z[i]);
+        }
+    });
+    quantile(&mut z, 0.5)
 }
 
 /// How deep the room is behind edge `k`: the distance to the nearest opposite edge that
@@ -151,5 +182,43 @@ mod tests {
         midpoint(&mut r, &[vec![1, 2], vec![0], vec![0]], 0.5);
         assert_eq!((r[0].x1, r[1].x0), (4.15, 4.15));
         assert!((r[0].y1 - 3.1).abs() < 1e-12 && (r[2].y0 - 3.1).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_rooms_ceiling_is_the_one_over_its_own_points() {
+        // The room's labelled points fill x 0..2 (its ceiling at 2.5 m); its box reaches to
+        // x = 4 over a neighbour whose 3.0 m ceiling holds more points.
+        let room = RoomPoints::new(
+            (0..40)
+                .flat_map(|i| (0..40).map(move |j| [i as f64 * 0.05, j as f64 * 0.05]))
+                .collect(),
+        );
+        let (mut xy, mut z) = (Vec::new(), Vec::new());
+        for i in 0..80 {
+            for j in 0..40 {
+                let x = i as f64 * 0.05 + 0.01;
+                xy.push([x, j as f64 * 0.05]);
+                z.push(if x < 2.0 { 2.5 } else { 3.0 });
+                if x >= 2.0 {
+                    xy.push([x, j as f64 * 0.05 + 0.02]);
+                    z.push(3.0);
+                }
+            }
+        }
+        let ceiling = ClassPoints::new(xy, z);
+        let area = Rect {
+            x0: 0.0,
+            y0: 0.0,
+            x1: 4.0,
+            y1: 2.0,
+        };
+        assert_eq!(ceiling_over(&room, &ceiling, &area, 0.0), Some(2.5));
+        // The same room in a frame at 90° to the main one (its points turned by -90°): the
+        // ceiling points are turned into it.
+        let turned = RoomPoints::new(room.pts.iter().map(|p| [p[1], -p[0]]).collect());
+        let quarter = std::f64::consts::FRAC_PI_2;
+        assert_eq!(ceiling_over(&turned, &ceiling, &area, quarter), Some(2.5));
+        let empty = RoomPoints::new(vec![[10.0, 10.0]]);
+        assert_eq!(ceiling_over(&empty, &ceiling, &area, 0.0), None);
     }
 }

@@ -147,6 +147,8 @@ fn free_edges(poly: &LinePoly, room: &RoomPoints, walls: &ClassPoints) -> Vec<us
         outward: 0.15,
         inward: 0.15,
         min_support: 0.3,
+        ceiling: None,
+        top_band: 0.3,
     };
     poly.edges()
         .iter()

@@ -4,7 +4,8 @@
 //! # Algorithm
 //! In a band along the edge (its ends trimmed, so the perpendicular walls stay out) the wall
 //! points are histogrammed by their distance across the edge (1 cm bins). A wall face is a peak
-//! whose points near the top of the walls (the highest 0.3 m) cover at least `min_support` of
+//! whose points near the top of the walls (within `adjust.top_band` of the room's ceiling,
+//! or of the band's wall points' 98 % height where the room has no ceiling points) cover at least `min_support` of
 //! the band's length (in 0.25 m pieces): walls reach the ceiling, cabinets and mislabelled
 //! furniture do not. A piece counts only where the wall points end at the face: a wall of
 //! another direction crossing the band (at a room's acute corner) holds points in the same piece
@@ -148,6 +149,12 @@ pub struct Search {
     pub inward: f64,
     /// Least share of the edge's length a wall face must cover.
     pub min_support: f64,
+    /// The room's ceiling height, when its ceiling points tell it: a face's support counts
+    /// the wall points within `top_band` below it. Without it, below the 98 % height of the
+    /// band's wall points (which tall cupboards along the band pull down).
+    pub ceiling: Option<f64>,
+    /// See `ceiling` (`adjust.top_band`).
+    pub top_band: f64,
 }
 
 /// The face behind edge `e`, or `None` when neither wall points nor the room's points tell.
@@ -185,7 +192,11 @@ pub fn find_face(
             }
         }
     });
-    let top = quantile(&mut zs.clone(), 0.98).unwrap_or(0.0) - 0.3;
+    let top = search
+        .ceiling
+        .or_else(|| quantile(&mut zs.clone(), 0.98))
+        .unwrap_or(0.0)
+        - search.top_band;
     let n = ((hi - lo) / bin).ceil() as usize + 1;
     let pieces = (((a1 - a0) / 0.25).ceil() as usize).max(1);
     let piece = |a: f64| (((a - a0) / 0.25) as usize).min(pieces - 1);
@@ -352,6 +363,8 @@ mod tests {
             outward: 0.05,
             inward: 0.05,
             min_support: 0.3,
+            ceiling: None,
+            top_band: 0.3,
         };
         let f = find_face(&poly.edge(0).into(), &room, &walls, &search);
         assert!(f.is_none_or(|f| f.points == 0), "{f:?}");
@@ -385,6 +398,8 @@ mod tests {
             outward: 1.2,
             inward: 1.2,
             min_support: 0.3,
+            ceiling: None,
+            top_band: 0.3,
         };
         let f = find_face(&poly.edge(1).into(), &room, &walls, &search).unwrap();
         assert!((f.coord - 4.0).abs() < 0.002, "{f:?}");
@@ -415,6 +430,46 @@ mod tests {
             z: wz,
         };
         let f = find_face(&wide.edge(1).into(), &room, &cab, &search).unwrap();
+        assert!((f.coord - 4.0).abs() < 0.002, "{f:?}");
+    }
+
+    #[test]
+    fn a_tall_cupboard_in_front_of_the_wall_is_no_face() {
+        // A 4 x 3 m room, its ceiling at 2.46 m; its wall face at x = 4.0. A 2.07 m cupboard
+        // stands 0.55 m in front of it over half the edge (y 0.9..2.1), its front densely
+        // mislabelled as wall, and hides the wall behind it from the scanner entirely.
+        let floor = floor_grid(400, 300);
+        let (mut wxy, mut wz) = (Vec::new(), Vec::new());
+        for j in 0..300 {
+            let y = j as f64 * 0.01;
+            let hidden = (0.9..2.1).contains(&y);
+            for h in 0..50 {
+                if hidden {
+                    wxy.push([3.45, y]);
+                    wz.push(h as f64 * 0.0414);
+                } else if h % 2 == 0 {
+                    wxy.push([4.0, y]);
+                    wz.push(h as f64 * 0.0492);
+                }
+            }
+        }
+        let (walls, room) = (ClassPoints::new(wxy, wz), RoomPoints::new(floor));
+        let poly = RectPoly::from_rect(&Rect {
+            x0: 0.0,
+            y0: 0.0,
+            x1: 3.9,
+            y1: 3.0,
+        });
+        let search = |ceiling| Search {
+            outward: 1.2,
+            inward: 1.2,
+            min_support: 0.3,
+            ceiling,
+            top_band: 0.3,
+        };
+        // The cupboard's points pull the band's 98 % height down to where its top reaches the
+        // band: measured from the room's ceiling, the cupboard stops short of it.
+        let f = find_face(&poly.edge(1).into(), &room, &walls, &search(Some(2.46))).unwrap();
         assert!((f.coord - 4.0).abs() < 0.002, "{f:?}");
     }
 }
