@@ -4,18 +4,20 @@
 //! # Algorithm
 //! In a band along the edge (its ends trimmed, so the perpendicular walls stay out) the wall
 //! points are histogrammed by their distance across the edge (1 cm bins). A wall face is a peak
-//! whose points near the top of the walls (within `adjust.top_band` of the room's ceiling,
-//! or of the band's wall points' 98 % height where the room has no ceiling points) cover at least `min_support` of
-//! the band's length (in 0.25 m pieces): walls reach the ceiling, cabinets and mislabelled
-//! furniture do not. A piece counts only where the wall points end at the face: a wall of
-//! another direction crossing the band (at a room's acute corner) holds points in the same piece
-//! 10 cm inside the room too, so its points near the edge are no face. Of the peaks whose support is within 0.25 of the best one, the room's own
-//! face is the innermost: going outward from the room's interior it is the first wall met,
-//! whatever lies beyond (the wall's other face, the next room, labels leaked through a door). A
-//! wall that runs along only part of the band (a neighbour's wall reached by stretched extents)
-//! loses to one that runs along all of it. The peak is
-//! refined by the mean of the points within 15 mm. Without a supported peak the floor's (or
-//! ceiling's) edge is taken: the 99.5 % quantile of the room's labelled points in the band.
+//! whose points near the top of the walls (within `adjust.top_band` of the room's ceiling, or of
+//! the band's wall points' 98 % height where the room has no ceiling points) cover at least
+//! `min_support` of the band's length (in 0.25 m pieces): walls reach the ceiling, cabinets and
+//! mislabelled furniture do not. (The room's own ceiling, not the band's points: a tall
+//! cupboard's dense front pulls their 98 % height down until its own top reaches the band.) A
+//! piece counts only where the wall points end at the face: a wall of another direction crossing
+//! the band (at a room's acute corner) holds points in the same piece 10 cm inside the room too,
+//! so its points near the edge are no face. Of the peaks whose support is within 0.25 of the
+//! best one, the room's own face is the innermost: going outward from the room's interior it is
+//! the first wall met, whatever lies beyond (the wall's other face, the next room, labels leaked
+//! through a door). A wall that runs along only part of the band (a neighbour's wall reached by
+//! stretched extents) loses to one that runs along all of it. The peak is refined by the mean of
+//! the points within 15 mm. Without a supported peak the floor's (or ceiling's) edge is taken:
+//! the 99.5 % quantile of the room's labelled points in the band.
 
 use crate::geometry::{quantile, Grid, LineEdge, Rect};
 use crate::scene::ClassPoints;
