@@ -178,7 +178,9 @@ pub fn find_face(
     let bin = 0.01;
     let inward = (INWARD / bin).round() as usize;
     let lo_x = lo - inward as f64 * bin;
-    let wb = band(e, a0, a1, lo_x, hi);
+    // And up to `INWARD` beyond the band's ends: a crossing wall near an end runs out of the
+    // band within `INWARD` of where it met the edge.
+    let wb = band(e, a0 - INWARD, a1 + INWARD, lo_x, hi);
     let mut ws: Vec<(f64, f64)> = Vec::new();
     let mut zs: Vec<f64> = Vec::new();
     let mut inner: Vec<((f64, f64), f64)> = Vec::new();
@@ -189,7 +191,7 @@ pub fn find_face(
             if in_band(q, a0, a1, lo, hi) {
                 ws.push(q);
                 zs.push(walls.z[i]);
-            } else if in_band(q, a0, a1, lo_x, lo) {
+            } else if in_band(q, a0 - INWARD, a1 + INWARD, lo_x, hi) {
                 inner.push((q, walls.z[i]));
             }
         }
@@ -203,19 +205,22 @@ pub fn find_face(
     let pieces = (((a1 - a0) / 0.25).ceil() as usize).max(1);
     let piece = |a: f64| (((a - a0) / 0.25) as usize).min(pieces - 1);
     let mut count = vec![0.0f64; n];
-    // Bins from `lo_x`: the first `inward` of them lie inside the search's inner end.
+    // Bins from `lo_x`: the first `inward` of them lie inside the search's inner end. `hit`
+    // holds the band's points near the top; `cross` those and the ones beyond its inner end
+    // and its two ends (in the end pieces), which only tell crossing walls.
     let mut hit = vec![false; (n + inward) * pieces];
     for (&(a, s), &z) in ws.iter().zip(&zs) {
         let k = (((s - lo) / bin) as usize).min(n - 1);
         count[k] += 1.0;
         if z >= top {
-            hit[(k + inward) * pieces + piece(a)] = true;
+            hit[(k + inward) * pieces + piece(a.clamp(a0, a1))] = true;
         }
     }
+    let mut cross = hit.clone();
     for &((a, s), z) in &inner {
-        let k = (((s - lo_x) / bin) as usize).min(inward - 1);
+        let k = (((s - lo_x) / bin) as usize).min(n + inward - 1);
         if z >= top {
-            hit[k * pieces + piece(a)] = true;
+            cross[k * pieces + piece(a.clamp(a0, a1))] = true;
         }
     }
     let smooth: Vec<f64> = (0..n)
@@ -225,9 +230,9 @@ pub fn find_face(
                 + if k + 1 < n { count[k + 1] } else { 0.0 }
         })
         .collect();
-    // Whether wall points near the top hit piece `p` within a bin of the bin `j` bins inward
-    // of bin `k` (the search's bins count from `lo`).
-    let hit_near = |k: usize, j: usize, p: usize| -> bool {
+    // Whether wall points near the top (of `hit` or `cross`) hit piece `p` within a bin of
+    // the bin `j` bins inward of bin `k` (the search's bins count from `lo`).
+    let near = |hit: &[bool], k: usize, j: usize, p: usize| -> bool {
         let k = k + inward - j;
         (k.saturating_sub(1)..=(k + 1).min(n + inward - 1)).any(|q| hit[q * pieces + p])
     };
@@ -236,7 +241,7 @@ pub fn find_face(
     // the room too, and its points there are no face.
     let support = |k: usize| -> f64 {
         let covered = (0..pieces)
-            .filter(|&p| hit_near(k, 0, p) && !hit_near(k, inward, p))
+            .filter(|&p| near(&hit, k, 0, p) && !near(&cross, k, inward, p))
             .count();
         covered as f64 / pieces as f64
     };
@@ -361,6 +366,38 @@ mod tests {
         });
         // A narrow search (the last round of adjustment's): without seeing inside the room, the
         // walls' points near the edge would make a face.
+        let search = Search {
+            outward: 0.05,
+            inward: 0.05,
+            min_support: 0.3,
+            ceiling: None,
+            top_band: 0.3,
+        };
+        let f = find_face(&poly.edge(0).into(), &room, &walls, &search);
+        assert!(f.is_none_or(|f| f.points == 0), "{f:?}");
+    }
+
+    #[test]
+    fn a_wall_crossing_near_the_bands_end_is_no_face() {
+        // A short edge (y = 0, x 0..1.35; its band 0.3..1.05 after the trimmed ends, three
+        // pieces) crossed at 45° by a wall that meets it at x = 1.03: 10 cm inside the room the
+        // wall lies 10 cm further along, beyond the band's end.
+        let floor = floor_grid(135, 200);
+        let (mut wxy, mut wz) = (Vec::new(), Vec::new());
+        for k in 0..1000 {
+            let t = -0.2 + k as f64 * 0.0005;
+            for h in 0..10 {
+                wxy.push([1.03 + t, t]);
+                wz.push(h as f64 * 0.3);
+            }
+        }
+        let (walls, room) = (ClassPoints::new(wxy, wz), RoomPoints::new(floor));
+        let poly = RectPoly::from_rect(&Rect {
+            x0: 0.0,
+            y0: 0.0,
+            x1: 1.35,
+            y1: 2.0,
+        });
         let search = Search {
             outward: 0.05,
             inward: 0.05,
