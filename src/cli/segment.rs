@@ -75,44 +75,6 @@ impl RawSeeds {
     }
 }
 
-/// File extensions of clouds in a folder of scans.
-const CLOUD_EXTENSIONS: [&str; 10] = [
-    "e57", "las", "laz", "ply", "pcd", "txt", "xyz", "pts", "csv", "asc",
-];
-
-fn extension(p: &Path) -> String {
-    p.extension()
-        .map(|e| e.to_string_lossy().to_ascii_lowercase())
-        .unwrap_or_default()
-}
-
-/// The cloud files of `paths`: files as given, folders (but S3DIS areas) as their cloud files
-/// in name order.
-fn cloud_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
-    let mut out = Vec::new();
-    for p in paths {
-        if p.is_dir() && !spacewise_cloud::s3dis::is_area(p) {
-            let mut files: Vec<PathBuf> = std::fs::read_dir(p)
-                .map_err(|e| anyhow::anyhow!("{}: cannot list the folder: {e}", p.display()))?
-                .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|f| f.is_file() && CLOUD_EXTENSIONS.contains(&extension(f).as_str()))
-                .collect();
-            if files.is_empty() {
-                bail!(
-                    "{}: the folder holds no cloud files ({})",
-                    p.display(),
-                    CLOUD_EXTENSIONS.join(", ")
-                );
-            }
-            files.sort();
-            out.extend(files);
-        } else {
-            out.push(p.clone());
-        }
-    }
-    Ok(out)
-}
-
 /// Reads the clouds of `paths` (one scan per file; folders as their files) as raw points
 /// (class and space kept where a file has them), and the seeds of their rooms: `stations`
 /// (a CSV file) first, else the poses of a single E57 file's scans, else one scan per file
@@ -123,23 +85,13 @@ pub fn read_raw(
     opts: &ReadOptions,
     classes: &ClassMap,
 ) -> Result<(PointCloud, RawSeeds)> {
-    let files = cloud_files(paths)?;
     let opts = ReadOptions {
         role: Role::Points,
         ..opts.clone()
     };
-    let mut cloud = PointCloud::default();
-    let mut scans = Vec::new();
-    for (k, f) in files.iter().enumerate() {
-        let c = read_cloud(f, &opts, classes)?;
-        if files.len() == 1 {
-            // One file: its cloud as read (no copy, no scan numbers).
-            cloud = c;
-            break;
-        }
-        scans.resize(scans.len() + c.len(), k as u32);
-        cloud.append(c);
-    }
+    let sources =
+        spacewise_cloud::sources::read_many_with(paths, |f| read_cloud(f, &opts, classes))?;
+    let (cloud, files, scans) = (sources.cloud, sources.files, sources.scans);
     let given = match stations {
         Some(p) => {
             let s = spacewise_cloud::stations::read_path(p)?;
@@ -150,16 +102,10 @@ pub fn read_raw(
         }
         None => None,
     };
-    let from_poses = match (&given, &files[..]) {
-        (None, [f]) if extension(f) == "e57" => {
-            let poses: Option<Vec<[f64; 3]>> =
-                spacewise_cloud::e57::poses(f)?.into_iter().collect();
-            // Poses all at one place (none given, or the identity) say nothing of the stations.
-            poses
-                .filter(|p| p.iter().any(|q| q != &p[0]) || p.len() == 1 && p[0] != [0.0; 3])
-                .map(|p| (p, format!("the scan poses of {}", f.display())))
-        }
-        _ => None,
+    let from_poses = match &given {
+        None => spacewise_cloud::sources::e57_stations(&files)?
+            .map(|p| (p, format!("the scan poses of {}", files[0].display()))),
+        Some(_) => None,
     };
     let (stations, seeded_by) = match given.or(from_poses) {
         Some((s, by)) => {
@@ -173,7 +119,7 @@ pub fn read_raw(
         None => (None, "no stations".to_string()),
     };
     let seeds = RawSeeds {
-        scans: (stations.is_none() && files.len() > 1).then_some(scans),
+        scans: scans.filter(|_| stations.is_none()),
         stations,
         seeded_by,
     };
@@ -188,7 +134,7 @@ enum OutFormat {
 }
 
 fn out_format(path: &Path) -> Result<OutFormat> {
-    Ok(match extension(path).as_str() {
+    Ok(match spacewise_cloud::sources::extension(path).as_str() {
         "ply" => OutFormat::Ply,
         "las" => OutFormat::Las { compress: false },
         "laz" => OutFormat::Las { compress: true },

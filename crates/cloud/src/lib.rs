@@ -28,13 +28,14 @@ pub mod pcd;
 pub mod ply;
 pub mod points;
 pub mod s3dis;
+pub mod sources;
 pub mod stations;
 pub mod text;
 
 pub use adjacency::Adjacency;
 pub use class::{Class, ClassMap};
 pub use error::CloudError;
-pub use points::{Labels, PointCloud, NO_SPACE};
+pub use points::{Labels, PointCloud, Points, NO_SPACE};
 
 use std::path::Path;
 

@@ -65,7 +65,8 @@ pub struct PointCloud {
 }
 
 impl PointCloud {
-    /// Appends the points of `other`, its space labels interned into this cloud's table.
+    /// Appends the points of `other`, its space labels interned into this cloud's table (its
+    /// unknown codes and warnings added to this cloud's).
     ///
     /// ```
     /// use spacewise_cloud::{Class, PointCloud, NO_SPACE};
@@ -97,6 +98,7 @@ impl PointCloud {
         for (k, v) in other.unknown_codes {
             *self.unknown_codes.entry(k).or_insert(0) += v;
         }
+        self.warnings.extend(other.warnings);
     }
 
     pub fn len(&self) -> usize {
@@ -136,45 +138,31 @@ impl PointCloud {
 
     /// Number of points per class.
     pub fn class_histogram(&self) -> BTreeMap<Class, usize> {
-        let mut h = BTreeMap::new();
-        for c in &self.class {
-            *h.entry(*c).or_insert(0) += 1;
-        }
-        h
+        self.view().class_histogram()
     }
 
     /// Number of points per space label index.
     pub fn space_histogram(&self) -> BTreeMap<u32, usize> {
-        let mut h = BTreeMap::new();
-        for s in &self.space {
-            if *s != NO_SPACE {
-                *h.entry(*s).or_insert(0) += 1;
-            }
-        }
-        h
+        self.view().space_histogram()
     }
 
     /// `[min, max]` of x, y and z, or `None` for an empty cloud.
     pub fn bounds(&self) -> Option<[[f64; 3]; 2]> {
-        if self.is_empty() {
-            return None;
+        self.view().bounds()
+    }
+
+    /// The cloud's columns, borrowed: what the pipeline reads.
+    pub fn view(&self) -> Points<'_> {
+        Points {
+            x: &self.x,
+            y: &self.y,
+            z: &self.z,
+            class: &self.class,
+            space: &self.space,
+            labels: &self.labels,
+            unknown_codes: &self.unknown_codes,
+            warnings: &self.warnings,
         }
-        // Each column's least and greatest value, in parallel (min and max do not depend on
-        // the order they are taken in).
-        use rayon::prelude::*;
-        let range = |col: &[f64]| {
-            col.par_iter()
-                .fold(
-                    || (f64::INFINITY, f64::NEG_INFINITY),
-                    |(lo, hi), &v| (lo.min(v), hi.max(v)),
-                )
-                .reduce(
-                    || (f64::INFINITY, f64::NEG_INFINITY),
-                    |a, b| (a.0.min(b.0), a.1.max(b.1)),
-                )
-        };
-        let (x, y, z) = (range(&self.x), range(&self.y), range(&self.z));
-        Some([[x.0, y.0, z.0], [x.1, y.1, z.1]])
     }
 
     /// The class of an integer code, noting codes the class map does not know.
@@ -225,6 +213,106 @@ impl PointCloud {
 
     pub(crate) fn note_unknown(&mut self, code: &str) {
         *self.unknown_codes.entry(code.to_string()).or_insert(0) += 1;
+    }
+}
+
+/// A cloud's columns borrowed from wherever they live (a [`PointCloud`], or memory of a
+/// caller's, such as numpy arrays), with the field names of [`PointCloud`], so that code
+/// indexing `cloud.x[i]` reads either. Copying a `Points` copies no point.
+///
+/// ```
+/// use spacewise_cloud::{Class, PointCloud, Points, NO_SPACE};
+/// let mut c = PointCloud::default();
+/// c.push([1.0, 2.0, 3.0], Class::Wall, NO_SPACE);
+/// let v: Points = c.view();
+/// assert_eq!((v.len(), v.x[0], v.class[0]), (1, 1.0, Class::Wall));
+/// assert_eq!(v.bounds().unwrap()[1], [1.0, 2.0, 3.0]);
+/// ```
+#[derive(Debug, Clone, Copy)]
+pub struct Points<'a> {
+    pub x: &'a [f64],
+    pub y: &'a [f64],
+    pub z: &'a [f64],
+    pub class: &'a [Class],
+    /// Index into [`Points::labels`], or [`NO_SPACE`].
+    pub space: &'a [u32],
+    pub labels: &'a Labels,
+    /// As [`PointCloud::unknown_codes`].
+    pub unknown_codes: &'a BTreeMap<String, usize>,
+    /// As [`PointCloud::warnings`].
+    pub warnings: &'a [String],
+}
+
+impl<'a> From<&'a PointCloud> for Points<'a> {
+    fn from(c: &'a PointCloud) -> Points<'a> {
+        c.view()
+    }
+}
+
+impl Points<'_> {
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// An owned copy of the columns (labels, unknown codes and warnings too).
+    pub fn to_cloud(&self) -> PointCloud {
+        PointCloud {
+            x: self.x.to_vec(),
+            y: self.y.to_vec(),
+            z: self.z.to_vec(),
+            class: self.class.to_vec(),
+            space: self.space.to_vec(),
+            labels: self.labels.clone(),
+            unknown_codes: self.unknown_codes.clone(),
+            warnings: self.warnings.to_vec(),
+        }
+    }
+
+    /// Number of points per class.
+    pub fn class_histogram(&self) -> BTreeMap<Class, usize> {
+        let mut h = BTreeMap::new();
+        for c in self.class {
+            *h.entry(*c).or_insert(0) += 1;
+        }
+        h
+    }
+
+    /// Number of points per space label index.
+    pub fn space_histogram(&self) -> BTreeMap<u32, usize> {
+        let mut h = BTreeMap::new();
+        for s in self.space {
+            if *s != NO_SPACE {
+                *h.entry(*s).or_insert(0) += 1;
+            }
+        }
+        h
+    }
+
+    /// `[min, max]` of x, y and z, or `None` for an empty cloud.
+    pub fn bounds(&self) -> Option<[[f64; 3]; 2]> {
+        if self.is_empty() {
+            return None;
+        }
+        // Each column's least and greatest value, in parallel (min and max do not depend on
+        // the order they are taken in).
+        use rayon::prelude::*;
+        let range = |col: &[f64]| {
+            col.par_iter()
+                .fold(
+                    || (f64::INFINITY, f64::NEG_INFINITY),
+                    |(lo, hi), &v| (lo.min(v), hi.max(v)),
+                )
+                .reduce(
+                    || (f64::INFINITY, f64::NEG_INFINITY),
+                    |a, b| (a.0.min(b.0), a.1.max(b.1)),
+                )
+        };
+        let (x, y, z) = (range(self.x), range(self.y), range(self.z));
+        Some([[x.0, y.0, z.0], [x.1, y.1, z.1]])
     }
 }
 
