@@ -13,7 +13,7 @@ fn run(opts: &SynthOptions, cfg: &Config) -> (Report, spacewise_model::Model) {
     let b = generate(opts);
     let out = reconstruct(
         &Input {
-            semantic: &b.cloud,
+            semantic: b.cloud.view(),
             spaces: None,
             adjacency: Some(&b.adjacency),
         },
@@ -282,7 +282,7 @@ fn same_input_same_model() {
     };
     let b = generate(&o);
     let input = Input {
-        semantic: &b.cloud,
+        semantic: b.cloud.view(),
         spaces: None,
         adjacency: None,
     };

@@ -592,7 +592,7 @@ fn reconstruct_regularises_the_joined_building_once() {
         o.points = 150_000;
         let (b, _) = generate_storeys(&o, storeys);
         let input = Input {
-            semantic: &b.cloud,
+            semantic: b.cloud.view(),
             spaces: None,
             adjacency: Some(&b.adjacency),
         };

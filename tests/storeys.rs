@@ -11,7 +11,7 @@ use spacewise_synth::{generate, Building, Difficulty, SynthOptions};
 fn run(b: &Building, cfg: &Config) -> Result<Reconstruction, PipelineError> {
     reconstruct_building(
         &Input {
-            semantic: &b.cloud,
+            semantic: b.cloud.view(),
             spaces: None,
             adjacency: Some(&b.adjacency),
         },
@@ -186,7 +186,7 @@ fn one_storey(b: &Building, seed: u64) {
     let out = run(b, &Config::default()).unwrap();
     let plain = spacewise_pipeline::reconstruct(
         &Input {
-            semantic: &b.cloud,
+            semantic: b.cloud.view(),
             spaces: None,
             adjacency: Some(&b.adjacency),
         },
@@ -283,7 +283,7 @@ fn labels_on_two_storeys_are_prefixed_or_refused() {
     }
     let clash = Building { cloud: c, ..b };
     let input = Input {
-        semantic: &clash.cloud,
+        semantic: clash.cloud.view(),
         spaces: None,
         adjacency: None,
     };

@@ -330,7 +330,7 @@ fn labelled(
     let t = Instant::now();
     let rec = spacewise_pipeline::reconstruct(
         &Input {
-            semantic: &b.cloud,
+            semantic: b.cloud.view(),
             spaces: None,
             adjacency: Some(&b.adjacency),
         },

@@ -58,7 +58,7 @@ pub fn benchmark(
         } else {
             spacewise_pipeline::reconstruct_building(
                 &Input {
-                    semantic: &b.cloud,
+                    semantic: b.cloud.view(),
                     spaces: None,
                     adjacency: Some(&b.adjacency),
                 },

@@ -390,8 +390,8 @@ fn run_pipeline(
     let bar = stage_bar(points, spacewise_pipeline::STAGES.len());
     let out = spacewise_pipeline::reconstruct_building_with(
         &Input {
-            semantic,
-            spaces,
+            semantic: semantic.view(),
+            spaces: spaces.map(spacewise_cloud::PointCloud::view),
             adjacency,
         },
         cfg,

@@ -9,7 +9,7 @@ fn stages(c: &mut Criterion) {
     let b = generate(&SynthOptions::for_difficulty(104, Difficulty::Medium));
     let cfg = Config::default();
     let input = Input {
-        semantic: &b.cloud,
+        semantic: b.cloud.view(),
         spaces: None,
         adjacency: Some(&b.adjacency),
     };

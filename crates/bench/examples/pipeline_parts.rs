@@ -42,7 +42,7 @@ fn main() {
     });
     let cfg = Config::default();
     let input = Input {
-        semantic: &c,
+        semantic: c.view(),
         spaces: None,
         adjacency: None,
     };

@@ -3,7 +3,7 @@
 //! architects draw plans: doors as gaps with their leaf and swing arc, windows as a thin double
 //! line across the gap.
 
-use spacewise_cloud::{Class, PointCloud};
+use spacewise_cloud::{Class, PointCloud, Points};
 use spacewise_model::{Model, Space};
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -65,6 +65,11 @@ fn door_side(
 /// A model of several storeys gets a page per storey, side by side from the lowest, each
 /// titled with its storey's name and elevation and drawn over the points of its storey.
 pub fn plan(model: &Model, cloud: Option<&PointCloud>, max_points: usize) -> String {
+    plan_of(model, cloud.map(PointCloud::view), max_points)
+}
+
+/// [`plan`] of borrowed points (a cloud's columns wherever they live).
+pub fn plan_of(model: &Model, cloud: Option<Points<'_>>, max_points: usize) -> String {
     let clean = crate::sanitize::sanitize(model);
     let model = &clean.model;
     if model.storeys.len() <= 1 {
@@ -121,7 +126,7 @@ pub fn plan(model: &Model, cloud: Option<&PointCloud>, max_points: usize) -> Str
 /// are not drawn.
 fn page(
     model: &Model,
-    cloud: Option<&PointCloud>,
+    cloud: Option<Points<'_>>,
     max_points: usize,
     keep: &dyn Fn(f64) -> bool,
 ) -> (String, f64, f64) {

@@ -30,7 +30,7 @@
 //!         c.push([4.0, t * 0.75, z], Class::Wall, NO_SPACE);
 //!     }
 //! }
-//! let out = reconstruct(&Input { semantic: &c, spaces: None, adjacency: None }, &Config::default()).unwrap();
+//! let out = reconstruct(&Input { semantic: c.view(), spaces: None, adjacency: None }, &Config::default()).unwrap();
 //! assert_eq!(out.model.spaces.len(), 1);
 //! assert_eq!(out.model.walls.len(), 4);
 //! assert!((out.model.spaces[0].area - 12.0).abs() < 0.1);
@@ -47,17 +47,19 @@ pub mod storeys;
 pub use config::{AdjustMode, CellTest, Config, LabelClash, Preset};
 pub use storeys::{reconstruct_building, reconstruct_building_with};
 
-use spacewise_cloud::{Adjacency, PointCloud};
+use spacewise_cloud::{Adjacency, PointCloud, Points};
 use spacewise_model::{Label, Model};
 use std::time::Instant;
 
-/// What the pipeline reads.
+/// What the pipeline reads: borrowed columns ([`Points`]: a [`PointCloud`]'s, by
+/// [`PointCloud::view`], or a caller's own memory), never copied when they are clean (see
+/// [`sanitize`]).
 #[derive(Debug, Clone, Copy)]
 pub struct Input<'a> {
     /// The semantic cloud (classes; its space labels are used when `spaces` is `None`).
-    pub semantic: &'a PointCloud,
+    pub semantic: Points<'a>,
     /// A separate space-wise cloud (floor or ceiling points labelled by space).
-    pub spaces: Option<&'a PointCloud>,
+    pub spaces: Option<Points<'a>>,
     pub adjacency: Option<&'a Adjacency>,
 }
 
@@ -173,7 +175,18 @@ pub fn reconstruct_with(
     cfg.validate().map_err(PipelineError::Config)?;
     let mut diag = Diagnostics::default();
     let clean = sanitize::Clean::new(input, cfg, &mut diag)?;
-    let input = &clean.input();
+    reconstruct_clean(&clean.input(), cfg, diag, progress)
+}
+
+/// [`reconstruct_with`] of an input already sanitized (its warnings in `diag`) and a
+/// configuration already validated: what [`reconstruct_building_with`] runs after its own
+/// sanitizing, so that the points are checked once.
+pub(crate) fn reconstruct_clean(
+    input: &Input,
+    cfg: &Config,
+    diag: Diagnostics,
+    progress: &mut dyn FnMut(&'static str),
+) -> Result<Reconstruction, PipelineError> {
     let t = Instant::now();
     let (mut run, note) = run::Run::prepare(input, cfg, diag)?;
     run.diag.stage("prepare", t, note);
@@ -255,7 +268,7 @@ pub fn reconstruct_raw(
     let seg = spacewise_segment::segment_with(cloud, seeds, &cfg.segment, progress)?;
     let mut rec = reconstruct_building_with(
         &Input {
-            semantic: cloud,
+            semantic: cloud.view(),
             spaces: None,
             adjacency: Some(&seg.adjacency),
         },

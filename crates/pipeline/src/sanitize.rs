@@ -6,7 +6,8 @@
 //! coordinates are finite, within `sanitize.max_coordinate` of zero and within
 //! `sanitize.extent` of the data's robust centre (the median of x, y and z, over an even
 //! sample), and whose space index names a label of their cloud. What it drops it counts in
-//! one warning per cause and cloud. A clean input is passed on as it is (no copy); columns of
+//! one warning per cause and cloud. A clean input is passed on as it is (its borrowed columns,
+//! no copy; a cloud with points dropped is a copy of the rest); columns of
 //! different lengths and an input with no acceptable point are errors. Warnings the readers
 //! left in the clouds (skipped files, ...) go into the diagnostics here too.
 //!
@@ -19,7 +20,7 @@
 //! }
 //! c.push([1e9, 0.0, 1.0], Class::Wall, NO_SPACE);
 //! let mut diag = Diagnostics::default();
-//! let input = Input { semantic: &c, spaces: None, adjacency: None };
+//! let input = Input { semantic: c.view(), spaces: None, adjacency: None };
 //! let clean = Clean::new(&input, &Config::default(), &mut diag).unwrap();
 //! assert_eq!(clean.input().semantic.len(), 100);
 //! assert!(diag.warnings[0].contains("1 point"));
@@ -27,15 +28,31 @@
 
 use crate::{Config, Diagnostics, Input, PipelineError};
 use rayon::prelude::*;
-use spacewise_cloud::{Adjacency, PointCloud, NO_SPACE};
+use spacewise_cloud::{Adjacency, PointCloud, Points, NO_SPACE};
 use std::borrow::Cow;
 
 /// The input with every point the stages cannot trust dropped.
 #[derive(Debug, Clone)]
 pub struct Clean<'a> {
-    semantic: Cow<'a, PointCloud>,
-    spaces: Option<Cow<'a, PointCloud>>,
+    semantic: Cloud<'a>,
+    spaces: Option<Cloud<'a>>,
     adjacency: Option<Cow<'a, Adjacency>>,
+}
+
+/// One cloud of the input: its columns as given, or a copy without the points at fault.
+#[derive(Debug, Clone)]
+enum Cloud<'a> {
+    Borrowed(Points<'a>),
+    Owned(PointCloud),
+}
+
+impl Cloud<'_> {
+    fn view(&self) -> Points<'_> {
+        match self {
+            Cloud::Borrowed(p) => *p,
+            Cloud::Owned(c) => c.view(),
+        }
+    }
 }
 
 /// Why a point was dropped.
@@ -63,14 +80,14 @@ impl<'a> Clean<'a> {
             check_columns(sp, "space-wise cloud")?;
         }
         for c in std::iter::once(input.semantic).chain(input.spaces) {
-            for w in &c.warnings {
+            for w in c.warnings {
                 diag.warn(w.clone());
             }
         }
         if input.semantic.is_empty() {
             return Ok(Clean {
-                semantic: Cow::Borrowed(input.semantic),
-                spaces: input.spaces.map(Cow::Borrowed),
+                semantic: Cloud::Borrowed(input.semantic),
+                spaces: input.spaces.map(Cloud::Borrowed),
                 adjacency: input.adjacency.map(Cow::Borrowed),
             });
         }
@@ -80,7 +97,7 @@ impl<'a> Clean<'a> {
                 s.max_coordinate
             ))
         })?;
-        let fault = |c: &PointCloud, i: usize| -> Option<Fault> {
+        let fault = |c: &Points, i: usize| -> Option<Fault> {
             let p = [c.x[i], c.y[i], c.z[i]];
             if p.iter().any(|v| !v.is_finite()) {
                 Some(Fault::NotFinite)
@@ -94,7 +111,7 @@ impl<'a> Clean<'a> {
                 None
             }
         };
-        let mut clean_cloud = |c: &'a PointCloud, what: &str| -> Cow<'a, PointCloud> {
+        let mut clean_cloud = |c: Points<'a>, what: &str| -> Cloud<'a> {
             // Chunks checked without branches first (no point at fault, as in almost every
             // cloud: nothing to count), the points of the others classified one by one.
             const CHUNK: usize = 1 << 14;
@@ -102,12 +119,12 @@ impl<'a> Clean<'a> {
                 .into_par_iter()
                 .map(|k| {
                     let r = k * CHUNK..((k + 1) * CHUNK).min(c.len());
-                    if all_good(c, r.clone(), centre, s.max_coordinate, s.extent) {
+                    if all_good(&c, r.clone(), centre, s.max_coordinate, s.extent) {
                         return [0; 4];
                     }
                     let mut n: Counts = [0; 4];
                     for i in r {
-                        if let Some(f) = fault(c, i) {
+                        if let Some(f) = fault(&c, i) {
                             n[f as usize] += 1;
                         }
                     }
@@ -115,7 +132,7 @@ impl<'a> Clean<'a> {
                 })
                 .reduce(|| [0; 4], |a, b| std::array::from_fn(|k| a[k] + b[k]));
             if counts.iter().all(|&n| n == 0) {
-                return Cow::Borrowed(c);
+                return Cloud::Borrowed(c);
             }
             warn_dropped(diag, what, &counts, centre, cfg);
             let mut out = PointCloud {
@@ -123,10 +140,10 @@ impl<'a> Clean<'a> {
                 unknown_codes: c.unknown_codes.clone(),
                 ..PointCloud::default()
             };
-            for i in (0..c.len()).filter(|&i| fault(c, i).is_none()) {
+            for i in (0..c.len()).filter(|&i| fault(&c, i).is_none()) {
                 out.push([c.x[i], c.y[i], c.z[i]], c.class[i], c.space[i]);
             }
-            Cow::Owned(out)
+            Cloud::Owned(out)
         };
         let semantic = clean_cloud(input.semantic, "semantic cloud");
         let spaces = input.spaces.map(|sp| clean_cloud(sp, "space-wise cloud"));
@@ -141,8 +158,8 @@ impl<'a> Clean<'a> {
     /// The clean input, to hand to the stages.
     pub fn input(&self) -> Input<'_> {
         Input {
-            semantic: &self.semantic,
-            spaces: self.spaces.as_deref(),
+            semantic: self.semantic.view(),
+            spaces: self.spaces.as_ref().map(Cloud::view),
             adjacency: self.adjacency.as_deref(),
         }
     }
@@ -152,7 +169,7 @@ impl<'a> Clean<'a> {
 /// the centre (a coordinate that is not finite is neither), and the space index a label's or
 /// none. The same test as the faults', without a branch per point.
 fn all_good(
-    c: &PointCloud,
+    c: &Points,
     r: std::ops::Range<usize>,
     centre: [f64; 3],
     max: f64,
@@ -167,10 +184,10 @@ fn all_good(
     let spaces = c.space[r.clone()].iter().fold(true, |ok, &s| {
         ok & ((s == NO_SPACE) | ((s as usize) < labels))
     });
-    near(&c.x, centre[0]) && near(&c.y, centre[1]) && near(&c.z, centre[2]) && spaces
+    near(c.x, centre[0]) && near(c.y, centre[1]) && near(c.z, centre[2]) && spaces
 }
 
-fn check_columns(c: &PointCloud, what: &str) -> Result<(), PipelineError> {
+fn check_columns(c: Points, what: &str) -> Result<(), PipelineError> {
     let n = [
         c.x.len(),
         c.y.len(),
@@ -189,7 +206,7 @@ fn check_columns(c: &PointCloud, what: &str) -> Result<(), PipelineError> {
 
 /// The median of x, y and z over an even sample of at most 65 536 points whose coordinates
 /// are finite and within `max` of zero; `None` when there is no such point.
-fn centre(c: &PointCloud, max: f64) -> Option<[f64; 3]> {
+fn centre(c: Points, max: f64) -> Option<[f64; 3]> {
     let stride = c.len() / 65_536 + 1;
     let ok = |v: f64| v.is_finite() && v.abs() <= max;
     let idx: Vec<usize> = (0..c.len())
@@ -204,7 +221,7 @@ fn centre(c: &PointCloud, max: f64) -> Option<[f64; 3]> {
         let k = v.len() / 2;
         *v.select_nth_unstable_by(k, f64::total_cmp).1
     };
-    Some([median(&c.x), median(&c.y), median(&c.z)])
+    Some([median(c.x), median(c.y), median(c.z)])
 }
 
 fn warn_dropped(diag: &mut Diagnostics, what: &str, n: &Counts, centre: [f64; 3], cfg: &Config) {
@@ -284,7 +301,7 @@ mod tests {
     fn clean(c: &PointCloud) -> (Option<usize>, Vec<String>) {
         let mut d = Diagnostics::default();
         let input = Input {
-            semantic: c,
+            semantic: c.view(),
             spaces: None,
             adjacency: None,
         };
@@ -299,12 +316,12 @@ mod tests {
         let c = room();
         let mut d = Diagnostics::default();
         let input = Input {
-            semantic: &c,
+            semantic: c.view(),
             spaces: None,
             adjacency: None,
         };
         let k = Clean::new(&input, &Config::default(), &mut d).unwrap();
-        assert!(matches!(k.semantic, Cow::Borrowed(_)));
+        assert!(matches!(k.semantic, Cloud::Borrowed(_)));
         assert!(d.warnings.is_empty());
     }
 
@@ -365,7 +382,7 @@ mod tests {
                 let c = room_4x3(&[([v, 1.0, 1.0], class), ([1.0, -v, 1.0], class)]);
                 let t = std::time::Instant::now();
                 let input = Input {
-                    semantic: &c,
+                    semantic: c.view(),
                     spaces: None,
                     adjacency: None,
                 };
@@ -382,6 +399,36 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// The building's run sanitizes once: each warning of the input (a reader's, points
+    /// dropped) is in its diagnostics once, not once per pass.
+    #[test]
+    fn a_building_warns_of_its_input_once() {
+        let mut c = room_4x3(&[
+            ([1e9, 1.0, 1.0], Class::Wall),
+            ([f64::NAN, 1.0, 1.0], Class::Wall),
+        ]);
+        c.warnings.push("reader: a.txt: 3 lines skipped".into());
+        let input = Input {
+            semantic: c.view(),
+            spaces: None,
+            adjacency: None,
+        };
+        let out = crate::reconstruct_building(&input, &Config::default()).unwrap();
+        let w = &out.diagnostics.warnings;
+        let count = |s: &str| w.iter().filter(|w| w.contains(s)).count();
+        assert_eq!(count("3 lines skipped"), 1, "{w:?}");
+        assert_eq!(
+            count("1 point with coordinates that are not finite"),
+            1,
+            "{w:?}"
+        );
+        assert_eq!(count("1 point with a coordinate beyond"), 1, "{w:?}");
+        // As the one-storey pipeline gives them, in the same order.
+        let one = crate::reconstruct(&input, &Config::default()).unwrap();
+        assert_eq!(w[..3], one.diagnostics.warnings[..3]);
+        assert_eq!(out.model.walls.len(), 4);
     }
 
     #[test]
@@ -415,7 +462,7 @@ mod tests {
         a.pairs.insert((0, 9));
         let mut d = Diagnostics::default();
         let input = Input {
-            semantic: &c,
+            semantic: c.view(),
             spaces: None,
             adjacency: Some(&a),
         };

@@ -30,10 +30,10 @@
 use crate::config::{LabelClash, Storeys as StoreyConfig};
 use crate::geometry::CellSet;
 use crate::{
-    reconstruct_with, Config, Diagnostics, Input, PipelineError, Reconstruction, StageReport,
+    reconstruct_clean, Config, Diagnostics, Input, PipelineError, Reconstruction, StageReport,
 };
 use rayon::prelude::*;
-use spacewise_cloud::{Adjacency, Class, PointCloud, NO_SPACE};
+use spacewise_cloud::{Adjacency, Class, PointCloud, Points, NO_SPACE};
 use spacewise_model::{Label, Model, Slab, SlabKind, Source, Storey};
 use std::collections::{BTreeMap, BTreeSet};
 use std::time::Instant;
@@ -68,7 +68,7 @@ pub fn storey_name(index: usize) -> String {
 
 /// The class of point `i` as a bit of [`crate::scene::thin_kinds`]' sets: floor 1, ceiling 2,
 /// wall 4 (points with a height that is not finite in none).
-fn kind_of(c: &PointCloud, i: usize) -> u8 {
+fn kind_of(c: Points, i: usize) -> u8 {
     if !c.z[i].is_finite() {
         return 0;
     }
@@ -85,7 +85,7 @@ fn kind_of(c: &PointCloud, i: usize) -> u8 {
 /// [`lowest_wall`]) and their positions (at most [`MAX_PLAN_POINTS`]), each thinned evenly, in
 /// one parallel split of the cloud.
 #[allow(clippy::type_complexity)]
-fn class_points(c: &PointCloud) -> [(Vec<f64>, Vec<[f64; 3]>); 3] {
+fn class_points(c: Points) -> [(Vec<f64>, Vec<[f64; 3]>); 3] {
     let requests = [
         (0, MAX_LEVEL_POINTS),
         (0, MAX_PLAN_POINTS),
@@ -109,7 +109,7 @@ fn class_points(c: &PointCloud) -> [(Vec<f64>, Vec<[f64; 3]>); 3] {
 }
 
 /// The lowest of the wall points' heights (at most [`MAX_LEVEL_POINTS`] of them, thinned evenly).
-fn lowest_wall(c: &PointCloud) -> f64 {
+fn lowest_wall(c: Points) -> f64 {
     let idx = crate::scene::thin_kinds(c.len(), |i| kind_of(c, i), &[(2, MAX_LEVEL_POINTS)]);
     idx[0].iter().map(|&i| c.z[i]).fold(f64::INFINITY, f64::min)
 }
@@ -325,7 +325,7 @@ fn storey_at(cuts: &[f64], z: f64) -> usize {
 }
 
 /// The points of one storey, with the labels a clash renamed.
-fn split(c: &PointCloud, cuts: &[f64], parts: usize) -> Vec<PointCloud> {
+fn split(c: Points, cuts: &[f64], parts: usize) -> Vec<PointCloud> {
     let mut out: Vec<PointCloud> = (0..parts)
         .map(|_| PointCloud {
             labels: c.labels.clone(),
@@ -402,7 +402,7 @@ pub fn reconstruct_building(input: &Input, cfg: &Config) -> Result<Reconstructio
 }
 
 /// The building of `input`: its storeys found, each reconstructed, the slabs measured (see
-/// the module's documentation). `progress` is called as [`reconstruct_with`] calls it (once
+/// the module's documentation). `progress` is called as [`crate::reconstruct_with`] calls it (once
 /// per stage of a one-storey cloud; with several storeys, once per stage when all are done).
 pub fn reconstruct_building_with(
     input: &Input,
@@ -411,6 +411,8 @@ pub fn reconstruct_building_with(
 ) -> Result<Reconstruction, PipelineError> {
     cfg.validate().map_err(PipelineError::Config)?;
     let t = Instant::now();
+    // Sanitized once: the stages of each storey read the clean points (and one storey the
+    // clean input itself), with its warnings first.
     let mut scratch = Diagnostics::default();
     let clean = crate::sanitize::Clean::new(input, cfg, &mut scratch)?;
     let ci = clean.input();
@@ -421,9 +423,9 @@ pub fn reconstruct_building_with(
         detect(&ci, cfg, &mut found)?
     };
     if levels.len() <= 1 {
-        // One storey: the input as it is, through the pipeline unchanged.
+        // One storey: the clean input as it is, through the pipeline unchanged.
         let found_s = t.elapsed().as_secs_f64();
-        let mut r = reconstruct_with(input, cfg, progress)?;
+        let mut r = reconstruct_clean(&ci, cfg, scratch, progress)?;
         for w in found.warnings {
             r.diagnostics.warn(w);
         }
@@ -520,13 +522,16 @@ pub fn reconstruct_building_with(
         .par_iter()
         .zip(adjacencies.par_iter())
         .map(|((sem, sp), adj)| {
-            crate::reconstruct(
+            // The storey's points are the clean input's: not sanitized again.
+            reconstruct_clean(
                 &Input {
-                    semantic: sem,
-                    spaces: sp.as_ref(),
+                    semantic: sem.view(),
+                    spaces: sp.as_ref().map(PointCloud::view),
                     adjacency: adj.as_ref(),
                 },
                 &each,
+                Diagnostics::default(),
+                &mut |_| {},
             )
         })
         .collect();

@@ -165,7 +165,7 @@ pub fn reconstruct<'py>(
     let space_cloud = space_cloud.as_ref().map(|c| &c.inner);
     let unlabelled = match space_cloud {
         Some(_) => None,
-        None => spacewise_segment::unlabelled(&cloud),
+        None => spacewise_segment::unlabelled(cloud.view()),
     };
     if unlabelled.is_none() && seeds.is_some() {
         return Err(errors::input(
@@ -175,8 +175,8 @@ pub fn reconstruct<'py>(
     let out = py.detach(|| match unlabelled {
         None => spacewise_pipeline::reconstruct_building_with(
             &Input {
-                semantic: &cloud,
-                spaces: space_cloud,
+                semantic: cloud.view(),
+                spaces: space_cloud.map(PointCloud::view),
                 adjacency: adj.as_ref(),
             },
             &cfg,

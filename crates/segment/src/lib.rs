@@ -179,7 +179,8 @@ pub struct Segmentation {
 /// c.push([1.0, 0.0, 0.0], Class::Floor, NO_SPACE);
 /// assert_eq!(spacewise_segment::unlabelled(&c).unwrap(), "no point has a space");
 /// ```
-pub fn unlabelled(cloud: &PointCloud) -> Option<&'static str> {
+pub fn unlabelled<'a>(cloud: impl Into<spacewise_cloud::Points<'a>>) -> Option<&'static str> {
+    let cloud = cloud.into();
     let classes = cloud.class_histogram();
     if classes.keys().all(|c| *c == Class::Other) {
         Some("no point has a class")
