@@ -6,7 +6,7 @@ use numpy::ndarray::{Dimension, Ix2};
 use numpy::{PyReadonlyArray, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString, PyTuple};
-use spacewise_cloud::{Adjacency, Class, ClassMap, PointCloud};
+use spacewise_cloud::{Adjacency, Class, ClassMap, Labels};
 use spacewise_model::Label;
 
 /// The class codes of `Cloud.classes` and the default of `reconstruct`: the thesis's four
@@ -136,7 +136,7 @@ pub fn float64<'py, D: Dimension>(obj: &Bound<'py, PyAny>) -> Option<PyReadonlyA
 pub fn adjacency(
     obj: &Bound<'_, PyAny>,
     labels: Option<&[Label]>,
-    cloud: &PointCloud,
+    cloud_labels: &Labels,
 ) -> PyResult<Adjacency> {
     let mut adj = Adjacency::default();
     let pairs = obj.extract::<Vec<(Bound<'_, PyAny>, Bound<'_, PyAny>)>>();
@@ -161,7 +161,7 @@ pub fn adjacency(
             let names: Vec<Label> = match labels {
                 Some(l) => l.to_vec(),
                 None => {
-                    let mut l: Vec<Label> = cloud.labels.iter().cloned().collect();
+                    let mut l: Vec<Label> = cloud_labels.iter().cloned().collect();
                     l.sort();
                     l
                 }

@@ -181,8 +181,8 @@ impl Model {
         points: Option<PyRef<'_, Cloud>>,
         max_points: usize,
     ) -> String {
-        let cloud = points.as_ref().map(|c| &c.inner);
-        py.detach(|| spacewise_export::svg::plan(&self.inner, cloud, max_points))
+        let cloud = points.as_ref().map(|c| c.points());
+        py.detach(|| spacewise_export::svg::plan_of(&self.inner, cloud, max_points))
     }
 
     /// A new model with the edit operations `ops` applied in order, as `spacewise edit` does:

@@ -1,27 +1,31 @@
-//! The points between numpy and the library's [`PointCloud`], both ways, each column in one
-//! tight pass.
+//! The points between numpy and the library: arrays read in place as the pipeline's
+//! [`Points`], and a `Cloud`'s columns handed to numpy as views.
 //!
-//! `PointCloud` holds `x`, `y`, `z` (`f64`), `class` and `space` (an interned label id) in
-//! columns of its own, so both directions copy once:
-//!
-//! - into the library: an `(n, 3)` float64 array is read in place through numpy's buffer and
-//!   laid into the three columns (one de-interleaving pass over a C-ordered array, three
-//!   `memcpy`s of a Fortran-ordered one such as `Cloud.xyz`); contiguous integer arrays of
-//!   classes and spaces are read in place, a class looked up in a 256-entry table per point, a
-//!   space label in a dense table when it is a small integer (the hash table only for the
-//!   others). Other dtypes, strided arrays and lists are converted by numpy first. The GIL is
-//!   held meanwhile: the arrays are the caller's, and another thread could write them.
-//! - out of the library: `Cloud.xyz` is the three columns one after the other in one new
-//!   buffer, handed to numpy without a further copy and shaped `(n, 3)` in Fortran order (each
-//!   column contiguous); `classes` and `spaces` are new vectors handed over the same way. The
-//!   GIL is released while they are filled (a `Cloud` never changes).
+//! - into the library ([`arrays`]): an `(n, 3)` float64 array whose columns are each
+//!   contiguous (Fortran order, as `Cloud.xyz` is) is read in place, not copied; a C-ordered
+//!   one is de-interleaved into three columns (one pass), other strides column by column.
+//!   Contiguous integer arrays of classes and spaces are read in place too: a class is looked
+//!   up in a 256-entry table per point into a column of one byte a point (3 MB for 3 M
+//!   points), and spaces are either the cloud's space column as they are (int32 indices into
+//!   the `labels` given, -1 for none: what `Cloud.spaces` gives) or interned into one (a dense
+//!   table for labels below 65 536, the hash table for the others; 4 bytes a point). Other
+//!   dtypes and lists are converted by numpy first. The arrays are held for the call (kept
+//!   alive); the pipeline reads them with the GIL released, so another thread that writes
+//!   them meanwhile races with it, as with any numpy function that releases the GIL.
+//! - out of the library: `Cloud.xyz` is a read-only `(n, 3)` Fortran-ordered view of the
+//!   cloud's coordinates, kept as one buffer of x, then y, then z ([`into_block`], made at the
+//!   first access of a read cloud; [`block`] for a cloud of arrays); `spaces` an int32 view
+//!   of its space column; `classes` a new uint8 array (through a table: the library's class
+//!   numbering is not `CLASS_CODES`').
 
 use crate::arrays::{float64, OTHER};
 use crate::errors::input;
-use numpy::ndarray::{Ix1, Ix2};
-use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::ndarray::{ArrayView, ArrayView2, Axis, Ix1, Ix2};
+use numpy::{
+    PyArray, PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
+};
 use pyo3::prelude::*;
-use spacewise_cloud::{Class, ClassMap, Labels, PointCloud, NO_SPACE};
+use spacewise_cloud::{Class, ClassMap, Labels, Points, NO_SPACE};
 use spacewise_model::Label;
 use std::collections::BTreeMap;
 
@@ -35,11 +39,17 @@ use std::collections::BTreeMap;
 /// asked for.
 fn room<T>(n: usize) -> Vec<T> {
     let v = Vec::with_capacity(n);
+    populate(&v);
+    v
+}
+
+/// The pages of `v`'s spare capacity populated at once (see [`room`]).
+fn populate<T>(v: &Vec<T>) {
     #[cfg(target_os = "linux")]
     {
         const PAGE: usize = 4096;
-        let start = v.as_ptr() as usize;
-        let end = start + v.capacity() * std::mem::size_of::<T>();
+        let start = v.as_ptr() as usize + v.len() * std::mem::size_of::<T>();
+        let end = v.as_ptr() as usize + v.capacity() * std::mem::size_of::<T>();
         let (a, b) = (start.next_multiple_of(PAGE), end / PAGE * PAGE);
         if b > a && b - a >= 1 << 20 {
             // SAFETY: whole pages inside the vector's own allocation; populating pages (as a
@@ -48,7 +58,6 @@ fn room<T>(n: usize) -> Vec<T> {
             unsafe { libc::madvise(a as *mut libc::c_void, b - a, libc::MADV_POPULATE_WRITE) };
         }
     }
-    v
 }
 
 /// `n` copies of `value` in memory from [`room`].
@@ -265,8 +274,15 @@ fn deinterleave(p: &[f64], x: &mut [f64], y: &mut [f64], z: &mut [f64]) {
     }
 }
 
-/// The three columns of an `(n, 3)` array.
-fn columns(v: numpy::ndarray::ArrayView2<'_, f64>) -> [Vec<f64>; 3] {
+/// The three columns of an `(n, 3)` array where each is contiguous (Fortran order, as
+/// `Cloud.xyz` is, or any array whose rows are 8 bytes apart), in place.
+fn columns_in_place<'a>(v: ArrayView2<'a, f64>) -> Option<[&'a [f64]; 3]> {
+    let [x, y, z] = [0, 1, 2].map(|i| v.index_axis_move(Axis(1), i).to_slice());
+    Some([x?, y?, z?])
+}
+
+/// The three columns of an `(n, 3)` array, copied.
+fn columns(v: ArrayView2<'_, f64>) -> [Vec<f64>; 3] {
     let n = v.nrows();
     match v.as_slice() {
         // C order: the rows one after the other.
@@ -275,57 +291,110 @@ fn columns(v: numpy::ndarray::ArrayView2<'_, f64>) -> [Vec<f64>; 3] {
             deinterleave(rows, &mut x, &mut y, &mut z);
             [x, y, z]
         }
-        // Fortran order (each column contiguous: copied whole), or any strides.
-        None => [0, 1, 2].map(|i| {
-            let col = v.column(i);
-            match col.as_slice() {
-                Some(s) => {
-                    let mut c = room(n);
-                    c.extend_from_slice(s);
-                    c
-                }
-                None => collected(n, col.iter().copied()),
-            }
-        }),
+        // Any strides.
+        None => [0, 1, 2].map(|i| collected(n, v.column(i).iter().copied())),
     }
 }
 
-/// The point cloud of arrays: `xyz` (n, 3), `classes` (n codes of `classes_map`; None: all
+/// `spaces` read in place as the cloud's space column: an int32 array, contiguous, of indices
+/// into `labels` (given, each label once, so that index k is label id k) or -1, which is
+/// [`NO_SPACE`] read as a `u32` (as `Cloud.spaces` gives them). `None` when they are not
+/// (another dtype, another negative value, an index past the labels): then they are interned.
+fn spaces_in_place<'py>(
+    spaces: &Bound<'py, PyAny>,
+    ids: Option<&[u32]>,
+    n: usize,
+) -> Option<PyReadonlyArray1<'py, i32>> {
+    let ids = ids?;
+    if ids.iter().enumerate().any(|(k, &i)| i as usize != k) {
+        return None;
+    }
+    let a = spaces.extract::<PyReadonlyArray1<'py, i32>>().ok()?;
+    let s = a.as_slice().ok()?;
+    let len = ids.len() as u32;
+    let ok = s.len() == n
+        && s.iter()
+            .fold(true, |ok, &k| ok & ((k == -1) | ((k as u32) < len)));
+    ok.then_some(a)
+}
+
+/// An int32 column as the `u32` it is in memory (-1 is [`NO_SPACE`]).
+fn as_u32(s: &[i32]) -> &[u32] {
+    // SAFETY: i32 and u32 have one size and alignment, and every bit pattern is a value of both.
+    unsafe { std::slice::from_raw_parts(s.as_ptr().cast::<u32>(), s.len()) }
+}
+
+/// A cloud of numpy arrays as the pipeline reads it ([`Arrays::view`]): the caller's
+/// coordinates in place when each column is contiguous (else copied into columns), the
+/// classes through a table (one byte a point), the spaces in place when they are `Cloud.spaces`
+/// with its labels (else interned into a column). The arrays are held (and kept alive) for as
+/// long as this lives.
+pub struct Arrays<'py> {
+    xyz: PyReadonlyArray2<'py, f64>,
+    own_xyz: Option<[Vec<f64>; 3]>,
+    class: Vec<Class>,
+    unknown_codes: BTreeMap<String, usize>,
+    spaces: Option<PyReadonlyArray1<'py, i32>>,
+    own_space: Vec<u32>,
+    labels: Labels,
+    warnings: Vec<String>,
+}
+
+impl Arrays<'_> {
+    /// The points, borrowed: what the pipeline reads.
+    pub fn view(&self) -> Points<'_> {
+        let [x, y, z] = match &self.own_xyz {
+            Some([x, y, z]) => [&x[..], &y[..], &z[..]],
+            None => columns_in_place(self.xyz.as_array()).expect("checked when made"),
+        };
+        let space = match &self.spaces {
+            Some(s) => as_u32(s.as_slice().expect("checked when made")),
+            None => &self.own_space,
+        };
+        Points {
+            x,
+            y,
+            z,
+            class: &self.class,
+            space,
+            labels: &self.labels,
+            unknown_codes: &self.unknown_codes,
+            warnings: &self.warnings,
+        }
+    }
+}
+
+/// The points of arrays: `xyz` (n, 3), `classes` (n codes of `classes_map`; None: all
 /// [`Class::Other`]), `spaces` (n integers, negative for no space: indices into `labels` when
 /// it is given, else the labels themselves).
-pub fn cloud<'py>(
+pub fn arrays<'py>(
     xyz: &Bound<'py, PyAny>,
     classes: Option<&Bound<'py, PyAny>>,
     spaces: Option<&Bound<'py, PyAny>>,
     labels: Option<&[Label]>,
     classes_map: &ClassMap,
-) -> PyResult<PointCloud> {
+) -> PyResult<Arrays<'py>> {
     let a = coordinates(xyz)?;
-    let v = a.as_array();
-    let n = v.nrows();
-    let [x, y, z] = columns(v);
-    let mut c = PointCloud {
-        x,
-        y,
-        z,
-        ..Default::default()
+    let n = a.shape()[0];
+    let own_xyz = match columns_in_place(a.as_array()) {
+        Some(_) => None,
+        None => Some(columns(a.as_array())),
     };
-    match classes {
+    let (class, unknown_codes) = match classes {
         // No classes: every point is "other" (an unlabelled scan, to be segmented).
-        None => c.class = filled(n, Class::Other),
-        Some(classes) => {
-            let v = Classes { map: classes_map };
-            (c.class, c.unknown_codes) = visit_ints(classes, "classes", n, v)?;
-        }
-    }
+        None => (filled(n, Class::Other), BTreeMap::new()),
+        Some(classes) => visit_ints(classes, "classes", n, Classes { map: classes_map })?,
+    };
     // Each label's id in the cloud's table (a label given twice is one space).
-    let ids: Option<Vec<u32>> =
-        labels.map(|l| l.iter().map(|l| c.labels.intern(l.clone())).collect());
-    c.space = match spaces {
-        None => filled(n, NO_SPACE),
-        Some(s) => {
+    let mut table = Labels::default();
+    let ids: Option<Vec<u32>> = labels.map(|l| l.iter().map(|l| table.intern(l.clone())).collect());
+    let in_place = spaces.and_then(|s| spaces_in_place(s, ids.as_deref(), n));
+    let own_space = match (spaces, &in_place) {
+        (_, Some(_)) => Vec::new(),
+        (None, None) => filled(n, NO_SPACE),
+        (Some(s), None) => {
             let v = Spaces {
-                labels: &mut c.labels,
+                labels: &mut table,
                 ids: ids.as_deref(),
             };
             visit_ints(s, "spaces", n, v)?.map_err(|k| {
@@ -334,21 +403,60 @@ pub fn cloud<'py>(
             })?
         }
     };
-    Ok(c)
+    Ok(Arrays {
+        xyz: a,
+        own_xyz,
+        class,
+        unknown_codes,
+        spaces: in_place,
+        own_space,
+        labels: table,
+        warnings: Vec::new(),
+    })
 }
 
-/// `Cloud.xyz`: the columns one after the other in one new buffer, handed to numpy as it is
-/// and shaped `(n, 3)` in Fortran order.
-pub fn xyz<'py>(py: Python<'py>, c: &PointCloud) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
-    let v = py.detach(|| {
-        let mut v = room(3 * c.len());
-        for col in [&c.x, &c.y, &c.z] {
-            v.extend_from_slice(col);
-        }
-        v
-    });
-    PyArray1::from_vec(py, v)
-        .reshape_with_order([c.len(), 3], numpy::npyffi::NPY_ORDER::NPY_FORTRANORDER)
+/// x, y and z of `p` one after the other in one new buffer (3n values): what `Cloud.xyz` is a
+/// view of.
+pub fn block(p: &Points) -> Vec<f64> {
+    let mut v = room(3 * p.len());
+    for col in [p.x, p.y, p.z] {
+        v.extend_from_slice(col);
+    }
+    v
+}
+
+/// The columns `x`, `y`, `z` of a cloud made one buffer of 3n values (x, then y, then z), for
+/// `Cloud.xyz` to be a view of: `x` grown in place to hold the others (a large allocation's
+/// pages are moved by the kernel, not copied, where `realloc` can do that: glibc on Linux),
+/// `y` and `z` copied after it and freed.
+pub fn into_block(x: Vec<f64>, y: Vec<f64>, z: Vec<f64>) -> Vec<f64> {
+    let n = x.len();
+    let mut v = x;
+    v.reserve_exact(2 * n);
+    populate(&v);
+    v.extend_from_slice(&y);
+    drop(y);
+    v.extend_from_slice(&z);
+    v
+}
+
+/// A read-only numpy view of `data` (shape and strides of `view`), whose base is `owner`: the
+/// array keeps `owner` alive, and cannot be written.
+///
+/// # Safety
+/// `view` must borrow memory of `owner` that stays where it is, unchanged, as long as `owner`
+/// lives.
+pub unsafe fn view_of<'py, T: numpy::Element, D: numpy::ndarray::Dimension>(
+    view: &ArrayView<'_, T, D>,
+    owner: &Bound<'py, PyAny>,
+) -> Bound<'py, PyArray<T, D>> {
+    // SAFETY: as the caller promises.
+    let a = unsafe { PyArray::borrow_from_array(view, owner.clone()) };
+    // A new array no one else holds: its writable borrow cannot fail.
+    if let Ok(w) = a.try_readwrite() {
+        drop(w.make_nonwriteable());
+    }
+    a
 }
 
 /// The code of each class in `Cloud.classes` ([`crate::arrays::CODES`]), by discriminant.
@@ -364,17 +472,5 @@ fn code_table() -> [u8; Class::ALL.len()] {
 pub fn class_codes<'py>(py: Python<'py>, classes: &[Class]) -> Bound<'py, PyArray1<u8>> {
     let t = code_table();
     let v = py.detach(|| collected(classes.len(), classes.iter().map(|&c| t[c as usize])));
-    PyArray1::from_vec(py, v)
-}
-
-/// `Cloud.spaces`: each point's label index, -1 for none.
-pub fn space_indices<'py>(py: Python<'py>, spaces: &[u32]) -> Bound<'py, PyArray1<i64>> {
-    let v = py.detach(|| {
-        let s = spaces.iter();
-        collected(
-            spaces.len(),
-            s.map(|&s| if s == NO_SPACE { -1 } else { s as i64 }),
-        )
-    });
     PyArray1::from_vec(py, v)
 }

@@ -11,9 +11,8 @@ use numpy::ndarray::Ix2;
 use numpy::PyUntypedArrayMethods;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyString};
-use spacewise_cloud::PointCloud;
+use spacewise_cloud::Points;
 use spacewise_pipeline::{Config, Input, PipelineError, Preset};
-use std::borrow::Cow;
 use std::path::PathBuf;
 
 /// One value of a configuration mapping as the text of `section.key=value`.
@@ -101,22 +100,26 @@ fn stations(obj: &Bound<'_, PyAny>) -> PyResult<Vec<[f64; 3]>> {
 /// Reconstructs the parametric model of a storey or a building from its points.
 ///
 /// `xyz`: coordinates, shape (n, 3), or a `Cloud` from `read` (then `classes`, `spaces` and
-/// `labels` stay None; nothing is copied). Arrays of float64 coordinates and of integer
-/// classes and spaces are read in place and copied once into the library's columns (a
-/// Fortran-ordered `xyz`, as `Cloud.xyz` is, column by column); other dtypes and lists are
-/// converted by numpy first. `classes`: n
-/// class codes, the thesis's by default (0 ceiling, 1 floor, 2 furniture, 3 wall; see
+/// `labels` stay None; nothing is copied). A float64 `xyz` whose columns are each contiguous
+/// (Fortran order, as `Cloud.xyz` is) is read in place, not copied; a C-ordered one is copied
+/// once into columns; other dtypes and lists are converted by numpy first. `classes`: n class
+/// codes, the thesis's by default (0 ceiling, 1 floor, 2 furniture, 3 wall; see
 /// `CLASS_CODES`), or as `class_map` says (the binary's --classes: "wall=6,floor=2,..." or a
-/// dict). `spaces`: n integers, negative for no space; they are the space labels themselves,
-/// or indices into `labels` (ints or strs) when it is given. `adjacency`: a list of label
+/// dict); read through a table into one byte a point. `spaces`: n integers, negative for no
+/// space; they are the space labels themselves, or indices into `labels` (ints or strs) when
+/// it is given (int32 indices with their labels, as `Cloud.spaces` and `Cloud.labels` are,
+/// are read in place; others are interned into a column). `adjacency`: a list of label
 /// pairs, or a square matrix over `labels` (over the distinct space values, ascending, without
 /// it); derived from the rooms when None. `preset`: "default" or "thesis"; `config`: keys over
 /// it, `{"placement": {"d1": 0.3}}` or `{"placement.d1": 0.3}`. `space_cloud`: a separate
 /// space-wise Cloud (the thesis's pair of files). A cloud without classes is segmented first
-/// (`stations`, an (n, 3) array, seed its rooms), as `spacewise reconstruct` does.
+/// (a copy of it), as `spacewise reconstruct` does: its rooms seeded by `stations` (an (n, 3)
+/// array), else, for a Cloud, by the scan poses of its E57 file or one station per file of
+/// several.
 ///
-/// The GIL is released while the pipeline runs. Raises ReconstructError (no wall points, no
-/// labelled spaces, ...), ConfigError or InputError.
+/// The arrays are held for the call and read with the GIL released (another thread must not
+/// write them meanwhile). Raises ReconstructError (no wall points, no labelled spaces, ...),
+/// ConfigError or InputError.
 #[pyfunction]
 #[pyo3(signature = (xyz, classes = None, spaces = None, adjacency = None, preset = "default", config = None, *, labels = None, class_map = None, space_cloud = None, stations = None))]
 #[allow(clippy::too_many_arguments)]
@@ -135,66 +138,82 @@ pub fn reconstruct<'py>(
 ) -> PyResult<Model> {
     let cfg = build_config(preset, config)?;
     let given_labels = arrays::labels(labels)?;
-    let given = xyz.cast::<Cloud>().ok();
-    let given = given.as_ref().map(|c| c.get());
-    // A cloud of arrays is this call's own (segmented in place when it has no classes); a
-    // `Cloud` is the caller's, read as it is (and copied to be segmented).
-    let mut cloud: Cow<'_, PointCloud> = match given {
-        Some(c) => {
+    // A `Cloud` is borrowed for the call; arrays are held for it (both read in place).
+    let given: Option<PyRef<'py, Cloud>> = match xyz.cast::<Cloud>() {
+        Ok(c) => {
             if classes.is_some() || spaces.is_some() || labels.is_some() {
                 return Err(errors::input(
                     "reconstruct(cloud): the Cloud carries its classes and spaces; give arrays or a Cloud, not both",
                 ));
             }
-            Cow::Borrowed(&c.inner)
+            Some(c.try_borrow()?)
         }
+        Err(_) => None,
+    };
+    let held = match given {
+        Some(_) => None,
         None => {
             let map = arrays::class_map(class_map, arrays::array_codes)?;
             let classes = classes.filter(|c| !c.is_none());
             let spaces = spaces.filter(|s| !s.is_none());
             let labels = given_labels.as_deref();
-            Cow::Owned(points::cloud(xyz, classes, spaces, labels, &map)?)
+            Some(points::arrays(xyz, classes, spaces, labels, &map)?)
         }
     };
-    let file = given.and_then(|c| c.path.as_ref());
+    let cloud: Points<'_> = match (&given, &held) {
+        (Some(c), _) => c.points(),
+        (None, Some(a)) => a.view(),
+        (None, None) => unreachable!("a Cloud or arrays"),
+    };
+    let file = given.as_ref().and_then(|c| c.path.clone());
     let adj = adjacency
         .filter(|a| !a.is_none())
-        .map(|a| arrays::adjacency(a, given_labels.as_deref(), &cloud))
+        .map(|a| arrays::adjacency(a, given_labels.as_deref(), cloud.labels))
         .transpose()?;
     let seeds = stations.map(self::stations).transpose()?;
-    let space_cloud = space_cloud.as_ref().map(|c| &c.inner);
-    let unlabelled = match space_cloud {
+    let space_points = space_cloud.as_ref().map(|c| c.points());
+    let unlabelled = match space_points {
         Some(_) => None,
-        None => spacewise_segment::unlabelled(cloud.view()),
+        None => spacewise_segment::unlabelled(cloud),
     };
     if unlabelled.is_none() && seeds.is_some() {
         return Err(errors::input(
             "stations: the cloud is labelled, so there is nothing to seed",
         ));
     }
+    // A Cloud's own seeds, as the binary's: its E57 file's scan poses, else its files.
+    let (files, scans) = match &given {
+        Some(c) => (&c.files[..], c.scans.as_deref()),
+        None => (&[][..], None),
+    };
+    let poses = match (&unlabelled, &seeds) {
+        (Some(_), None) => spacewise_cloud::sources::e57_stations(files).map_err(errors::read)?,
+        _ => None,
+    };
     let out = py.detach(|| match unlabelled {
         None => spacewise_pipeline::reconstruct_building_with(
             &Input {
-                semantic: cloud.view(),
-                spaces: space_cloud.map(PointCloud::view),
+                semantic: cloud,
+                spaces: space_points,
                 adjacency: adj.as_ref(),
             },
             &cfg,
             &mut |_| {},
         ),
         Some(_) => {
-            let seeds = match &seeds {
-                Some(s) => spacewise_segment::Seeds::Stations(s),
-                None => spacewise_segment::Seeds::None,
+            let seeds = match (seeds.as_ref().or(poses.as_ref()), scans) {
+                (Some(s), _) => spacewise_segment::Seeds::Stations(s),
+                (None, Some(s)) => spacewise_segment::Seeds::Scans(s),
+                (None, None) => spacewise_segment::Seeds::None,
             };
-            // The segmentation writes each point's class and space: into the cloud of arrays
-            // itself, into a copy of a caller's `Cloud`.
-            let raw = cloud.to_mut();
-            spacewise_pipeline::reconstruct_raw(raw, &seeds, &cfg, &mut |_| {})
+            // The segmentation writes each point's class and space: into a copy (the arrays
+            // and the Cloud are the caller's).
+            let mut raw = cloud.to_cloud();
+            spacewise_pipeline::reconstruct_raw(&mut raw, &seeds, &cfg, &mut |_| {})
                 .map(|r| r.reconstruction)
         }
     });
-    let out = out.map_err(|e| pipeline_error(e, file))?;
+    let out = out.map_err(|e| pipeline_error(e, file.as_ref()))?;
     py.detach(|| Model::written(&out.model, out.diagnostics.warnings))
 }
 

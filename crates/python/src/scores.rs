@@ -116,13 +116,7 @@ pub fn synth(
     let stations: Vec<f64> = b.stations.iter().flatten().copied().collect();
     let cloud = if raw { b.raw_cloud() } else { b.cloud };
     Ok(Synthetic {
-        cloud: Py::new(
-            py,
-            Cloud {
-                inner: cloud,
-                path: None,
-            },
-        )?,
+        cloud: Py::new(py, Cloud::of(cloud, None))?,
         reference: Py::new(py, reference)?,
         adjacency: pairs.unbind(),
         stations: PyArray1::from_vec(py, stations)

@@ -76,8 +76,9 @@ class WriteError(SpacewiseError):
 
 @final
 class Cloud:
-    """A point cloud read from a file (or made by synth, or of arrays). Each property is a new
-    array (a copy of the library's column)."""
+    """A point cloud read from a file or several (or made by synth, or of arrays). xyz, spaces
+    and scans are read-only views of the cloud's own memory (their base is the cloud; no
+    copy); classes is a new array."""
 
     def __new__(
         cls,
@@ -89,18 +90,20 @@ class Cloud:
         class_map: Optional[_ClassSpec] = None,
     ) -> Cloud:
         """A cloud of arrays, as reconstruct takes them (the points copied once into the
-        library's columns): to reconstruct from, or to draw with Model.plan_svg."""
+        cloud's own memory): to reconstruct from, or to draw with Model.plan_svg."""
 
     @property
     def xyz(self) -> npt.NDArray[np.float64]:
-        """Coordinates, shape (n, 3), in Fortran order (each column contiguous, as the library
-        stores them)."""
+        """Coordinates, shape (n, 3): a read-only view in Fortran order (each column
+        contiguous), which reconstruct reads in place. The first access of a read cloud lays
+        its columns into one buffer (y and z copied after x); later ones cost nothing."""
     @property
     def classes(self) -> npt.NDArray[np.uint8]:
         """The class of each point in CLASS_CODES."""
     @property
-    def spaces(self) -> npt.NDArray[np.int64]:
-        """The space of each point: an index into labels, -1 for none."""
+    def spaces(self) -> npt.NDArray[np.int32]:
+        """The space of each point: an index into labels, -1 for none (a read-only view,
+        read in place by reconstruct with labels=cloud.labels)."""
     @property
     def labels(self) -> list[_Label]:
         """The space labels that spaces indexes."""
@@ -112,7 +115,15 @@ class Cloud:
         """Class codes the class map did not know, with their point counts."""
     @property
     def path(self) -> Optional[str]:
-        """The file it was read from."""
+        """The file it was read from (the folder for a folder of scans; None for a list of
+        several files)."""
+    @property
+    def files(self) -> list[str]:
+        """The files read, in the order their points are."""
+    @property
+    def scans(self) -> Optional[npt.NDArray[np.uint32]]:
+        """The file of each point (an index into files) for a cloud of several files, else
+        None: one station per file seeds the rooms of an unlabelled one."""
     def __len__(self) -> int: ...
 
 @final
@@ -265,7 +276,7 @@ class Synthetic:
     truth: npt.NDArray[np.uint8]
 
 def read(
-    path: _StrPath,
+    path: Union[_StrPath, Sequence[_StrPath]],
     *,
     role: Literal["points", "combined", "semantic", "spaces"] = "points",
     classes: Optional[_ClassSpec] = None,
@@ -275,8 +286,10 @@ def read(
     max_points: Optional[int] = 25000000,
     space_from_scan: bool = False,
 ) -> Cloud:
-    """Reads a cloud file (text, PLY, LAS/LAZ, PCD, E57, an S3DIS area folder), as
-    spacewise reconstruct --cloud does. Raises ReadError naming the file."""
+    """Reads a cloud file (text, PLY, LAS/LAZ, PCD, E57, an S3DIS area folder), or several: a
+    list of files or a folder of them (its cloud files in name order), one scan per file, as
+    spacewise reconstruct --cloud does. Raises ReadError naming the file (or the folder that
+    holds no cloud file)."""
 
 def read_adjacency(path: _StrPath) -> list[Tuple[_Label, _Label]]:
     """Reads an adjacency file (CSV matrix or JSON pairs) as label pairs."""
@@ -296,10 +309,13 @@ def reconstruct(
 ) -> Model:
     """Reconstructs the model of a storey or building from its points (GIL released).
 
-    xyz (n, 3) float64 and integer classes and spaces are read in place and copied once into
-    the library's columns (a Cloud: not copied); classes in CLASS_CODES (or class_map); spaces n
-    integers, negative for no space (labels themselves, or indices into labels); adjacency
-    label pairs or a square matrix. Without classes the cloud is segmented first."""
+    xyz (n, 3) float64 with contiguous columns (Fortran order, as Cloud.xyz) is read in place,
+    not copied (C order: copied once); classes (in CLASS_CODES, or class_map) go through a
+    table, one byte a point; spaces n integers, negative for no space (labels themselves, or
+    indices into labels: int32 indices with labels, as Cloud.spaces, are read in place);
+    adjacency label pairs or a square matrix. A Cloud is not copied. The arrays must not be
+    written by another thread during the call. Without classes the cloud is segmented first
+    (a copy)."""
 
 def config(preset: Literal["default", "thesis"] = "default", config: Optional[_ConfigSpec] = None) -> str:
     """The configuration as TOML (spacewise config)."""
