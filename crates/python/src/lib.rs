@@ -2,14 +2,14 @@
 //!
 //! No logic of its own: each function converts Python values (numpy arrays, lists, mappings)
 //! into the library's types, calls the same functions the `spacewise` binary calls
-//! (`spacewise_cloud::read_path`, `spacewise_pipeline::reconstruct_building_with`,
+//! (`spacewise_cloud::sources::read_many`, `spacewise_pipeline::reconstruct_building_with`,
 //! `spacewise_export`'s writers, `spacewise_synth`, `spacewise_eval`), and converts the results
 //! back, so a model made here is the binary's byte for byte. The GIL is released while the
 //! library works. Errors are the library's messages as exceptions of the `SpacewiseError`
 //! hierarchy ([`errors`]).
 //!
-//! - [`cloud`]: `read` and `Cloud` (numpy columns of a read file);
-//! - [`points`]: numpy arrays into the library's `PointCloud` and its columns back out;
+//! - [`cloud`]: `read` (a file, several, or a folder) and `Cloud` (its columns as numpy views);
+//! - [`points`]: numpy arrays read in place as the library's `Points`, a cloud's columns as views;
 //! - [`arrays`]: labels, adjacency and class maps into the library's types;
 //! - [`reconstruct`]: `reconstruct` and its configuration;
 //! - [`model`]: `Model` and its typed elements, `model.json`, IFC, glTF, SVG;
