@@ -431,7 +431,7 @@ fn refine_boxes(run: &mut Run) -> Result<String, PipelineError> {
 fn refine_candidates(run: &mut Run) -> Result<String, PipelineError> {
     run.candidates = run
         .rects
-        .iter()
+        .par_iter()
         .enumerate()
         .map(|(k, r)| refine::refine(r, &run.stats[k].points, &run.cfg.refine))
         .collect();

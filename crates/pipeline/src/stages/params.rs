@@ -20,6 +20,7 @@ use super::merge::WallFaces;
 use crate::config::{quantise, Config};
 use crate::geometry::Dir;
 use crate::scene::ClassPoints;
+use rayon::prelude::*;
 use spacewise_model::{Evidence, Source, WallKind};
 
 /// A room's vertical extent.
@@ -154,8 +155,9 @@ pub fn wall_parameters(
     cfg: &Config,
 ) -> Vec<FrameWall> {
     let wc = &cfg.walls;
+    // Each wall on its own (in parallel), gathered in order.
     let mut out: Vec<FrameWall> = faces
-        .iter()
+        .par_iter()
         .map(|w| {
             let (thickness, tsrc, npts, residual, c) = match w.kind {
                 WallKind::Interior => {
