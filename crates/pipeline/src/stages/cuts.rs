@@ -30,6 +30,7 @@ use super::face::{find_face, RoomPoints, Search};
 use crate::config::Cuts as Params;
 use crate::geometry::{quantile, Dir, Grid, LineEdge, LinePoly};
 use crate::scene::ClassPoints;
+use rayon::prelude::*;
 
 /// The cut outlines; `rooms` are the rooms' labelled points and `ceilings` their ceiling
 /// heights, `frames` the storey's frames and `room_frame` each room's.
@@ -48,13 +49,13 @@ pub fn cut_rooms(
     room_frame: &[usize],
     p: &Params,
 ) -> (Vec<LinePoly>, usize) {
-    let mut count = 0;
-    let out = outlines
-        .iter()
+    // Rooms in parallel (each reads only its own outline, box and points), gathered in order.
+    let rows: Vec<(LinePoly, usize)> = outlines
+        .par_iter()
         .enumerate()
         .map(|(k, poly)| {
             if !p.enabled {
-                return poly.clone();
+                return (poly.clone(), 0);
             }
             let own = frames[room_frame[k]];
             let storey: Vec<Dir> = frames
@@ -134,11 +135,11 @@ pub fn cut_rooms(
                     (best, n) = (cb, nb);
                 }
             }
-            count += n;
-            best
+            (best, n)
         })
         .collect();
-    (out, count)
+    let count = rows.iter().map(|r| r.1).sum();
+    (rows.into_iter().map(|r| r.0).collect(), count)
 }
 
 /// The edges of `poly` with no wall face behind them.
