@@ -92,7 +92,8 @@ impl Neighbours {
         }
         // The nearest distance from which the next 5 cm hold at least a third of the points
         // they would if the band were evenly covered: stray points do not count.
-        d.sort_by(f64::total_cmp);
+        // Unstable: `total_cmp` orders by the bits, so equal values are the same number.
+        d.sort_unstable_by(f64::total_cmp);
         let dense = (d.len() as f64 * 0.05 / max / 3.0).max(5.0);
         let mut j = 0;
         for i in 0..d.len() {
