@@ -180,12 +180,21 @@ pub struct Segmentation {
 /// assert_eq!(spacewise_segment::unlabelled(&c).unwrap(), "no point has a space");
 /// ```
 pub fn unlabelled(cloud: &PointCloud) -> Option<&'static str> {
-    let classes = cloud.class_histogram();
-    if classes.keys().all(|c| *c == Class::Other) {
+    // The classes present, as bits; the scan stops once walls and another class are seen
+    // (a labelled cloud: the answer then rests on the spaces), not counting every point.
+    let wall = 1u16 << Class::Wall as u8;
+    let mut seen = 0u16;
+    for &c in &cloud.class {
+        seen |= 1 << c as u8;
+        if seen & wall != 0 && seen.count_ones() > 1 {
+            break;
+        }
+    }
+    if seen & !(1 << Class::Other as u8) == 0 {
         Some("no point has a class")
-    } else if classes.len() == 1 {
+    } else if seen.count_ones() == 1 {
         Some("every point has the same class")
-    } else if !classes.contains_key(&Class::Wall) {
+    } else if seen & wall == 0 {
         Some("no point is classed wall")
     } else if cloud.space.iter().all(|&s| s == NO_SPACE) {
         Some("no point has a space")
