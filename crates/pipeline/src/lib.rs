@@ -170,12 +170,23 @@ pub fn reconstruct_with(
     cfg: &Config,
     progress: &mut dyn FnMut(&'static str),
 ) -> Result<Reconstruction, PipelineError> {
+    reconstruct_split(input, cfg, progress, None)
+}
+
+/// [`reconstruct_with`], with the semantic cloud's class split when storey detection made it
+/// ([`scene::class_kinds`] of the sanitized cloud), so that `prepare` does not split it again.
+pub(crate) fn reconstruct_split(
+    input: &Input,
+    cfg: &Config,
+    progress: &mut dyn FnMut(&'static str),
+    kinds: Option<scene::Kinds>,
+) -> Result<Reconstruction, PipelineError> {
     cfg.validate().map_err(PipelineError::Config)?;
     let mut diag = Diagnostics::default();
     let clean = sanitize::Clean::new(input, cfg, &mut diag)?;
     let input = &clean.input();
     let t = Instant::now();
-    let (mut run, note) = run::Run::prepare(input, cfg, diag)?;
+    let (mut run, note) = run::Run::prepare(input, cfg, diag, kinds)?;
     run.diag.stage("prepare", t, note);
     progress("prepare");
     for (name, stage) in run::stages(cfg) {

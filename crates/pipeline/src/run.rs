@@ -87,8 +87,9 @@ impl<'a> Run<'a> {
         input: &'a Input<'a>,
         cfg: &'a Config,
         mut diag: Diagnostics,
+        kinds: Option<crate::scene::Kinds>,
     ) -> Result<(Run<'a>, String), PipelineError> {
-        let mut scene = crate::scene::prepare(input, cfg, &mut diag)?;
+        let mut scene = crate::scene::prepare_with(input, cfg, &mut diag, kinds)?;
         diag.angle_deg = scene.frame.angle.to_degrees();
         diag.origin = scene.frame.origin;
         let min = cfg.characteristics.min_points;

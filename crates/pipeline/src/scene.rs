@@ -8,7 +8,7 @@
 use crate::geometry::Grid;
 use crate::{Config, Diagnostics, Input, PipelineError};
 use rayon::prelude::*;
-use spacewise_cloud::{Class, NO_SPACE};
+use spacewise_cloud::{Class, PointCloud, NO_SPACE};
 use spacewise_model::geom::Frame;
 use spacewise_model::Label;
 
@@ -55,59 +55,100 @@ pub struct Scene {
 /// Points per chunk of the parallel passes of [`thin_kinds`].
 const CHUNK: usize = 1 << 16;
 
+/// Each chunk's points of each kind (offsets from the chunk's start), from one parallel pass
+/// over a cloud of `n` points: what [`thin_kinds`] thins, and what storey detection hands on
+/// to `prepare` when a cloud is one storey (the same split, made once).
+pub(crate) struct Kinds {
+    n: usize,
+    lists: Vec<[Vec<u32>; 8]>,
+}
+
+impl Kinds {
+    /// The split of `0..n`: `kinds(i)` is the bit set of the kinds point `i` belongs to (bit
+    /// `k` for kind `k`, at most 8 kinds).
+    pub(crate) fn split(n: usize, kinds: impl Fn(usize) -> u8 + Sync) -> Kinds {
+        let lists = (0..n.div_ceil(CHUNK))
+            .into_par_iter()
+            .map(|c| {
+                let mut l: [Vec<u32>; 8] = Default::default();
+                for (o, i) in (c * CHUNK..((c + 1) * CHUNK).min(n)).enumerate() {
+                    let mut b = kinds(i);
+                    while b != 0 {
+                        l[b.trailing_zeros() as usize].push(o as u32);
+                        b &= b - 1;
+                    }
+                }
+                l
+            })
+            .collect();
+        Kinds { n, lists }
+    }
+
+    /// The points of kind `k`, every k-th of them kept with k chosen so that at most `max`
+    /// remain (0: all). Each chunk knows the rank its first point of the kind has, so that the
+    /// result is the sequential filter's, in order, whatever the threads.
+    pub(crate) fn thin(&self, k: usize, max: usize) -> Vec<usize> {
+        let total: usize = self.lists.iter().map(|l| l[k].len()).sum();
+        let step = if max == 0 || total <= max {
+            1
+        } else {
+            total.div_ceil(max)
+        };
+        let mut out = Vec::with_capacity(total.div_ceil(step));
+        let mut rank = 0;
+        for (c, l) in self.lists.iter().enumerate() {
+            // The first of the chunk's points whose rank is a multiple of the step.
+            let skip = (step - rank % step) % step;
+            out.extend(
+                l[k].iter()
+                    .skip(skip)
+                    .step_by(step)
+                    .map(|&o| c * CHUNK + o as usize),
+            );
+            rank += l[k].len();
+        }
+        out
+    }
+}
+
 /// The indices `0..n` of each kind, every k-th of them kept with k chosen so that at most
-/// `max` remain (0: all), for several `(kind, max)` requests at once: `kinds(i)` is the bit set
-/// of the kinds point `i` belongs to (bit `k` for kind `k`, at most 8 kinds). One parallel pass
-/// lists each chunk's points of each kind; each request then keeps every k-th of them, each
-/// chunk knowing the rank its first point of the kind has, so that the result is the sequential
-/// filter's, in order, whatever the threads. Shared by storey detection and `prepare`, which
-/// each split the whole cloud.
+/// `max` remain (0: all), for several `(kind, max)` requests at once ([`Kinds::split`], then
+/// [`Kinds::thin`] for each request).
 pub(crate) fn thin_kinds(
     n: usize,
     kinds: impl Fn(usize) -> u8 + Sync,
     requests: &[(usize, usize)],
 ) -> Vec<Vec<usize>> {
     let wanted = requests.iter().fold(0u8, |m, &(k, _)| m | (1 << k));
-    // Per chunk and kind, the points' offsets from the chunk's start.
-    let lists: Vec<[Vec<u32>; 8]> = (0..n.div_ceil(CHUNK))
-        .into_par_iter()
-        .map(|c| {
-            let mut l: [Vec<u32>; 8] = Default::default();
-            for (o, i) in (c * CHUNK..((c + 1) * CHUNK).min(n)).enumerate() {
-                let mut b = kinds(i) & wanted;
-                while b != 0 {
-                    l[b.trailing_zeros() as usize].push(o as u32);
-                    b &= b - 1;
-                }
-            }
-            l
-        })
-        .collect();
+    let split = Kinds::split(n, |i| kinds(i) & wanted);
     requests
         .iter()
-        .map(|&(k, max)| {
-            let total: usize = lists.iter().map(|l| l[k].len()).sum();
-            let step = if max == 0 || total <= max {
-                1
-            } else {
-                total.div_ceil(max)
-            };
-            let mut out = Vec::with_capacity(total.div_ceil(step));
-            let mut rank = 0;
-            for (c, l) in lists.iter().enumerate() {
-                // The first of the chunk's points whose rank is a multiple of the step.
-                let skip = (step - rank % step) % step;
-                out.extend(
-                    l[k].iter()
-                        .skip(skip)
-                        .step_by(step)
-                        .map(|&o| c * CHUNK + o as usize),
-                );
-                rank += l[k].len();
-            }
-            out
-        })
+        .map(|&(k, max)| split.thin(k, max))
         .collect()
+}
+
+/// The kinds `prepare` splits a semantic cloud into (bits of [`Kinds::split`]): wall 1, floor
+/// 2, ceiling 4, clutter 8, door or window 16, and with no space-wise cloud (`own_spaces`) 32
+/// for a floor or ceiling point with a space.
+pub(crate) fn class_kinds(sem: &PointCloud, own_spaces: bool) -> Kinds {
+    let kind = |c: Class| -> u8 {
+        match c {
+            Class::Wall => 1,
+            Class::Floor => 2,
+            Class::Ceiling => 4,
+            Class::Clutter => 8,
+            Class::Door | Class::Window => 16,
+            _ => 0,
+        }
+    };
+    Kinds::split(sem.len(), |i| {
+        let b = kind(sem.class[i]);
+        if own_spaces && b & 6 != 0 && sem.space[i] != NO_SPACE {
+            b | 32
+        } else {
+            b
+        }
+    })
 }
 
 /// Splits the input by class and space, estimates the frame and moves everything into it.
@@ -115,6 +156,17 @@ pub fn prepare(
     input: &Input,
     cfg: &Config,
     diag: &mut Diagnostics,
+) -> Result<Scene, PipelineError> {
+    prepare_with(input, cfg, diag, None)
+}
+
+/// [`prepare`], with the semantic cloud's [`class_kinds`] when storey detection has made them
+/// already (used only when they are of a cloud as long as this one: the same sanitized cloud).
+pub(crate) fn prepare_with(
+    input: &Input,
+    cfg: &Config,
+    diag: &mut Diagnostics,
+    kinds: Option<Kinds>,
 ) -> Result<Scene, PipelineError> {
     let sem = input.semantic;
     if sem.is_empty() {
@@ -137,37 +189,23 @@ pub fn prepare(
     let origin = [bounds[0][0].floor(), bounds[0][1].floor()];
     let pc = &cfg.prepare;
     // The classes' point indices (each class thinned on its own), and with no space-wise
-    // cloud the labelled floor and ceiling points, in one parallel split.
-    let kind = |c: Class| -> u8 {
-        match c {
-            Class::Wall => 1,
-            Class::Floor => 2,
-            Class::Ceiling => 4,
-            Class::Clutter => 8,
-            Class::Door | Class::Window => 16,
-            _ => 0,
-        }
-    };
+    // cloud the labelled floor and ceiling points, from one parallel split.
     let own_spaces = input.spaces.is_none();
-    let mut idx = thin_kinds(
-        sem.len(),
-        |i| {
-            let b = kind(sem.class[i]);
-            if own_spaces && b & 6 != 0 && sem.space[i] != NO_SPACE {
-                b | 32
-            } else {
-                b
-            }
-        },
-        &[
-            (0, pc.max_wall_points),
-            (1, pc.max_surface_points),
-            (2, pc.max_surface_points),
-            (3, pc.max_wall_points),
-            (4, pc.max_wall_points),
-            (5, pc.max_space_points),
-        ],
-    );
+    let kinds = kinds
+        .filter(|k| k.n == sem.len())
+        .unwrap_or_else(|| class_kinds(sem, own_spaces));
+    let mut idx: Vec<Vec<usize>> = [
+        (0, pc.max_wall_points),
+        (1, pc.max_surface_points),
+        (2, pc.max_surface_points),
+        (3, pc.max_wall_points),
+        (4, pc.max_wall_points),
+        (5, pc.max_space_points),
+    ]
+    .iter()
+    .map(|&(k, max)| kinds.thin(k, max))
+    .collect();
+    drop(kinds);
     let own_pick = idx.pop().unwrap();
     if idx[0].is_empty() {
         return Err(PipelineError::NoWalls);

@@ -29,8 +29,9 @@
 
 use crate::config::{LabelClash, Storeys as StoreyConfig};
 use crate::geometry::CellSet;
+use crate::scene::Kinds;
 use crate::{
-    reconstruct_with, Config, Diagnostics, Input, PipelineError, Reconstruction, StageReport,
+    reconstruct_split, Config, Diagnostics, Input, PipelineError, Reconstruction, StageReport,
 };
 use rayon::prelude::*;
 use spacewise_cloud::{Adjacency, Class, PointCloud, NO_SPACE};
@@ -66,7 +67,7 @@ pub fn storey_name(index: usize) -> String {
     format!("Level {index}")
 }
 
-/// The class of point `i` as a bit of [`crate::scene::thin_kinds`]' sets: floor 1, ceiling 2,
+/// The class of point `i` as a bit of [`Kinds::split`]'s sets: floor 1, ceiling 2,
 /// wall 4 (points with a height that is not finite in none).
 fn kind_of(c: &PointCloud, i: usize) -> u8 {
     if !c.z[i].is_finite() {
@@ -82,36 +83,39 @@ fn kind_of(c: &PointCloud, i: usize) -> u8 {
 
 /// The points of the floor, the ceiling and the walls (in that order): their heights (at most
 /// [`MAX_LEVEL_POINTS`]; the walls' are not needed but where there is no floor, see
-/// [`lowest_wall`]) and their positions (at most [`MAX_PLAN_POINTS`]), each thinned evenly, in
-/// one parallel split of the cloud.
+/// [`lowest_wall`]) and their positions (at most [`MAX_PLAN_POINTS`]), each thinned evenly,
+/// from one parallel split of the cloud whose kinds `floor`, `ceiling` and `wall` are these.
 #[allow(clippy::type_complexity)]
-fn class_points(c: &PointCloud) -> [(Vec<f64>, Vec<[f64; 3]>); 3] {
-    let requests = [
-        (0, MAX_LEVEL_POINTS),
-        (0, MAX_PLAN_POINTS),
-        (1, MAX_LEVEL_POINTS),
-        (1, MAX_PLAN_POINTS),
-        (2, MAX_PLAN_POINTS),
-    ];
-    let idx = crate::scene::thin_kinds(c.len(), |i| kind_of(c, i), &requests);
-    let heights = |k: usize| idx[k].par_iter().map(|&i| c.z[i]).collect();
+fn class_points(
+    c: &PointCloud,
+    kinds: &Kinds,
+    [floor, ceiling, wall]: [usize; 3],
+) -> [(Vec<f64>, Vec<[f64; 3]>); 3] {
+    let heights = |k: usize| {
+        kinds
+            .thin(k, MAX_LEVEL_POINTS)
+            .par_iter()
+            .map(|&i| c.z[i])
+            .collect()
+    };
     let plan = |k: usize| {
-        idx[k]
+        kinds
+            .thin(k, MAX_PLAN_POINTS)
             .par_iter()
             .map(|&i| [c.x[i], c.y[i], c.z[i]])
             .collect()
     };
     [
-        (heights(0), plan(1)),
-        (heights(2), plan(3)),
-        (Vec::new(), plan(4)),
+        (heights(floor), plan(floor)),
+        (heights(ceiling), plan(ceiling)),
+        (Vec::new(), plan(wall)),
     ]
 }
 
 /// The lowest of the wall points' heights (at most [`MAX_LEVEL_POINTS`] of them, thinned evenly).
-fn lowest_wall(c: &PointCloud) -> f64 {
-    let idx = crate::scene::thin_kinds(c.len(), |i| kind_of(c, i), &[(2, MAX_LEVEL_POINTS)]);
-    idx[0].iter().map(|&i| c.z[i]).fold(f64::INFINITY, f64::min)
+fn lowest_wall(c: &PointCloud, kinds: &Kinds, wall: usize) -> f64 {
+    let idx = kinds.thin(wall, MAX_LEVEL_POINTS);
+    idx.iter().map(|&i| c.z[i]).fold(f64::INFINITY, f64::min)
 }
 
 /// Peaks of the heights `z` in bins of `bin`: (height of the bin's centre, points in it and
@@ -184,9 +188,22 @@ pub fn detect(
     cfg: &Config,
     diag: &mut Diagnostics,
 ) -> Result<Vec<Level>, PipelineError> {
+    let kinds = Kinds::split(input.semantic.len(), |i| kind_of(input.semantic, i));
+    detect_in(input, cfg, diag, &kinds, [0, 1, 2])
+}
+
+/// [`detect`] from a split of the semantic cloud (`kinds`, its kinds of floor, ceiling and
+/// wall points in `bits`).
+fn detect_in(
+    input: &Input,
+    cfg: &Config,
+    diag: &mut Diagnostics,
+    kinds: &Kinds,
+    bits: [usize; 3],
+) -> Result<Vec<Level>, PipelineError> {
     let g = &cfg.storeys;
     let sem = input.semantic;
-    let [(fz, floor), (ceiling_z, ceiling), (_, walls)] = class_points(sem);
+    let [(fz, floor), (ceiling_z, ceiling), (_, walls)] = class_points(sem, kinds, bits);
     let min = ((g.min_share * fz.len() as f64).ceil() as usize).max(cfg.characteristics.min_points);
     let mut levels: Vec<Level> = Vec::new();
     if g.enabled {
@@ -212,7 +229,7 @@ pub fn detect(
         // One storey: its floor where most floor points are, else at the lowest wall point.
         let (z, n) = match peaks(&fz, g.bin, 1, 4.0 * g.band).first() {
             Some(&(at, _)) => refine(&fz, at, g.band),
-            None => (lowest_wall(sem), 0),
+            None => (lowest_wall(sem, kinds, bits[2]), 0),
         };
         levels.push(Level {
             floor: if z.is_finite() { z } else { 0.0 },
@@ -402,7 +419,7 @@ pub fn reconstruct_building(input: &Input, cfg: &Config) -> Result<Reconstructio
 }
 
 /// The building of `input`: its storeys found, each reconstructed, the slabs measured (see
-/// the module's documentation). `progress` is called as [`reconstruct_with`] calls it (once
+/// the module's documentation). `progress` is called as [`crate::reconstruct_with`] calls it (once
 /// per stage of a one-storey cloud; with several storeys, once per stage when all are done).
 pub fn reconstruct_building_with(
     input: &Input,
@@ -415,21 +432,25 @@ pub fn reconstruct_building_with(
     let clean = crate::sanitize::Clean::new(input, cfg, &mut scratch)?;
     let ci = clean.input();
     let mut found = Diagnostics::default();
+    // `prepare`'s split of the (sanitized, so finite) cloud: its wall, floor and ceiling kinds
+    // (bits 0, 1, 2) are detection's, and a one-storey cloud hands it on to `prepare`.
+    let kinds = crate::scene::class_kinds(ci.semantic, ci.spaces.is_none());
     let levels = if ci.semantic.is_empty() {
         Vec::new()
     } else {
-        detect(&ci, cfg, &mut found)?
+        detect_in(&ci, cfg, &mut found, &kinds, [1, 2, 0])?
     };
     if levels.len() <= 1 {
         // One storey: the input as it is, through the pipeline unchanged.
         let found_s = t.elapsed().as_secs_f64();
-        let mut r = reconstruct_with(input, cfg, progress)?;
+        let mut r = reconstruct_split(input, cfg, progress, Some(kinds))?;
         for w in found.warnings {
             r.diagnostics.warn(w);
         }
         finish(&mut r, &levels, cfg, found_s, Vec::new());
         return Ok(r);
     }
+    drop(kinds);
     let g = &cfg.storeys;
     let cuts = cut_heights(&levels, g);
     let n = levels.len();
