@@ -479,61 +479,66 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
             let room = face::RoomPoints::new(run.stats[k].points.clone());
             let label = &run.scene.labels[k];
             let b = run.rects[k];
-            let snapped = cand.and_then(|p| {
-                tracing::debug!(
-                    "space {label}: refinement cut the box to {:?}",
-                    p.vertices()
-                );
-                let on_box = |c: f64| {
-                    [b.x0, b.x1, b.y0, b.y1]
-                        .iter()
-                        .any(|v| (v - c).abs() < 1e-9)
-                };
-                // The refined outline snapped; a notch is real only where a wall bounds it.
-                let try_snap = |mut p: RectPoly| -> Result<RectPoly, String> {
-                    let inner: Vec<usize> = (0..p.c.len()).filter(|&e| !on_box(p.c[e])).collect();
-                    let all: Vec<usize> = (0..p.c.len()).collect();
-                    let faces = adjust::snap(
-                        &mut p,
-                        &all,
-                        &room,
-                        walls,
-                        others,
-                        cfg.adjust.snap_range,
-                        cfg,
+            let snapped = || {
+                cand.and_then(|p| {
+                    tracing::debug!(
+                        "space {label}: refinement cut the box to {:?}",
+                        p.vertices()
                     );
-                    match inner
-                        .iter()
-                        .find(|&&e| faces[e].is_none_or(|f| f.support < cfg.adjust.min_support))
-                    {
-                        None if !p.is_simple() => Err("the snapped outline crosses itself".into()),
-                        None => {
-                            p.simplify();
-                            Ok(p)
-                        }
-                        Some(&e) => Err(format!(
-                            "no wall face along notch edge {e} ({:?})",
-                            faces[e]
-                        )),
-                    }
-                };
-                match try_snap(p.clone()) {
-                    Ok(p) => Some(p),
-                    Err(why) => {
-                        // A step of a staircase (a pilaster, a cupboard or a shadow at a notch's
-                        // corner) may be what has no wall: the notch without it, either way.
+                    let on_box = |c: f64| {
+                        [b.x0, b.x1, b.y0, b.y1]
+                            .iter()
+                            .any(|v| (v - c).abs() < 1e-9)
+                    };
+                    // The refined outline snapped; a notch is real only where a wall bounds it.
+                    let try_snap = |mut p: RectPoly| -> Result<RectPoly, String> {
                         let inner: Vec<usize> =
                             (0..p.c.len()).filter(|&e| !on_box(p.c[e])).collect();
-                        let found = without_a_step(&p, &inner)
-                            .into_iter()
-                            .find_map(|v| try_snap(v).ok());
-                        if found.is_none() {
-                            tracing::debug!("space {label}: {why}; the room stays a box");
+                        let all: Vec<usize> = (0..p.c.len()).collect();
+                        let faces = adjust::snap(
+                            &mut p,
+                            &all,
+                            &room,
+                            walls,
+                            others,
+                            cfg.adjust.snap_range,
+                            cfg,
+                        );
+                        match inner
+                            .iter()
+                            .find(|&&e| faces[e].is_none_or(|f| f.support < cfg.adjust.min_support))
+                        {
+                            None if !p.is_simple() => {
+                                Err("the snapped outline crosses itself".into())
+                            }
+                            None => {
+                                p.simplify();
+                                Ok(p)
+                            }
+                            Some(&e) => Err(format!(
+                                "no wall face along notch edge {e} ({:?})",
+                                faces[e]
+                            )),
                         }
-                        found
+                    };
+                    match try_snap(p.clone()) {
+                        Ok(p) => Some(p),
+                        Err(why) => {
+                            // A step of a staircase (a pilaster, a cupboard or a shadow at a notch's
+                            // corner) may be what has no wall: the notch without it, either way.
+                            let inner: Vec<usize> =
+                                (0..p.c.len()).filter(|&e| !on_box(p.c[e])).collect();
+                            let found = without_a_step(&p, &inner)
+                                .into_iter()
+                                .find_map(|v| try_snap(v).ok());
+                            if found.is_none() {
+                                tracing::debug!("space {label}: {why}; the room stays a box");
+                            }
+                            found
+                        }
                     }
-                }
-            });
+                })
+            };
             let snap_box = || {
                 let mut p = RectPoly::from_rect(&b);
                 let before = p.c.clone();
@@ -560,14 +565,16 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
                 );
                 p
             };
+            // The box is snapped either way, beside the refined outline (in parallel).
+            let (snapped, snapped_box) = rayon::join(snapped, snap_box);
             let is_refined = snapped.is_some();
             let (p, alternative) = match snapped {
                 Some(p) => {
                     // The box too: a wall of another direction may cut it better than the notches
                     // refinement made in its place (see the cuts stage).
-                    (p, Some(to_main(run, k, &snap_box())))
+                    (p, Some(to_main(run, k, &snapped_box)))
                 }
-                None => (snap_box(), None),
+                None => (snapped_box, None),
             };
             (to_main(run, k, &p), alternative, is_refined)
         })
