@@ -92,20 +92,58 @@ impl Neighbours {
         }
         // The nearest distance from which the next 5 cm hold at least a third of the points
         // they would if the band were evenly covered: stray points do not count.
-        // Unstable: `total_cmp` orders by the bits, so equal values are the same number.
-        d.sort_unstable_by(f64::total_cmp);
         let dense = (d.len() as f64 * 0.05 / max / 3.0).max(5.0);
+        nearest_dense(&d, dense).or_else(|| quantile(&mut d, 0.05))
+    }
+}
+
+/// The least value `v` of `d` (all at least 0) with at least `dense` values in `v..v + 0.05`.
+/// The values go into 1 cm buckets first: a bucket whose window (it and the next six, which
+/// hold every value within 5 cm of any of its own) holds fewer than `dense` values has no such
+/// `v`, and only the windows that may are sorted and searched, in order; the answer is the
+/// one a search of all the values sorted gives, without sorting them all.
+fn nearest_dense(d: &[f64], dense: f64) -> Option<f64> {
+    const W: f64 = 0.01;
+    let top = d.iter().fold(0.0f64, |m, &v| m.max(v));
+    // Monotone in the value, so buckets hold increasing ranges of values.
+    let n = (top / W) as usize + 1;
+    let bucket = |v: f64| ((v / W) as usize).min(n - 1);
+    let mut start = vec![0usize; n + 1];
+    for &v in d {
+        start[bucket(v) + 1] += 1;
+    }
+    for b in 0..n {
+        start[b + 1] += start[b];
+    }
+    let mut fill = start.clone();
+    let mut by_bucket = vec![0.0; d.len()];
+    for &v in d {
+        let b = bucket(v);
+        by_bucket[fill[b]] = v;
+        fill[b] += 1;
+    }
+    let mut window = Vec::new();
+    for b in 0..n {
+        let end = start[(b + 7).min(n)];
+        if start[b] == start[b + 1] || ((end - start[b]) as f64) < dense {
+            continue;
+        }
+        window.clear();
+        window.extend_from_slice(&by_bucket[start[b]..end]);
+        // Unstable: `total_cmp` orders by the bits, so equal values are the same number.
+        window.sort_unstable_by(f64::total_cmp);
+        let own = start[b + 1] - start[b];
         let mut j = 0;
-        for i in 0..d.len() {
-            while j < d.len() && d[j] < d[i] + 0.05 {
+        for i in 0..own {
+            while j < window.len() && window[j] < window[i] + 0.05 {
                 j += 1;
             }
             if (j - i) as f64 >= dense {
-                return Some(d[i]);
+                return Some(window[i]);
             }
         }
-        quantile(&mut d, 0.05)
     }
+    None
 }
 
 /// A measured face.
@@ -309,6 +347,46 @@ pub fn find_face(
 mod tests {
     use super::*;
     use crate::geometry::{Rect, RectPoly};
+
+    #[test]
+    fn nearest_dense_is_the_search_of_all_values_sorted() {
+        // Clusters and strays, ties and a zero; against the plain search of the sorted values.
+        let mut seed = 7u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..200 {
+            let n = 20 + case * 7;
+            let mut d: Vec<f64> = (0..n)
+                .map(|k| match k % 4 {
+                    0 => next() * 2.5,
+                    1 => 0.8 + next() * 0.03,
+                    2 => ((next() * 250.0).round() * 0.01).min(2.5),
+                    _ => 1.7 + next() * 0.2,
+                })
+                .collect();
+            d.push(0.0);
+            for dense in [5.0, 10.0, n as f64 / 20.0, n as f64 / 4.0] {
+                let mut s = d.clone();
+                s.sort_by(f64::total_cmp);
+                let mut j = 0;
+                let mut want = None;
+                for i in 0..s.len() {
+                    while j < s.len() && s[j] < s[i] + 0.05 {
+                        j += 1;
+                    }
+                    if (j - i) as f64 >= dense {
+                        want = Some(s[i]);
+                        break;
+                    }
+                }
+                assert_eq!(nearest_dense(&d, dense), want, "case {case}, dense {dense}");
+            }
+        }
+    }
 
     /// Floor points every centimetre, `nx` by `ny` of them from the origin.
     fn floor_grid(nx: usize, ny: usize) -> Vec<[f64; 2]> {
