@@ -11,6 +11,7 @@ use rayon::prelude::*;
 use spacewise_cloud::{Class, PointCloud, NO_SPACE};
 use spacewise_model::geom::Frame;
 use spacewise_model::Label;
+use std::sync::OnceLock;
 
 /// Points of one class in the building frame, indexed.
 #[derive(Debug, Clone)]
@@ -18,13 +19,40 @@ pub struct ClassPoints {
     pub xy: Vec<[f64; 2]>,
     pub z: Vec<f64>,
     pub grid: Grid,
+    /// The points in the grid's cell order, made when first asked for ([`ClassPoints::packed`]).
+    packed: OnceLock<Packed>,
+}
+
+/// Points in a grid's cell order: `xy[k]` and `z[k]` are those of the point `grid.items()[k]`,
+/// so that a scan of a band by [`Grid::for_each_slot_in`] reads them in runs, not scattered
+/// over the columns (the face searches visit most wall points many times).
+#[derive(Debug, Clone, Default)]
+pub struct Packed {
+    pub xy: Vec<[f64; 2]>,
+    pub z: Vec<f64>,
 }
 
 impl ClassPoints {
     /// The points, indexed in 0.5 m cells.
     pub fn new(xy: Vec<[f64; 2]>, z: Vec<f64>) -> Self {
         let grid = Grid::new(&xy, 0.5);
-        ClassPoints { xy, z, grid }
+        ClassPoints {
+            xy,
+            z,
+            grid,
+            packed: OnceLock::new(),
+        }
+    }
+
+    /// The points in the grid's cell order (made once, on the first call).
+    pub fn packed(&self) -> &Packed {
+        self.packed.get_or_init(|| {
+            let items = self.grid.items();
+            Packed {
+                xy: items.iter().map(|&i| self.xy[i as usize]).collect(),
+                z: items.iter().map(|&i| self.z[i as usize]).collect(),
+            }
+        })
     }
 
     pub fn len(&self) -> usize {

@@ -108,6 +108,19 @@ impl Grid {
 
     /// Calls `f` with the index of every point in cells touching the box (a superset of it).
     pub fn for_each_in(&self, r: &Rect, mut f: impl FnMut(usize)) {
+        self.for_each_slot_in(r, |k| f(self.items[k] as usize));
+    }
+
+    /// The points' indices in cell order (row by row, each cell's in their order): the
+    /// positions [`Grid::for_each_slot_in`] gives index this list.
+    pub fn items(&self) -> &[u32] {
+        &self.items
+    }
+
+    /// [`Grid::for_each_in`] by position: calls `f(k)` for the point `items()[k]` of every
+    /// point in cells touching the box, in the same order. For data laid out in cell order,
+    /// which a box then reads in runs instead of scattered over the columns.
+    pub fn for_each_slot_in(&self, r: &Rect, mut f: impl FnMut(usize)) {
         if self.items.is_empty() {
             return;
         }
@@ -138,8 +151,8 @@ impl Grid {
                 self.start[row + i0] as usize,
                 self.start[row + i1 + 1] as usize,
             );
-            for &it in &self.items[s..e] {
-                f(it as usize);
+            for k in s..e {
+                f(k);
             }
         }
     }

@@ -540,7 +540,7 @@ fn face_across(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::{Grid, Rect, RectPoly};
+    use crate::geometry::{Rect, RectPoly};
 
     /// The box from the origin to (`x1`, `y1`) as a polygon of lines.
     fn boxed(x1: f64, y1: f64) -> LinePoly {
@@ -603,11 +603,7 @@ mod tests {
                 }
             }
         }
-        let walls = ClassPoints {
-            grid: Grid::new(&xy, 0.5),
-            xy,
-            z,
-        };
+        let walls = ClassPoints::new(xy, z);
         // The room's labelled floor points: all on the origin's side.
         let side = (d.across([0.0, 0.0]) - c0).signum();
         let mut room = Vec::new();

@@ -207,15 +207,10 @@ pub fn room_frames(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::Grid;
 
     fn points(xy: Vec<[f64; 2]>) -> ClassPoints {
         let n = xy.len();
-        ClassPoints {
-            grid: Grid::new(&xy, 0.5),
-            xy,
-            z: vec![1.0; n],
-        }
+        ClassPoints::new(xy, vec![1.0; n])
     }
 
     /// Wall points along a segment, 1 cm apart, with a little scatter.

@@ -36,6 +36,8 @@ impl RoomPoints {
 /// Every room's labelled points, with their room: where the next room's floor begins.
 #[derive(Debug, Clone)]
 pub struct Neighbours {
+    /// The points and their rooms in the grid's cell order (`xy[k]` is the point
+    /// `grid.items()[k]`), so that a band reads them in runs.
     pub xy: Vec<[f64; 2]>,
     pub room: Vec<u32>,
     pub grid: Grid,
@@ -44,13 +46,18 @@ pub struct Neighbours {
 impl Neighbours {
     pub fn new(rooms: &[Vec<[f64; 2]>]) -> Neighbours {
         let xy: Vec<[f64; 2]> = rooms.iter().flatten().copied().collect();
-        let room = rooms
+        let room: Vec<u32> = rooms
             .iter()
             .enumerate()
             .flat_map(|(r, pts)| std::iter::repeat_n(r as u32, pts.len()))
             .collect();
         let grid = Grid::new(&xy, 0.5);
-        Neighbours { xy, room, grid }
+        let items = grid.items();
+        Neighbours {
+            xy: items.iter().map(|&i| xy[i as usize]).collect(),
+            room: items.iter().map(|&i| room[i as usize]).collect(),
+            grid,
+        }
     }
 
     /// How far outward from edge `e` of room `own` another room's floor begins (within
@@ -71,7 +78,7 @@ impl Neighbours {
         let b = band(e, a0, a1, -0.3, max);
         let mut near = vec![false; piece(a1) + 1];
         let mut beyond: Vec<(usize, f64)> = Vec::new();
-        self.grid.for_each_in(&b, |i| {
+        self.grid.for_each_slot_in(&b, |i| {
             let q = along_and_across(e, self.xy[i]);
             if self.room[i] as usize == own {
                 if in_band(q, a0, a1, -0.3, 0.05) {
@@ -212,15 +219,17 @@ pub fn find_face(
     let mut ws: Vec<(f64, f64)> = Vec::new();
     let mut zs: Vec<f64> = Vec::new();
     let mut inner: Vec<((f64, f64), f64)> = Vec::new();
-    walls.grid.for_each_in(&wb, |i| {
-        let p = walls.xy[i];
+    // In the grid's cell order, the same points in the same order as `for_each_in`.
+    let packed = walls.packed();
+    walls.grid.for_each_slot_in(&wb, |k| {
+        let p = packed.xy[k];
         if wb.contains(p) {
             let q = along_and_across(e, p);
             if in_band(q, a0, a1, lo, hi) {
                 ws.push(q);
-                zs.push(walls.z[i]);
+                zs.push(packed.z[k]);
             } else if in_band(q, a0, a1, lo_x, lo) {
-                inner.push((q, walls.z[i]));
+                inner.push((q, packed.z[k]));
             }
         }
     });
@@ -413,11 +422,7 @@ mod tests {
                 }
             }
         }
-        let walls = ClassPoints {
-            grid: Grid::new(&wxy, 0.5),
-            xy: wxy,
-            z: wz,
-        };
+        let walls = ClassPoints::new(wxy, wz);
         let room = RoomPoints::new(floor);
         let poly = RectPoly::from_rect(&Rect {
             x0: 0.0,
@@ -448,11 +453,7 @@ mod tests {
             wxy.push([4.1 + d, j as f64 * 0.01]);
         }
         let n = wxy.len();
-        let walls = ClassPoints {
-            grid: Grid::new(&wxy, 0.5),
-            xy: wxy,
-            z: vec![0.0; n],
-        };
+        let walls = ClassPoints::new(wxy, vec![0.0; n]);
         let room = RoomPoints::new(floor);
         let poly = RectPoly::from_rect(&Rect {
             x0: 0.0,
@@ -488,11 +489,7 @@ mod tests {
                 wz.push(k as f64 * 0.5);
             }
         }
-        let cab = ClassPoints {
-            grid: Grid::new(&wxy, 0.5),
-            xy: wxy,
-            z: wz,
-        };
+        let cab = ClassPoints::new(wxy, wz);
         let f = find_face(&wide.edge(1).into(), &room, &cab, &search).unwrap();
         assert!((f.coord - 4.0).abs() < 0.002, "{f:?}");
     }

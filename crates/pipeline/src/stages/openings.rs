@@ -927,7 +927,7 @@ fn measure(v: &View, im: &Images, c: &Cand, p: &Params) -> Option<FrameOpening> 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::{Dir, Grid, Rect, RectPoly};
+    use crate::geometry::{Dir, Rect, RectPoly};
     use spacewise_model::{Evidence, Source, WallKind};
 
     /// A horizontal wall along y = 0 from x = 0 to `len`, `t` thick, 2.7 m high.
@@ -958,11 +958,7 @@ mod tests {
 
     fn cloud(pts: Vec<[f64; 3]>) -> ClassPoints {
         let xy: Vec<[f64; 2]> = pts.iter().map(|p| [p[0], p[1]]).collect();
-        ClassPoints {
-            grid: Grid::new(&xy, 0.5),
-            xy,
-            z: pts.iter().map(|p| p[2]).collect(),
-        }
+        ClassPoints::new(xy, pts.iter().map(|p| p[2]).collect())
     }
 
     /// A hole in a face: (x0, x1, z0, z1).

@@ -338,14 +338,9 @@ fn join_ends(walls: &mut [FrameWall], tol: f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::Grid;
 
     fn empty() -> ClassPoints {
-        ClassPoints {
-            xy: vec![],
-            z: vec![],
-            grid: Grid::new(&[], 0.5),
-        }
+        ClassPoints::new(vec![], vec![])
     }
 
     #[test]
@@ -388,8 +383,7 @@ mod tests {
                 z.push((j % 28) as f64 * 0.1);
             }
         }
-        let grid = Grid::new(&xy, 0.5);
-        let walls = ClassPoints { xy, z, grid };
+        let walls = ClassPoints::new(xy, z);
         let faces = vec![WallFaces {
             dir: Dir::V,
             kind: WallKind::Interior,
