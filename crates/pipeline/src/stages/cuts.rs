@@ -325,9 +325,12 @@ fn best_cut(
 ) -> Option<LinePoly> {
     let b = poly.bbox();
     let mut inner: Vec<[f64; 2]> = Vec::new();
-    walls.grid.for_each_in(&b, |i| {
-        let q = walls.xy[i];
-        if b.contains(q) && walls.z[i] >= ceiling - p.top_band && depth_inside(poly, q) > p.margin {
+    // In the grid's cell order (the same points in the same order as `for_each_in`).
+    let packed = walls.packed();
+    walls.grid.for_each_slot_in(&b, |k| {
+        let q = packed.xy[k];
+        if b.contains(q) && packed.z[k] >= ceiling - p.top_band && depth_inside(poly, q) > p.margin
+        {
             inner.push(q);
         }
     });

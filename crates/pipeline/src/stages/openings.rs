@@ -76,12 +76,14 @@ pub struct Found {
 fn gather(w: &FrameWall, pts: &ClassPoints, a0: f64, a1: f64, reach: f64) -> Vec<[f64; 3]> {
     let b = w.dir.band(a0, a1, w.c - reach, w.c + reach);
     let mut out = Vec::new();
-    pts.grid.for_each_in(&b, |i| {
-        let p = pts.xy[i];
+    // In the grid's cell order (the same points in the same order as `for_each_in`).
+    let packed = pts.packed();
+    pts.grid.for_each_slot_in(&b, |k| {
+        let p = packed.xy[k];
         if b.contains(p) {
             let (a, c) = (w.dir.along(p), w.dir.across(p) - w.c);
             if a >= a0 && a <= a1 && c.abs() <= reach {
-                out.push([a, c, pts.z[i]]);
+                out.push([a, c, packed.z[k]]);
             }
         }
     });
