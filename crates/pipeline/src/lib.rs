@@ -175,20 +175,23 @@ pub fn reconstruct_with(
     cfg.validate().map_err(PipelineError::Config)?;
     let mut diag = Diagnostics::default();
     let clean = sanitize::Clean::new(input, cfg, &mut diag)?;
-    reconstruct_clean(&clean.input(), cfg, diag, progress)
+    reconstruct_clean(&clean.input(), cfg, diag, progress, None)
 }
 
 /// [`reconstruct_with`] of an input already sanitized (its warnings in `diag`) and a
 /// configuration already validated: what [`reconstruct_building_with`] runs after its own
-/// sanitizing, so that the points are checked once.
+/// sanitizing, so that the points are checked once. `kinds` is the semantic cloud's class
+/// split when storey detection made it ([`scene::class_kinds`] of this input), so that
+/// `prepare` does not split it again.
 pub(crate) fn reconstruct_clean(
     input: &Input,
     cfg: &Config,
     diag: Diagnostics,
     progress: &mut dyn FnMut(&'static str),
+    kinds: Option<scene::Kinds>,
 ) -> Result<Reconstruction, PipelineError> {
     let t = Instant::now();
-    let (mut run, note) = run::Run::prepare(input, cfg, diag)?;
+    let (mut run, note) = run::Run::prepare(input, cfg, diag, kinds)?;
     run.diag.stage("prepare", t, note);
     progress("prepare");
     for (name, stage) in run::stages(cfg) {

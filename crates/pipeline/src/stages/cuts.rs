@@ -30,6 +30,7 @@ use super::face::{find_face, RoomPoints, Search};
 use crate::config::Cuts as Params;
 use crate::geometry::{quantile, Dir, Grid, LineEdge, LinePoly};
 use crate::scene::ClassPoints;
+use rayon::prelude::*;
 
 /// The cut outlines; `rooms` are the rooms' labelled points and `ceilings` their ceiling
 /// heights, `frames` the storey's frames and `room_frame` each room's.
@@ -48,13 +49,13 @@ pub fn cut_rooms(
     room_frame: &[usize],
     p: &Params,
 ) -> (Vec<LinePoly>, usize) {
-    let mut count = 0;
-    let out = outlines
-        .iter()
+    // Rooms in parallel (each reads only its own outline, box and points), gathered in order.
+    let rows: Vec<(LinePoly, usize)> = outlines
+        .par_iter()
         .enumerate()
         .map(|(k, poly)| {
             if !p.enabled {
-                return poly.clone();
+                return (poly.clone(), 0);
             }
             let own = frames[room_frame[k]];
             let storey: Vec<Dir> = frames
@@ -134,11 +135,11 @@ pub fn cut_rooms(
                     (best, n) = (cb, nb);
                 }
             }
-            count += n;
-            best
+            (best, n)
         })
         .collect();
-    (out, count)
+    let count = rows.iter().map(|r| r.1).sum();
+    (rows.into_iter().map(|r| r.0).collect(), count)
 }
 
 /// The edges of `poly` with no wall face behind them.
@@ -326,9 +327,12 @@ fn best_cut(
 ) -> Option<LinePoly> {
     let b = poly.bbox();
     let mut inner: Vec<[f64; 2]> = Vec::new();
-    walls.grid.for_each_in(&b, |i| {
-        let q = walls.xy[i];
-        if b.contains(q) && walls.z[i] >= ceiling - p.top_band && depth_inside(poly, q) > p.margin {
+    // In the grid's cell order (the same points in the same order as `for_each_in`).
+    let packed = walls.packed();
+    walls.grid.for_each_slot_in(&b, |k| {
+        let q = packed.xy[k];
+        if b.contains(q) && packed.z[k] >= ceiling - p.top_band && depth_inside(poly, q) > p.margin
+        {
             inner.push(q);
         }
     });
@@ -541,7 +545,7 @@ fn face_across(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::{Grid, Rect, RectPoly};
+    use crate::geometry::{Rect, RectPoly};
 
     /// The box from the origin to (`x1`, `y1`) as a polygon of lines.
     fn boxed(x1: f64, y1: f64) -> LinePoly {
@@ -604,11 +608,7 @@ mod tests {
                 }
             }
         }
-        let walls = ClassPoints {
-            grid: Grid::new(&xy, 0.5),
-            xy,
-            z,
-        };
+        let walls = ClassPoints::new(xy, z);
         // The room's labelled floor points: all on the origin's side.
         let side = (d.across([0.0, 0.0]) - c0).signum();
         let mut room = Vec::new();

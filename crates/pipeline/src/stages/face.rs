@@ -39,6 +39,8 @@ impl RoomPoints {
 /// Every room's labelled points, with their room: where the next room's floor begins.
 #[derive(Debug, Clone)]
 pub struct Neighbours {
+    /// The points and their rooms in the grid's cell order (`xy[k]` is the point
+    /// `grid.items()[k]`), so that a band reads them in runs.
     pub xy: Vec<[f64; 2]>,
     pub room: Vec<u32>,
     pub grid: Grid,
@@ -47,13 +49,18 @@ pub struct Neighbours {
 impl Neighbours {
     pub fn new(rooms: &[Vec<[f64; 2]>]) -> Neighbours {
         let xy: Vec<[f64; 2]> = rooms.iter().flatten().copied().collect();
-        let room = rooms
+        let room: Vec<u32> = rooms
             .iter()
             .enumerate()
             .flat_map(|(r, pts)| std::iter::repeat_n(r as u32, pts.len()))
             .collect();
         let grid = Grid::new(&xy, 0.5);
-        Neighbours { xy, room, grid }
+        let items = grid.items();
+        Neighbours {
+            xy: items.iter().map(|&i| xy[i as usize]).collect(),
+            room: items.iter().map(|&i| room[i as usize]).collect(),
+            grid,
+        }
     }
 
     /// How far outward from edge `e` of room `own` another room's floor begins (within
@@ -74,7 +81,7 @@ impl Neighbours {
         let b = band(e, a0, a1, -0.3, max);
         let mut near = vec![false; piece(a1) + 1];
         let mut beyond: Vec<(usize, f64)> = Vec::new();
-        self.grid.for_each_in(&b, |i| {
+        self.grid.for_each_slot_in(&b, |i| {
             let q = along_and_across(e, self.xy[i]);
             if self.room[i] as usize == own {
                 if in_band(q, a0, a1, -0.3, 0.05) {
@@ -95,19 +102,58 @@ impl Neighbours {
         }
         // The nearest distance from which the next 5 cm hold at least a third of the points
         // they would if the band were evenly covered: stray points do not count.
-        d.sort_by(f64::total_cmp);
         let dense = (d.len() as f64 * 0.05 / max / 3.0).max(5.0);
+        nearest_dense(&d, dense).or_else(|| quantile(&mut d, 0.05))
+    }
+}
+
+/// The least value `v` of `d` (all at least 0) with at least `dense` values in `v..v + 0.05`.
+/// The values go into 1 cm buckets first: a bucket whose window (it and the next six, which
+/// hold every value within 5 cm of any of its own) holds fewer than `dense` values has no such
+/// `v`, and only the windows that may are sorted and searched, in order; the answer is the
+/// one a search of all the values sorted gives, without sorting them all.
+fn nearest_dense(d: &[f64], dense: f64) -> Option<f64> {
+    const W: f64 = 0.01;
+    let top = d.iter().fold(0.0f64, |m, &v| m.max(v));
+    // Monotone in the value, so buckets hold increasing ranges of values.
+    let n = (top / W) as usize + 1;
+    let bucket = |v: f64| ((v / W) as usize).min(n - 1);
+    let mut start = vec![0usize; n + 1];
+    for &v in d {
+        start[bucket(v) + 1] += 1;
+    }
+    for b in 0..n {
+        start[b + 1] += start[b];
+    }
+    let mut fill = start.clone();
+    let mut by_bucket = vec![0.0; d.len()];
+    for &v in d {
+        let b = bucket(v);
+        by_bucket[fill[b]] = v;
+        fill[b] += 1;
+    }
+    let mut window = Vec::new();
+    for b in 0..n {
+        let end = start[(b + 7).min(n)];
+        if start[b] == start[b + 1] || ((end - start[b]) as f64) < dense {
+            continue;
+        }
+        window.clear();
+        window.extend_from_slice(&by_bucket[start[b]..end]);
+        // Unstable: `total_cmp` orders by the bits, so equal values are the same number.
+        window.sort_unstable_by(f64::total_cmp);
+        let own = start[b + 1] - start[b];
         let mut j = 0;
-        for i in 0..d.len() {
-            while j < d.len() && d[j] < d[i] + 0.05 {
+        for i in 0..own {
+            while j < window.len() && window[j] < window[i] + 0.05 {
                 j += 1;
             }
             if (j - i) as f64 >= dense {
-                return Some(d[i]);
+                return Some(window[i]);
             }
         }
-        quantile(&mut d, 0.05)
     }
+    None
 }
 
 /// A measured face.
@@ -184,15 +230,17 @@ pub fn find_face(
     let mut ws: Vec<(f64, f64)> = Vec::new();
     let mut zs: Vec<f64> = Vec::new();
     let mut inner: Vec<((f64, f64), f64)> = Vec::new();
-    walls.grid.for_each_in(&wb, |i| {
-        let p = walls.xy[i];
+    // In the grid's cell order, the same points in the same order as `for_each_in`.
+    let packed = walls.packed();
+    walls.grid.for_each_slot_in(&wb, |k| {
+        let p = packed.xy[k];
         if wb.contains(p) {
             let q = along_and_across(e, p);
             if in_band(q, a0, a1, lo, hi) {
                 ws.push(q);
-                zs.push(walls.z[i]);
+                zs.push(packed.z[k]);
             } else if in_band(q, a0 - INWARD, a1 + INWARD, lo_x, hi) {
-                inner.push((q, walls.z[i]));
+                inner.push((q, packed.z[k]));
             }
         }
     });
@@ -327,6 +375,46 @@ mod tests {
     use super::*;
     use crate::geometry::{Rect, RectPoly};
 
+    #[test]
+    fn nearest_dense_is_the_search_of_all_values_sorted() {
+        // Clusters and strays, ties and a zero; against the plain search of the sorted values.
+        let mut seed = 7u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..200 {
+            let n = 20 + case * 7;
+            let mut d: Vec<f64> = (0..n)
+                .map(|k| match k % 4 {
+                    0 => next() * 2.5,
+                    1 => 0.8 + next() * 0.03,
+                    2 => ((next() * 250.0).round() * 0.01).min(2.5),
+                    _ => 1.7 + next() * 0.2,
+                })
+                .collect();
+            d.push(0.0);
+            for dense in [5.0, 10.0, n as f64 / 20.0, n as f64 / 4.0] {
+                let mut s = d.clone();
+                s.sort_by(f64::total_cmp);
+                let mut j = 0;
+                let mut want = None;
+                for i in 0..s.len() {
+                    while j < s.len() && s[j] < s[i] + 0.05 {
+                        j += 1;
+                    }
+                    if (j - i) as f64 >= dense {
+                        want = Some(s[i]);
+                        break;
+                    }
+                }
+                assert_eq!(nearest_dense(&d, dense), want, "case {case}, dense {dense}");
+            }
+        }
+    }
+
     /// Floor points every centimetre, `nx` by `ny` of them from the origin.
     fn floor_grid(nx: usize, ny: usize) -> Vec<[f64; 2]> {
         (0..nx)
@@ -352,11 +440,7 @@ mod tests {
                 }
             }
         }
-        let walls = ClassPoints {
-            grid: Grid::new(&wxy, 0.5),
-            xy: wxy,
-            z: wz,
-        };
+        let walls = ClassPoints::new(wxy, wz);
         let room = RoomPoints::new(floor);
         let poly = RectPoly::from_rect(&Rect {
             x0: 0.0,
@@ -421,11 +505,7 @@ mod tests {
             wxy.push([4.1 + d, j as f64 * 0.01]);
         }
         let n = wxy.len();
-        let walls = ClassPoints {
-            grid: Grid::new(&wxy, 0.5),
-            xy: wxy,
-            z: vec![0.0; n],
-        };
+        let walls = ClassPoints::new(wxy, vec![0.0; n]);
         let room = RoomPoints::new(floor);
         let poly = RectPoly::from_rect(&Rect {
             x0: 0.0,
@@ -463,11 +543,7 @@ mod tests {
                 wz.push(k as f64 * 0.5);
             }
         }
-        let cab = ClassPoints {
-            grid: Grid::new(&wxy, 0.5),
-            xy: wxy,
-            z: wz,
-        };
+        let cab = ClassPoints::new(wxy, wz);
         let f = find_face(&wide.edge(1).into(), &room, &cab, &search).unwrap();
         assert!((f.coord - 4.0).abs() < 0.002, "{f:?}");
     }

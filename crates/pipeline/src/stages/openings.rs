@@ -76,12 +76,14 @@ pub struct Found {
 fn gather(w: &FrameWall, pts: &ClassPoints, a0: f64, a1: f64, reach: f64) -> Vec<[f64; 3]> {
     let b = w.dir.band(a0, a1, w.c - reach, w.c + reach);
     let mut out = Vec::new();
-    pts.grid.for_each_in(&b, |i| {
-        let p = pts.xy[i];
+    // In the grid's cell order (the same points in the same order as `for_each_in`).
+    let packed = pts.packed();
+    pts.grid.for_each_slot_in(&b, |k| {
+        let p = packed.xy[k];
         if b.contains(p) {
             let (a, c) = (w.dir.along(p), w.dir.across(p) - w.c);
             if a >= a0 && a <= a1 && c.abs() <= reach {
-                out.push([a, c, pts.z[i]]);
+                out.push([a, c, packed.z[k]]);
             }
         }
     });
@@ -927,7 +929,7 @@ fn measure(v: &View, im: &Images, c: &Cand, p: &Params) -> Option<FrameOpening> 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::{Dir, Grid, Rect, RectPoly};
+    use crate::geometry::{Dir, Rect, RectPoly};
     use spacewise_model::{Evidence, Source, WallKind};
 
     /// A horizontal wall along y = 0 from x = 0 to `len`, `t` thick, 2.7 m high.
@@ -958,11 +960,7 @@ mod tests {
 
     fn cloud(pts: Vec<[f64; 3]>) -> ClassPoints {
         let xy: Vec<[f64; 2]> = pts.iter().map(|p| [p[0], p[1]]).collect();
-        ClassPoints {
-            grid: Grid::new(&xy, 0.5),
-            xy,
-            z: pts.iter().map(|p| p[2]).collect(),
-        }
+        ClassPoints::new(xy, pts.iter().map(|p| p[2]).collect())
     }
 
     /// A hole in a face: (x0, x1, z0, z1).

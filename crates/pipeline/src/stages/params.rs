@@ -20,6 +20,7 @@ use super::merge::WallFaces;
 use crate::config::{quantise, Config};
 use crate::geometry::Dir;
 use crate::scene::ClassPoints;
+use rayon::prelude::*;
 use spacewise_model::{Evidence, Source, WallKind};
 
 /// A room's vertical extent.
@@ -154,8 +155,9 @@ pub fn wall_parameters(
     cfg: &Config,
 ) -> Vec<FrameWall> {
     let wc = &cfg.walls;
+    // Each wall on its own (in parallel), gathered in order.
     let mut out: Vec<FrameWall> = faces
-        .iter()
+        .par_iter()
         .map(|w| {
             let (thickness, tsrc, npts, residual, c) = match w.kind {
                 WallKind::Interior => {
@@ -336,14 +338,9 @@ fn join_ends(walls: &mut [FrameWall], tol: f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::Grid;
 
     fn empty() -> ClassPoints {
-        ClassPoints {
-            xy: vec![],
-            z: vec![],
-            grid: Grid::new(&[], 0.5),
-        }
+        ClassPoints::new(vec![], vec![])
     }
 
     #[test]
@@ -386,8 +383,7 @@ mod tests {
                 z.push((j % 28) as f64 * 0.1);
             }
         }
-        let grid = Grid::new(&xy, 0.5);
-        let walls = ClassPoints { xy, z, grid };
+        let walls = ClassPoints::new(xy, z);
         let faces = vec![WallFaces {
             dir: Dir::V,
             kind: WallKind::Interior,
