@@ -8,9 +8,11 @@
 //! scanner and sparse far away, so counts mislead). Empty cells connected to the outline are cut
 //! away (an empty cell in the middle is furniture's shadow, not a notch), unless the empty region
 //! is narrower than `min_notch` (a cabinet's shadow along a wall) or ragged (it fills less than
-//! three quarters of its bounding box: sparse scanning, not a room's notch). The room becomes the outline of the
-//! remaining cells, a rectilinear polygon; its new edges are then snapped to their wall faces
-//! like every other edge (default mode).
+//! three quarters of its bounding box: sparse scanning, not a room's notch). A ragged region
+//! whose largest rectangle holds three quarters of it is that rectangle: a notch beside a cell
+//! of the room in a cupboard's shadow (which at a lower density falls below the coverage test)
+//! keeps its notch. The room becomes the outline of the remaining cells, a rectilinear polygon;
+//! its new edges are then snapped to their wall faces like every other edge (default mode).
 
 use crate::config::{CellTest, Refine as Params};
 use crate::geometry::{largest_component, neighbours4, outline_cells, quantile, Rect, RectPoly};
@@ -108,7 +110,9 @@ pub fn refine(r: &Rect, pts: &[[f64; 2]], p: &Params) -> Option<RectPoly> {
 /// Un-cuts the groups of cut cells whose bounding box is narrower than `min` metres or that fill
 /// less than three quarters of their bounding box; a group that stays also takes the weakly
 /// filled cells (below three times the threshold) of its bounding box, so that a notch whose
-/// edge runs through a row of cells comes out straight.
+/// edge runs through a row of cells comes out straight. A ragged group whose largest rectangle
+/// of cut cells holds three quarters of it is that rectangle (a notch with a shadowed cell of
+/// the room beside it: one sparse cell must not cost the notch), the rest un-cut.
 fn regularise(cut: &mut [bool], level: &[f64], nx: usize, ny: usize, cw: f64, ch: f64, min: f64) {
     if min <= 0.0 {
         return;
@@ -139,6 +143,24 @@ fn regularise(cut: &mut [bool], level: &[f64], nx: usize, ny: usize, cw: f64, ch
             group.iter().map(|c| c / nx).min().unwrap(),
             group.iter().map(|c| c / nx).max().unwrap(),
         );
+        let fill = group.len() as f64 / ((i1 - i0 + 1) * (j1 - j0 + 1)) as f64;
+        let (mut i0, mut i1, mut j0, mut j1) = (i0, i1, j0, j1);
+        if fill < 0.75 {
+            let mut own = vec![false; nx * ny];
+            for &c in &group {
+                own[c] = true;
+            }
+            let [a0, a1, b0, b1] = largest_rectangle(&own, nx, [i0, i1, j0, j1]);
+            if (((a1 - a0 + 1) * (b1 - b0 + 1)) as f64) >= 0.75 * group.len() as f64 {
+                for &c in &group {
+                    if !(a0..=a1).contains(&(c % nx)) || !(b0..=b1).contains(&(c / nx)) {
+                        cut[c] = false;
+                    }
+                }
+                group.retain(|&c| cut[c]);
+                (i0, i1, j0, j1) = (a0, a1, b0, b1);
+            }
+        }
         let (w, h) = ((i1 - i0 + 1) as f64 * cw, (j1 - j0 + 1) as f64 * ch);
         // A notch is a rectangle of another room; a ragged group is sparse scanning.
         let fill = group.len() as f64 / ((i1 - i0 + 1) * (j1 - j0 + 1)) as f64;
@@ -161,9 +183,70 @@ fn regularise(cut: &mut [bool], level: &[f64], nx: usize, ny: usize, cw: f64, ch
     }
 }
 
+/// The largest rectangle `[i0, i1, j0, j1]` (cells, inclusive) of cells set in `set` within the
+/// box `[i0, i1, j0, j1]` of an `nx`-wide grid (the first of the largest, rows from the
+/// bottom; the box's own corner cell when none is set).
+fn largest_rectangle(set: &[bool], nx: usize, [i0, i1, j0, j1]: [usize; 4]) -> [usize; 4] {
+    let w = i1 - i0 + 1;
+    let mut height = vec![0usize; w];
+    let (mut best, mut area) = ([i0, i0, j0, j0], 0);
+    for j in j0..=j1 {
+        for (k, h) in height.iter_mut().enumerate() {
+            *h = if set[j * nx + i0 + k] { *h + 1 } else { 0 };
+        }
+        // Each column's bar, as wide as the bars at least as tall on both sides.
+        for k in 0..w {
+            let hk = height[k];
+            if hk == 0 {
+                continue;
+            }
+            let (mut l, mut r) = (k, k);
+            while l > 0 && height[l - 1] >= hk {
+                l -= 1;
+            }
+            while r + 1 < w && height[r + 1] >= hk {
+                r += 1;
+            }
+            if (r - l + 1) * hk > area {
+                area = (r - l + 1) * hk;
+                best = [i0 + l, i0 + r, j + 1 - hk, j];
+            }
+        }
+    }
+    best
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_shadowed_cell_beside_a_notch_does_not_cost_the_notch() {
+        // A 6 x 8 m box, its corner x < 2, y > 3 another room's (a notch of 2 x 5 cells); the
+        // room's cell beside the notch (x 2..3, y 6..7) is in a cupboard's shadow, two points.
+        // With it the empty cells' group fills 11 of its box's 15: ragged, but its largest
+        // rectangle is the notch.
+        let r = Rect {
+            x0: 0.0,
+            y0: 0.0,
+            x1: 6.0,
+            y1: 8.0,
+        };
+        let mut pts = vec![[2.5, 6.5], [2.6, 6.6]];
+        for i in 0..120 {
+            for j in 0..160 {
+                let p = [i as f64 * 0.05 + 0.025, j as f64 * 0.05 + 0.025];
+                let notch = p[0] < 2.0 && p[1] > 3.0;
+                let shadow = (2.0..3.0).contains(&p[0]) && (6.0..7.0).contains(&p[1]);
+                if !notch && !shadow {
+                    pts.push(p);
+                }
+            }
+        }
+        let poly = refine(&r, &pts, &crate::Config::default().refine).unwrap();
+        assert_eq!(poly.c.len(), 6);
+        assert!((poly.area() - 38.0).abs() < 1e-9, "{}", poly.area());
+    }
 
     #[test]
     fn an_l_shaped_room_loses_its_empty_corner() {
