@@ -487,6 +487,18 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
                 &to_main(run, k, &RectPoly::from_rect(&b)).bbox(),
                 run.frames[run.room_frame[k]],
             );
+            let snap = |p: &mut RectPoly, edges: &[usize]| {
+                adjust::snap(
+                    p,
+                    edges,
+                    &room,
+                    walls,
+                    others,
+                    cfg.adjust.snap_range,
+                    ceiling,
+                    cfg,
+                )
+            };
             let snapped = || {
                 cand.and_then(|p| {
                     tracing::debug!(
@@ -503,16 +515,7 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
                         let inner: Vec<usize> =
                             (0..p.c.len()).filter(|&e| !on_box(p.c[e])).collect();
                         let all: Vec<usize> = (0..p.c.len()).collect();
-                        let faces = adjust::snap(
-                            &mut p,
-                            &all,
-                            &room,
-                            walls,
-                            others,
-                            cfg.adjust.snap_range,
-                            ceiling,
-                            cfg,
-                        );
+                        let faces = snap(&mut p, &all);
                         match inner
                             .iter()
                             .find(|&&e| faces[e].is_none_or(|f| f.support < cfg.adjust.min_support))
@@ -551,16 +554,7 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
             let snap_box = || {
                 let mut p = RectPoly::from_rect(&b);
                 let before = p.c.clone();
-                let faces = adjust::snap(
-                    &mut p,
-                    &[0, 1, 2, 3],
-                    &room,
-                    walls,
-                    others,
-                    cfg.adjust.snap_range,
-                    ceiling,
-                    cfg,
-                );
+                let faces = snap(&mut p, &[0, 1, 2, 3]);
                 if !p.is_simple() {
                     p = RectPoly::from_rect(&b);
                 }

@@ -450,6 +450,12 @@ mod tests {
         });
         // A narrow search (the last round of adjustment's): without seeing inside the room, the
         // walls' points near the edge would make a face.
+        assert_no_wall_face_narrowly(&poly, &room, &walls);
+    }
+
+    /// That a narrow search (0.05 m each way, the last round of adjustment's) finds no wall
+    /// face behind the bottom edge of `poly`.
+    fn assert_no_wall_face_narrowly(poly: &RectPoly, room: &RoomPoints, walls: &ClassPoints) {
         let search = Search {
             outward: 0.05,
             inward: 0.05,
@@ -457,7 +463,7 @@ mod tests {
             ceiling: None,
             top_band: 0.3,
         };
-        let f = find_face(&poly.edge(0).into(), &room, &walls, &search);
+        let f = find_face(&poly.edge(0).into(), room, walls, &search);
         assert!(f.is_none_or(|f| f.points == 0), "{f:?}");
     }
 
@@ -482,15 +488,7 @@ mod tests {
             x1: 1.35,
             y1: 2.0,
         });
-        let search = Search {
-            outward: 0.05,
-            inward: 0.05,
-            min_support: 0.3,
-            ceiling: None,
-            top_band: 0.3,
-        };
-        let f = find_face(&poly.edge(0).into(), &room, &walls, &search);
-        assert!(f.is_none_or(|f| f.points == 0), "{f:?}");
+        assert_no_wall_face_narrowly(&poly, &room, &walls);
     }
 
     #[test]
