@@ -5,7 +5,10 @@ overhead: `spacewise reconstruct --cloud FILE` against the same work from Python
 reconstruct from the numpy arrays, or from the Cloud itself; model.json, plan.svg, model.ifc,
 model.glb), each a fresh process, interleaved for ROUNDS rounds (the order rotating); prints
 per-round times and the medians, and checks that the model.json files are equal byte for byte
-every round.
+every round. The time compared is read + reconstruct: for the binary the "in X s" of its
+summary line (from before reading to the model, no file written yet), for Python
+`spacewise.read` + `spacewise.reconstruct` (with the arrays' getters between them), each
+process's own clock; the binary's read + its stages' sum is printed beside it.
 
     python scripts/bench-python.py overhead BIN CLOUD [ROUNDS]
 
@@ -69,17 +72,19 @@ def overhead(binary, cloud, rounds):
                 os.makedirs(out, exist_ok=True)
                 if which == "cli":
                     dt, text = timed([binary, "reconstruct", "--cloud", cloud, "--out", out])
-                    # read + stages, from the binary's own report
-                    read = float(re.search(r"reading ([0-9.]+) s", text).group(1))
+                    # read + reconstruct, the binary's own clock: "in X s (reading Y s)"
+                    total, read = map(float, re.search(r" in ([0-9.]+) s \(reading ([0-9.]+) s\)", text).groups())
                     stages = sum(float(x) for x in re.findall(r"^\s+\S+\s+([0-9.]+) ms", text, re.M)) / 1e3
-                    t = read + stages
+                    t = total
+                    text = f"read {read:.2f} read+stages {read + stages:.3f}"
+
                 else:
                     dt, text = timed([sys.executable, "-c", PY, cloud, out, which])
                     f = dict(zip(text.split()[0::2], map(float, text.split()[1::2])))
                     t = f["read"] + f["reconstruct"]
                 wall[which].append(dt)
                 inner[which].append(t)
-                print(f"round {k} {which:<6} wall {dt:.2f} s, read+reconstruct {t:.2f} s {text.strip() if which != 'cli' else ''}", flush=True)
+                print(f"round {k} {which:<6} wall {dt:.2f} s, read+reconstruct {t:.2f} s {text.strip()}", flush=True)
             models = {w: open(os.path.join(tmp, w, "model.json"), "rb").read() for w in kinds}
             assert models["cli"] == models["arrays"] == models["cloud"], "model.json differs"
     med = statistics.median

@@ -268,7 +268,10 @@ pub struct Reconstruction {
     /// The semantic (or combined) cloud, drawn in the plan.
     pub semantic: spacewise_cloud::PointCloud,
     points: usize,
-    started: Instant,
+    /// Seconds from before reading the inputs to the pipeline's model, before any file is
+    /// written: reading, the class check, the input's sanitizing and every stage (the stages'
+    /// times do not add up to it: storeys run in parallel).
+    elapsed_s: f64,
     read_s: f64,
 }
 
@@ -358,6 +361,8 @@ pub fn reconstruct(a: &ReconstructArgs) -> Result<Reconstruction> {
             }
         }
     };
+    // The model is made; writing it is not counted.
+    let elapsed_s = t0.elapsed().as_secs_f64();
     let points = semantic.len() + spaces.as_ref().map_or(0, |s| s.len());
     Ok(Reconstruction {
         model: out.model,
@@ -365,7 +370,7 @@ pub fn reconstruct(a: &ReconstructArgs) -> Result<Reconstruction> {
         segmented,
         semantic,
         points,
-        started: t0,
+        elapsed_s,
         read_s,
     })
 }
@@ -471,8 +476,9 @@ impl Reconstruction {
         Ok(spacewise_report::html(&input))
     }
 
-    /// Prints the report: Table 3.4 on stderr under `-v`, then the counts, the stages, the
-    /// warnings (the pipeline's, then the writers' `repairs`) and what was written into `out`.
+    /// Prints the report: Table 3.4 on stderr under `-v`, then the counts (with the time from
+    /// before reading to the model, files not written yet, and the reading's part of it),
+    /// the stages, the warnings (the pipeline's, then the writers' `repairs`) and what was written into `out`.
     pub fn report(&self, out: &Path, repairs: &[String], verbose: bool) -> Result<()> {
         let (model, d) = (&self.model, &self.diagnostics);
         if verbose {
@@ -510,7 +516,7 @@ impl Reconstruction {
             interior,
             model.walls.len() - interior,
             self.points,
-            self.started.elapsed().as_secs_f64(),
+            self.elapsed_s,
             self.read_s
         );
         if let Some(s) = &self.segmented {
