@@ -8,12 +8,13 @@ use numpy::ndarray::{ArrayView1, ArrayView2, ShapeBuilder};
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyList;
-use spacewise_cloud::{ClassMap, PointCloud, Points, ReadOptions, Role};
+use spacewise_cloud::{Class, ClassMap, PointCloud, Points, ReadOptions, Role};
 use std::path::PathBuf;
+use std::sync::OnceLock;
 
 /// A point cloud read from a file or several (or made by `synth`, or of arrays): coordinates,
-/// a class and a space per point. `xyz`, `spaces` and `scans` are read-only views of the
-/// cloud's own memory (no copy); `classes` is a new array.
+/// a class and a space per point. `xyz`, `classes`, `spaces` and `scans` are read-only views
+/// of the cloud's own memory.
 #[pyclass(module = "spacewise")]
 pub struct Cloud {
     /// Classes, spaces, labels, warnings; and the coordinates until `block` holds them.
@@ -21,6 +22,10 @@ pub struct Cloud {
     /// x, then y, then z (3n values) once `xyz` was asked for (`inner`'s then empty): never
     /// moved or changed after, as numpy views of it may live.
     block: Option<Vec<f64>>,
+    /// Each point's code in `CLASS_CODES` and the number of points of none (255, "other"),
+    /// made at the first `classes`: never moved or changed after, as numpy views of it may
+    /// live.
+    codes: OnceLock<(Vec<u8>, usize)>,
     /// The file it was read from (the folder, for a folder of scans).
     pub path: Option<PathBuf>,
     /// The files read.
@@ -36,6 +41,7 @@ impl Cloud {
             files: path.iter().cloned().collect(),
             inner,
             block: None,
+            codes: OnceLock::new(),
             path,
             scans: None,
         }
@@ -49,6 +55,31 @@ impl Cloud {
             (p.x, p.y, p.z) = (&b[..n], &b[n..2 * n], &b[2 * n..]);
         }
         p
+    }
+
+    /// The classes' codes (made once, outside the GIL), and how many are 255.
+    fn codes(&self, py: Python<'_>) -> &(Vec<u8>, usize) {
+        if let Some(c) = self.codes.get() {
+            return c;
+        }
+        let made = py.detach(|| points::class_codes(&self.inner.class));
+        // Another thread may have made them meanwhile: theirs are kept (the same values).
+        self.codes.get_or_init(|| made)
+    }
+
+    /// When `codes` (a one-dimensional uint8 array) is this cloud's `classes` itself (its
+    /// memory, whole), the number of its points of code 255: read with `CLASS_CODES`, each
+    /// code is then the class [`Cloud::class_column`] holds, 255 (unknown to that map)
+    /// `Class::Other`.
+    pub fn classes_of(&self, codes: &[u8]) -> Option<usize> {
+        let (own, other) = self.codes.get()?;
+        let whole = own.as_ptr() == codes.as_ptr() && own.len() == codes.len();
+        whole.then_some(*other)
+    }
+
+    /// Each point's class.
+    pub fn class_column(&self) -> &[Class] {
+        &self.inner.class
     }
 
     /// The coordinates made one buffer (once; after, nothing moves them).
@@ -116,11 +147,17 @@ impl Cloud {
     }
 
     /// The class of each point, uint8 in `spacewise.CLASS_CODES` (the thesis's 0 ceiling,
-    /// 1 floor, 2 furniture, 3 wall; 4 door, 5 window, 6 beam, 7 column, 255 other): a new
-    /// array.
+    /// 1 floor, 2 furniture, 3 wall; 4 door, 5 window, 6 beam, 7 column, 255 other): a
+    /// read-only view of codes the cloud keeps (made at the first access, one byte a point;
+    /// later ones cost nothing), which `reconstruct` reads as the cloud's own classes, not
+    /// through the code table.
     #[getter]
-    fn classes<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u8>> {
-        points::class_codes(py, &self.inner.class)
+    fn classes<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray1<u8>> {
+        let c = slf.borrow();
+        let (codes, _) = c.codes(slf.py());
+        // SAFETY: the codes are never changed or moved once made, and live as long as the
+        // cloud.
+        unsafe { points::view_of(&ArrayView1::from(&codes[..]), slf.as_any()) }
     }
 
     /// The space of each point, int32: an index into `labels`, -1 for no space (a read-only

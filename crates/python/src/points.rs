@@ -4,26 +4,28 @@
 //! - into the library ([`arrays`]): an `(n, 3)` float64 array whose columns are each
 //!   contiguous (Fortran order, as `Cloud.xyz` is) is read in place, not copied; a C-ordered
 //!   one is de-interleaved into three columns (one pass), other strides column by column.
-//!   Contiguous integer arrays of classes and spaces are read in place too: a class is looked
-//!   up in a 256-entry table per point into a column of one byte a point (3 MB for 3 M
-//!   points), and spaces are either the cloud's space column as they are (int32 indices into
-//!   the `labels` given, -1 for none: what `Cloud.spaces` gives) or interned into one (a dense
-//!   table for labels below 65 536, the hash table for the others; 4 bytes a point). Other
+//!   Contiguous integer arrays of classes and spaces are read in place too: classes that are
+//!   a `Cloud.classes` (its memory, read with the default `CLASS_CODES`) are that cloud's
+//!   class column, not copied; other classes are looked up in a 256-entry table per point
+//!   into a column of one byte a point (3 MB for 3 M points); spaces are either the cloud's
+//!   space column as they are (int32 indices into the `labels` given, -1 for none: what
+//!   `Cloud.spaces` gives) or interned into one (a dense table for labels below 65 536, the
+//!   hash table for the others; 4 bytes a point). Other
 //!   dtypes and lists are converted by numpy first. The arrays are held for the call (kept
 //!   alive); the pipeline reads them with the GIL released, so another thread that writes
 //!   them meanwhile races with it, as with any numpy function that releases the GIL.
 //! - out of the library: `Cloud.xyz` is a read-only `(n, 3)` Fortran-ordered view of the
 //!   cloud's coordinates, kept as one buffer of x, then y, then z ([`into_block`], made at the
 //!   first access of a read cloud; [`block`] for a cloud of arrays); `spaces` an int32 view
-//!   of its space column; `classes` a new uint8 array (through a table: the library's class
-//!   numbering is not `CLASS_CODES`').
+//!   of its space column; `classes` a uint8 view of codes the cloud keeps, made at the first
+//!   access ([`class_codes`], through a table: the library's class numbering is not
+//!   `CLASS_CODES`').
 
 use crate::arrays::{float64, OTHER};
+use crate::cloud::Cloud;
 use crate::errors::input;
 use numpy::ndarray::{ArrayView, ArrayView2, Axis, Ix1, Ix2};
-use numpy::{
-    PyArray, PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
-};
+use numpy::{PyArray, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use spacewise_cloud::{Class, ClassMap, Labels, Points, NO_SPACE};
 use spacewise_model::Label;
@@ -255,6 +257,26 @@ impl Visit for Spaces<'_> {
     }
 }
 
+/// `classes` read in place: the class column of the `Cloud` whose `classes` they are (the
+/// whole of its codes, its base that cloud), when they are read with `CLASS_CODES` (`map`);
+/// with the count of code 255 (`Class::Other`, unknown to that map). The cloud is borrowed
+/// for as long as the classes are read. `None` otherwise: then they go through the table.
+fn classes_of_cloud<'py>(
+    classes: &Bound<'py, PyAny>,
+    n: usize,
+    map: &ClassMap,
+) -> Option<(PyRef<'py, Cloud>, usize)> {
+    let a = classes.extract::<PyReadonlyArray1<'py, u8>>().ok()?;
+    let s = a.as_slice().ok()?;
+    if s.len() != n || *map != crate::arrays::array_codes() {
+        return None;
+    }
+    let cloud = classes.getattr("base").ok()?.cast_into::<Cloud>().ok()?;
+    let cloud = cloud.try_borrow().ok()?;
+    let other = cloud.classes_of(s)?;
+    Some((cloud, other))
+}
+
 /// The `(n, 3)` float64 view of `xyz` (converted by numpy if it has another dtype).
 fn coordinates<'py>(xyz: &Bound<'py, PyAny>) -> PyResult<PyReadonlyArray2<'py, f64>> {
     let shape_error = || input("xyz must be an array of shape (n, 3)");
@@ -326,12 +348,14 @@ fn as_u32(s: &[i32]) -> &[u32] {
 
 /// A cloud of numpy arrays as the pipeline reads it ([`Arrays::view`]): the caller's
 /// coordinates in place when each column is contiguous (else copied into columns), the
-/// classes through a table (one byte a point), the spaces in place when they are `Cloud.spaces`
-/// with its labels (else interned into a column). The arrays are held (and kept alive) for as
-/// long as this lives.
+/// classes in place when they are a `Cloud.classes` (else through a table, one byte a point),
+/// the spaces in place when they are `Cloud.spaces` with its labels (else interned into a
+/// column). The arrays are held (and kept alive) for as long as this lives.
 pub struct Arrays<'py> {
     xyz: PyReadonlyArray2<'py, f64>,
     own_xyz: Option<[Vec<f64>; 3]>,
+    /// The cloud whose class column the classes are, borrowed.
+    class_of: Option<PyRef<'py, Cloud>>,
     class: Vec<Class>,
     unknown_codes: BTreeMap<String, usize>,
     spaces: Option<PyReadonlyArray1<'py, i32>>,
@@ -351,11 +375,15 @@ impl Arrays<'_> {
             Some(s) => as_u32(s.as_slice().expect("checked when made")),
             None => &self.own_space,
         };
+        let class = match &self.class_of {
+            Some(c) => c.class_column(),
+            None => &self.class,
+        };
         Points {
             x,
             y,
             z,
-            class: &self.class,
+            class,
             space,
             labels: &self.labels,
             unknown_codes: &self.unknown_codes,
@@ -380,10 +408,16 @@ pub fn arrays<'py>(
         Some(_) => None,
         None => Some(columns(a.as_array())),
     };
-    let (class, unknown_codes) = match classes {
+    let class_of = classes.and_then(|c| classes_of_cloud(c, n, classes_map));
+    let (class, unknown_codes) = match (classes, &class_of) {
+        // As the table would count them: code 255 is unknown to `CLASS_CODES`.
+        (_, Some((_, other))) => {
+            let unknown = (*other > 0).then(|| (OTHER.to_string(), *other));
+            (Vec::new(), unknown.into_iter().collect())
+        }
         // No classes: every point is "other" (an unlabelled scan, to be segmented).
-        None => (filled(n, Class::Other), BTreeMap::new()),
-        Some(classes) => visit_ints(classes, "classes", n, Classes { map: classes_map })?,
+        (None, None) => (filled(n, Class::Other), BTreeMap::new()),
+        (Some(classes), None) => visit_ints(classes, "classes", n, Classes { map: classes_map })?,
     };
     // Each label's id in the cloud's table (a label given twice is one space).
     let mut table = Labels::default();
@@ -406,6 +440,7 @@ pub fn arrays<'py>(
     Ok(Arrays {
         xyz: a,
         own_xyz,
+        class_of: class_of.map(|(c, _)| c),
         class,
         unknown_codes,
         spaces: in_place,
@@ -468,9 +503,10 @@ fn code_table() -> [u8; Class::ALL.len()] {
     t
 }
 
-/// `Cloud.classes` and `Synthetic.truth`: each class's code.
-pub fn class_codes<'py>(py: Python<'py>, classes: &[Class]) -> Bound<'py, PyArray1<u8>> {
+/// `Cloud.classes` and `Synthetic.truth`: each class's code, and how many are [`OTHER`].
+pub fn class_codes(classes: &[Class]) -> (Vec<u8>, usize) {
     let t = code_table();
-    let v = py.detach(|| collected(classes.len(), classes.iter().map(|&c| t[c as usize])));
-    PyArray1::from_vec(py, v)
+    let v = collected(classes.len(), classes.iter().map(|&c| t[c as usize]));
+    let other = v.iter().filter(|&&k| k == OTHER).count();
+    (v, other)
 }

@@ -105,12 +105,12 @@ fn stations(obj: &Bound<'_, PyAny>) -> PyResult<Vec<[f64; 3]>> {
 /// once into columns; other dtypes and lists are converted by numpy first. `classes`: n class
 /// codes, the thesis's by default (0 ceiling, 1 floor, 2 furniture, 3 wall; see
 /// `CLASS_CODES`), or as `class_map` says (the binary's --classes: "wall=6,floor=2,..." or a
-/// dict); read through a table into one byte a point. `spaces`: n integers, negative for no
-/// space; they are the space labels themselves, or indices into `labels` (ints or strs) when
-/// it is given (int32 indices with their labels, as `Cloud.spaces` and `Cloud.labels` are,
-/// are read in place; others are interned into a column). `adjacency`: a list of label
-/// pairs, or a square matrix over `labels` (over the distinct space values, ascending, without
-/// it); derived from the rooms when None. `preset`: "default" or "thesis"; `config`: keys over
+/// dict); read through a table into one byte a point (a `Cloud.classes` is read as that
+/// cloud's own class column). `spaces`: n integers, negative for no space; they are the space
+/// labels themselves, or indices into `labels` (ints or strs) when it is given (int32
+/// indices with their labels, as `Cloud.spaces` and `Cloud.labels` are, are read in place;
+/// others are interned into a column). `adjacency`: a list of label pairs, or a square matrix
+/// over `labels` (over the distinct space values, ascending, without it); derived from the rooms when None. `preset`: "default" or "thesis"; `config`: keys over
 /// it, `{"placement": {"d1": 0.3}}` or `{"placement.d1": 0.3}`. `space_cloud`: a separate
 /// space-wise Cloud (the thesis's pair of files). A cloud without classes is segmented first
 /// (a copy of it), as `spacewise reconstruct` does: its rooms seeded by `stations` (an (n, 3)

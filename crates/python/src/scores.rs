@@ -122,7 +122,7 @@ pub fn synth(
         stations: PyArray1::from_vec(py, stations)
             .reshape([b.stations.len(), 3])?
             .unbind(),
-        truth: crate::points::class_codes(py, &b.surface).unbind(),
+        truth: PyArray1::from_vec(py, crate::points::class_codes(&b.surface).0).unbind(),
     })
 }
 

@@ -135,5 +135,13 @@ def test_unknown_class_codes_are_counted():
     c = spacewise.Cloud(xyz, np.array([3, 9, 9, 300, -2, 1], dtype=np.int32))
     assert dict(c.unknown_codes) == {"9": 2, "300": 1, "-2": 1}
     assert c.classes.tolist() == [3, 255, 255, 255, 255, 1]
+    # A Cloud's classes are read as its class column, a copy of them through the code table:
+    # the same classes and unknown codes (255, "other", unknown to CLASS_CODES).
+    for codes in (c.classes, c.classes.copy(), c.classes[:]):
+        again = spacewise.Cloud(xyz, codes)
+        assert again.classes.tolist() == c.classes.tolist() and dict(again.unknown_codes) == {"255": 4}
+    # Under another class map the codes are the map's.
+    other = spacewise.Cloud(xyz, c.classes, class_map={"wall": 255, "floor": 1})
+    assert other.classes.tolist() == [255, 3, 3, 3, 3, 1] and dict(other.unknown_codes) == {"3": 1}
     m = spacewise.Cloud(xyz, np.array([13, 9, 9, 300, 300, 11]), class_map={"wall": 13, "floor": 11, "clutter": 300})
     assert m.classes.tolist() == [3, 255, 255, 2, 2, 1] and dict(m.unknown_codes) == {"9": 2}

@@ -65,14 +65,18 @@ def test_an_empty_folder_is_an_error_naming_it(tmp_path):
 
 def test_arrays_are_read_only_views_of_the_cloud(storey):
     c = spacewise.read(storey / "cloud.ply")
-    xyz, spaces = c.xyz, c.spaces
-    assert xyz.base is c and spaces.base is c
+    xyz, classes, spaces = c.xyz, c.classes, c.spaces
+    assert xyz.base is c and classes.base is c and spaces.base is c
     assert xyz.flags["F_CONTIGUOUS"] and not xyz.flags["WRITEABLE"] and not spaces.flags["WRITEABLE"]
-    assert spaces.dtype == np.int32
+    assert not classes.flags["WRITEABLE"]
+    assert classes.dtype == np.uint8 and spaces.dtype == np.int32
     # Every access is a view of the same memory.
     assert np.shares_memory(c.xyz, xyz) and np.shares_memory(c.spaces, spaces)
+    assert np.shares_memory(c.classes, classes)
     with pytest.raises(ValueError):
         xyz[0, 0] = 1.0
+    with pytest.raises(ValueError):
+        classes[0] = 1
     # The views keep the cloud alive.
     del c
     assert np.isfinite(xyz).all() and xyz.shape[1] == 3

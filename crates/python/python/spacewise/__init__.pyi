@@ -76,9 +76,9 @@ class WriteError(SpacewiseError):
 
 @final
 class Cloud:
-    """A point cloud read from a file or several (or made by synth, or of arrays). xyz, spaces
-    and scans are read-only views of the cloud's own memory (their base is the cloud; no
-    copy); classes is a new array."""
+    """A point cloud read from a file or several (or made by synth, or of arrays). xyz,
+    classes, spaces and scans are read-only views of the cloud's own memory (their base is
+    the cloud)."""
 
     def __new__(
         cls,
@@ -99,7 +99,9 @@ class Cloud:
         its columns into one buffer (y and z copied after x); later ones cost nothing."""
     @property
     def classes(self) -> npt.NDArray[np.uint8]:
-        """The class of each point in CLASS_CODES."""
+        """The class of each point in CLASS_CODES: a read-only view of codes the cloud makes
+        at the first access (one byte a point), which reconstruct reads as the cloud's own
+        classes."""
     @property
     def spaces(self) -> npt.NDArray[np.int32]:
         """The space of each point: an index into labels, -1 for none (a read-only view,
@@ -311,7 +313,7 @@ def reconstruct(
 
     xyz (n, 3) float64 with contiguous columns (Fortran order, as Cloud.xyz) is read in place,
     not copied (C order: copied once); classes (in CLASS_CODES, or class_map) go through a
-    table, one byte a point; spaces n integers, negative for no space (labels themselves, or
+    table, one byte a point, except a Cloud.classes (read as that cloud's classes); spaces n integers, negative for no space (labels themselves, or
     indices into labels: int32 indices with labels, as Cloud.spaces, are read in place);
     adjacency label pairs or a square matrix. A Cloud is not copied. The arrays must not be
     written by another thread during the call. Without classes the cloud is segmented first
