@@ -95,6 +95,8 @@ def overhead(binary, cloud, rounds):
     for w in ("arrays", "cloud"):
         ratios = [p / c for p, c in zip(inner[w], inner["cli"])]
         print(f"  python ({w}): median of the per-round ratios (read+reconstruct) {100 * (med(ratios) - 1):+.1f} %")
+    ratios = [a / c for a, c in zip(inner["arrays"], inner["cloud"])]
+    print(f"  python (arrays) against python (cloud): median of the per-round ratios {100 * (med(ratios) - 1):+.1f} %")
     print("  model.json equal byte for byte in every round")
 
 
