@@ -114,16 +114,40 @@ pub struct Sanitize {
     pub max_coordinate: f64,
 }
 
-/// Splitting the input by class. Huge clouds are thinned evenly (every k-th point of a class)
-/// to these counts, which keeps every later stage's cost bounded; 0 keeps every point.
+/// Splitting the input by class. Dense clouds are thinned evenly (every k-th point of a
+/// class) to a budget: the smaller of a count per square metre of the storey's plan (as storey
+/// detection measures it, in cells of `storeys.cell`) and a count in all. The stages then cost
+/// what the building's size asks, not the scanner's density. 0 turns a limit off.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Prepare {
+    /// Most wall points (and most clutter and most door or window points each).
     pub max_wall_points: usize,
     /// Floor and ceiling points each (used for elevations).
     pub max_surface_points: usize,
     /// Space-labelled points (used for room extents).
     pub max_space_points: usize,
+    /// Wall points (and clutter, door and window points each) per m² of plan kept at most.
+    pub wall_points_per_m2: f64,
+    /// Floor and ceiling points each per m² of plan kept at most.
+    pub surface_points_per_m2: f64,
+    /// Space-labelled points per m² of plan kept at most.
+    pub space_points_per_m2: f64,
+}
+
+impl Prepare {
+    /// The budget of a class whose most points in all are `max` and per m² of a plan of
+    /// `area` m² are `per_m2` (0 for no limit; [`Kinds::gather`](crate::scene)'s `max`).
+    pub fn budget(max: usize, per_m2: f64, area: Option<f64>) -> usize {
+        let by_area = match area {
+            Some(a) if per_m2 > 0.0 && a > 0.0 => (per_m2 * a).ceil().max(1.0) as usize,
+            _ => 0,
+        };
+        match (max, by_area) {
+            (0, b) | (b, 0) => b,
+            (m, b) => m.min(b),
+        }
+    }
 }
 
 /// Estimating the building's dominant wall direction.
@@ -371,6 +395,9 @@ impl Default for Config {
                 max_wall_points: 600_000,
                 max_surface_points: 300_000,
                 max_space_points: 800_000,
+                wall_points_per_m2: 1500.0,
+                surface_points_per_m2: 750.0,
+                space_points_per_m2: 1000.0,
             },
             orientation: Orientation {
                 auto: true,
@@ -547,6 +574,9 @@ impl Config {
                 max_wall_points: 0,
                 max_surface_points: 0,
                 max_space_points: 0,
+                wall_points_per_m2: 0.0,
+                surface_points_per_m2: 0.0,
+                space_points_per_m2: 0.0,
             },
             orientation: Orientation {
                 auto: false,
@@ -690,6 +720,25 @@ impl Config {
             &self.walls,
             &self.sanitize,
         );
+        let pr = &self.prepare;
+        off_or_within(
+            "prepare.wall_points_per_m2",
+            pr.wall_points_per_m2,
+            10.0,
+            1e7,
+        )?;
+        off_or_within(
+            "prepare.surface_points_per_m2",
+            pr.surface_points_per_m2,
+            10.0,
+            1e7,
+        )?;
+        off_or_within(
+            "prepare.space_points_per_m2",
+            pr.space_points_per_m2,
+            10.0,
+            1e7,
+        )?;
         within(
             "orientation.angle_deg",
             self.orientation.angle_deg,
@@ -808,6 +857,21 @@ pub fn quantise(v: f64, step: f64, min: f64, max: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_budget_is_the_smaller_of_its_limits() {
+        let b = Prepare::budget;
+        assert_eq!(b(600_000, 1500.0, Some(100.0)), 150_000);
+        assert_eq!(b(100_000, 1500.0, Some(100.0)), 100_000);
+        assert_eq!(b(0, 1500.0, Some(100.0)), 150_000);
+        assert_eq!(b(600_000, 0.0, Some(100.0)), 600_000);
+        // No area measured (no floor or ceiling point): only the count in all.
+        assert_eq!(b(600_000, 1500.0, None), 600_000);
+        assert_eq!(b(600_000, 1500.0, Some(0.0)), 600_000);
+        assert_eq!(b(0, 0.0, Some(100.0)), 0);
+        // A tiny plan still keeps a point.
+        assert_eq!(b(0, 10.0, Some(0.01)), 1);
+    }
 
     #[test]
     fn thesis_preset_is_table_4_2() {

@@ -5,7 +5,7 @@
 //! [`crate::stages::orientation`]). Everything downstream works in this frame; only the final
 //! model is turned back into world coordinates.
 
-use crate::geometry::Grid;
+use crate::geometry::{CellSet, Grid};
 use crate::{Config, Diagnostics, Input, PipelineError};
 use rayon::prelude::*;
 use spacewise_cloud::{Class, Points, NO_SPACE};
@@ -80,12 +80,12 @@ pub struct Scene {
     pub rooms: Vec<Vec<[f64; 2]>>,
 }
 
-/// Points per chunk of the parallel passes of [`thin_kinds`].
+/// Points per chunk of the parallel passes of [`Kinds`].
 const CHUNK: usize = 1 << 16;
 
 /// Each chunk's points of each kind (offsets from the chunk's start), from one parallel pass
-/// over a cloud of `n` points: what [`thin_kinds`] thins, and what storey detection hands on
-/// to `prepare` when a cloud is one storey (the same split, made once).
+/// over a cloud of `n` points: what [`Kinds::gather`] thins, and what storey detection hands
+/// on to `prepare` when a cloud is one storey (the same split, made once).
 pub(crate) struct Kinds {
     n: usize,
     lists: Vec<[Vec<u32>; 8]>,
@@ -94,65 +94,128 @@ pub(crate) struct Kinds {
 impl Kinds {
     /// The split of `0..n`: `kinds(i)` is the bit set of the kinds point `i` belongs to (bit
     /// `k` for kind `k`, at most 8 kinds).
+    ///
+    /// Without a branch per point (a scan's classes follow no order a branch predictor could
+    /// learn): each chunk's kinds are counted, then each kind's list is filled by writing every
+    /// offset and moving on only past the kind's points.
     pub(crate) fn split(n: usize, kinds: impl Fn(usize) -> u8 + Sync) -> Kinds {
         let lists = (0..n.div_ceil(CHUNK))
             .into_par_iter()
             .map(|c| {
-                let mut l: [Vec<u32>; 8] = Default::default();
-                for (o, i) in (c * CHUNK..((c + 1) * CHUNK).min(n)).enumerate() {
-                    let mut b = kinds(i);
-                    while b != 0 {
-                        l[b.trailing_zeros() as usize].push(o as u32);
-                        b &= b - 1;
+                let range = c * CHUNK..((c + 1) * CHUNK).min(n);
+                let bits: Vec<u8> = range.clone().map(&kinds).collect();
+                let mut count = [0usize; 8];
+                for &b in &bits {
+                    for (k, n) in count.iter_mut().enumerate() {
+                        *n += usize::from((b >> k) & 1);
                     }
                 }
-                l
+                std::array::from_fn(|k| {
+                    if count[k] == 0 {
+                        return Vec::new();
+                    }
+                    // One slot more than the kind's points: the last write of a point of
+                    // another kind lands there, and is cut off.
+                    let mut l = vec![0u32; count[k] + 1];
+                    let mut at = 0;
+                    for (o, &b) in bits.iter().enumerate() {
+                        l[at] = o as u32;
+                        at += usize::from((b >> k) & 1);
+                    }
+                    l.truncate(count[k]);
+                    l
+                })
             })
             .collect();
         Kinds { n, lists }
     }
 
-    /// The points of kind `k`, every k-th of them kept with k chosen so that at most `max`
-    /// remain (0: all). Each chunk knows the rank its first point of the kind has, so that the
-    /// result is the sequential filter's, in order, whatever the threads.
-    pub(crate) fn thin(&self, k: usize, max: usize) -> Vec<usize> {
-        let total: usize = self.lists.iter().map(|l| l[k].len()).sum();
+    /// How many points are of kind `k`.
+    pub(crate) fn count(&self, k: usize) -> usize {
+        self.lists.iter().map(|l| l[k].len()).sum()
+    }
+
+    /// `f` of the points of kind `k`, in order, every s-th of them kept with s chosen so that
+    /// at most `max` remain (0: all). Each chunk knows the rank its first point of the kind
+    /// has, so that the result is the sequential filter's whatever the threads; the chunks
+    /// are gathered in parallel.
+    pub(crate) fn gather<T: Send>(
+        &self,
+        k: usize,
+        max: usize,
+        f: impl Fn(usize) -> T + Sync,
+    ) -> Vec<T> {
+        let total = self.count(k);
         let step = if max == 0 || total <= max {
             1
         } else {
             total.div_ceil(max)
         };
-        let mut out = Vec::with_capacity(total.div_ceil(step));
+        let mut first = Vec::with_capacity(self.lists.len());
         let mut rank = 0;
-        for (c, l) in self.lists.iter().enumerate() {
-            // The first of the chunk's points whose rank is a multiple of the step.
-            let skip = (step - rank % step) % step;
-            out.extend(
+        for l in &self.lists {
+            first.push(rank);
+            rank += l[k].len();
+        }
+        let parts: Vec<Vec<T>> = self
+            .lists
+            .par_iter()
+            .zip(first)
+            .enumerate()
+            .map(|(c, (l, rank))| {
+                // The first of the chunk's points whose rank is a multiple of the step.
+                let skip = (step - rank % step) % step;
                 l[k].iter()
                     .skip(skip)
                     .step_by(step)
-                    .map(|&o| c * CHUNK + o as usize),
-            );
-            rank += l[k].len();
+                    .map(|&o| f(c * CHUNK + o as usize))
+                    .collect()
+            })
+            .collect();
+        let mut out = Vec::with_capacity(total.div_ceil(step));
+        for p in parts {
+            out.extend(p);
         }
         out
     }
 }
 
-/// The indices `0..n` of each kind, every k-th of them kept with k chosen so that at most
-/// `max` remain (0: all), for several `(kind, max)` requests at once ([`Kinds::split`], then
-/// [`Kinds::thin`] for each request).
-pub(crate) fn thin_kinds(
-    n: usize,
-    kinds: impl Fn(usize) -> u8 + Sync,
-    requests: &[(usize, usize)],
-) -> Vec<Vec<usize>> {
-    let wanted = requests.iter().fold(0u8, |m, &(k, _)| m | (1 << k));
-    let split = Kinds::split(n, |i| kinds(i) & wanted);
-    requests
+/// Side (m) of the cells in which [`plan_area`] counts the plan.
+const AREA_CELL: f64 = 0.5;
+/// Most floor and most ceiling points [`plan_area`] counts cells of (thinned evenly; at 0.5 m
+/// cells a storey of 10 000 m² still has several points per cell).
+const AREA_POINTS: usize = 250_000;
+/// Most cells of the bit map [`plan_area`] marks; a plan with more (a cloud kilometres wide)
+/// is counted in a hash set.
+const AREA_MAX_BITS: usize = 1 << 24;
+
+/// The plan area (m²) the floor and ceiling points (`kinds` 1 and 2 of [`class_kinds`]) cover,
+/// in cells of [`AREA_CELL`] from `origin`; `bounds` are the cloud's. What `prepare`'s point
+/// budgets per square metre count on: a storey's size, whatever the scanner's density.
+fn plan_area(sem: Points, kinds: &Kinds, origin: [f64; 2], bounds: [[f64; 3]; 2]) -> f64 {
+    let cell_of = |i: usize| {
+        [
+            ((sem.x[i] - origin[0]) / AREA_CELL).floor() as i64,
+            ((sem.y[i] - origin[1]) / AREA_CELL).floor() as i64,
+        ]
+    };
+    let cells: Vec<[i64; 2]> = [1, 2]
         .iter()
-        .map(|&(k, max)| split.thin(k, max))
-        .collect()
+        .flat_map(|&k| kinds.gather(k, AREA_POINTS, cell_of))
+        .collect();
+    let side = |a: usize| ((bounds[1][a] - origin[a]) / AREA_CELL).floor() as i64 + 1;
+    let (w, h) = (side(0).max(1) as usize, side(1).max(1) as usize);
+    let n = if w.saturating_mul(h) <= AREA_MAX_BITS {
+        let mut bits = vec![false; w * h];
+        for c in &cells {
+            bits[c[1].clamp(0, h as i64 - 1) as usize * w + c[0].clamp(0, w as i64 - 1) as usize] =
+                true;
+        }
+        bits.iter().filter(|&&b| b).count()
+    } else {
+        cells.iter().collect::<CellSet<_>>().len()
+    };
+    n as f64 * AREA_CELL * AREA_CELL
 }
 
 /// The kinds `prepare` splits a semantic cloud into (bits of [`Kinds::split`]): wall 1, floor
@@ -222,24 +285,26 @@ pub(crate) fn prepare_with(
     let kinds = kinds
         .filter(|k| k.n == sem.len())
         .unwrap_or_else(|| class_kinds(sem, own_spaces));
-    let mut idx: Vec<Vec<usize>> = [
-        (0, pc.max_wall_points),
-        (1, pc.max_surface_points),
-        (2, pc.max_surface_points),
-        (3, pc.max_wall_points),
-        (4, pc.max_wall_points),
-        (5, pc.max_space_points),
-    ]
-    .iter()
-    .map(|&(k, max)| kinds.thin(k, max))
-    .collect();
-    drop(kinds);
-    let own_pick = idx.pop().unwrap();
-    if idx[0].is_empty() {
+    let per_m2 = [
+        pc.wall_points_per_m2,
+        pc.surface_points_per_m2,
+        pc.space_points_per_m2,
+    ];
+    let plan_area = per_m2
+        .iter()
+        .any(|&d| d > 0.0)
+        .then(|| plan_area(sem, &kinds, origin, bounds));
+    let budget = |max, per_m2| crate::config::Prepare::budget(max, per_m2, plan_area);
+    let max = |k: usize| match k {
+        0 | 3 | 4 => budget(pc.max_wall_points, pc.wall_points_per_m2),
+        1 | 2 => budget(pc.max_surface_points, pc.surface_points_per_m2),
+        _ => budget(pc.max_space_points, pc.space_points_per_m2),
+    };
+    if kinds.count(0) == 0 {
         return Err(PipelineError::NoWalls);
     }
     let shifted = |i: usize| [sem.x[i] - origin[0], sem.y[i] - origin[1]];
-    let wall_shifted: Vec<[f64; 2]> = idx[0].par_iter().map(|&i| shifted(i)).collect();
+    let wall_shifted: Vec<[f64; 2]> = kinds.gather(0, max(0), shifted);
     let angle = if cfg.orientation.auto {
         crate::stages::orientation::dominant_angle(&wall_shifted)
     } else {
@@ -254,9 +319,9 @@ pub(crate) fn prepare_with(
         let xy: Vec<[f64; 2]> = if k == 0 {
             wall_shifted.par_iter().map(|&p| rot(p)).collect()
         } else {
-            idx[k].par_iter().map(|&i| rot(shifted(i))).collect()
+            kinds.gather(k, max(k), |i| rot(shifted(i)))
         };
-        let z: Vec<f64> = idx[k].par_iter().map(|&i| sem.z[i]).collect();
+        let z: Vec<f64> = kinds.gather(k, max(k), |i| sem.z[i]);
         ClassPoints::new(xy, z)
     };
     let mut classes: Vec<ClassPoints> = (0..5).into_par_iter().map(class_points).collect();
@@ -274,18 +339,21 @@ pub(crate) fn prepare_with(
             .class
             .iter()
             .any(|c| matches!(c, Class::Floor | Class::Ceiling));
-    let max = cfg.prepare.max_space_points;
+    let budget = max(5);
+    // A labelled point: its space and its position in the frame.
+    let room_point = |i: usize| (sp.space[i], rot([sp.x[i] - origin[0], sp.y[i] - origin[1]]));
     let only = |test: &(dyn Fn(usize) -> bool + Sync)| {
-        thin_kinds(sp.len(), |i| test(i) as u8, &[(0, max)]).remove(0)
+        Kinds::split(sp.len(), |i| test(i) as u8).gather(0, budget, room_point)
     };
     // Every k-th labelled point past `prepare.max_space_points`, as the classes are thinned.
     let mut pick = if own_spaces {
-        own_pick
+        kinds.gather(5, budget, room_point)
     } else {
         only(&|i| {
             labelled(i) && (!use_class || matches!(sp.class[i], Class::Floor | Class::Ceiling))
         })
     };
+    drop(kinds);
     if pick.is_empty() {
         pick = only(&labelled);
         if !pick.is_empty() && own_spaces {
@@ -298,7 +366,7 @@ pub(crate) fn prepare_with(
                 .into(),
         ));
     }
-    let mut order: Vec<u32> = pick.iter().map(|&i| sp.space[i]).collect();
+    let mut order: Vec<u32> = pick.iter().map(|&(s, _)| s).collect();
     order.sort_unstable();
     order.dedup();
     let mut labels: Vec<(Label, u32)> = order
@@ -311,9 +379,8 @@ pub(crate) fn prepare_with(
         slot[*s as usize] = k;
     }
     let mut rooms = vec![Vec::new(); labels.len()];
-    for &i in &pick {
-        let p = rot([sp.x[i] - origin[0], sp.y[i] - origin[1]]);
-        rooms[slot[sp.space[i] as usize]].push(p);
+    for (s, p) in pick {
+        rooms[slot[s as usize]].push(p);
     }
     Ok(Scene {
         frame,
@@ -331,8 +398,59 @@ pub(crate) fn prepare_with(
 mod tests {
     use super::*;
 
+    /// A cloud of floor points on a 0.1 m lattice over `w` x `h` m from (10, 20), `per`
+    /// points at each site, and as many wall points along its edge.
+    fn floor_and_walls(w: f64, h: f64, per: usize) -> spacewise_cloud::PointCloud {
+        let mut c = spacewise_cloud::PointCloud::default();
+        let s = c.labels.intern(Label::Int(1));
+        let (nx, ny) = ((w * 10.0) as usize, (h * 10.0) as usize);
+        for i in 0..nx {
+            for j in 0..ny {
+                for k in 0..per {
+                    let p = [10.0 + 0.05 + i as f64 * 0.1, 20.05 + j as f64 * 0.1];
+                    c.push([p[0], p[1], 0.0], Class::Floor, s);
+                    c.push([10.0, p[1], 0.1 + k as f64 * 0.01], Class::Wall, NO_SPACE);
+                }
+            }
+        }
+        c
+    }
+
     #[test]
-    fn thin_kinds_is_the_sequential_filter_thinned() {
+    fn the_plan_area_is_the_floors_whatever_the_density() {
+        for per in [1, 4] {
+            let c = floor_and_walls(6.0, 4.0, per);
+            let kinds = class_kinds(c.view(), true);
+            let b = c.bounds().unwrap();
+            let area = plan_area(c.view(), &kinds, [b[0][0].floor(), b[0][1].floor()], b);
+            assert!((area - 24.0).abs() < 1e-9, "{per} per site: {area} m²");
+        }
+    }
+
+    #[test]
+    fn dense_clouds_are_thinned_to_the_budget_per_square_metre() {
+        // 24 m² at 4 floor and 4 wall points per 0.01 m²: 9 600 of each.
+        let c = floor_and_walls(6.0, 4.0, 4);
+        let mut cfg = Config::default();
+        let input = Input {
+            semantic: c.view(),
+            spaces: None,
+            adjacency: None,
+        };
+        let scene = prepare(&input, &cfg, &mut Diagnostics::default()).unwrap();
+        assert_eq!((scene.walls.len(), scene.floor.len()), (9_600, 9_600));
+        cfg.prepare.wall_points_per_m2 = 100.0;
+        cfg.prepare.surface_points_per_m2 = 50.0;
+        cfg.prepare.space_points_per_m2 = 200.0;
+        let scene = prepare(&input, &cfg, &mut Diagnostics::default()).unwrap();
+        // Every 4th wall point (2 400), every 8th floor point (1 200), every 2nd labelled
+        // point (4 800).
+        assert_eq!((scene.walls.len(), scene.floor.len()), (2_400, 1_200));
+        assert_eq!(scene.rooms[0].len(), 4_800);
+    }
+
+    #[test]
+    fn a_gather_is_the_sequential_filter_thinned() {
         // Kinds over several chunks, with points in two kinds and in none.
         let n = 3 * CHUNK + 1234;
         let kinds = |i: usize| -> u8 {
@@ -347,7 +465,11 @@ mod tests {
             (5, 1 << 30),
             (3, 5),
         ];
-        let got = thin_kinds(n, kinds, &requests);
+        let split = Kinds::split(n, kinds);
+        let got: Vec<Vec<usize>> = requests
+            .iter()
+            .map(|&(k, max)| split.gather(k, max, |i| i))
+            .collect();
         for (r, &(k, max)) in requests.iter().enumerate() {
             let all: Vec<usize> = (0..n).filter(|&i| (kinds(i) >> k) & 1 == 1).collect();
             let want: Vec<usize> = if max == 0 || all.len() <= max {

@@ -91,20 +91,8 @@ fn class_points(
     kinds: &Kinds,
     [floor, ceiling, wall]: [usize; 3],
 ) -> [(Vec<f64>, Vec<[f64; 3]>); 3] {
-    let heights = |k: usize| {
-        kinds
-            .thin(k, MAX_LEVEL_POINTS)
-            .par_iter()
-            .map(|&i| c.z[i])
-            .collect()
-    };
-    let plan = |k: usize| {
-        kinds
-            .thin(k, MAX_PLAN_POINTS)
-            .par_iter()
-            .map(|&i| [c.x[i], c.y[i], c.z[i]])
-            .collect()
-    };
+    let heights = |k: usize| kinds.gather(k, MAX_LEVEL_POINTS, |i| c.z[i]);
+    let plan = |k: usize| kinds.gather(k, MAX_PLAN_POINTS, |i| [c.x[i], c.y[i], c.z[i]]);
     [
         (heights(floor), plan(floor)),
         (heights(ceiling), plan(ceiling)),
@@ -114,8 +102,10 @@ fn class_points(
 
 /// The lowest of the wall points' heights (at most [`MAX_LEVEL_POINTS`] of them, thinned evenly).
 fn lowest_wall(c: Points, kinds: &Kinds, wall: usize) -> f64 {
-    let idx = kinds.thin(wall, MAX_LEVEL_POINTS);
-    idx.iter().map(|&i| c.z[i]).fold(f64::INFINITY, f64::min)
+    kinds
+        .gather(wall, MAX_LEVEL_POINTS, |i| c.z[i])
+        .into_iter()
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// Peaks of the heights `z` in bins of `bin`: (height of the bin's centre, points in it and
