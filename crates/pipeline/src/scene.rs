@@ -104,10 +104,14 @@ impl Kinds {
             .map(|c| {
                 let range = c * CHUNK..((c + 1) * CHUNK).min(n);
                 let bits: Vec<u8> = range.clone().map(&kinds).collect();
-                let mut count = [0usize; 8];
+                let mut values = [0usize; 256];
                 for &b in &bits {
+                    values[b as usize] += 1;
+                }
+                let mut count = [0usize; 8];
+                for (v, &m) in values.iter().enumerate() {
                     for (k, n) in count.iter_mut().enumerate() {
-                        *n += usize::from((b >> k) & 1);
+                        *n += m * ((v >> k) & 1);
                     }
                 }
                 std::array::from_fn(|k| {
@@ -180,11 +184,46 @@ impl Kinds {
     }
 }
 
+/// `[min, max]` of x and y of a (sanitized, so finite) cloud that is not empty: what
+/// [`spacewise_cloud::Points::bounds`] gives for them, folded in chunks of four lanes without
+/// a branch, which the compiler turns into vector minima and maxima.
+fn plan_bounds(c: Points) -> [[f64; 2]; 2] {
+    let range = |col: &[f64]| {
+        col.par_chunks(1 << 14)
+            .map(|chunk| {
+                let (mut lo, mut hi) = ([f64::INFINITY; 4], [f64::NEG_INFINITY; 4]);
+                let mut quads = chunk.chunks_exact(4);
+                for q in &mut quads {
+                    for k in 0..4 {
+                        lo[k] = if q[k] < lo[k] { q[k] } else { lo[k] };
+                        hi[k] = if q[k] > hi[k] { q[k] } else { hi[k] };
+                    }
+                }
+                let rest = quads.remainder().iter();
+                let lo = lo
+                    .into_iter()
+                    .chain(rest.clone().copied())
+                    .fold(f64::INFINITY, f64::min);
+                let hi = hi
+                    .into_iter()
+                    .chain(rest.copied())
+                    .fold(f64::NEG_INFINITY, f64::max);
+                (lo, hi)
+            })
+            .reduce(
+                || (f64::INFINITY, f64::NEG_INFINITY),
+                |a, b| (a.0.min(b.0), a.1.max(b.1)),
+            )
+    };
+    let ((x0, x1), (y0, y1)) = rayon::join(|| range(c.x), || range(c.y));
+    [[x0, y0], [x1, y1]]
+}
+
 /// Side (m) of the cells in which [`plan_area`] counts the plan.
 const AREA_CELL: f64 = 0.5;
 /// Most floor and most ceiling points [`plan_area`] counts cells of (thinned evenly; at 0.5 m
-/// cells a storey of 10 000 m² still has several points per cell).
-const AREA_POINTS: usize = 250_000;
+/// cells a storey of 10 000 m² still has five points per cell).
+const AREA_POINTS: usize = 100_000;
 /// Most cells of the bit map [`plan_area`] marks; a plan with more (a cloud kilometres wide)
 /// is counted in a hash set.
 const AREA_MAX_BITS: usize = 1 << 24;
@@ -192,7 +231,7 @@ const AREA_MAX_BITS: usize = 1 << 24;
 /// The plan area (m²) the floor and ceiling points (`kinds` 1 and 2 of [`class_kinds`]) cover,
 /// in cells of [`AREA_CELL`] from `origin`; `bounds` are the cloud's. What `prepare`'s point
 /// budgets per square metre count on: a storey's size, whatever the scanner's density.
-fn plan_area(sem: Points, kinds: &Kinds, origin: [f64; 2], bounds: [[f64; 3]; 2]) -> f64 {
+fn plan_area(sem: Points, kinds: &Kinds, origin: [f64; 2], bounds: [[f64; 2]; 2]) -> f64 {
     let cell_of = |i: usize| {
         [
             ((sem.x[i] - origin[0]) / AREA_CELL).floor() as i64,
@@ -232,13 +271,12 @@ pub(crate) fn class_kinds(sem: Points, own_spaces: bool) -> Kinds {
             _ => 0,
         }
     };
+    let own = u8::from(own_spaces);
     Kinds::split(sem.len(), |i| {
+        // Without a branch: a scan's classes and spaces follow no order to predict.
         let b = kind(sem.class[i]);
-        if own_spaces && b & 6 != 0 && sem.space[i] != NO_SPACE {
-            b | 32
-        } else {
-            b
-        }
+        let labelled = u8::from(b & 6 != 0) & u8::from(sem.space[i] != NO_SPACE) & own;
+        b | (labelled << 5)
     })
 }
 
@@ -276,7 +314,7 @@ pub(crate) fn prepare_with(
             list.join(", ")
         ));
     }
-    let bounds = sem.bounds().unwrap();
+    let bounds = plan_bounds(sem);
     let origin = [bounds[0][0].floor(), bounds[0][1].floor()];
     let pc = &cfg.prepare;
     // The classes' point indices (each class thinned on its own), and with no space-wise
@@ -421,7 +459,9 @@ mod tests {
         for per in [1, 4] {
             let c = floor_and_walls(6.0, 4.0, per);
             let kinds = class_kinds(c.view(), true);
-            let b = c.bounds().unwrap();
+            let b = plan_bounds(c.view());
+            let want = c.bounds().unwrap();
+            assert_eq!(b, [0, 1].map(|e| [want[e][0], want[e][1]]));
             let area = plan_area(c.view(), &kinds, [b[0][0].floor(), b[0][1].floor()], b);
             assert!((area - 24.0).abs() < 1e-9, "{per} per site: {area} m²");
         }

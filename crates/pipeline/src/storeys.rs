@@ -55,10 +55,10 @@ pub struct Level {
 }
 
 /// Most floor (and ceiling) heights a level search histograms; more are thinned evenly.
-const MAX_LEVEL_POINTS: usize = 2_000_000;
+const MAX_LEVEL_POINTS: usize = 250_000;
 /// Most points of a class whose plan cells measure a level's area and coverage; more are
-/// thinned evenly (at 0.5 m cells, a storey of 10 000 m² still has several points per cell).
-const MAX_PLAN_POINTS: usize = 250_000;
+/// thinned evenly (at 0.5 m cells, a storey of 10 000 m² still has two or three per cell).
+const MAX_PLAN_POINTS: usize = 100_000;
 /// Most histogram bins; a taller cloud is searched in coarser bins.
 const MAX_BINS: usize = 200_000;
 
