@@ -3,12 +3,13 @@
 
 overhead: `spacewise reconstruct --cloud FILE` against the same work from Python (read, then
 reconstruct from the numpy arrays, or from the Cloud itself; model.json, plan.svg, model.ifc,
-model.glb), each a fresh process, interleaved for ROUNDS rounds (the order rotating); prints
+model.glb), each a fresh process, interleaved for ROUNDS rounds (every order in turn); prints
 per-round times and the medians, and checks that the model.json files are equal byte for byte
 every round. The time compared is read + reconstruct: for the binary the "in X s" of its
 summary line (from before reading to the model, no file written yet), for Python
 `spacewise.read` + `spacewise.reconstruct` (with the arrays' getters between them), each
-process's own clock; the binary's read + its stages' sum is printed beside it.
+process's own clock; the binary's read + its stages' sum is printed beside it, and for the
+arrays also the call alone (the getters, which read the arrays out of the Cloud, left out).
 
     python scripts/bench-python.py overhead BIN CLOUD [ROUNDS]
 
@@ -18,6 +19,7 @@ against a sequential loop over the same reconstruct_file, interleaved for ROUNDS
     python scripts/bench-python.py dask OUT SCAN [SCAN ...]
 """
 
+import itertools
 import os
 import re
 import statistics
@@ -65,9 +67,16 @@ def overhead(binary, cloud, rounds):
     inner = {"cli": [], "arrays": [], "cloud": []}
     wall = {"cli": [], "arrays": [], "cloud": []}
     kinds = list(inner)
+    # The arrays' read + reconstruct without the getters (reading the arrays out of the
+    # Cloud, which a caller with arrays of their own does not do): the call alone.
+    call = []
     with tempfile.TemporaryDirectory(prefix="python-bench-") as tmp:
+        # Every order of the three in turn: each follows each of the others equally often (a
+        # rotation alone had the arrays always follow the binary, whose exit and files slowed
+        # whichever process came next).
+        orders = list(itertools.permutations(kinds))
         for k in range(rounds):
-            for which in kinds[k % 3:] + kinds[: k % 3]:
+            for which in orders[k % len(orders)]:
                 out = os.path.join(tmp, which)
                 os.makedirs(out, exist_ok=True)
                 if which == "cli":
@@ -82,6 +91,8 @@ def overhead(binary, cloud, rounds):
                     dt, text = timed([sys.executable, "-c", PY, cloud, out, which])
                     f = dict(zip(text.split()[0::2], map(float, text.split()[1::2])))
                     t = f["read"] + f["reconstruct"]
+                    if which == "arrays":
+                        call.append(t - f["getters"])
                 wall[which].append(dt)
                 inner[which].append(t)
                 print(f"round {k} {which:<6} wall {dt:.2f} s, read+reconstruct {t:.2f} s {text.strip()}", flush=True)
@@ -97,6 +108,9 @@ def overhead(binary, cloud, rounds):
         print(f"  python ({w}): median of the per-round ratios (read+reconstruct) {100 * (med(ratios) - 1):+.1f} %")
     ratios = [a / c for a, c in zip(inner["arrays"], inner["cloud"])]
     print(f"  python (arrays) against python (cloud): median of the per-round ratios {100 * (med(ratios) - 1):+.1f} %")
+    ratios = [a / c for a, c in zip(call, inner["cli"])]
+    print(f"  python (arrays, the call alone: getters {med([a - c for a, c in zip(inner['arrays'], call)]):.3f} s left out): "
+          f"read+reconstruct {med(call):.2f} s ({100 * (med(call) / med(inner['cli']) - 1):+.1f} %), median of the per-round ratios {100 * (med(ratios) - 1):+.1f} %")
     print("  model.json equal byte for byte in every round")
 
 
