@@ -117,15 +117,24 @@ struct Image {
 
 impl Image {
     fn col(&self, a: f64) -> Option<usize> {
-        let i = ((a - self.a0) / self.cell).floor();
-        (i >= 0.0 && (i as usize) < self.nx).then_some(i as usize)
+        index_below((a - self.a0) / self.cell, self.nx)
     }
     fn row(&self, z: f64) -> Option<usize> {
-        let j = (z / self.cell).floor();
-        (j >= 0.0 && (j as usize) < self.nz).then_some(j as usize)
+        index_below(z / self.cell, self.nz)
     }
     fn cell_of(&self, a: f64, z: f64) -> Option<usize> {
         Some(self.row(z)? * self.nx + self.col(a)?)
+    }
+}
+
+/// `t.floor()` as an index when it lies in `0..n`: a cast truncates, which for `t >= 0` is the
+/// floor (without the call to `floor` the target's baseline instructions make of it).
+fn index_below(t: f64, n: usize) -> Option<usize> {
+    if t >= 0.0 {
+        let i = t as usize;
+        (i < n).then_some(i)
+    } else {
+        None
     }
 }
 
@@ -197,7 +206,11 @@ struct View<'a> {
     /// How far in front of each face points hide it.
     depth: [f64; 2],
     wall_pts: Vec<[f64; 3]>,
-    clutter_pts: Vec<[f64; 3]>,
+    /// Per side, (along, height above the base) of the points that occupy its face (wall
+    /// points on it, and clutter flat against it) and of those that hide it (standing in
+    /// front of it, up to `depth`): sorted out once for every image scale.
+    marks: [Vec<(f64, f64)>; 2],
+    hides: [Vec<(f64, f64)>; 2],
     floor_pts: Vec<[f64; 3]>,
     door_window: Vec<[f64; 3]>,
     /// Cell size for the face's typical density.
@@ -253,7 +266,8 @@ impl<'a> View<'a> {
             tol_out: p.face_tolerance,
             depth: [0.0; 2],
             wall_pts: Vec::new(),
-            clutter_pts: Vec::new(),
+            marks: [Vec::new(), Vec::new()],
+            hides: [Vec::new(), Vec::new()],
             floor_pts: Vec::new(),
             door_window: Vec::new(),
             cell: p.cell_max,
@@ -271,7 +285,7 @@ impl<'a> View<'a> {
         });
         let reach = half + v.tol_out + v.depth[0].max(v.depth[1]) + 0.05;
         v.wall_pts = gather(w, clouds.walls, a0, a1, reach);
-        v.clutter_pts = gather(w, clouds.clutter, a0, a1, reach);
+        let clutter_pts = gather(w, clouds.clutter, a0, a1, reach);
         v.floor_pts = gather(w, clouds.floor, a0, a1, half);
         v.door_window = gather(w, clouds.openings, a0, a1, half + v.tol_out);
         // Density of each face: points per square metre, the 75 % quantile over 0.5 m blocks.
@@ -310,6 +324,27 @@ impl<'a> View<'a> {
         // A face image never exceeds 4 M cells, however large the wall (issue 14).
         let area = (a1 - a0).max(0.0) * w.height.max(0.0);
         v.cell = v.cell.max((area / 4e6).sqrt());
+        for q in &v.wall_pts {
+            let (s, d) = v.side_of(q[1]);
+            if v.is_face(d) {
+                v.marks[s].push((q[0], q[2] - w.base));
+            } else if d > v.tol_out + 0.02 && d <= v.depth[s] {
+                v.hides[s].push((q[0], q[2] - w.base));
+            }
+        }
+        for q in &clutter_pts {
+            let (s, d) = v.side_of(q[1]);
+            if d <= -v.tol_in || d > v.depth[s] {
+                continue;
+            }
+            // Wall points classed clutter, or something flat against the wall: the face is
+            // not open there.
+            if v.is_face(d) {
+                v.marks[s].push((q[0], q[2] - w.base));
+            } else {
+                v.hides[s].push((q[0], q[2] - w.base));
+            }
+        }
         Some(v)
     }
 
@@ -350,45 +385,29 @@ impl<'a> View<'a> {
             let mut occupied = vec![false; n];
             let mut hidden = vec![false; n];
             // What stands in front of the face hides its cell, and below the scanner's height
-            // everything under it too (a table's shadow).
-            let mut hide = |q: &[f64; 3]| {
-                if let Some(k) = img.cell_of(q[0], q[2] - base) {
+            // everything under it too (a table's shadow): per column, the rows under the
+            // highest such cell.
+            let mut shade = vec![0usize; img.nx];
+            let mut hide = |a: f64, z: f64| {
+                if let Some(k) = img.cell_of(a, z) {
                     hidden[k] = true;
-                    if q[2] - base < p.shadow_height {
-                        let mut c = k;
-                        while c >= img.nx {
-                            c -= img.nx;
-                            hidden[c] = true;
-                        }
+                    if z < p.shadow_height {
+                        let (i, j) = (k % img.nx, k / img.nx);
+                        shade[i] = shade[i].max(j);
                     }
                 }
             };
-            for q in &self.wall_pts {
-                let (ss, d) = self.side_of(q[1]);
-                if ss != s {
-                    continue;
-                }
-                if self.is_face(d) {
-                    if let Some(k) = img.cell_of(q[0], q[2] - base) {
-                        occupied[k] = true;
-                    }
-                } else if d > self.tol_out + 0.02 && d <= self.depth[s] {
-                    hide(q);
+            for &(a, z) in &self.marks[s] {
+                if let Some(k) = img.cell_of(a, z) {
+                    occupied[k] = true;
                 }
             }
-            for q in &self.clutter_pts {
-                let (ss, d) = self.side_of(q[1]);
-                if ss != s || d <= -self.tol_in || d > self.depth[s] {
-                    continue;
-                }
-                if self.is_face(d) {
-                    // Wall points classed clutter, or something flat against the wall: the
-                    // face is not open there.
-                    if let Some(k) = img.cell_of(q[0], q[2] - base) {
-                        occupied[k] = true;
-                    }
-                } else {
-                    hide(q);
+            for &(a, z) in &self.hides[s] {
+                hide(a, z);
+            }
+            for (i, &rows) in shade.iter().enumerate() {
+                for j in 0..rows {
+                    hidden[j * img.nx + i] = true;
                 }
             }
             let mut floor_row = vec![usize::MAX; img.nx];
