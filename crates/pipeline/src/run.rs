@@ -13,6 +13,7 @@ use crate::stages::*;
 use crate::{CharacteristicsRow, Diagnostics, Input, PipelineError};
 use rayon::prelude::*;
 use spacewise_model::{Label, Model, Opening, Space, Wall, WallKind};
+use std::borrow::Cow;
 use std::collections::BTreeSet;
 
 /// What a run has found so far.
@@ -39,6 +40,9 @@ pub(crate) struct Run<'a> {
     /// Each room's outline in the main frame, and for a refined room its snapped box too.
     pub outlines: Vec<LinePoly>,
     pub boxes: Vec<Option<LinePoly>>,
+    /// Each room's points indexed, in its frame (made by "adjust"; "cuts" takes those of the
+    /// rooms in the main frame, where its points are the same).
+    pub room_points: Vec<face::RoomPoints>,
     pub faces: Vec<WallFaces>,
     pub shared: BTreeSet<(usize, usize)>,
     pub elev: Vec<Elevation>,
@@ -139,6 +143,7 @@ impl<'a> Run<'a> {
                 candidates: Vec::new(),
                 outlines: Vec::new(),
                 boxes: Vec::new(),
+                room_points: Vec::new(),
                 faces: Vec::new(),
                 shared: BTreeSet::new(),
                 elev: Vec::new(),
@@ -268,7 +273,7 @@ fn characteristics_stage(run: &mut Run) -> Result<String, PipelineError> {
         &cfg.characteristics,
     );
     // Each room in its own frame: its points turned there, its extents measured there.
-    let cleaned: Vec<Vec<[f64; 2]>> = stats.iter().map(|s| s.points.clone()).collect();
+    let cleaned: Vec<&[[f64; 2]]> = stats.iter().map(|s| s.points.as_slice()).collect();
     run.room_frame =
         directions::room_frames(&run.scene.walls, &run.frames, &cleaned, &cfg.directions);
     for (k, s) in stats.iter_mut().enumerate() {
@@ -455,20 +460,31 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
         .frames
         .iter()
         .map(|&fa| {
-            let pts: Vec<Vec<[f64; 2]>> = run
+            // A room in this frame as it is (`turn` leaves it so).
+            let pts: Vec<Cow<[[f64; 2]]>> = run
                 .stats
                 .iter()
                 .enumerate()
                 .map(|(k, s)| {
                     let d = run.frames[run.room_frame[k]] - fa;
-                    s.points.iter().map(|&p| turn(p, d)).collect()
+                    if d == 0.0 {
+                        Cow::Borrowed(s.points.as_slice())
+                    } else {
+                        Cow::Owned(s.points.iter().map(|&p| turn(p, d)).collect())
+                    }
                 })
                 .collect();
             face::Neighbours::new(&pts)
         })
         .collect();
+    let room_points: Vec<face::RoomPoints> = run
+        .stats
+        .par_iter()
+        .map(|s| face::RoomPoints::new(s.points.clone()))
+        .collect();
     // Rooms snapped in parallel, gathered in their order.
     let run_ref: &Run = run;
+    let room_points_ref = &room_points;
     let rows: Vec<(LinePoly, Option<LinePoly>, bool)> = candidates
         .into_par_iter()
         .enumerate()
@@ -476,13 +492,13 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
             let run = run_ref;
             let walls = run.walls_in(run.room_frame[k]);
             let others = Some((&neighbours[run.room_frame[k]], k));
-            let room = face::RoomPoints::new(run.stats[k].points.clone());
+            let room = &room_points_ref[k];
             let label = &run.scene.labels[k];
             let b = run.rects[k];
             // The room's ceiling: a face's support is counted near it (a tall cupboard's
             // front along a wall stops short of it).
             let ceiling = adjust::ceiling_over(
-                &room,
+                room,
                 &run.scene.ceiling,
                 &to_main(run, k, &RectPoly::from_rect(&b)).bbox(),
                 run.frames[run.room_frame[k]],
@@ -491,7 +507,7 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
                 adjust::snap(
                     p,
                     edges,
-                    &room,
+                    room,
                     walls,
                     others,
                     cfg.adjust.snap_range,
@@ -590,6 +606,7 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
     }
     run.outlines = outlines;
     run.boxes = boxes;
+    run.room_points = room_points;
     Ok(format!(
         "edges snapped to wall faces; {refined} rooms are not rectangles"
     ))
@@ -630,13 +647,24 @@ fn without_a_step(p: &RectPoly, inner: &[usize]) -> Vec<RectPoly> {
 
 /// Stage "cuts": walls of other directions that cut a room (a diagonal corner, a wing's joint).
 fn cuts_stage(run: &mut Run) -> Result<String, PipelineError> {
-    let rooms: Vec<Vec<[f64; 2]>> = run
-        .stats
-        .iter()
+    // Each room's points in the main frame: those "adjust" indexed where its frame is the main
+    // one (`turn` leaves them as they are).
+    let mut built: Vec<Option<face::RoomPoints>> = std::mem::take(&mut run.room_points)
+        .into_iter()
+        .map(Some)
+        .collect();
+    built.resize_with(run.stats.len(), || None);
+    let rooms: Vec<face::RoomPoints> = built
+        .into_par_iter()
         .enumerate()
-        .map(|(k, s)| {
+        .map(|(k, own)| {
             let a = run.frames[run.room_frame[k]];
-            s.points.iter().map(|&p| turn(p, a)).collect()
+            match own {
+                Some(r) if a == 0.0 => r,
+                _ => {
+                    face::RoomPoints::new(run.stats[k].points.iter().map(|&p| turn(p, a)).collect())
+                }
+            }
         })
         .collect();
     let ceilings: Vec<f64> = run.elev.iter().map(|e| e.ceiling).collect();

@@ -32,7 +32,7 @@ use crate::geometry::{quantile, Dir, Grid, LineEdge, LinePoly};
 use crate::scene::ClassPoints;
 use rayon::prelude::*;
 
-/// The cut outlines; `rooms` are the rooms' labelled points and `ceilings` their ceiling
+/// The cut outlines; `rooms` are the rooms' labelled points (indexed) and `ceilings` their ceiling
 /// heights, `frames` the storey's frames and `room_frame` each room's.
 ///
 /// `boxes` holds, for a room refinement made notches in, its plain snapped box: cut too, and
@@ -42,7 +42,7 @@ use rayon::prelude::*;
 pub fn cut_rooms(
     outlines: &[LinePoly],
     boxes: &[Option<LinePoly>],
-    rooms: &[Vec<[f64; 2]>],
+    rooms: &[RoomPoints],
     ceilings: &[f64],
     walls: &ClassPoints,
     frames: &[f64],
@@ -64,15 +64,15 @@ pub fn cut_rooms(
                 .flat_map(|&f| [Dir::new(f), Dir::new(f + std::f64::consts::FRAC_PI_2)])
                 .collect();
             let _span = tracing::debug_span!("room", k).entered();
-            let room_pts = RoomPoints::new(rooms[k].clone());
+            let room_pts = &rooms[k];
             let cut = |start: &LinePoly| -> (LinePoly, usize) {
                 let mut poly = start.clone();
                 let mut n = 0;
                 for _ in 0..p.max_cuts {
                     match best_cut(
                         &poly,
-                        &rooms[k],
-                        &room_pts,
+                        &room_pts.pts,
+                        room_pts,
                         ceilings[k],
                         walls,
                         &storey,
@@ -104,7 +104,7 @@ pub fn cut_rooms(
             // wall, every cut fronts the next rooms' floor too), each in turn on its own, on
             // the outline the ones before it left.
             let cut_extended = |start: &LinePoly| -> (LinePoly, usize) {
-                let free = free_edges(start, &room_pts, walls);
+                let free = free_edges(start, room_pts, walls);
                 if let Some(r) = try_ext(start, &free) {
                     return r;
                 }
@@ -130,7 +130,7 @@ pub fn cut_rooms(
             let (mut best, mut n) = cut_extended(poly);
             if let Some(b) = boxes.get(k).and_then(|b| b.as_ref()) {
                 let (cb, nb) = cut_extended(b);
-                if nb > 0 && fit(&cb, &rooms[k]) > fit(&best, &rooms[k]) {
+                if nb > 0 && fit(&cb, &room_pts.pts) > fit(&best, &room_pts.pts) {
                     tracing::debug!("the cut box fits the room better than its notches");
                     (best, n) = (cb, nb);
                 }
@@ -621,6 +621,7 @@ mod tests {
             }
         }
         let p = crate::Config::default().cuts;
+        let room = RoomPoints::new(room);
         let (cut, n) = cut_rooms(&[poly], &[None], &[room], &[2.7], &walls, &[0.0], &[0], &p);
         assert_eq!(n, 1);
         let cut = &cut[0];

@@ -154,7 +154,7 @@ pub fn frames(walls: &ClassPoints, p: &Params) -> Vec<f64> {
 pub fn room_frames(
     walls: &ClassPoints,
     frames: &[f64],
-    rooms: &[Vec<[f64; 2]>],
+    rooms: &[&[[f64; 2]]],
     p: &Params,
 ) -> Vec<usize> {
     if frames.len() < 2 {
@@ -166,7 +166,7 @@ pub fn room_frames(
     let key = |q: [f64; 2]| ((q[0] / c).floor() as i64, (q[1] / c).floor() as i64);
     let mut near: BTreeMap<(i64, i64), Vec<usize>> = BTreeMap::new();
     for (r, pts) in rooms.iter().enumerate() {
-        for q in pts {
+        for q in pts.iter() {
             let v = near.entry(key(*q)).or_default();
             if v.last() != Some(&r) && !v.contains(&r) {
                 v.push(r);
@@ -279,7 +279,8 @@ mod tests {
             }
             v
         };
-        let rooms = vec![fill(&|x, y| [x, y], 10.0, 6.0), fill(&at, 8.0, 4.0)];
+        let rooms = [fill(&|x, y| [x, y], 10.0, 6.0), fill(&at, 8.0, 4.0)];
+        let rooms: Vec<&[[f64; 2]]> = rooms.iter().map(|r| r.as_slice()).collect();
         assert_eq!(room_frames(&walls, &f, &rooms, &p), vec![0, 1]);
         // Off: the main frame only.
         let off = crate::config::Directions {

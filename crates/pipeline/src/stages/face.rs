@@ -47,12 +47,12 @@ pub struct Neighbours {
 }
 
 impl Neighbours {
-    pub fn new(rooms: &[Vec<[f64; 2]>]) -> Neighbours {
-        let xy: Vec<[f64; 2]> = rooms.iter().flatten().copied().collect();
+    pub fn new<R: AsRef<[[f64; 2]]>>(rooms: &[R]) -> Neighbours {
+        let xy: Vec<[f64; 2]> = rooms.iter().flat_map(|r| r.as_ref()).copied().collect();
         let room: Vec<u32> = rooms
             .iter()
             .enumerate()
-            .flat_map(|(r, pts)| std::iter::repeat_n(r as u32, pts.len()))
+            .flat_map(|(r, pts)| std::iter::repeat_n(r as u32, pts.as_ref().len()))
             .collect();
         let grid = Grid::new(&xy, 0.5);
         let items = grid.items();
