@@ -11,10 +11,12 @@ use rayon::prelude::*;
 
 fn inside_z(pts: &ClassPoints, poly: &[[f64; 2]], r: &Rect) -> Vec<f64> {
     let mut z = Vec::new();
-    pts.grid.for_each_in(r, |i| {
-        let p = pts.xy[i];
+    // In the grid's cell order (the same points in the same order as `for_each_in`).
+    let packed = pts.packed();
+    pts.grid.for_each_slot_in(r, |k| {
+        let p = packed.xy[k];
         if r.contains(p) && spacewise_model::geom::contains(poly, p) {
-            z.push(pts.z[i]);
+            z.push(packed.z[k]);
         }
     });
     z
@@ -24,9 +26,10 @@ fn inside_z(pts: &ClassPoints, poly: &[[f64; 2]], r: &Rect) -> Vec<f64> {
 fn around<'a>(wz: &'a mut Option<Vec<f64>>, walls: &ClassPoints, r: &Rect) -> &'a mut Vec<f64> {
     wz.get_or_insert_with(|| {
         let mut z = Vec::new();
-        walls.grid.for_each_in(r, |i| {
-            if r.contains(walls.xy[i]) {
-                z.push(walls.z[i]);
+        let packed = walls.packed();
+        walls.grid.for_each_slot_in(r, |k| {
+            if r.contains(packed.xy[k]) {
+                z.push(packed.z[k]);
             }
         });
         z

@@ -55,12 +55,14 @@ pub struct FrameWall {
 fn across(walls: &ClassPoints, dir: Dir, a0: f64, a1: f64, c: f64, half: f64) -> Vec<(f64, f64)> {
     let b = dir.band(a0, a1, c - half, c + half);
     let mut out = Vec::new();
-    walls.grid.for_each_in(&b, |i| {
-        let p = walls.xy[i];
+    // In the grid's cell order (the same points in the same order as `for_each_in`).
+    let packed = walls.packed();
+    walls.grid.for_each_slot_in(&b, |k| {
+        let p = packed.xy[k];
         if b.contains(p) {
             let (a, d) = (dir.along(p), dir.across(p) - c);
             if a >= a0 && a <= a1 && d.abs() <= half {
-                out.push((d, walls.z[i]));
+                out.push((d, packed.z[k]));
             }
         }
     });

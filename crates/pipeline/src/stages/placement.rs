@@ -15,6 +15,7 @@ use super::characteristics::RoomStats;
 use super::reliability;
 use crate::config::Placement as Params;
 use crate::geometry::Rect;
+use rayon::prelude::*;
 
 /// Counts points in boxes in constant time.
 #[derive(Debug, Clone)]
@@ -36,8 +37,10 @@ impl Counter {
         let ny = ((ext.h() + 2.0 * margin) / res).ceil() as usize + 1;
         let mut sum = vec![0u32; (nx + 1) * (ny + 1)];
         for p in pts {
-            let i = (((p[0] - x0) / res).floor().max(0.0) as usize).min(nx - 1);
-            let j = (((p[1] - y0) / res).floor().max(0.0) as usize).min(ny - 1);
+            // A cast saturates below 0 (and takes NaN to 0) and truncates above: the floor
+            // clamped at 0, without the call to `floor` the target's baseline makes of it.
+            let i = (((p[0] - x0) / res) as usize).min(nx - 1);
+            let j = (((p[1] - y0) / res) as usize).min(ny - 1);
             sum[(j + 1) * (nx + 1) + i + 1] += 1;
         }
         for j in 1..=ny {
@@ -102,7 +105,7 @@ fn trial(parent: &Rect, w: f64, h: f64, side: Side, gap: f64, slide: f64) -> Rec
 /// Places every room; `primaries` from [`super::primary::primary_rooms`].
 pub fn place_rooms(stats: &[RoomStats], primaries: &[usize], p: &Params) -> Vec<Placed> {
     let counters: Vec<Counter> = stats
-        .iter()
+        .par_iter()
         .map(|s| Counter::new(&s.points, &s.extent, p.d2 / 2.0))
         .collect();
     let mut placed: Vec<Option<Placed>> = vec![None; stats.len()];
