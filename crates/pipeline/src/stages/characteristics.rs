@@ -36,19 +36,15 @@ pub fn remove_leaks(rooms: &[Vec<[f64; 2]>], p: &Params) -> Vec<Vec<[f64; 2]>> {
     if p.leak_cell <= 0.0 || rooms.len() < 2 {
         return rooms.to_vec();
     }
-    let cell = |q: &[f64; 2]| {
-        (
-            (q[0] / p.leak_cell).floor() as i64,
-            (q[1] / p.leak_cell).floor() as i64,
-        )
-    };
-    // Each room's points per cell, the rooms in parallel.
+    let cell = |q: &[f64; 2]| (floor_i64(q[0] / p.leak_cell), floor_i64(q[1] / p.leak_cell));
+    // Each room's points per cell, the rooms in parallel; a run of points in one cell (a scan
+    // line's) is counted at once.
     let counts: Vec<CellMap<(i64, i64), u32>> = rooms
         .par_iter()
         .map(|pts| {
             let mut n: CellMap<(i64, i64), u32> = CellMap::default();
-            for q in pts {
-                *n.entry(cell(q)).or_insert(0) += 1;
+            for (c, run) in runs(pts.iter().map(cell)) {
+                *n.entry(c).or_insert(0) += run as u32;
             }
             n
         })
@@ -101,12 +97,47 @@ pub fn remove_leaks(rooms: &[Vec<[f64; 2]>], p: &Params) -> Vec<Vec<[f64; 2]>> {
                 .filter(|g| g.0 * 4 >= top)
                 .flat_map(|g| g.1)
                 .collect();
+            let mut last = None;
             pts.iter()
                 .copied()
-                .filter(|q| keep.contains(&cell(q)))
+                .filter(|q| {
+                    let c = cell(q);
+                    match last {
+                        Some((l, k)) if l == c => k,
+                        _ => {
+                            let k = keep.contains(&c);
+                            last = Some((c, k));
+                            k
+                        }
+                    }
+                })
                 .collect()
         })
         .collect()
+}
+
+/// `t.floor() as i64`, without the call to `floor` the target's baseline makes of it: the cast
+/// truncates towards zero (saturating, NaN to 0), one less below zero where that moved up.
+fn floor_i64(t: f64) -> i64 {
+    let i = t as i64;
+    if (i as f64) > t {
+        i.saturating_sub(1)
+    } else {
+        i
+    }
+}
+
+/// Runs of equal values, as (value, length).
+fn runs<T: PartialEq + Copy>(v: impl Iterator<Item = T>) -> impl Iterator<Item = (T, usize)> {
+    let mut v = v.peekable();
+    std::iter::from_fn(move || {
+        let first = v.next()?;
+        let mut n = 1;
+        while v.next_if(|x| *x == first).is_some() {
+            n += 1;
+        }
+        Some((first, n))
+    })
 }
 
 /// Keeps each space's points in the wall-bounded regions it owns (see the module docs).
@@ -190,9 +221,9 @@ pub fn split_by_walls(
         .collect();
     let mut votes: CellMap<u32, Vec<usize>> = CellMap::default();
     for (r, l) in labels.iter().enumerate() {
-        for g in l.iter().flatten() {
-            let v = votes.entry(*g).or_insert_with(|| vec![0; rooms.len()]);
-            v[r] += 1;
+        for (g, n) in runs(l.iter().flatten().copied()) {
+            let v = votes.entry(g).or_insert_with(|| vec![0; rooms.len()]);
+            v[r] += n;
         }
     }
     // Owner: the space with the largest share of its own points in the region (a leak is a
@@ -220,9 +251,18 @@ pub fn split_by_walls(
             // A space keeps the regions it owns and the one holding at least half its points
             // (a region the walls did not close may be shared by several rooms).
             let keep = |g: u32| owner[&g] == r || votes[&g][r] as f64 >= 0.5 * totals[r];
+            let mut last = None;
             pts.iter()
                 .zip(&labels[r])
-                .filter(|(_, g)| g.is_some_and(keep))
+                .filter(|(_, g)| match (**g, last) {
+                    (None, _) => false,
+                    (Some(g), Some((l, k))) if l == g => k,
+                    (Some(g), _) => {
+                        let k = keep(g);
+                        last = Some((g, k));
+                        k
+                    }
+                })
                 .map(|(p, _)| *p)
                 .collect()
         })
@@ -306,6 +346,35 @@ pub fn derive_adjacency(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn floor_i64_is_the_floor() {
+        for t in [
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.0,
+            -1.0,
+            -1.5,
+            2.999,
+            -2.999,
+            1e17,
+            -1e17,
+            1e30,
+            -1e30,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ] {
+            assert_eq!(floor_i64(t), t.floor() as i64, "{t}");
+        }
+        let v = [1, 1, 2, 1, 1, 1];
+        assert_eq!(
+            runs(v.iter().copied()).collect::<Vec<_>>(),
+            vec![(1, 2), (2, 1), (1, 3)]
+        );
+    }
 
     fn fill(r: Rect, step: f64) -> Vec<[f64; 2]> {
         let mut v = Vec::new();
