@@ -168,6 +168,30 @@ impl Grid {
     }
 }
 
+/// `t.floor() as i64`, without the call to `floor` the target's baseline makes of it: the cast
+/// truncates towards zero (saturating, NaN to 0), one less below zero where that moved up.
+pub fn floor_i64(t: f64) -> i64 {
+    let i = t as i64;
+    if (i as f64) > t {
+        i.saturating_sub(1)
+    } else {
+        i
+    }
+}
+
+/// Runs of equal values, as (value, length).
+pub fn runs<T: PartialEq + Copy>(v: impl Iterator<Item = T>) -> impl Iterator<Item = (T, usize)> {
+    let mut v = v.peekable();
+    std::iter::from_fn(move || {
+        let first = v.next()?;
+        let mut n = 1;
+        while v.next_if(|x| *x == first).is_some() {
+            n += 1;
+        }
+        Some((first, n))
+    })
+}
+
 /// The 4-neighbours of cell `k` of an `nx` × `ny` row-major grid.
 pub fn neighbours4(k: usize, nx: usize, ny: usize) -> impl Iterator<Item = usize> {
     let (i, j) = (k % nx, k / nx);
@@ -215,6 +239,35 @@ pub fn largest_component(keep: &[bool], nx: usize, ny: usize) -> Option<Vec<bool
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn floor_i64_is_the_floor() {
+        for t in [
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.0,
+            -1.0,
+            -1.5,
+            2.999,
+            -2.999,
+            1e17,
+            -1e17,
+            1e30,
+            -1e30,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ] {
+            assert_eq!(floor_i64(t), t.floor() as i64, "{t}");
+        }
+        let v = [1, 1, 2, 1, 1, 1];
+        assert_eq!(
+            runs(v.iter().copied()).collect::<Vec<_>>(),
+            vec![(1, 2), (2, 1), (1, 3)]
+        );
+    }
 
     #[test]
     fn grid_finds_points_in_a_box() {

@@ -14,7 +14,9 @@ mod rect;
 mod rectpoly;
 
 pub use dir::Dir;
-pub use grid::{largest_component, neighbours4, CellHasher, CellMap, CellSet, Grid};
+pub use grid::{
+    floor_i64, largest_component, neighbours4, runs, CellHasher, CellMap, CellSet, Grid,
+};
 pub use linepoly::{Line, LineEdge, LinePoly};
 pub use quantile::quantile;
 pub use rect::{axis_points, Rect};

@@ -16,7 +16,7 @@
 //! `1 - extent_trim` quantiles of x and y, so a few stray points cannot stretch a room.
 
 use crate::config::Characteristics as Params;
-use crate::geometry::{quantile, CellMap, CellSet, Rect};
+use crate::geometry::{floor_i64, quantile, runs, CellMap, CellSet, Rect};
 use rayon::prelude::*;
 use std::collections::VecDeque;
 
@@ -114,30 +114,6 @@ pub fn remove_leaks(rooms: &[Vec<[f64; 2]>], p: &Params) -> Vec<Vec<[f64; 2]>> {
                 .collect()
         })
         .collect()
-}
-
-/// `t.floor() as i64`, without the call to `floor` the target's baseline makes of it: the cast
-/// truncates towards zero (saturating, NaN to 0), one less below zero where that moved up.
-fn floor_i64(t: f64) -> i64 {
-    let i = t as i64;
-    if (i as f64) > t {
-        i.saturating_sub(1)
-    } else {
-        i
-    }
-}
-
-/// Runs of equal values, as (value, length).
-fn runs<T: PartialEq + Copy>(v: impl Iterator<Item = T>) -> impl Iterator<Item = (T, usize)> {
-    let mut v = v.peekable();
-    std::iter::from_fn(move || {
-        let first = v.next()?;
-        let mut n = 1;
-        while v.next_if(|x| *x == first).is_some() {
-            n += 1;
-        }
-        Some((first, n))
-    })
 }
 
 /// Keeps each space's points in the wall-bounded regions it owns (see the module docs).
@@ -346,35 +322,6 @@ pub fn derive_adjacency(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn floor_i64_is_the_floor() {
-        for t in [
-            0.0,
-            -0.0,
-            0.5,
-            -0.5,
-            1.0,
-            -1.0,
-            -1.5,
-            2.999,
-            -2.999,
-            1e17,
-            -1e17,
-            1e30,
-            -1e30,
-            f64::NAN,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-        ] {
-            assert_eq!(floor_i64(t), t.floor() as i64, "{t}");
-        }
-        let v = [1, 1, 2, 1, 1, 1];
-        assert_eq!(
-            runs(v.iter().copied()).collect::<Vec<_>>(),
-            vec![(1, 2), (2, 1), (1, 3)]
-        );
-    }
 
     fn fill(r: Rect, step: f64) -> Vec<[f64; 2]> {
         let mut v = Vec::new();

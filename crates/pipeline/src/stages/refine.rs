@@ -16,7 +16,7 @@
 
 use crate::config::{CellTest, Refine as Params};
 use crate::geometry::{largest_component, neighbours4, outline_cells, quantile, Rect, RectPoly};
-use std::collections::{HashSet, VecDeque};
+use std::collections::VecDeque;
 
 /// The refined outline of a room whose box is `r`, or `None` when the box stays.
 pub fn refine(r: &Rect, pts: &[[f64; 2]], p: &Params) -> Option<RectPoly> {
@@ -55,16 +55,19 @@ pub fn refine(r: &Rect, pts: &[[f64; 2]], p: &Params) -> Option<RectPoly> {
                 (cw / sub).round().max(1.0) as usize,
                 (ch / sub).round().max(1.0) as usize,
             );
-            let mut seen: HashSet<(usize, usize)> = HashSet::new();
+            // The sub-cells that hold a point (row-major, `nx * sx` to a row).
+            let wide = nx * sx;
+            let mut seen = vec![false; wide * ny * sy];
             for q in pts {
                 if r.contains(*q) {
                     let i = (((q[0] - r.x0) / (cw / sx as f64)) as usize).min(nx * sx - 1);
                     let j = (((q[1] - r.y0) / (ch / sy as f64)) as usize).min(ny * sy - 1);
-                    seen.insert((i, j));
+                    seen[j * wide + i] = true;
                 }
             }
             let mut cov = vec![0usize; nx * ny];
-            for (i, j) in seen {
+            for (k, _) in seen.iter().enumerate().filter(|(_, &s)| s) {
+                let (i, j) = (k % wide, k / wide);
                 cov[(j / sy) * nx + i / sx] += 1;
             }
             cov.iter()
