@@ -98,20 +98,20 @@ pub fn remove_leaks(rooms: &[Vec<[f64; 2]>], p: &Params) -> Vec<Vec<[f64; 2]>> {
                 .flat_map(|g| g.1)
                 .collect();
             let mut last = None;
-            pts.iter()
-                .copied()
-                .filter(|q| {
-                    let c = cell(q);
-                    match last {
-                        Some((l, k)) if l == c => k,
-                        _ => {
-                            let k = keep.contains(&c);
-                            last = Some((c, k));
-                            k
-                        }
+            // At most all of them: no regrowing on the way.
+            let mut out = Vec::with_capacity(pts.len());
+            out.extend(pts.iter().copied().filter(|q| {
+                let c = cell(q);
+                match last {
+                    Some((l, k)) if l == c => k,
+                    _ => {
+                        let k = keep.contains(&c);
+                        last = Some((c, k));
+                        k
                     }
-                })
-                .collect()
+                }
+            }));
+            out
         })
         .collect()
 }
@@ -228,19 +228,22 @@ pub fn split_by_walls(
             // (a region the walls did not close may be shared by several rooms).
             let keep = |g: u32| owner[&g] == r || votes[&g][r] as f64 >= 0.5 * totals[r];
             let mut last = None;
-            pts.iter()
-                .zip(&labels[r])
-                .filter(|(_, g)| match (**g, last) {
-                    (None, _) => false,
-                    (Some(g), Some((l, k))) if l == g => k,
-                    (Some(g), _) => {
-                        let k = keep(g);
-                        last = Some((g, k));
-                        k
-                    }
-                })
-                .map(|(p, _)| *p)
-                .collect()
+            let mut out = Vec::with_capacity(pts.len());
+            out.extend(
+                pts.iter()
+                    .zip(&labels[r])
+                    .filter(|(_, g)| match (**g, last) {
+                        (None, _) => false,
+                        (Some(g), Some((l, k))) if l == g => k,
+                        (Some(g), _) => {
+                            let k = keep(g);
+                            last = Some((g, k));
+                            k
+                        }
+                    })
+                    .map(|(p, _)| *p),
+            );
+            out
         })
         .collect()
 }

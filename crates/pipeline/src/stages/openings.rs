@@ -206,6 +206,10 @@ struct View<'a> {
     /// How far in front of each face points hide it.
     depth: [f64; 2],
     wall_pts: Vec<[f64; 3]>,
+    /// `wall_pts` by their place along the wall, made when a candidate is first measured: its
+    /// jambs, sill, lintel and reveals read only the points along its stretch (quantiles and
+    /// counts, which do not depend on the points' order).
+    by_along: std::sync::OnceLock<Vec<[f64; 3]>>,
     /// Per side, (along, height above the base) of the points that occupy its face (wall
     /// points on it, and clutter flat against it) and of those that hide it (standing in
     /// front of it, up to `depth`): sorted out once for every image scale.
@@ -266,6 +270,7 @@ impl<'a> View<'a> {
             tol_out: p.face_tolerance,
             depth: [0.0; 2],
             wall_pts: Vec::new(),
+            by_along: std::sync::OnceLock::new(),
             marks: [Vec::new(), Vec::new()],
             hides: [Vec::new(), Vec::new()],
             floor_pts: Vec::new(),
@@ -346,6 +351,17 @@ impl<'a> View<'a> {
             }
         }
         Some(v)
+    }
+
+    /// The wall points with `lo <= along <= hi`.
+    fn along_in(&self, lo: f64, hi: f64) -> impl Iterator<Item = &[f64; 3]> {
+        let sorted = self.by_along.get_or_init(|| {
+            let mut v = self.wall_pts.clone();
+            v.sort_unstable_by(|a, b| a[0].total_cmp(&b[0]));
+            v
+        });
+        let start = sorted.partition_point(|x| x[0] < lo);
+        sorted[start..].iter().take_while(move |x| x[0] <= hi)
     }
 
     /// Which side a point at `across` lies on, and its distance from that side's face
@@ -788,7 +804,7 @@ fn candidate(group: &[usize], im: &Images, p: &Params) -> Option<Cand> {
 /// The candidate's edges measured from the points around it, and its evidence.
 fn measure(v: &View, im: &Images, c: &Cand, p: &Params) -> Option<FrameOpening> {
     let (index, w, img, faces, el, half) = (v.index, v.w, &im.img, &im.faces, v.el, v.half);
-    let (wall_pts, floor_pts, door_window) = (&v.wall_pts, &v.floor_pts, &v.door_window);
+    let (floor_pts, door_window) = (&v.floor_pts, &v.door_window);
     let stretches = &v.stretches;
     let cell = img.cell;
     let base = w.base;
@@ -801,8 +817,8 @@ fn measure(v: &View, im: &Images, c: &Cand, p: &Params) -> Option<FrameOpening> 
     // Jambs: where the wall points beside the gap end, at heights well inside it.
     let (zl, zh) = (bottom + win, top - win);
     let edge = |lo: f64, hi: f64, q: f64| -> Option<f64> {
-        let mut v: Vec<f64> = wall_pts
-            .iter()
+        let mut v: Vec<f64> = v
+            .along_in(lo, hi)
             .filter(|x| {
                 body(x) && x[0] >= lo && x[0] <= hi && x[2] - base >= zl && x[2] - base <= zh
             })
@@ -819,8 +835,8 @@ fn measure(v: &View, im: &Images, c: &Cand, p: &Params) -> Option<FrameOpening> 
     // Sill and lintel, likewise, over the middle of the opening's width.
     let (al, ah) = (left + win, right - win);
     let level = |lo: f64, hi: f64, q: f64| -> Option<f64> {
-        let mut v: Vec<f64> = wall_pts
-            .iter()
+        let mut v: Vec<f64> = v
+            .along_in(al, ah)
             .filter(|x| {
                 body(x) && x[0] >= al && x[0] <= ah && x[2] - base >= lo && x[2] - base <= hi
             })
@@ -878,8 +894,9 @@ fn measure(v: &View, im: &Images, c: &Cand, p: &Params) -> Option<FrameOpening> 
     // Reveals: points inside the wall's thickness on the opening's own jambs, sill and lintel.
     let j = (0.5 * cell).max(0.03);
     let near = |v: f64, at: f64| (v - at).abs() <= j;
-    let reveal_points = wall_pts
-        .iter()
+    // (Only points within `j` of its sides can be; a micrometre more for the rounding of `near`.)
+    let reveal_points = v
+        .along_in(left - j - 1e-6, right + j + 1e-6)
         .filter(|x| {
             let (a, z) = (x[0], x[2] - base);
             let inside_a = a >= left && a <= right;
