@@ -16,7 +16,7 @@
 //! `1 - extent_trim` quantiles of x and y, so a few stray points cannot stretch a room.
 
 use crate::config::Characteristics as Params;
-use crate::geometry::{quantile, CellMap, CellSet, Rect};
+use crate::geometry::{floor_i64, quantile, runs, CellMap, CellSet, Rect};
 use rayon::prelude::*;
 use std::collections::VecDeque;
 
@@ -36,19 +36,15 @@ pub fn remove_leaks(rooms: &[Vec<[f64; 2]>], p: &Params) -> Vec<Vec<[f64; 2]>> {
     if p.leak_cell <= 0.0 || rooms.len() < 2 {
         return rooms.to_vec();
     }
-    let cell = |q: &[f64; 2]| {
-        (
-            (q[0] / p.leak_cell).floor() as i64,
-            (q[1] / p.leak_cell).floor() as i64,
-        )
-    };
-    // Each room's points per cell, the rooms in parallel.
+    let cell = |q: &[f64; 2]| (floor_i64(q[0] / p.leak_cell), floor_i64(q[1] / p.leak_cell));
+    // Each room's points per cell, the rooms in parallel; a run of points in one cell (a scan
+    // line's) is counted at once.
     let counts: Vec<CellMap<(i64, i64), u32>> = rooms
         .par_iter()
         .map(|pts| {
             let mut n: CellMap<(i64, i64), u32> = CellMap::default();
-            for q in pts {
-                *n.entry(cell(q)).or_insert(0) += 1;
+            for (c, run) in runs(pts.iter().map(cell)) {
+                *n.entry(c).or_insert(0) += run as u32;
             }
             n
         })
@@ -101,10 +97,21 @@ pub fn remove_leaks(rooms: &[Vec<[f64; 2]>], p: &Params) -> Vec<Vec<[f64; 2]>> {
                 .filter(|g| g.0 * 4 >= top)
                 .flat_map(|g| g.1)
                 .collect();
-            pts.iter()
-                .copied()
-                .filter(|q| keep.contains(&cell(q)))
-                .collect()
+            let mut last = None;
+            // At most all of them: no regrowing on the way.
+            let mut out = Vec::with_capacity(pts.len());
+            out.extend(pts.iter().copied().filter(|q| {
+                let c = cell(q);
+                match last {
+                    Some((l, k)) if l == c => k,
+                    _ => {
+                        let k = keep.contains(&c);
+                        last = Some((c, k));
+                        k
+                    }
+                }
+            }));
+            out
         })
         .collect()
 }
@@ -190,9 +197,9 @@ pub fn split_by_walls(
         .collect();
     let mut votes: CellMap<u32, Vec<usize>> = CellMap::default();
     for (r, l) in labels.iter().enumerate() {
-        for g in l.iter().flatten() {
-            let v = votes.entry(*g).or_insert_with(|| vec![0; rooms.len()]);
-            v[r] += 1;
+        for (g, n) in runs(l.iter().flatten().copied()) {
+            let v = votes.entry(g).or_insert_with(|| vec![0; rooms.len()]);
+            v[r] += n;
         }
     }
     // Owner: the space with the largest share of its own points in the region (a leak is a
@@ -220,11 +227,23 @@ pub fn split_by_walls(
             // A space keeps the regions it owns and the one holding at least half its points
             // (a region the walls did not close may be shared by several rooms).
             let keep = |g: u32| owner[&g] == r || votes[&g][r] as f64 >= 0.5 * totals[r];
-            pts.iter()
-                .zip(&labels[r])
-                .filter(|(_, g)| g.is_some_and(keep))
-                .map(|(p, _)| *p)
-                .collect()
+            let mut last = None;
+            let mut out = Vec::with_capacity(pts.len());
+            out.extend(
+                pts.iter()
+                    .zip(&labels[r])
+                    .filter(|(_, g)| match (**g, last) {
+                        (None, _) => false,
+                        (Some(g), Some((l, k))) if l == g => k,
+                        (Some(g), _) => {
+                            let k = keep(g);
+                            last = Some((g, k));
+                            k
+                        }
+                    })
+                    .map(|(p, _)| *p),
+            );
+            out
         })
         .collect()
 }

@@ -117,15 +117,24 @@ struct Image {
 
 impl Image {
     fn col(&self, a: f64) -> Option<usize> {
-        let i = ((a - self.a0) / self.cell).floor();
-        (i >= 0.0 && (i as usize) < self.nx).then_some(i as usize)
+        index_below((a - self.a0) / self.cell, self.nx)
     }
     fn row(&self, z: f64) -> Option<usize> {
-        let j = (z / self.cell).floor();
-        (j >= 0.0 && (j as usize) < self.nz).then_some(j as usize)
+        index_below(z / self.cell, self.nz)
     }
     fn cell_of(&self, a: f64, z: f64) -> Option<usize> {
         Some(self.row(z)? * self.nx + self.col(a)?)
+    }
+}
+
+/// `t.floor()` as an index when it lies in `0..n`: a cast truncates, which for `t >= 0` is the
+/// floor (without the call to `floor` the target's baseline instructions make of it).
+fn index_below(t: f64, n: usize) -> Option<usize> {
+    if t >= 0.0 {
+        let i = t as usize;
+        (i < n).then_some(i)
+    } else {
+        None
     }
 }
 
@@ -197,7 +206,15 @@ struct View<'a> {
     /// How far in front of each face points hide it.
     depth: [f64; 2],
     wall_pts: Vec<[f64; 3]>,
-    clutter_pts: Vec<[f64; 3]>,
+    /// `wall_pts` by their place along the wall, made when a candidate is first measured: its
+    /// jambs, sill, lintel and reveals read only the points along its stretch (quantiles and
+    /// counts, which do not depend on the points' order).
+    by_along: std::sync::OnceLock<Vec<[f64; 3]>>,
+    /// Per side, (along, height above the base) of the points that occupy its face (wall
+    /// points on it, and clutter flat against it) and of those that hide it (standing in
+    /// front of it, up to `depth`): sorted out once for every image scale.
+    marks: [Vec<(f64, f64)>; 2],
+    hides: [Vec<(f64, f64)>; 2],
     floor_pts: Vec<[f64; 3]>,
     door_window: Vec<[f64; 3]>,
     /// Cell size for the face's typical density.
@@ -253,7 +270,9 @@ impl<'a> View<'a> {
             tol_out: p.face_tolerance,
             depth: [0.0; 2],
             wall_pts: Vec::new(),
-            clutter_pts: Vec::new(),
+            by_along: std::sync::OnceLock::new(),
+            marks: [Vec::new(), Vec::new()],
+            hides: [Vec::new(), Vec::new()],
             floor_pts: Vec::new(),
             door_window: Vec::new(),
             cell: p.cell_max,
@@ -271,7 +290,7 @@ impl<'a> View<'a> {
         });
         let reach = half + v.tol_out + v.depth[0].max(v.depth[1]) + 0.05;
         v.wall_pts = gather(w, clouds.walls, a0, a1, reach);
-        v.clutter_pts = gather(w, clouds.clutter, a0, a1, reach);
+        let clutter_pts = gather(w, clouds.clutter, a0, a1, reach);
         v.floor_pts = gather(w, clouds.floor, a0, a1, half);
         v.door_window = gather(w, clouds.openings, a0, a1, half + v.tol_out);
         // Density of each face: points per square metre, the 75 % quantile over 0.5 m blocks.
@@ -310,7 +329,39 @@ impl<'a> View<'a> {
         // A face image never exceeds 4 M cells, however large the wall (issue 14).
         let area = (a1 - a0).max(0.0) * w.height.max(0.0);
         v.cell = v.cell.max((area / 4e6).sqrt());
+        for q in &v.wall_pts {
+            let (s, d) = v.side_of(q[1]);
+            if v.is_face(d) {
+                v.marks[s].push((q[0], q[2] - w.base));
+            } else if d > v.tol_out + 0.02 && d <= v.depth[s] {
+                v.hides[s].push((q[0], q[2] - w.base));
+            }
+        }
+        for q in &clutter_pts {
+            let (s, d) = v.side_of(q[1]);
+            if d <= -v.tol_in || d > v.depth[s] {
+                continue;
+            }
+            // Wall points classed clutter, or something flat against the wall: the face is
+            // not open there.
+            if v.is_face(d) {
+                v.marks[s].push((q[0], q[2] - w.base));
+            } else {
+                v.hides[s].push((q[0], q[2] - w.base));
+            }
+        }
         Some(v)
+    }
+
+    /// The wall points with `lo <= along <= hi`.
+    fn along_in(&self, lo: f64, hi: f64) -> impl Iterator<Item = &[f64; 3]> {
+        let sorted = self.by_along.get_or_init(|| {
+            let mut v = self.wall_pts.clone();
+            v.sort_unstable_by(|a, b| a[0].total_cmp(&b[0]));
+            v
+        });
+        let start = sorted.partition_point(|x| x[0] < lo);
+        sorted[start..].iter().take_while(move |x| x[0] <= hi)
     }
 
     /// Which side a point at `across` lies on, and its distance from that side's face
@@ -350,45 +401,29 @@ impl<'a> View<'a> {
             let mut occupied = vec![false; n];
             let mut hidden = vec![false; n];
             // What stands in front of the face hides its cell, and below the scanner's height
-            // everything under it too (a table's shadow).
-            let mut hide = |q: &[f64; 3]| {
-                if let Some(k) = img.cell_of(q[0], q[2] - base) {
+            // everything under it too (a table's shadow): per column, the rows under the
+            // highest such cell.
+            let mut shade = vec![0usize; img.nx];
+            let mut hide = |a: f64, z: f64| {
+                if let Some(k) = img.cell_of(a, z) {
                     hidden[k] = true;
-                    if q[2] - base < p.shadow_height {
-                        let mut c = k;
-                        while c >= img.nx {
-                            c -= img.nx;
-                            hidden[c] = true;
-                        }
+                    if z < p.shadow_height {
+                        let (i, j) = (k % img.nx, k / img.nx);
+                        shade[i] = shade[i].max(j);
                     }
                 }
             };
-            for q in &self.wall_pts {
-                let (ss, d) = self.side_of(q[1]);
-                if ss != s {
-                    continue;
-                }
-                if self.is_face(d) {
-                    if let Some(k) = img.cell_of(q[0], q[2] - base) {
-                        occupied[k] = true;
-                    }
-                } else if d > self.tol_out + 0.02 && d <= self.depth[s] {
-                    hide(q);
+            for &(a, z) in &self.marks[s] {
+                if let Some(k) = img.cell_of(a, z) {
+                    occupied[k] = true;
                 }
             }
-            for q in &self.clutter_pts {
-                let (ss, d) = self.side_of(q[1]);
-                if ss != s || d <= -self.tol_in || d > self.depth[s] {
-                    continue;
-                }
-                if self.is_face(d) {
-                    // Wall points classed clutter, or something flat against the wall: the
-                    // face is not open there.
-                    if let Some(k) = img.cell_of(q[0], q[2] - base) {
-                        occupied[k] = true;
-                    }
-                } else {
-                    hide(q);
+            for &(a, z) in &self.hides[s] {
+                hide(a, z);
+            }
+            for (i, &rows) in shade.iter().enumerate() {
+                for j in 0..rows {
+                    hidden[j * img.nx + i] = true;
                 }
             }
             let mut floor_row = vec![usize::MAX; img.nx];
@@ -769,7 +804,7 @@ fn candidate(group: &[usize], im: &Images, p: &Params) -> Option<Cand> {
 /// The candidate's edges measured from the points around it, and its evidence.
 fn measure(v: &View, im: &Images, c: &Cand, p: &Params) -> Option<FrameOpening> {
     let (index, w, img, faces, el, half) = (v.index, v.w, &im.img, &im.faces, v.el, v.half);
-    let (wall_pts, floor_pts, door_window) = (&v.wall_pts, &v.floor_pts, &v.door_window);
+    let (floor_pts, door_window) = (&v.floor_pts, &v.door_window);
     let stretches = &v.stretches;
     let cell = img.cell;
     let base = w.base;
@@ -782,8 +817,8 @@ fn measure(v: &View, im: &Images, c: &Cand, p: &Params) -> Option<FrameOpening> 
     // Jambs: where the wall points beside the gap end, at heights well inside it.
     let (zl, zh) = (bottom + win, top - win);
     let edge = |lo: f64, hi: f64, q: f64| -> Option<f64> {
-        let mut v: Vec<f64> = wall_pts
-            .iter()
+        let mut v: Vec<f64> = v
+            .along_in(lo, hi)
             .filter(|x| {
                 body(x) && x[0] >= lo && x[0] <= hi && x[2] - base >= zl && x[2] - base <= zh
             })
@@ -800,8 +835,8 @@ fn measure(v: &View, im: &Images, c: &Cand, p: &Params) -> Option<FrameOpening> 
     // Sill and lintel, likewise, over the middle of the opening's width.
     let (al, ah) = (left + win, right - win);
     let level = |lo: f64, hi: f64, q: f64| -> Option<f64> {
-        let mut v: Vec<f64> = wall_pts
-            .iter()
+        let mut v: Vec<f64> = v
+            .along_in(al, ah)
             .filter(|x| {
                 body(x) && x[0] >= al && x[0] <= ah && x[2] - base >= lo && x[2] - base <= hi
             })
@@ -859,8 +894,9 @@ fn measure(v: &View, im: &Images, c: &Cand, p: &Params) -> Option<FrameOpening> 
     // Reveals: points inside the wall's thickness on the opening's own jambs, sill and lintel.
     let j = (0.5 * cell).max(0.03);
     let near = |v: f64, at: f64| (v - at).abs() <= j;
-    let reveal_points = wall_pts
-        .iter()
+    // (Only points within `j` of its sides can be; a micrometre more for the rounding of `near`.)
+    let reveal_points = v
+        .along_in(left - j - 1e-6, right + j + 1e-6)
         .filter(|x| {
             let (a, z) = (x[0], x[2] - base);
             let inside_a = a >= left && a <= right;
