@@ -40,8 +40,8 @@ pub(crate) struct Run<'a> {
     /// Each room's outline in the main frame, and for a refined room its snapped box too.
     pub outlines: Vec<LinePoly>,
     pub boxes: Vec<Option<LinePoly>>,
-    /// Each room's points indexed, in its frame (made by "adjust"; "cuts" takes those of the
-    /// rooms in the main frame, where its points are the same).
+    /// Each room's points indexed, in its frame (made by "adjust", which moves them out of
+    /// `stats`; "cuts" takes them, as they are for the rooms in the main frame).
     pub room_points: Vec<face::RoomPoints>,
     pub faces: Vec<WallFaces>,
     pub shared: BTreeSet<(usize, usize)>,
@@ -477,10 +477,12 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
             face::Neighbours::new(&pts)
         })
         .collect();
+    // The rooms' points move from their stats into their index (nothing after this stage
+    // reads them there).
     let room_points: Vec<face::RoomPoints> = run
         .stats
-        .par_iter()
-        .map(|s| face::RoomPoints::new(s.points.clone()))
+        .par_iter_mut()
+        .map(|s| face::RoomPoints::new(std::mem::take(&mut s.points)))
         .collect();
     // Rooms snapped in parallel, gathered in their order.
     let run_ref: &Run = run;
@@ -659,9 +661,11 @@ fn cuts_stage(run: &mut Run) -> Result<String, PipelineError> {
         .enumerate()
         .map(|(k, own)| {
             let a = run.frames[run.room_frame[k]];
+            // (Where "adjust" made them, it took the points out of the room's stats.)
             match own {
                 Some(r) if a == 0.0 => r,
-                _ => {
+                Some(r) => face::RoomPoints::new(r.pts.iter().map(|&p| turn(p, a)).collect()),
+                None => {
                     face::RoomPoints::new(run.stats[k].points.iter().map(|&p| turn(p, a)).collect())
                 }
             }
