@@ -104,16 +104,14 @@ pub fn ceiling_over(
 ) -> Option<f64> {
     let (s, c) = (-angle).sin_cos();
     let mut z = Vec::new();
-    // In the grid's cell order (the same points in the same order as `for_each_in`).
-    let packed = ceiling.packed();
-    ceiling.grid.for_each_slot_in(area, |k| {
-        let p = packed.xy[k];
+    ceiling.grid.for_each_in(area, |i| {
+        let p = ceiling.xy[i];
         if area.contains(p)
             && room
                 .grid
                 .occupied([c * p[0] - s * p[1], s * p[0] + c * p[1]])
         {
-            z.push(packed.z[k]);
+            z.push(ceiling.z[i]);
         }
     });
     quantile(&mut z, 0.5)
