@@ -73,7 +73,8 @@ pub fn model_files(
 
 /// [`model_files`], and after them the files `more` makes of that model and the repairs (name
 /// and bytes). The texts are made on threads of their own, side by side (`more`'s too), and
-/// written in this order once all are made.
+/// once all are made written side by side too ([`write_all`]: a failure of one is reported, in
+/// this order, after the others have been written; the transaction then drops them all).
 pub fn model_files_and(
     tx: &OutputDir,
     model: &Model,

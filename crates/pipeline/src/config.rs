@@ -115,8 +115,8 @@ pub struct Sanitize {
 }
 
 /// Splitting the input by class. Dense clouds are thinned evenly (every k-th point of a
-/// class) to a budget: the smaller of a count per square metre of the storey's plan (as storey
-/// detection measures it, in cells of `storeys.cell`) and a count in all. The stages then cost
+/// class) to a budget: the smaller of a count per square metre of the storey's plan (the 0.5 m
+/// cells its wall, floor and ceiling points cover) and a count in all. The stages then cost
 /// what the building's size asks, not the scanner's density. 0 turns a limit off.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -140,7 +140,7 @@ impl Prepare {
     /// `area` m² are `per_m2` (0 for no limit; [`Kinds::gather`](crate::scene)'s `max`).
     pub fn budget(max: usize, per_m2: f64, area: Option<f64>) -> usize {
         let by_area = match area {
-            Some(a) if per_m2 > 0.0 && a > 0.0 => (per_m2 * a).ceil().max(1.0) as usize,
+            Some(a) if per_m2 > 0.0 && a > 0.0 => (per_m2 * a).ceil() as usize,
             _ => 0,
         };
         match (max, by_area) {

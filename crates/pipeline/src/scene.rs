@@ -5,7 +5,7 @@
 //! [`crate::stages::orientation`]). Everything downstream works in this frame; only the final
 //! model is turned back into world coordinates.
 
-use crate::geometry::{CellSet, Grid};
+use crate::geometry::{floor_i64, CellSet, Grid};
 use crate::{Config, Diagnostics, Input, PipelineError};
 use rayon::prelude::*;
 use spacewise_cloud::{Class, Points, NO_SPACE};
@@ -221,36 +221,51 @@ fn plan_bounds(c: Points) -> [[f64; 2]; 2] {
 
 /// Side (m) of the cells in which [`plan_area`] counts the plan.
 const AREA_CELL: f64 = 0.5;
-/// Most floor and most ceiling points [`plan_area`] counts cells of (thinned evenly; at 0.5 m
-/// cells a storey of 10 000 m² still has five points per cell).
+/// Most points of each of the wall, floor and ceiling classes [`plan_area`] counts cells of
+/// (thinned evenly; at 0.5 m cells a storey of 10 000 m² still has five floor points per cell).
 const AREA_POINTS: usize = 100_000;
-/// Most cells of the bit map [`plan_area`] marks; a plan with more (a cloud kilometres wide)
-/// is counted in a hash set.
+/// Most cells of the bit map [`plan_area`] marks; cells spread over more (a cloud kilometres
+/// wide) are counted in a hash set.
 const AREA_MAX_BITS: usize = 1 << 24;
 
-/// The plan area (m²) the floor and ceiling points (`kinds` 1 and 2 of [`class_kinds`]) cover,
-/// in cells of [`AREA_CELL`] from `origin`; `bounds` are the cloud's. What `prepare`'s point
-/// budgets per square metre count on: a storey's size, whatever the scanner's density.
-fn plan_area(sem: Points, kinds: &Kinds, origin: [f64; 2], bounds: [[f64; 2]; 2]) -> f64 {
+/// The plan area (m²) the wall, floor and ceiling points (`kinds` 0, 1 and 2 of
+/// [`class_kinds`]) cover, in cells of [`AREA_CELL`]. What `prepare`'s point budgets per
+/// square metre count on: a storey's size, whatever the scanner's density. The walls count
+/// too, so that a floor seen only in part (or a stray floor point and no more) does not starve
+/// the walls of their points.
+fn plan_area(sem: Points, kinds: &Kinds) -> f64 {
     let cell_of = |i: usize| {
         [
-            ((sem.x[i] - origin[0]) / AREA_CELL).floor() as i64,
-            ((sem.y[i] - origin[1]) / AREA_CELL).floor() as i64,
+            floor_i64(sem.x[i] / AREA_CELL),
+            floor_i64(sem.y[i] / AREA_CELL),
         ]
     };
-    let cells: Vec<[i64; 2]> = [1, 2]
+    let cells: Vec<[i64; 2]> = [0, 1, 2]
         .iter()
         .flat_map(|&k| kinds.gather(k, AREA_POINTS, cell_of))
         .collect();
-    let side = |a: usize| ((bounds[1][a] - origin[a]) / AREA_CELL).floor() as i64 + 1;
-    let (w, h) = (side(0).max(1) as usize, side(1).max(1) as usize);
+    let (lo, hi) = cells
+        .iter()
+        .fold(([i64::MAX; 2], [i64::MIN; 2]), |(lo, hi), c| {
+            (
+                [lo[0].min(c[0]), lo[1].min(c[1])],
+                [hi[0].max(c[0]), hi[1].max(c[1])],
+            )
+        });
+    if cells.is_empty() {
+        return 0.0;
+    }
+    let side = |a: usize| usize::try_from(hi[a].abs_diff(lo[a])).map_or(usize::MAX, |d| d + 1);
+    let (w, h) = (side(0), side(1));
     let n = if w.saturating_mul(h) <= AREA_MAX_BITS {
         let mut bits = vec![false; w * h];
+        let mut n = 0;
         for c in &cells {
-            bits[c[1].clamp(0, h as i64 - 1) as usize * w + c[0].clamp(0, w as i64 - 1) as usize] =
-                true;
+            let at = (c[1] - lo[1]) as usize * w + (c[0] - lo[0]) as usize;
+            n += usize::from(!bits[at]);
+            bits[at] = true;
         }
-        bits.iter().filter(|&&b| b).count()
+        n
     } else {
         cells.iter().collect::<CellSet<_>>().len()
     };
@@ -317,7 +332,7 @@ pub(crate) fn prepare_with(
     let bounds = plan_bounds(sem);
     let origin = [bounds[0][0].floor(), bounds[0][1].floor()];
     let pc = &cfg.prepare;
-    // The classes' point indices (each class thinned on its own), and with no space-wise
+    // The classes' points (each class thinned on its own to its budget), and with no space-wise
     // cloud the labelled floor and ceiling points, from one parallel split.
     let own_spaces = input.spaces.is_none();
     let kinds = kinds
@@ -331,7 +346,7 @@ pub(crate) fn prepare_with(
     let plan_area = per_m2
         .iter()
         .any(|&d| d > 0.0)
-        .then(|| plan_area(sem, &kinds, origin, bounds));
+        .then(|| plan_area(sem, &kinds));
     let budget = |max, per_m2| crate::config::Prepare::budget(max, per_m2, plan_area);
     let max = |k: usize| match k {
         0 | 3 | 4 => budget(pc.max_wall_points, pc.wall_points_per_m2),
@@ -383,7 +398,7 @@ pub(crate) fn prepare_with(
     let only = |test: &(dyn Fn(usize) -> bool + Sync)| {
         Kinds::split(sp.len(), |i| test(i) as u8).gather(0, budget, room_point)
     };
-    // Every k-th labelled point past `prepare.max_space_points`, as the classes are thinned.
+    // Every k-th labelled point past the space budget, as the classes are thinned.
     let mut pick = if own_spaces {
         kinds.gather(5, budget, room_point)
     } else {
@@ -459,11 +474,40 @@ mod tests {
         for per in [1, 4] {
             let c = floor_and_walls(6.0, 4.0, per);
             let kinds = class_kinds(c.view(), true);
-            let b = plan_bounds(c.view());
-            let want = c.bounds().unwrap();
-            assert_eq!(b, [0, 1].map(|e| [want[e][0], want[e][1]]));
-            let area = plan_area(c.view(), &kinds, [b[0][0].floor(), b[0][1].floor()], b);
+            let area = plan_area(c.view(), &kinds);
             assert!((area - 24.0).abs() < 1e-9, "{per} per site: {area} m²");
+        }
+        // A ceiling and a wall beyond the floor count too (two cells each), and a point far
+        // away is counted in a hash set, not a bit map of the whole extent (one cell more).
+        let mut c = floor_and_walls(6.0, 4.0, 1);
+        c.push([30.2, 20.2, 3.0], Class::Ceiling, NO_SPACE);
+        c.push([30.7, 20.2, 3.0], Class::Ceiling, NO_SPACE);
+        c.push([40.2, 20.2, 1.0], Class::Wall, NO_SPACE);
+        c.push([40.2, 20.7, 1.0], Class::Wall, NO_SPACE);
+        let area = plan_area(c.view(), &class_kinds(c.view(), true));
+        assert!((area - 25.0).abs() < 1e-9, "{area} m²");
+        c.push([1e7, 20.2, 0.0], Class::Floor, NO_SPACE);
+        let area = plan_area(c.view(), &class_kinds(c.view(), true));
+        assert!((area - 25.25).abs() < 1e-9, "{area} m²");
+    }
+
+    #[test]
+    fn plan_bounds_are_the_clouds_at_any_length() {
+        for n in [1, 3, 5, 4 * 4096 + 3, (1 << 14) + 3] {
+            let mut c = spacewise_cloud::PointCloud::default();
+            for i in 0..n {
+                let t = (i as f64 * 0.37).sin();
+                c.push([t, -t, 0.0], Class::Wall, NO_SPACE);
+            }
+            // The extremes in the last, unpaired values of the last chunk.
+            c.push([-2.0, 3.0, 0.0], Class::Wall, NO_SPACE);
+            c.push([5.0, -4.0, 0.0], Class::Wall, NO_SPACE);
+            let want = c.bounds().unwrap();
+            assert_eq!(
+                plan_bounds(c.view()),
+                [0, 1].map(|e| [want[e][0], want[e][1]]),
+                "{n}"
+            );
         }
     }
 
@@ -491,11 +535,13 @@ mod tests {
 
     #[test]
     fn a_gather_is_the_sequential_filter_thinned() {
-        // Kinds over several chunks, with points in two kinds and in none.
+        // Kinds over several chunks, with points in two kinds and in none, and a kind (6) in
+        // the first and third chunks only (a rank carried over an empty chunk).
         let n = 3 * CHUNK + 1234;
         let kinds = |i: usize| -> u8 {
             let h = (i as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15) >> 59;
-            (h as u8 & 7) | if i.is_multiple_of(7) { 32 } else { 0 }
+            let sparse = i / CHUNK != 1 && i.is_multiple_of(3);
+            (h as u8 & 7) | if i.is_multiple_of(7) { 32 } else { 0 } | if sparse { 64 } else { 0 }
         };
         let requests = [
             (0, 0),
@@ -504,6 +550,8 @@ mod tests {
             (2, 10),
             (5, 1 << 30),
             (3, 5),
+            (6, 1000),
+            (6, 30_001),
         ];
         let split = Kinds::split(n, kinds);
         let got: Vec<Vec<usize>> = requests

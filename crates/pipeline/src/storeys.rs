@@ -57,8 +57,8 @@ pub struct Level {
 /// Most floor (and ceiling) heights a level search histograms; more are thinned evenly.
 const MAX_LEVEL_POINTS: usize = 250_000;
 /// Most points of a class whose plan cells measure a level's area and coverage; more are
-/// thinned evenly (at 0.5 m cells, a storey of 10 000 m² still has two or three per cell).
-const MAX_PLAN_POINTS: usize = 100_000;
+/// thinned evenly (at 0.5 m cells, a storey of 10 000 m² still has several points per cell).
+const MAX_PLAN_POINTS: usize = 250_000;
 /// Most histogram bins; a taller cloud is searched in coarser bins.
 const MAX_BINS: usize = 200_000;
 
@@ -100,10 +100,10 @@ fn class_points(
     ]
 }
 
-/// The lowest of the wall points' heights (at most [`MAX_LEVEL_POINTS`] of them, thinned evenly).
+/// The lowest of the wall points' heights.
 fn lowest_wall(c: Points, kinds: &Kinds, wall: usize) -> f64 {
     kinds
-        .gather(wall, MAX_LEVEL_POINTS, |i| c.z[i])
+        .gather(wall, 0, |i| c.z[i])
         .into_iter()
         .fold(f64::INFINITY, f64::min)
 }
