@@ -33,6 +33,10 @@ import sys, time
 t0 = time.perf_counter()
 import numpy  # whoever has arrays has numpy loaded: not the call's cost
 import spacewise
+# numpy's import starts OpenBLAS's threads, which spin for a while and take the cores from the
+# read's threads (measured: a 3 M-point read 0.257-0.267 s right after the import, 0.216-0.229
+# s a second later): whoever has numpy loaded imported it long before.
+time.sleep(1.0)
 t1 = time.perf_counter()
 c = spacewise.read(sys.argv[1])
 t2 = time.perf_counter()
