@@ -184,39 +184,29 @@ impl Kinds {
     }
 }
 
-/// `[min, max]` of x and y of a (sanitized, so finite) cloud that is not empty: what
-/// [`spacewise_cloud::Points::bounds`] gives for them, folded in chunks of four lanes without
-/// a branch, which the compiler turns into vector minima and maxima.
-fn plan_bounds(c: Points) -> [[f64; 2]; 2] {
-    let range = |col: &[f64]| {
+/// The least x and y of a (sanitized, so finite) cloud that is not empty: the minima of
+/// [`spacewise_cloud::Points::bounds`], without its maxima and z (the frame's origin needs no
+/// more), folded in chunks of four lanes without a branch, which the compiler turns into
+/// vector minima.
+fn plan_min(c: Points) -> [f64; 2] {
+    let least = |col: &[f64]| {
         col.par_chunks(1 << 14)
             .map(|chunk| {
-                let (mut lo, mut hi) = ([f64::INFINITY; 4], [f64::NEG_INFINITY; 4]);
+                let mut lo = [f64::INFINITY; 4];
                 let mut quads = chunk.chunks_exact(4);
                 for q in &mut quads {
                     for k in 0..4 {
                         lo[k] = if q[k] < lo[k] { q[k] } else { lo[k] };
-                        hi[k] = if q[k] > hi[k] { q[k] } else { hi[k] };
                     }
                 }
-                let rest = quads.remainder().iter();
-                let lo = lo
-                    .into_iter()
-                    .chain(rest.clone().copied())
-                    .fold(f64::INFINITY, f64::min);
-                let hi = hi
-                    .into_iter()
-                    .chain(rest.copied())
-                    .fold(f64::NEG_INFINITY, f64::max);
-                (lo, hi)
+                lo.into_iter()
+                    .chain(quads.remainder().iter().copied())
+                    .fold(f64::INFINITY, f64::min)
             })
-            .reduce(
-                || (f64::INFINITY, f64::NEG_INFINITY),
-                |a, b| (a.0.min(b.0), a.1.max(b.1)),
-            )
+            .reduce(|| f64::INFINITY, f64::min)
     };
-    let ((x0, x1), (y0, y1)) = rayon::join(|| range(c.x), || range(c.y));
-    [[x0, y0], [x1, y1]]
+    let (x, y) = rayon::join(|| least(c.x), || least(c.y));
+    [x, y]
 }
 
 /// Side (m) of the cells in which [`plan_area`] counts the plan.
@@ -244,6 +234,9 @@ fn plan_area(sem: Points, kinds: &Kinds) -> f64 {
         .iter()
         .flat_map(|&k| kinds.gather(k, AREA_POINTS, cell_of))
         .collect();
+    if cells.is_empty() {
+        return 0.0;
+    }
     let (lo, hi) = cells
         .iter()
         .fold(([i64::MAX; 2], [i64::MIN; 2]), |(lo, hi), c| {
@@ -252,9 +245,6 @@ fn plan_area(sem: Points, kinds: &Kinds) -> f64 {
                 [hi[0].max(c[0]), hi[1].max(c[1])],
             )
         });
-    if cells.is_empty() {
-        return 0.0;
-    }
     let side = |a: usize| usize::try_from(hi[a].abs_diff(lo[a])).map_or(usize::MAX, |d| d + 1);
     let (w, h) = (side(0), side(1));
     let n = if w.saturating_mul(h) <= AREA_MAX_BITS {
@@ -329,8 +319,7 @@ pub(crate) fn prepare_with(
             list.join(", ")
         ));
     }
-    let bounds = plan_bounds(sem);
-    let origin = [bounds[0][0].floor(), bounds[0][1].floor()];
+    let origin = plan_min(sem).map(f64::floor);
     let pc = &cfg.prepare;
     // The classes' points (each class thinned on its own to its budget), and with no space-wise
     // cloud the labelled floor and ceiling points, from one parallel split.
@@ -492,22 +481,18 @@ mod tests {
     }
 
     #[test]
-    fn plan_bounds_are_the_clouds_at_any_length() {
+    fn plan_minima_are_the_clouds_at_any_length() {
         for n in [1, 3, 5, 4 * 4096 + 3, (1 << 14) + 3] {
             let mut c = spacewise_cloud::PointCloud::default();
             for i in 0..n {
                 let t = (i as f64 * 0.37).sin();
                 c.push([t, -t, 0.0], Class::Wall, NO_SPACE);
             }
-            // The extremes in the last, unpaired values of the last chunk.
+            // The minima among the last chunk's last values (y's in its unpaired one).
             c.push([-2.0, 3.0, 0.0], Class::Wall, NO_SPACE);
             c.push([5.0, -4.0, 0.0], Class::Wall, NO_SPACE);
             let want = c.bounds().unwrap();
-            assert_eq!(
-                plan_bounds(c.view()),
-                [0, 1].map(|e| [want[e][0], want[e][1]]),
-                "{n}"
-            );
+            assert_eq!(plan_min(c.view()), [want[0][0], want[0][1]], "{n}");
         }
     }
 
