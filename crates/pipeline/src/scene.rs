@@ -5,7 +5,7 @@
 //! [`crate::stages::orientation`]). Everything downstream works in this frame; only the final
 //! model is turned back into world coordinates.
 
-use crate::geometry::{floor_i64, CellSet, Grid};
+use crate::geometry::{count_cells, floor_i64, Grid};
 use crate::{Config, Diagnostics, Input, PipelineError};
 use rayon::prelude::*;
 use spacewise_cloud::{Class, Points, NO_SPACE};
@@ -83,6 +83,10 @@ pub struct Scene {
 /// Points per chunk of the parallel passes of [`Kinds`].
 const CHUNK: usize = 1 << 16;
 
+/// A want of [`Kinds::gather_each`]: its kind, its step, and per chunk the points to skip
+/// and to keep.
+type Plan = (usize, usize, Vec<(usize, usize)>);
+
 /// Each chunk's points of each kind (offsets from the chunk's start), from one parallel pass
 /// over a cloud of `n` points: what [`Kinds::gather`] thins, and what storey detection hands
 /// on to `prepare` when a cloud is one storey (the same split, made once).
@@ -143,43 +147,83 @@ impl Kinds {
     /// at most `max` remain (0: all). Each chunk knows the rank its first point of the kind
     /// has, so that the result is the sequential filter's whatever the threads; the chunks
     /// are gathered in parallel.
-    pub(crate) fn gather<T: Send>(
+    pub(crate) fn gather<T: Send + Sync + Copy + Default>(
         &self,
         k: usize,
         max: usize,
         f: impl Fn(usize) -> T + Sync,
     ) -> Vec<T> {
-        let total = self.count(k);
-        let step = if max == 0 || total <= max {
-            1
-        } else {
-            total.div_ceil(max)
-        };
-        let mut first = Vec::with_capacity(self.lists.len());
-        let mut rank = 0;
-        for l in &self.lists {
-            first.push(rank);
-            rank += l[k].len();
-        }
-        let parts: Vec<Vec<T>> = self
-            .lists
-            .par_iter()
-            .zip(first)
-            .enumerate()
-            .map(|(c, (l, rank))| {
-                // The first of the chunk's points whose rank is a multiple of the step.
-                let skip = (step - rank % step) % step;
-                l[k].iter()
-                    .skip(skip)
-                    .step_by(step)
-                    .map(|&o| f(c * CHUNK + o as usize))
-                    .collect()
+        self.gather_each(&[(k, max)], f).pop().unwrap_or_default()
+    }
+
+    /// [`Kinds::gather`] of several (kind, most points) at once, in one parallel pass over the
+    /// chunks (a chunk's points are read for all of them while they are in the cache). Each
+    /// chunk writes its points straight into its place in the results: no copy, and the new
+    /// memory's first touch (slow on a virtual machine) shared by the threads.
+    pub(crate) fn gather_each<T: Send + Sync + Copy + Default>(
+        &self,
+        wants: &[(usize, usize)],
+        f: impl Fn(usize) -> T + Sync,
+    ) -> Vec<Vec<T>> {
+        // Per want: its kind, its step, and per chunk the points to skip and to keep.
+        let plans: Vec<Plan> = wants
+            .iter()
+            .map(|&(k, max)| {
+                let total = self.count(k);
+                let step = if max == 0 || total <= max {
+                    1
+                } else {
+                    total.div_ceil(max)
+                };
+                let mut rank = 0;
+                let per = self
+                    .lists
+                    .iter()
+                    .map(|l| {
+                        let n = l[k].len();
+                        // The first of the chunk's points whose rank is a multiple of the step.
+                        let skip = (step - rank % step) % step;
+                        rank += n;
+                        (
+                            skip,
+                            if skip >= n {
+                                0
+                            } else {
+                                (n - skip - 1) / step + 1
+                            },
+                        )
+                    })
+                    .collect();
+                (k, step, per)
             })
             .collect();
-        let mut out = Vec::with_capacity(total.div_ceil(step));
-        for p in parts {
-            out.extend(p);
+        let mut out: Vec<Vec<T>> = plans
+            .iter()
+            .map(|(_, _, per)| vec![T::default(); per.iter().map(|p| p.1).sum()])
+            .collect();
+        // Each chunk's place in each result.
+        let mut places: Vec<Vec<&mut [T]>> = (0..self.lists.len())
+            .map(|_| Vec::with_capacity(wants.len()))
+            .collect();
+        for (o, (_, _, per)) in out.iter_mut().zip(&plans) {
+            let mut rest: &mut [T] = o;
+            for (place, &(_, n)) in places.iter_mut().zip(per) {
+                let (head, tail) = std::mem::take(&mut rest).split_at_mut(n);
+                place.push(head);
+                rest = tail;
+            }
         }
+        places
+            .into_par_iter()
+            .enumerate()
+            .for_each(|(c, mut place)| {
+                for (dst, (k, step, per)) in place.iter_mut().zip(&plans) {
+                    let from = self.lists[c][*k].iter().skip(per[c].0).step_by(*step);
+                    for (d, &o) in dst.iter_mut().zip(from) {
+                        *d = f(c * CHUNK + o as usize);
+                    }
+                }
+            });
         out
     }
 }
@@ -214,10 +258,6 @@ const AREA_CELL: f64 = 0.5;
 /// Most points of each of the wall, floor and ceiling classes [`plan_area`] counts cells of
 /// (thinned evenly; at 0.5 m cells a storey of 10 000 m² still has five floor points per cell).
 const AREA_POINTS: usize = 100_000;
-/// Most cells of the bit map [`plan_area`] marks; cells spread over more (a cloud kilometres
-/// wide) are counted in a hash set.
-const AREA_MAX_BITS: usize = 1 << 24;
-
 /// The plan area (m²) the wall, floor and ceiling points (`kinds` 0, 1 and 2 of
 /// [`class_kinds`]) cover, in cells of [`AREA_CELL`]. What `prepare`'s point budgets per
 /// square metre count on: a storey's size, whatever the scanner's density. The walls count
@@ -230,35 +270,11 @@ fn plan_area(sem: Points, kinds: &Kinds) -> f64 {
             floor_i64(sem.y[i] / AREA_CELL),
         ]
     };
-    let cells: Vec<[i64; 2]> = [0, 1, 2]
-        .iter()
-        .flat_map(|&k| kinds.gather(k, AREA_POINTS, cell_of))
-        .collect();
-    if cells.is_empty() {
-        return 0.0;
-    }
-    let (lo, hi) = cells
-        .iter()
-        .fold(([i64::MAX; 2], [i64::MIN; 2]), |(lo, hi), c| {
-            (
-                [lo[0].min(c[0]), lo[1].min(c[1])],
-                [hi[0].max(c[0]), hi[1].max(c[1])],
-            )
-        });
-    let side = |a: usize| usize::try_from(hi[a].abs_diff(lo[a])).map_or(usize::MAX, |d| d + 1);
-    let (w, h) = (side(0), side(1));
-    let n = if w.saturating_mul(h) <= AREA_MAX_BITS {
-        let mut bits = vec![false; w * h];
-        let mut n = 0;
-        for c in &cells {
-            let at = (c[1] - lo[1]) as usize * w + (c[0] - lo[0]) as usize;
-            n += usize::from(!bits[at]);
-            bits[at] = true;
-        }
-        n
-    } else {
-        cells.iter().collect::<CellSet<_>>().len()
-    };
+    let cells = kinds.gather_each(
+        &[(0, AREA_POINTS), (1, AREA_POINTS), (2, AREA_POINTS)],
+        cell_of,
+    );
+    let n = count_cells(cells.iter().flatten().copied());
     n as f64 * AREA_CELL * AREA_CELL
 }
 
@@ -346,9 +362,17 @@ pub(crate) fn prepare_with(
         return Err(PipelineError::NoWalls);
     }
     let shifted = |i: usize| [sem.x[i] - origin[0], sem.y[i] - origin[1]];
-    let wall_shifted: Vec<[f64; 2]> = kinds.gather(0, max(0), shifted);
+    // The five classes' points, and with no space-wise cloud the labelled floor and ceiling
+    // points (kind 5), in one pass over the cloud: (position from the origin, height, space).
+    let mut wants: Vec<(usize, usize)> = (0..5).map(|k| (k, max(k))).collect();
+    if own_spaces {
+        wants.push((5, max(5)));
+    }
+    let mut xy = kinds.gather_each(&wants, shifted);
+    let z = kinds.gather_each(&wants[..5], |i| sem.z[i]);
+    let own_space = own_spaces.then(|| kinds.gather(5, max(5), |i| sem.space[i]));
     let angle = if cfg.orientation.auto {
-        crate::stages::orientation::dominant_angle(&wall_shifted)
+        crate::stages::orientation::dominant_angle(&xy[0])
     } else {
         cfg.orientation.angle_deg.to_radians()
     };
@@ -357,16 +381,14 @@ pub(crate) fn prepare_with(
     // point (the same numbers).
     let (sin, cos) = angle.sin_cos();
     let rot = |p: [f64; 2]| [cos * p[0] + sin * p[1], -sin * p[0] + cos * p[1]];
-    let class_points = |k: usize| -> ClassPoints {
-        let xy: Vec<[f64; 2]> = if k == 0 {
-            wall_shifted.par_iter().map(|&p| rot(p)).collect()
-        } else {
-            kinds.gather(k, max(k), |i| rot(shifted(i)))
-        };
-        let z: Vec<f64> = kinds.gather(k, max(k), |i| sem.z[i]);
-        ClassPoints::new(xy, z)
-    };
-    let mut classes: Vec<ClassPoints> = (0..5).into_par_iter().map(class_points).collect();
+    xy.par_iter_mut()
+        .for_each(|v| v.par_iter_mut().for_each(|p| *p = rot(*p)));
+    let own_rooms = own_space.zip(own_spaces.then(|| xy.pop()).flatten());
+    let mut classes: Vec<ClassPoints> = xy
+        .into_par_iter()
+        .zip(z)
+        .map(|(xy, z)| ClassPoints::new(xy, z))
+        .collect();
     let openings = classes.pop().unwrap();
     let clutter = classes.pop().unwrap();
     let ceiling = classes.pop().unwrap();
@@ -388,12 +410,11 @@ pub(crate) fn prepare_with(
         Kinds::split(sp.len(), |i| test(i) as u8).gather(0, budget, room_point)
     };
     // Every k-th labelled point past the space budget, as the classes are thinned.
-    let mut pick = if own_spaces {
-        kinds.gather(5, budget, room_point)
-    } else {
-        only(&|i| {
+    let mut pick = match own_rooms {
+        Some((space, xy)) => space.into_iter().zip(xy).collect(),
+        None => only(&|i| {
             labelled(i) && (!use_class || matches!(sp.class[i], Class::Floor | Class::Ceiling))
-        })
+        }),
     };
     drop(kinds);
     if pick.is_empty() {

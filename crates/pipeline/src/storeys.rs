@@ -28,7 +28,7 @@
 //! does it; it gets its storey and slabs.
 
 use crate::config::{LabelClash, Storeys as StoreyConfig};
-use crate::geometry::CellSet;
+use crate::geometry::{count_cells, floor_i64};
 use crate::scene::Kinds;
 use crate::{
     reconstruct_clean, Config, Diagnostics, Input, PipelineError, Reconstruction, StageReport,
@@ -54,10 +54,9 @@ pub struct Level {
     pub coverage: f64,
 }
 
-/// Most floor (and ceiling) heights a level search histograms; more are thinned evenly.
-const MAX_LEVEL_POINTS: usize = 250_000;
-/// Most points of a class whose plan cells measure a level's area and coverage; more are
-/// thinned evenly (at 0.5 m cells, a storey of 10 000 m² still has several points per cell).
+/// Most points of a class whose heights a level search histograms and whose plan cells measure
+/// a level's area and coverage; more are thinned evenly (at 0.5 m cells, a storey of 10 000 m²
+/// still has several points per cell).
 const MAX_PLAN_POINTS: usize = 250_000;
 /// Most histogram bins; a taller cloud is searched in coarser bins.
 const MAX_BINS: usize = 200_000;
@@ -81,22 +80,32 @@ fn kind_of(c: Points, i: usize) -> u8 {
     }
 }
 
-/// The points of the floor, the ceiling and the walls (in that order): their heights (at most
-/// [`MAX_LEVEL_POINTS`]; the walls' are not needed but where there is no floor, see
-/// [`lowest_wall`]) and their positions (at most [`MAX_PLAN_POINTS`]), each thinned evenly,
-/// from one parallel split of the cloud whose kinds `floor`, `ceiling` and `wall` are these.
+/// The points of the floor, the ceiling and the walls (in that order): their heights (the
+/// walls' are not needed but where there is no floor, see [`lowest_wall`]) and their
+/// positions, each class thinned evenly to at most [`MAX_PLAN_POINTS`], from one parallel pass
+/// over the split of the cloud whose kinds `floor`, `ceiling` and `wall` are these.
 #[allow(clippy::type_complexity)]
 fn class_points(
     c: Points,
     kinds: &Kinds,
     [floor, ceiling, wall]: [usize; 3],
 ) -> [(Vec<f64>, Vec<[f64; 3]>); 3] {
-    let heights = |k: usize| kinds.gather(k, MAX_LEVEL_POINTS, |i| c.z[i]);
-    let plan = |k: usize| kinds.gather(k, MAX_PLAN_POINTS, |i| [c.x[i], c.y[i], c.z[i]]);
+    let mut plan = kinds.gather_each(
+        &[
+            (floor, MAX_PLAN_POINTS),
+            (ceiling, MAX_PLAN_POINTS),
+            (wall, MAX_PLAN_POINTS),
+        ],
+        |i| [c.x[i], c.y[i], c.z[i]],
+    );
+    let walls = plan.pop().unwrap_or_default();
+    let ceiling = plan.pop().unwrap_or_default();
+    let floor = plan.pop().unwrap_or_default();
+    let heights = |p: &[[f64; 3]]| p.iter().map(|p| p[2]).collect();
     [
-        (heights(floor), plan(floor)),
-        (heights(ceiling), plan(ceiling)),
-        (Vec::new(), plan(wall)),
+        (heights(&floor), floor),
+        (heights(&ceiling), ceiling),
+        (Vec::new(), walls),
     ]
 }
 
@@ -165,10 +174,9 @@ fn refine(z: &[f64], at: f64, band: f64) -> (f64, usize) {
     (near[m], near.len())
 }
 
-/// Plan cells (of `cell`) that the points hold.
-fn cells<'a>(pts: impl Iterator<Item = &'a [f64; 3]>, cell: f64) -> CellSet<(i64, i64)> {
-    pts.map(|p| ((p[0] / cell).floor() as i64, (p[1] / cell).floor() as i64))
-        .collect()
+/// How many plan cells (of `cell`) the points hold.
+fn cells<'a>(pts: impl Iterator<Item = &'a [f64; 3]> + Clone, cell: f64) -> usize {
+    count_cells(pts.map(move |p| [floor_i64(p[0] / cell), floor_i64(p[1] / cell)]))
 }
 
 /// The storeys of a (sanitized) input, lowest first. An input without floor points is one
@@ -200,8 +208,7 @@ fn detect_in(
         for (at, _) in peaks(&fz, g.bin, min, 4.0 * g.band) {
             let (z, n) = refine(&fz, at, g.band);
             tracing::debug!("floor peak at {at:.3}: {n} points at {z:.3} (need {min})");
-            let area = cells(floor.iter().filter(|p| (p[2] - z).abs() <= g.band), g.cell).len()
-                as f64
+            let area = cells(floor.iter().filter(|p| (p[2] - z).abs() <= g.band), g.cell) as f64
                 * g.cell
                 * g.cell;
             if n >= min && area >= g.min_area {
@@ -282,19 +289,20 @@ fn detect_in(
     for (k, level) in levels.iter_mut().enumerate() {
         let (lo, hi) = range(&cuts, k);
         let inside = |p: &&[f64; 3]| p[2] >= lo && p[2] < hi;
-        let fl = cells(
+        let on_floor = |p: &&[f64; 3]| (p[2] - level.floor).abs() <= g.band;
+        let fl = cells(floor.iter().filter(on_floor), g.cell);
+        let plan = cells(
             floor
                 .iter()
-                .filter(|p| (p[2] - level.floor).abs() <= g.band),
+                .filter(on_floor)
+                .chain(ceiling.iter().filter(inside))
+                .chain(walls.iter().filter(inside)),
             g.cell,
         );
-        let mut plan = fl.clone();
-        plan.extend(cells(ceiling.iter().filter(inside), g.cell));
-        plan.extend(cells(walls.iter().filter(inside), g.cell));
-        level.coverage = if plan.is_empty() {
+        level.coverage = if plan == 0 {
             1.0
         } else {
-            fl.len() as f64 / plan.len() as f64
+            fl as f64 / plan as f64
         };
     }
     Ok(levels)

@@ -179,6 +179,48 @@ pub fn floor_i64(t: f64) -> i64 {
     }
 }
 
+/// Most cells of the bit map [`count_cells`] marks; cells spread over more (a cloud kilometres
+/// wide) are counted in a hash set.
+const COUNT_MAX_BITS: usize = 1 << 24;
+
+/// How many distinct cells `cells` holds: marked in a bit map over their bounds (at most
+/// 2^24 cells), else in a [`CellSet`]. A hash set per point was most of the cost of
+/// counting a storey's plan.
+///
+/// ```
+/// use spacewise_pipeline::geometry::count_cells;
+/// let cells = [[0, 0], [1, 0], [0, 0], [-5, 3]];
+/// assert_eq!(count_cells(cells.iter().copied()), 3);
+/// // Cells far apart are counted in a hash set.
+/// assert_eq!(count_cells([[0, 0], [1 << 40, 0], [0, 0]].into_iter()), 2);
+/// ```
+pub fn count_cells(cells: impl Iterator<Item = [i64; 2]> + Clone) -> usize {
+    let (lo, hi) = cells
+        .clone()
+        .fold(([i64::MAX; 2], [i64::MIN; 2]), |(lo, hi), c| {
+            (
+                [lo[0].min(c[0]), lo[1].min(c[1])],
+                [hi[0].max(c[0]), hi[1].max(c[1])],
+            )
+        });
+    if lo[0] > hi[0] {
+        return 0;
+    }
+    let side = |a: usize| usize::try_from(hi[a].abs_diff(lo[a])).map_or(usize::MAX, |d| d + 1);
+    let (w, h) = (side(0), side(1));
+    if w.saturating_mul(h) > COUNT_MAX_BITS {
+        return cells.collect::<CellSet<_>>().len();
+    }
+    let mut bits = vec![false; w * h];
+    let mut n = 0;
+    for c in cells {
+        let at = (c[1] - lo[1]) as usize * w + (c[0] - lo[0]) as usize;
+        n += usize::from(!bits[at]);
+        bits[at] = true;
+    }
+    n
+}
+
 /// Runs of equal values, as (value, length).
 pub fn runs<T: PartialEq + Copy>(v: impl Iterator<Item = T>) -> impl Iterator<Item = (T, usize)> {
     let mut v = v.peekable();

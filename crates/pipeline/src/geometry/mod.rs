@@ -15,7 +15,8 @@ mod rectpoly;
 
 pub use dir::Dir;
 pub use grid::{
-    floor_i64, largest_component, neighbours4, runs, CellHasher, CellMap, CellSet, Grid,
+    count_cells, floor_i64, largest_component, neighbours4, runs, CellHasher, CellMap, CellSet,
+    Grid,
 };
 pub use linepoly::{Line, LineEdge, LinePoly};
 pub use quantile::quantile;
