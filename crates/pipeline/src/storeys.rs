@@ -174,9 +174,23 @@ fn refine(z: &[f64], at: f64, band: f64) -> (f64, usize) {
     (near[m], near.len())
 }
 
-/// How many plan cells (of `cell`) the points hold.
-fn cells<'a>(pts: impl Iterator<Item = &'a [f64; 3]> + Clone, cell: f64) -> usize {
-    count_cells(pts.map(move |p| [floor_i64(p[0] / cell), floor_i64(p[1] / cell)]))
+/// The plan cell (of `cell`) of each point, in parallel.
+fn cells_of(pts: &[[f64; 3]], cell: f64) -> Vec<[i64; 2]> {
+    pts.par_iter()
+        .map(|p| [floor_i64(p[0] / cell), floor_i64(p[1] / cell)])
+        .collect()
+}
+
+/// The cells of the points of `pts` that `keep` (`cells`: each point's, in order).
+fn cells_where<'a>(
+    pts: &'a [[f64; 3]],
+    cells: &'a [[i64; 2]],
+    keep: impl Fn(&[f64; 3]) -> bool + Clone + 'a,
+) -> impl Iterator<Item = [i64; 2]> + Clone + 'a {
+    pts.iter()
+        .zip(cells)
+        .filter(move |(p, _)| keep(p))
+        .map(|(_, &c)| c)
 }
 
 /// The storeys of a (sanitized) input, lowest first. An input without floor points is one
@@ -203,14 +217,16 @@ fn detect_in(
     let sem = input.semantic;
     let [(fz, floor), (ceiling_z, ceiling), (_, walls)] = class_points(sem, kinds, bits);
     let min = ((g.min_share * fz.len() as f64).ceil() as usize).max(cfg.characteristics.min_points);
+    let [floor_cells, ceiling_cells, wall_cells] =
+        [&floor, &ceiling, &walls].map(|p| cells_of(p, g.cell));
     let mut levels: Vec<Level> = Vec::new();
     if g.enabled {
         for (at, _) in peaks(&fz, g.bin, min, 4.0 * g.band) {
             let (z, n) = refine(&fz, at, g.band);
             tracing::debug!("floor peak at {at:.3}: {n} points at {z:.3} (need {min})");
-            let area = cells(floor.iter().filter(|p| (p[2] - z).abs() <= g.band), g.cell) as f64
-                * g.cell
-                * g.cell;
+            let near = move |p: &[f64; 3]| (p[2] - z).abs() <= g.band;
+            let area =
+                count_cells(cells_where(&floor, &floor_cells, near)) as f64 * g.cell * g.cell;
             if n >= min && area >= g.min_area {
                 levels.push(Level {
                     floor: z,
@@ -288,16 +304,14 @@ fn detect_in(
     let cuts = cut_heights(&levels, g);
     for (k, level) in levels.iter_mut().enumerate() {
         let (lo, hi) = range(&cuts, k);
-        let inside = |p: &&[f64; 3]| p[2] >= lo && p[2] < hi;
-        let on_floor = |p: &&[f64; 3]| (p[2] - level.floor).abs() <= g.band;
-        let fl = cells(floor.iter().filter(on_floor), g.cell);
-        let plan = cells(
-            floor
-                .iter()
-                .filter(on_floor)
-                .chain(ceiling.iter().filter(inside))
-                .chain(walls.iter().filter(inside)),
-            g.cell,
+        let at = level.floor;
+        let on_floor = move |p: &[f64; 3]| (p[2] - at).abs() <= g.band;
+        let inside = move |p: &[f64; 3]| p[2] >= lo && p[2] < hi;
+        let fl = count_cells(cells_where(&floor, &floor_cells, on_floor));
+        let plan = count_cells(
+            cells_where(&floor, &floor_cells, on_floor)
+                .chain(cells_where(&ceiling, &ceiling_cells, inside))
+                .chain(cells_where(&walls, &wall_cells, inside)),
         );
         level.coverage = if plan == 0 {
             1.0
