@@ -1,5 +1,5 @@
 //! Times the parts of a one-storey reconstruction in process, each several times (medians):
-//! the sanitizer, storey detection, `prepare`, the whole `reconstruct` and the storeys wrapper
+//! the sanitizer, storey detection, `prepare`, the orientation search, the whole `reconstruct` and the storeys wrapper
 //! around it. `cargo run --release -p spacewise-bench --example pipeline_parts -- FILE [ROUNDS]`
 use spacewise_cloud::{ClassMap, PointCloud, ReadOptions, Role};
 use spacewise_pipeline::{sanitize::Clean, storeys, Config, Diagnostics, Input};
@@ -61,6 +61,13 @@ fn main() {
             .unwrap()
             .walls
             .len()
+    });
+    // The orientation search on the storey's wall points (in the building frame: the same
+    // points and bins as in `prepare`, turned).
+    let scene =
+        spacewise_pipeline::scene::prepare(&input, &cfg, &mut Diagnostics::default()).unwrap();
+    time(rounds, "orientation", || {
+        spacewise_pipeline::stages::orientation::dominant_angle(&scene.walls.xy)
     });
     let walls = |r: spacewise_pipeline::Reconstruction| r.model.walls.len();
     time(rounds, "reconstruct", || {

@@ -39,14 +39,15 @@ pub fn dominant_angle(pts: &[[f64; 2]]) -> f64 {
         .copied()
         .collect();
     let angles: Vec<f64> = (0..90).map(|k| (k as f64).to_radians()).collect();
-    let mut best = best_of(&angles, |a| score(&coarse, a, 0.1));
+    let (coarse_hull, hull) = (convex_hull(&coarse), convex_hull(&sample));
+    let mut best = best_of(&angles, |a| score(&coarse, &coarse_hull, a, 0.1));
     for (span, step, bin) in [(1.5, 0.1, 0.05), (0.15, 0.01, 0.02)] {
         let centre = best;
         let n = (span / step) as i64;
         let angles: Vec<f64> = (-n..=n)
             .map(|k| centre + (k as f64 * step).to_radians())
             .collect();
-        best = best_of(&angles, |a| score(&sample, a, bin));
+        best = best_of(&angles, |a| score(&sample, &hull, a, bin));
     }
     best += line_fit_correction(&sample, best);
     let q = std::f64::consts::FRAC_PI_2;
@@ -145,7 +146,10 @@ fn best_of(angles: &[f64], score: impl Fn(f64) -> f64 + Sync) -> f64 {
     best
 }
 
-fn score(pts: &[[f64; 2]], a: f64, bin: f64) -> f64 {
+/// The sum of squared bin counts (bins of `bin`) of the points' coordinates along the axes of
+/// the frame rotated by `a`. The bins start at the least coordinate, which is a vertex's of the
+/// points' convex hull `hull`: found among a few dozen vertices, not all the points.
+fn score(pts: &[[f64; 2]], hull: &[[f64; 2]], a: f64, bin: f64) -> f64 {
     let (s, c) = a.sin_cos();
     let mut total = 0.0;
     for axis in 0..2 {
@@ -156,25 +160,84 @@ fn score(pts: &[[f64; 2]], a: f64, bin: f64) -> f64 {
                 -s * p[0] + c * p[1]
             }
         };
-        let (lo, hi) = pts
+        let (lo, hi) = hull
             .iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
                 let v = proj(p);
                 (lo.min(v), hi.max(v))
             });
-        let n = ((hi - lo) / bin) as usize + 2;
+        // By the reciprocal: a division per point was a good part of the search's cost. A
+        // point a rounding below the hull's least coordinate counts in the first bin (the
+        // cast saturates at 0), one above its greatest in the spare last.
+        let per = 1.0 / bin;
+        let n = ((hi - lo) * per) as usize + 2;
         let mut h = vec![0u32; n];
         for p in pts {
-            h[((proj(p) - lo) / bin) as usize] += 1;
+            h[(((proj(p) - lo) * per) as usize).min(n - 1)] += 1;
         }
         total += h.iter().map(|&c| (c as f64) * (c as f64)).sum::<f64>();
     }
     total
 }
 
+/// The vertices of the convex hull of `pts` (Andrew's monotone chain), counter-clockwise;
+/// every point when there are fewer than three.
+fn convex_hull(pts: &[[f64; 2]]) -> Vec<[f64; 2]> {
+    let mut p = pts.to_vec();
+    p.sort_unstable_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
+    p.dedup();
+    if p.len() < 3 {
+        return p;
+    }
+    let cross = |o: &[f64; 2], a: &[f64; 2], b: &[f64; 2]| {
+        (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+    };
+    let mut hull: Vec<[f64; 2]> = Vec::with_capacity(64);
+    for pass in 0..2 {
+        let start = hull.len();
+        let order: Box<dyn Iterator<Item = &[f64; 2]>> = if pass == 0 {
+            Box::new(p.iter())
+        } else {
+            Box::new(p.iter().rev())
+        };
+        for q in order {
+            while hull.len() >= start + 2
+                && cross(&hull[hull.len() - 2], &hull[hull.len() - 1], q) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(*q);
+        }
+        // Each chain's last point is the other's first.
+        hull.pop();
+    }
+    hull
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_hull_holds_the_extremes_in_every_direction() {
+        // A square's corners, points on its edges and inside, and a repeated point.
+        let mut pts = vec![[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0], [0.0, 0.0]];
+        pts.extend((1..20).map(|i| [i as f64 * 0.1, 0.0]));
+        pts.extend((1..20).map(|i| [1.0, i as f64 * 0.1]));
+        let hull = convex_hull(&pts);
+        assert_eq!(hull.len(), 4, "{hull:?}");
+        for deg in 0..360 {
+            let (s, c) = (deg as f64).to_radians().sin_cos();
+            let proj = |p: &[f64; 2]| c * p[0] + s * p[1];
+            let all = pts.iter().map(proj).fold(f64::INFINITY, f64::min);
+            let some = hull.iter().map(proj).fold(f64::INFINITY, f64::min);
+            assert_eq!(all, some, "{deg}°");
+        }
+        assert_eq!(convex_hull(&[[1.0, 1.0], [1.0, 1.0]]), vec![[1.0, 1.0]]);
+        // Collinear points: the two ends.
+        let line: Vec<[f64; 2]> = (0..10).map(|i| [i as f64, 2.0 * i as f64]).collect();
+        assert_eq!(convex_hull(&line), vec![[0.0, 0.0], [9.0, 18.0]]);
+    }
 
     #[test]
     fn recovers_rotations_of_a_room() {
