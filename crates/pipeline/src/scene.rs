@@ -80,8 +80,11 @@ pub struct Scene {
     pub rooms: Vec<Vec<[f64; 2]>>,
 }
 
-/// Points per chunk of the parallel passes of [`Kinds`].
+/// Points per chunk of the parallel passes of [`Kinds`]: at most 2^16, so that an offset in a
+/// chunk fits in 16 bits (half the memory of 32, whose first touch is slow on a virtual
+/// machine).
 const CHUNK: usize = 1 << 16;
+const _: () = assert!(CHUNK <= 1 << 16);
 
 /// A want of [`Kinds::gather_each`]: its kind, its step, and per chunk the points to skip
 /// and to keep.
@@ -92,7 +95,7 @@ type Plan = (usize, usize, Vec<(usize, usize)>);
 /// on to `prepare` when a cloud is one storey (the same split, made once).
 pub(crate) struct Kinds {
     n: usize,
-    lists: Vec<[Vec<u32>; 8]>,
+    lists: Vec<[Vec<u16>; 8]>,
 }
 
 impl Kinds {
@@ -124,10 +127,10 @@ impl Kinds {
                     }
                     // One slot more than the kind's points: the last write of a point of
                     // another kind lands there, and is cut off.
-                    let mut l = vec![0u32; count[k] + 1];
+                    let mut l = vec![0u16; count[k] + 1];
                     let mut at = 0;
                     for (o, &b) in bits.iter().enumerate() {
-                        l[at] = o as u32;
+                        l[at] = o as u16;
                         at += usize::from((b >> k) & 1);
                     }
                     l.truncate(count[k]);
