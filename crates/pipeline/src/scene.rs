@@ -432,19 +432,26 @@ pub(crate) fn prepare_with(
                 .into(),
         ));
     }
-    let mut order: Vec<u32> = pick.iter().map(|&(s, _)| s).collect();
-    order.sort_unstable();
-    order.dedup();
-    let mut labels: Vec<(Label, u32)> = order
-        .iter()
-        .map(|&s| (sp.labels.get(s).clone(), s))
+    // The spaces present (each point's space is a label's: the input is sanitized), counted
+    // by label rather than sorted point by point.
+    let mut count = vec![0usize; sp.labels.len()];
+    for &(s, _) in &pick {
+        count[s as usize] += 1;
+    }
+    let mut labels: Vec<(Label, u32)> = (0u32..)
+        .zip(&count)
+        .filter(|&(_, &n)| n > 0)
+        .map(|(s, _)| (sp.labels.get(s).clone(), s))
         .collect();
     labels.sort();
     let mut slot = vec![usize::MAX; sp.labels.len()];
     for (k, (_, s)) in labels.iter().enumerate() {
         slot[*s as usize] = k;
     }
-    let mut rooms = vec![Vec::new(); labels.len()];
+    let mut rooms: Vec<Vec<[f64; 2]>> = labels
+        .iter()
+        .map(|&(_, s)| Vec::with_capacity(count[s as usize]))
+        .collect();
     for (s, p) in pick {
         rooms[slot[s as usize]].push(p);
     }
