@@ -80,33 +80,48 @@ fn kind_of(c: Points, i: usize) -> u8 {
     }
 }
 
-/// The points of the floor, the ceiling and the walls (in that order): their heights (the
-/// walls' are not needed but where there is no floor, see [`lowest_wall`]) and their
-/// positions, each class thinned evenly to at most [`MAX_PLAN_POINTS`], from one parallel pass
-/// over the split of the cloud whose kinds `floor`, `ceiling` and `wall` are these.
-#[allow(clippy::type_complexity)]
+/// The points of the floor, the ceiling and the walls (in that order), each class thinned
+/// evenly to at most [`MAX_PLAN_POINTS`]: their heights and their plan cells (of `cell`), each
+/// column from one parallel pass over the split of the cloud whose kinds `floor`, `ceiling`
+/// and `wall` are these.
 fn class_points(
     c: Points,
     kinds: &Kinds,
     [floor, ceiling, wall]: [usize; 3],
-) -> [(Vec<f64>, Vec<[f64; 3]>); 3] {
-    let mut plan = kinds.gather_each(
-        &[
-            (floor, MAX_PLAN_POINTS),
-            (ceiling, MAX_PLAN_POINTS),
-            (wall, MAX_PLAN_POINTS),
-        ],
-        |i| [c.x[i], c.y[i], c.z[i]],
-    );
-    let walls = plan.pop().unwrap_or_default();
-    let ceiling = plan.pop().unwrap_or_default();
-    let floor = plan.pop().unwrap_or_default();
-    let heights = |p: &[[f64; 3]]| p.iter().map(|p| p[2]).collect();
-    [
-        (heights(&floor), floor),
-        (heights(&ceiling), ceiling),
-        (Vec::new(), walls),
-    ]
+    cell: f64,
+) -> [Plan; 3] {
+    let wants = [
+        (floor, MAX_PLAN_POINTS),
+        (ceiling, MAX_PLAN_POINTS),
+        (wall, MAX_PLAN_POINTS),
+    ];
+    let z = kinds.gather_each(&wants, |i| c.z[i]);
+    let cells = kinds.gather_each(&wants, |i| {
+        [floor_i64(c.x[i] / cell), floor_i64(c.y[i] / cell)]
+    });
+    let mut each = z.into_iter().zip(cells).map(|(z, cells)| Plan { z, cells });
+    std::array::from_fn(|_| each.next().unwrap_or_default())
+}
+
+/// A class's points in [`class_points`]: each one's height and plan cell.
+#[derive(Default)]
+struct Plan {
+    z: Vec<f64>,
+    cells: Vec<[i64; 2]>,
+}
+
+impl Plan {
+    /// The cells of the points whose heights `keep`.
+    fn cells_where<'a>(
+        &'a self,
+        keep: impl Fn(f64) -> bool + Clone + 'a,
+    ) -> impl Iterator<Item = [i64; 2]> + Clone + 'a {
+        self.z
+            .iter()
+            .zip(&self.cells)
+            .filter(move |(&z, _)| keep(z))
+            .map(|(_, &c)| c)
+    }
 }
 
 /// The lowest of the wall points' heights.
@@ -174,25 +189,6 @@ fn refine(z: &[f64], at: f64, band: f64) -> (f64, usize) {
     (near[m], near.len())
 }
 
-/// The plan cell (of `cell`) of each point, in parallel.
-fn cells_of(pts: &[[f64; 3]], cell: f64) -> Vec<[i64; 2]> {
-    pts.par_iter()
-        .map(|p| [floor_i64(p[0] / cell), floor_i64(p[1] / cell)])
-        .collect()
-}
-
-/// The cells of the points of `pts` that `keep` (`cells`: each point's, in order).
-fn cells_where<'a>(
-    pts: &'a [[f64; 3]],
-    cells: &'a [[i64; 2]],
-    keep: impl Fn(&[f64; 3]) -> bool + Clone + 'a,
-) -> impl Iterator<Item = [i64; 2]> + Clone + 'a {
-    pts.iter()
-        .zip(cells)
-        .filter(move |(p, _)| keep(p))
-        .map(|(_, &c)| c)
-}
-
 /// The storeys of a (sanitized) input, lowest first. An input without floor points is one
 /// storey at its lowest point.
 pub fn detect(
@@ -215,18 +211,17 @@ fn detect_in(
 ) -> Result<Vec<Level>, PipelineError> {
     let g = &cfg.storeys;
     let sem = input.semantic;
-    let [(fz, floor), (ceiling_z, ceiling), (_, walls)] = class_points(sem, kinds, bits);
+    let [floor, ceiling, walls] = class_points(sem, kinds, bits, g.cell);
+    let (fz, ceiling_z) = (&floor.z, &ceiling.z);
     let min = ((g.min_share * fz.len() as f64).ceil() as usize).max(cfg.characteristics.min_points);
-    let [floor_cells, ceiling_cells, wall_cells] =
-        [&floor, &ceiling, &walls].map(|p| cells_of(p, g.cell));
     let mut levels: Vec<Level> = Vec::new();
     if g.enabled {
-        for (at, _) in peaks(&fz, g.bin, min, 4.0 * g.band) {
-            let (z, n) = refine(&fz, at, g.band);
+        for (at, _) in peaks(fz, g.bin, min, 4.0 * g.band) {
+            let (z, n) = refine(fz, at, g.band);
             tracing::debug!("floor peak at {at:.3}: {n} points at {z:.3} (need {min})");
-            let near = move |p: &[f64; 3]| (p[2] - z).abs() <= g.band;
-            let area =
-                count_cells(cells_where(&floor, &floor_cells, near)) as f64 * g.cell * g.cell;
+            let area = count_cells(floor.cells_where(move |h| (h - z).abs() <= g.band)) as f64
+                * g.cell
+                * g.cell;
             if n >= min && area >= g.min_area {
                 levels.push(Level {
                     floor: z,
@@ -240,8 +235,8 @@ fn detect_in(
     }
     if levels.is_empty() {
         // One storey: its floor where most floor points are, else at the lowest wall point.
-        let (z, n) = match peaks(&fz, g.bin, 1, 4.0 * g.band).first() {
-            Some(&(at, _)) => refine(&fz, at, g.band),
+        let (z, n) = match peaks(fz, g.bin, 1, 4.0 * g.band).first() {
+            Some(&(at, _)) => refine(fz, at, g.band),
             None => (lowest_wall(sem, kinds, bits[2]), 0),
         };
         levels.push(Level {
@@ -305,13 +300,14 @@ fn detect_in(
     for (k, level) in levels.iter_mut().enumerate() {
         let (lo, hi) = range(&cuts, k);
         let at = level.floor;
-        let on_floor = move |p: &[f64; 3]| (p[2] - at).abs() <= g.band;
-        let inside = move |p: &[f64; 3]| p[2] >= lo && p[2] < hi;
-        let fl = count_cells(cells_where(&floor, &floor_cells, on_floor));
+        let on_floor = move |z: f64| (z - at).abs() <= g.band;
+        let inside = move |z: f64| z >= lo && z < hi;
+        let fl = count_cells(floor.cells_where(on_floor));
         let plan = count_cells(
-            cells_where(&floor, &floor_cells, on_floor)
-                .chain(cells_where(&ceiling, &ceiling_cells, inside))
-                .chain(cells_where(&walls, &wall_cells, inside)),
+            floor
+                .cells_where(on_floor)
+                .chain(ceiling.cells_where(inside))
+                .chain(walls.cells_where(inside)),
         );
         level.coverage = if plan == 0 {
             1.0
