@@ -16,8 +16,8 @@
 //! with the main block) are found afterwards ([`super::cuts`]).
 
 use crate::config::Directions as Params;
+use crate::geometry::{floor_i64, runs, CellMap};
 use crate::scene::ClassPoints;
-use std::collections::BTreeMap;
 
 /// A direction's angle from the main frame's axes, wrapped into (-45°, 45°] (radians).
 fn wrap(a: f64) -> f64 {
@@ -38,37 +38,89 @@ struct Vote {
     centre: [f64; 2],
 }
 
-/// Wall point indices by cell.
-type Cells = BTreeMap<(i64, i64), Vec<usize>>;
+/// Wall point indices by cell, the cells in the order of their keys (as a B-tree would hold
+/// them) and each cell's points in the order of the input, laid out in one array.
+struct Cells {
+    keys: Vec<(i64, i64)>,
+    /// The points of cell `c` are `points[start[c]..start[c + 1]]`.
+    start: Vec<usize>,
+    points: Vec<u32>,
+}
+
+impl Cells {
+    fn get(&self, key: &(i64, i64)) -> Option<&[u32]> {
+        let c = self.keys.binary_search(key).ok()?;
+        Some(&self.points[self.start[c]..self.start[c + 1]])
+    }
+}
 
 /// The votes of the wall cells.
+///
+/// Each point's cell is looked up once (a run of points in one cell, a scan line's, at once)
+/// and numbered; the sums then run over the points in their order into per-cell slots, so each
+/// cell adds up its points in the order the per-cell lists of indices used to give them, without
+/// a list allocated per cell.
 fn votes(walls: &[[f64; 2]], p: &Params) -> (Vec<Vote>, Cells) {
-    // Gathered in a hash map (a B-tree entry per point was most of the stage), then ordered.
-    let mut by_cell: crate::geometry::CellMap<(i64, i64), Vec<usize>> = Default::default();
-    for (i, q) in walls.iter().enumerate() {
-        let k = (
-            (q[0] / p.cell).floor() as i64,
-            (q[1] / p.cell).floor() as i64,
-        );
-        by_cell.entry(k).or_default().push(i);
+    let key = |q: &[f64; 2]| (floor_i64(q[0] / p.cell), floor_i64(q[1] / p.cell));
+    // Cells numbered in the order they are first met, then renumbered in key order.
+    let mut number: CellMap<(i64, i64), u32> = Default::default();
+    let mut first: Vec<(i64, i64)> = Vec::new();
+    let mut id = Vec::with_capacity(walls.len());
+    for (k, run) in runs(walls.iter().map(key)) {
+        let next = first.len() as u32;
+        let c = *number.entry(k).or_insert_with(|| {
+            first.push(k);
+            next
+        });
+        id.extend(std::iter::repeat_n(c, run));
     }
-    let cells: Cells = by_cell.into_iter().collect();
+    let mut order: Vec<u32> = (0..first.len() as u32).collect();
+    order.sort_unstable_by_key(|&c| first[c as usize]);
+    let mut rank = vec![0u32; first.len()];
+    for (r, &c) in order.iter().enumerate() {
+        rank[c as usize] = r as u32;
+    }
+    for c in id.iter_mut() {
+        *c = rank[*c as usize];
+    }
+    let keys: Vec<(i64, i64)> = order.iter().map(|&c| first[c as usize]).collect();
+    let nc = keys.len();
+    let mut start = vec![0usize; nc + 1];
+    for &c in &id {
+        start[c as usize + 1] += 1;
+    }
+    for c in 0..nc {
+        start[c + 1] += start[c];
+    }
+    let mut next = start.clone();
+    let mut points = vec![0u32; walls.len()];
+    for (i, &c) in id.iter().enumerate() {
+        points[next[c as usize]] = i as u32;
+        next[c as usize] += 1;
+    }
+    // Means, then the centred second moments, each summed over a cell's points in order.
+    let count = |c: usize| (start[c + 1] - start[c]) as f64;
+    let mut mean = vec![(0.0f64, 0.0f64); nc];
+    for (q, &c) in walls.iter().zip(&id) {
+        let n = count(c as usize);
+        let m = &mut mean[c as usize];
+        *m = (m.0 + q[0] / n, m.1 + q[1] / n);
+    }
+    let mut moments = vec![(0.0f64, 0.0f64, 0.0f64); nc];
+    for (q, &c) in walls.iter().zip(&id) {
+        let (mx, my) = mean[c as usize];
+        let (dx, dy) = (q[0] - mx, q[1] - my);
+        let s = &mut moments[c as usize];
+        *s = (s.0 + dx * dx, s.1 + dx * dy, s.2 + dy * dy);
+    }
     let mut out = Vec::new();
-    for idx in cells.values() {
-        if idx.len() < 10 {
+    for c in 0..nc {
+        if start[c + 1] - start[c] < 10 {
             continue;
         }
-        let n = idx.len() as f64;
-        let (mx, my) = idx.iter().fold((0.0, 0.0), |a, &i| {
-            (a.0 + walls[i][0] / n, a.1 + walls[i][1] / n)
-        });
-        let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
-        for &i in idx {
-            let (dx, dy) = (walls[i][0] - mx, walls[i][1] - my);
-            sxx += dx * dx;
-            sxy += dx * dy;
-            syy += dy * dy;
-        }
+        let n = count(c);
+        let (mx, my) = mean[c];
+        let (sxx, sxy, syy) = moments[c];
         let tr = sxx + syy;
         let det = sxx * syy - sxy * sxy;
         let disc = (tr * tr / 4.0 - det).max(0.0).sqrt();
@@ -83,7 +135,14 @@ fn votes(walls: &[[f64; 2]], p: &Params) -> (Vec<Vote>, Cells) {
             centre: [mx, my],
         });
     }
-    (out, cells)
+    (
+        out,
+        Cells {
+            keys,
+            start,
+            points,
+        },
+    )
 }
 
 /// The frames of the storey: angles (radians) from the main frame, the main frame (0) first.
@@ -126,11 +185,11 @@ pub fn frames(walls: &ClassPoints, p: &Params) -> Vec<f64> {
             .filter(|v| wrap(v.angle - centre).abs() <= 2.0 * bin)
         {
             let key = (
-                (v.centre[0] / p.cell).floor() as i64,
-                (v.centre[1] / p.cell).floor() as i64,
+                floor_i64(v.centre[0] / p.cell),
+                floor_i64(v.centre[1] / p.cell),
             );
             if let Some(idx) = cells.get(&key) {
-                pts.extend(idx.iter().map(|&i| walls.xy[i]));
+                pts.extend(idx.iter().map(|&i| walls.xy[i as usize]));
             }
         }
         let measured = super::orientation::dominant_angle(&pts);
@@ -161,13 +220,14 @@ pub fn room_frames(
         return vec![0; rooms.len()];
     }
     let (votes, _) = votes(&walls.xy, p);
-    // Which rooms have points in each coarse cell.
+    // Which rooms have points in each coarse cell (only looked up, so a hash map; a run of a
+    // room's points in one cell is one look-up).
     let c = p.reach.max(p.cell);
-    let key = |q: [f64; 2]| ((q[0] / c).floor() as i64, (q[1] / c).floor() as i64);
-    let mut near: BTreeMap<(i64, i64), Vec<usize>> = BTreeMap::new();
+    let key = |q: [f64; 2]| (floor_i64(q[0] / c), floor_i64(q[1] / c));
+    let mut near: CellMap<(i64, i64), Vec<usize>> = CellMap::default();
     for (r, pts) in rooms.iter().enumerate() {
-        for q in pts.iter() {
-            let v = near.entry(key(*q)).or_default();
+        for (k, _) in runs(pts.iter().map(|&q| key(q))) {
+            let v = near.entry(k).or_default();
             if v.last() != Some(&r) && !v.contains(&r) {
                 v.push(r);
             }

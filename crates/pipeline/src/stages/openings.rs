@@ -128,10 +128,12 @@ impl Image {
 }
 
 /// `t.floor()` as an index when it lies in `0..n`: a cast truncates, which for `t >= 0` is the
-/// floor (without the call to `floor` the target's baseline instructions make of it).
+/// floor (without the call to `floor` the target's baseline instructions make of it). The cast
+/// is to `i64`, one instruction where one to `usize` takes five; beyond `i64::MAX` it saturates,
+/// which is past `n` all the same.
 fn index_below(t: f64, n: usize) -> Option<usize> {
     if t >= 0.0 {
-        let i = t as usize;
+        let i = t as i64 as usize;
         (i < n).then_some(i)
     } else {
         None
@@ -209,7 +211,7 @@ struct View<'a> {
     /// `wall_pts` by their place along the wall, made when a candidate is first measured: its
     /// jambs, sill, lintel and reveals read only the points along its stretch (quantiles and
     /// counts, which do not depend on the points' order).
-    by_along: std::sync::OnceLock<Vec<[f64; 3]>>,
+    by_along: std::sync::OnceLock<Along>,
     /// Per side, (along, height above the base) of the points that occupy its face (wall
     /// points on it, and clutter flat against it) and of those that hide it (standing in
     /// front of it, up to `depth`): sorted out once for every image scale.
@@ -219,6 +221,59 @@ struct View<'a> {
     door_window: Vec<[f64; 3]>,
     /// Cell size for the face's typical density.
     cell: f64,
+}
+
+/// Points bucketed by their place along the wall, in slices of [`Along::SLICE`] metres (a
+/// counting sort: two passes over the points, where sorting them was most of a measured
+/// candidate's cost). Every consumer takes quantiles or counts, so the order within a slice
+/// does not matter.
+struct Along {
+    a0: f64,
+    /// `pts[start[b]..start[b + 1]]` lie in slice `b`.
+    start: Vec<usize>,
+    pts: Vec<[f64; 3]>,
+}
+
+impl Along {
+    /// A slice as wide as a jamb's search window: a query reads one or two slices beyond its
+    /// own range, and no more than a few thousand slices make a wall.
+    const SLICE: f64 = 0.1;
+
+    fn new(pts: &[[f64; 3]], a0: f64, a1: f64) -> Along {
+        let n = (((a1 - a0) / Self::SLICE).max(0.0) as usize).clamp(1, 1 << 16);
+        let slice = |a: f64| (((a - a0) / Self::SLICE).max(0.0) as usize).min(n - 1);
+        let mut start = vec![0usize; n + 1];
+        for q in pts {
+            start[slice(q[0]) + 1] += 1;
+        }
+        for b in 0..n {
+            start[b + 1] += start[b];
+        }
+        let mut next = start.clone();
+        let mut out = vec![[0.0; 3]; pts.len()];
+        for q in pts {
+            let b = slice(q[0]);
+            out[next[b]] = *q;
+            next[b] += 1;
+        }
+        Along {
+            a0,
+            start,
+            pts: out,
+        }
+    }
+
+    /// The points of every slice that `lo..=hi` touches (a superset of those within it).
+    fn around(&self, lo: f64, hi: f64) -> &[[f64; 3]] {
+        let n = self.start.len() - 1;
+        let slice = |a: f64| (((a - self.a0) / Self::SLICE).max(0.0) as usize).min(n - 1);
+        // (A NaN bound reads slice 0, whose points the caller's own comparisons then refuse.)
+        let (b0, b1) = (slice(lo), slice(hi));
+        if b0 > b1 {
+            return &[];
+        }
+        &self.pts[self.start[b0]..self.start[b1 + 1]]
+    }
 }
 
 /// The images of a wall at one cell size.
@@ -353,15 +408,15 @@ impl<'a> View<'a> {
         Some(v)
     }
 
-    /// The wall points with `lo <= along <= hi`.
+    /// The wall points with `lo <= along <= hi` (in no particular order).
     fn along_in(&self, lo: f64, hi: f64) -> impl Iterator<Item = &[f64; 3]> {
-        let sorted = self.by_along.get_or_init(|| {
-            let mut v = self.wall_pts.clone();
-            v.sort_unstable_by(|a, b| a[0].total_cmp(&b[0]));
-            v
-        });
-        let start = sorted.partition_point(|x| x[0] < lo);
-        sorted[start..].iter().take_while(move |x| x[0] <= hi)
+        let index = self
+            .by_along
+            .get_or_init(|| Along::new(&self.wall_pts, self.a0, self.a1));
+        index
+            .around(lo, hi)
+            .iter()
+            .filter(move |x| x[0] >= lo && x[0] <= hi)
     }
 
     /// Which side a point at `across` lies on, and its distance from that side's face
@@ -404,11 +459,11 @@ impl<'a> View<'a> {
             // everything under it too (a table's shadow): per column, the rows under the
             // highest such cell.
             let mut shade = vec![0usize; img.nx];
+            // (The cell's column and row as found, not divided out of its index again.)
             let mut hide = |a: f64, z: f64| {
-                if let Some(k) = img.cell_of(a, z) {
-                    hidden[k] = true;
+                if let (Some(i), Some(j)) = (img.col(a), img.row(z)) {
+                    hidden[j * img.nx + i] = true;
                     if z < p.shadow_height {
-                        let (i, j) = (k % img.nx, k / img.nx);
                         shade[i] = shade[i].max(j);
                     }
                 }
@@ -443,20 +498,24 @@ impl<'a> View<'a> {
                     }
                 }
             }
-            let state = (0..n)
-                .map(|k| {
-                    let (i, j) = (k % img.nx, k / img.nx);
-                    if floor_row[i] == usize::MAX || j < floor_row[i] || j >= top_row[i] {
-                        State::Unknown
-                    } else if occupied[k] {
-                        State::Occupied
-                    } else if hidden[k] {
-                        State::Unknown
-                    } else {
-                        State::Empty
-                    }
-                })
-                .collect();
+            // Row by row, so that no cell's column and row are divided out of its index.
+            let mut state = Vec::with_capacity(n);
+            for j in 0..img.nz {
+                for i in 0..img.nx {
+                    let k = j * img.nx + i;
+                    state.push(
+                        if floor_row[i] == usize::MAX || j < floor_row[i] || j >= top_row[i] {
+                            State::Unknown
+                        } else if occupied[k] {
+                            State::Occupied
+                        } else if hidden[k] {
+                            State::Unknown
+                        } else {
+                            State::Empty
+                        },
+                    );
+                }
+            }
             faces[s] = Some(FaceImage {
                 state,
                 floor_row,
