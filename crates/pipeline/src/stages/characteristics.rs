@@ -125,12 +125,31 @@ pub fn split_by_walls(
     if cell <= 0.0 || walls.is_empty() || rooms.len() < 2 {
         return rooms.to_vec();
     }
-    let mut lo = [f64::INFINITY; 2];
-    let mut hi = [f64::NEG_INFINITY; 2];
-    for p in rooms.iter().flatten().chain(walls.iter()) {
-        lo = [lo[0].min(p[0]), lo[1].min(p[1])];
-        hi = [hi[0].max(p[0]), hi[1].max(p[1])];
-    }
+    // The bounds of every room's points and the walls', the sets in parallel (minima and
+    // maxima do not depend on the order they are taken in).
+    let bounds = |pts: &[[f64; 2]]| {
+        let mut lo = [f64::INFINITY; 2];
+        let mut hi = [f64::NEG_INFINITY; 2];
+        for p in pts {
+            lo = [lo[0].min(p[0]), lo[1].min(p[1])];
+            hi = [hi[0].max(p[0]), hi[1].max(p[1])];
+        }
+        (lo, hi)
+    };
+    let (lo, hi) = rooms
+        .par_iter()
+        .map(|r| r.as_slice())
+        .chain(rayon::iter::once(walls))
+        .map(bounds)
+        .reduce(
+            || ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]),
+            |a, b| {
+                (
+                    [a.0[0].min(b.0[0]), a.0[1].min(b.0[1])],
+                    [a.1[0].max(b.1[0]), a.1[1].max(b.1[1])],
+                )
+            },
+        );
     let nx = ((hi[0] - lo[0]) / cell) as usize + 3;
     let ny = ((hi[1] - lo[1]) / cell) as usize + 3;
     if nx * ny > 40_000_000 {
@@ -142,14 +161,25 @@ pub fn split_by_walls(
             ((p[1] - lo[1]) / cell) as usize + 1,
         )
     };
-    let mut wall = vec![false; nx * ny];
+    // Each wall point closes its cell and the eight around it: the points mark their own
+    // cells, and the marks are then widened by a cell along the rows and across them (two
+    // passes over the grid instead of nine stores a point). No point's cell lies on the grid's
+    // border (the grid has a cell to spare on every side), so a row's widening never reaches
+    // into the next row, and the border is reached only from the cells inside it.
+    let n = nx * ny;
+    let mut hit = vec![false; n];
     for p in walls {
         let (i, j) = ij(p);
-        for dj in 0..3 {
-            for di in 0..3 {
-                wall[(j + dj - 1) * nx + i + di - 1] = true;
-            }
-        }
+        hit[j * nx + i] = true;
+    }
+    let mut along = vec![false; n];
+    for k in 1..n - 1 {
+        along[k] = hit[k - 1] | hit[k] | hit[k + 1];
+    }
+    let mut wall = along.clone();
+    for k in 0..n - nx {
+        wall[k] |= along[k + nx];
+        wall[k + nx] |= along[k];
     }
     // Free regions (4-connected).
     let mut region = vec![u32::MAX; nx * ny];
@@ -250,6 +280,18 @@ pub fn split_by_walls(
 
 /// Robust extents of a point set.
 pub fn extents(pts: &[[f64; 2]], trim: f64) -> Rect {
+    let n = pts.len();
+    // The ranks `quantile` takes for `trim` and `1 - trim`.
+    let rank = |q: f64| ((n.max(1) - 1) as f64 * q.clamp(0.0, 1.0)).round() as usize;
+    let (k0, k1) = (rank(trim), rank(1.0 - trim));
+    if n > 0 && k0 < n / 16 && n - 1 - k1 < n / 16 {
+        // A thin trim: the few smallest and largest coordinates kept in heaps over one pass,
+        // instead of copying the columns and selecting in them. The values at the ranks are
+        // those `quantile` finds (the same order, `total_cmp`).
+        let [x0, y0] = extreme::<false>(pts, k0 + 1);
+        let [x1, y1] = extreme::<true>(pts, n - k1);
+        return Rect { x0, x1, y0, y1 };
+    }
     let mut xs: Vec<f64> = pts.iter().map(|p| p[0]).collect();
     let mut ys: Vec<f64> = pts.iter().map(|p| p[1]).collect();
     Rect {
@@ -258,6 +300,48 @@ pub fn extents(pts: &[[f64; 2]], trim: f64) -> Rect {
         y0: quantile(&mut ys, trim).unwrap_or(0.0),
         y1: quantile(&mut ys, 1.0 - trim).unwrap_or(0.0),
     }
+}
+
+/// An `f64` ordered by `total_cmp`, largest first when `LARGE` (so that a max-heap of them
+/// keeps its least extreme value on top).
+#[derive(Clone, Copy, PartialEq)]
+struct Ranked<const LARGE: bool>(f64);
+
+impl<const LARGE: bool> Eq for Ranked<LARGE> {}
+
+impl<const LARGE: bool> PartialOrd for Ranked<LARGE> {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl<const LARGE: bool> Ord for Ranked<LARGE> {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        let o = self.0.total_cmp(&other.0);
+        if LARGE {
+            o.reverse()
+        } else {
+            o
+        }
+    }
+}
+
+/// Per coordinate, the `m`-th smallest (or with `LARGE` the `m`-th largest) of `pts` by
+/// `total_cmp`, for `1 <= m <= pts.len()`: the top of a heap of the `m` most extreme seen.
+fn extreme<const LARGE: bool>(pts: &[[f64; 2]], m: usize) -> [f64; 2] {
+    [0, 1].map(|c| {
+        let mut heap = std::collections::BinaryHeap::with_capacity(m + 1);
+        for p in pts {
+            let v = Ranked::<LARGE>(p[c]);
+            if heap.len() < m {
+                heap.push(v);
+            } else if v < *heap.peek().unwrap() {
+                heap.pop();
+                heap.push(v);
+            }
+        }
+        heap.peek().map_or(0.0, |v| v.0)
+    })
 }
 
 /// Table 3.4 for every room; `adjacency` holds index pairs into `rooms`, `walls` the wall
