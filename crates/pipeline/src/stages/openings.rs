@@ -116,14 +116,19 @@ struct Image {
 }
 
 impl Image {
-    fn col(&self, a: f64) -> Option<usize> {
-        index_below((a - self.a0) / self.cell, self.nx)
-    }
     fn row(&self, z: f64) -> Option<usize> {
         index_below(z / self.cell, self.nz)
     }
-    fn cell_of(&self, a: f64, z: f64) -> Option<usize> {
-        Some(self.row(z)? * self.nx + self.col(a)?)
+    /// The column and row of `q`, (along from the image's start `a0`, height): the cells
+    /// from `a0` and from the base hold what `q / cell` truncates to. Both quotients are taken
+    /// before either is checked, so that the two divisions are one packed instruction (the
+    /// face images divide every face point at every scale).
+    fn cell_ij(&self, q: [f64; 2]) -> Option<(usize, usize)> {
+        let t = [q[0] / self.cell, q[1] / self.cell];
+        match (index_below(t[0], self.nx), index_below(t[1], self.nz)) {
+            (Some(i), Some(j)) => Some((i, j)),
+            _ => None,
+        }
     }
 }
 
@@ -212,11 +217,11 @@ struct View<'a> {
     /// jambs, sill, lintel and reveals read only the points along its stretch (quantiles and
     /// counts, which do not depend on the points' order).
     by_along: std::sync::OnceLock<Along>,
-    /// Per side, (along, height above the base) of the points that occupy its face (wall
+    /// Per side, (along from `a0`, height above the base) of the points that occupy its face (wall
     /// points on it, and clutter flat against it) and of those that hide it (standing in
     /// front of it, up to `depth`): sorted out once for every image scale.
-    marks: [Vec<(f64, f64)>; 2],
-    hides: [Vec<(f64, f64)>; 2],
+    marks: [Vec<[f64; 2]>; 2],
+    hides: [Vec<[f64; 2]>; 2],
     floor_pts: Vec<[f64; 3]>,
     door_window: Vec<[f64; 3]>,
     /// Cell size for the face's typical density.
@@ -387,9 +392,9 @@ impl<'a> View<'a> {
         for q in &v.wall_pts {
             let (s, d) = v.side_of(q[1]);
             if v.is_face(d) {
-                v.marks[s].push((q[0], q[2] - w.base));
+                v.marks[s].push([q[0] - a0, q[2] - w.base]);
             } else if d > v.tol_out + 0.02 && d <= v.depth[s] {
-                v.hides[s].push((q[0], q[2] - w.base));
+                v.hides[s].push([q[0] - a0, q[2] - w.base]);
             }
         }
         for q in &clutter_pts {
@@ -400,9 +405,9 @@ impl<'a> View<'a> {
             // Wall points classed clutter, or something flat against the wall: the face is
             // not open there.
             if v.is_face(d) {
-                v.marks[s].push((q[0], q[2] - w.base));
+                v.marks[s].push([q[0] - a0, q[2] - w.base]);
             } else {
-                v.hides[s].push((q[0], q[2] - w.base));
+                v.hides[s].push([q[0] - a0, q[2] - w.base]);
             }
         }
         Some(v)
@@ -460,21 +465,21 @@ impl<'a> View<'a> {
             // highest such cell.
             let mut shade = vec![0usize; img.nx];
             // (The cell's column and row as found, not divided out of its index again.)
-            let mut hide = |a: f64, z: f64| {
-                if let (Some(i), Some(j)) = (img.col(a), img.row(z)) {
+            let mut hide = |q: [f64; 2]| {
+                if let Some((i, j)) = img.cell_ij(q) {
                     hidden[j * img.nx + i] = true;
-                    if z < p.shadow_height {
+                    if q[1] < p.shadow_height {
                         shade[i] = shade[i].max(j);
                     }
                 }
             };
-            for &(a, z) in &self.marks[s] {
-                if let Some(k) = img.cell_of(a, z) {
-                    occupied[k] = true;
+            for &q in &self.marks[s] {
+                if let Some((i, j)) = img.cell_ij(q) {
+                    occupied[j * img.nx + i] = true;
                 }
             }
-            for &(a, z) in &self.hides[s] {
-                hide(a, z);
+            for &q in &self.hides[s] {
+                hide(q);
             }
             for (i, &rows) in shade.iter().enumerate() {
                 for j in 0..rows {
