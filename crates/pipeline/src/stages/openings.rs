@@ -116,22 +116,29 @@ struct Image {
 }
 
 impl Image {
-    fn col(&self, a: f64) -> Option<usize> {
-        index_below((a - self.a0) / self.cell, self.nx)
-    }
     fn row(&self, z: f64) -> Option<usize> {
         index_below(z / self.cell, self.nz)
     }
-    fn cell_of(&self, a: f64, z: f64) -> Option<usize> {
-        Some(self.row(z)? * self.nx + self.col(a)?)
+    /// The column and row of `q`, (along from the image's start `a0`, height): the cells
+    /// from `a0` and from the base hold what `q / cell` truncates to. Both quotients are taken
+    /// before either is checked, so that the two divisions are one packed instruction (the
+    /// face images divide every face point at every scale).
+    fn cell_ij(&self, q: [f64; 2]) -> Option<(usize, usize)> {
+        let t = [q[0] / self.cell, q[1] / self.cell];
+        match (index_below(t[0], self.nx), index_below(t[1], self.nz)) {
+            (Some(i), Some(j)) => Some((i, j)),
+            _ => None,
+        }
     }
 }
 
 /// `t.floor()` as an index when it lies in `0..n`: a cast truncates, which for `t >= 0` is the
-/// floor (without the call to `floor` the target's baseline instructions make of it).
+/// floor (without the call to `floor` the target's baseline instructions make of it). The cast
+/// is to `i64`, one instruction where one to `usize` takes five; beyond `i64::MAX` it saturates,
+/// which is past `n` all the same.
 fn index_below(t: f64, n: usize) -> Option<usize> {
     if t >= 0.0 {
-        let i = t as usize;
+        let i = t as i64 as usize;
         (i < n).then_some(i)
     } else {
         None
@@ -209,16 +216,69 @@ struct View<'a> {
     /// `wall_pts` by their place along the wall, made when a candidate is first measured: its
     /// jambs, sill, lintel and reveals read only the points along its stretch (quantiles and
     /// counts, which do not depend on the points' order).
-    by_along: std::sync::OnceLock<Vec<[f64; 3]>>,
-    /// Per side, (along, height above the base) of the points that occupy its face (wall
+    by_along: std::sync::OnceLock<Along>,
+    /// Per side, (along from `a0`, height above the base) of the points that occupy its face (wall
     /// points on it, and clutter flat against it) and of those that hide it (standing in
     /// front of it, up to `depth`): sorted out once for every image scale.
-    marks: [Vec<(f64, f64)>; 2],
-    hides: [Vec<(f64, f64)>; 2],
+    marks: [Vec<[f64; 2]>; 2],
+    hides: [Vec<[f64; 2]>; 2],
     floor_pts: Vec<[f64; 3]>,
     door_window: Vec<[f64; 3]>,
     /// Cell size for the face's typical density.
     cell: f64,
+}
+
+/// Points bucketed by their place along the wall, in slices of [`Along::SLICE`] metres (a
+/// counting sort: two passes over the points, where sorting them was most of a measured
+/// candidate's cost). Every consumer takes quantiles or counts, so the order within a slice
+/// does not matter.
+struct Along {
+    a0: f64,
+    /// `pts[start[b]..start[b + 1]]` lie in slice `b`.
+    start: Vec<usize>,
+    pts: Vec<[f64; 3]>,
+}
+
+impl Along {
+    /// A slice as wide as a jamb's search window: a query reads one or two slices beyond its
+    /// own range, and no more than a few thousand slices make a wall.
+    const SLICE: f64 = 0.1;
+
+    fn new(pts: &[[f64; 3]], a0: f64, a1: f64) -> Along {
+        let n = (((a1 - a0) / Self::SLICE).max(0.0) as usize).clamp(1, 1 << 16);
+        let slice = |a: f64| (((a - a0) / Self::SLICE).max(0.0) as usize).min(n - 1);
+        let mut start = vec![0usize; n + 1];
+        for q in pts {
+            start[slice(q[0]) + 1] += 1;
+        }
+        for b in 0..n {
+            start[b + 1] += start[b];
+        }
+        let mut next = start.clone();
+        let mut out = vec![[0.0; 3]; pts.len()];
+        for q in pts {
+            let b = slice(q[0]);
+            out[next[b]] = *q;
+            next[b] += 1;
+        }
+        Along {
+            a0,
+            start,
+            pts: out,
+        }
+    }
+
+    /// The points of every slice that `lo..=hi` touches (a superset of those within it).
+    fn around(&self, lo: f64, hi: f64) -> &[[f64; 3]] {
+        let n = self.start.len() - 1;
+        let slice = |a: f64| (((a - self.a0) / Self::SLICE).max(0.0) as usize).min(n - 1);
+        // (A NaN bound reads slice 0, whose points the caller's own comparisons then refuse.)
+        let (b0, b1) = (slice(lo), slice(hi));
+        if b0 > b1 {
+            return &[];
+        }
+        &self.pts[self.start[b0]..self.start[b1 + 1]]
+    }
 }
 
 /// The images of a wall at one cell size.
@@ -332,9 +392,9 @@ impl<'a> View<'a> {
         for q in &v.wall_pts {
             let (s, d) = v.side_of(q[1]);
             if v.is_face(d) {
-                v.marks[s].push((q[0], q[2] - w.base));
+                v.marks[s].push([q[0] - a0, q[2] - w.base]);
             } else if d > v.tol_out + 0.02 && d <= v.depth[s] {
-                v.hides[s].push((q[0], q[2] - w.base));
+                v.hides[s].push([q[0] - a0, q[2] - w.base]);
             }
         }
         for q in &clutter_pts {
@@ -345,23 +405,23 @@ impl<'a> View<'a> {
             // Wall points classed clutter, or something flat against the wall: the face is
             // not open there.
             if v.is_face(d) {
-                v.marks[s].push((q[0], q[2] - w.base));
+                v.marks[s].push([q[0] - a0, q[2] - w.base]);
             } else {
-                v.hides[s].push((q[0], q[2] - w.base));
+                v.hides[s].push([q[0] - a0, q[2] - w.base]);
             }
         }
         Some(v)
     }
 
-    /// The wall points with `lo <= along <= hi`.
+    /// The wall points with `lo <= along <= hi` (in no particular order).
     fn along_in(&self, lo: f64, hi: f64) -> impl Iterator<Item = &[f64; 3]> {
-        let sorted = self.by_along.get_or_init(|| {
-            let mut v = self.wall_pts.clone();
-            v.sort_unstable_by(|a, b| a[0].total_cmp(&b[0]));
-            v
-        });
-        let start = sorted.partition_point(|x| x[0] < lo);
-        sorted[start..].iter().take_while(move |x| x[0] <= hi)
+        let index = self
+            .by_along
+            .get_or_init(|| Along::new(&self.wall_pts, self.a0, self.a1));
+        index
+            .around(lo, hi)
+            .iter()
+            .filter(move |x| x[0] >= lo && x[0] <= hi)
     }
 
     /// Which side a point at `across` lies on, and its distance from that side's face
@@ -404,22 +464,22 @@ impl<'a> View<'a> {
             // everything under it too (a table's shadow): per column, the rows under the
             // highest such cell.
             let mut shade = vec![0usize; img.nx];
-            let mut hide = |a: f64, z: f64| {
-                if let Some(k) = img.cell_of(a, z) {
-                    hidden[k] = true;
-                    if z < p.shadow_height {
-                        let (i, j) = (k % img.nx, k / img.nx);
+            // (The cell's column and row as found, not divided out of its index again.)
+            let mut hide = |q: [f64; 2]| {
+                if let Some((i, j)) = img.cell_ij(q) {
+                    hidden[j * img.nx + i] = true;
+                    if q[1] < p.shadow_height {
                         shade[i] = shade[i].max(j);
                     }
                 }
             };
-            for &(a, z) in &self.marks[s] {
-                if let Some(k) = img.cell_of(a, z) {
-                    occupied[k] = true;
+            for &q in &self.marks[s] {
+                if let Some((i, j)) = img.cell_ij(q) {
+                    occupied[j * img.nx + i] = true;
                 }
             }
-            for &(a, z) in &self.hides[s] {
-                hide(a, z);
+            for &q in &self.hides[s] {
+                hide(q);
             }
             for (i, &rows) in shade.iter().enumerate() {
                 for j in 0..rows {
@@ -443,20 +503,24 @@ impl<'a> View<'a> {
                     }
                 }
             }
-            let state = (0..n)
-                .map(|k| {
-                    let (i, j) = (k % img.nx, k / img.nx);
-                    if floor_row[i] == usize::MAX || j < floor_row[i] || j >= top_row[i] {
-                        State::Unknown
-                    } else if occupied[k] {
-                        State::Occupied
-                    } else if hidden[k] {
-                        State::Unknown
-                    } else {
-                        State::Empty
-                    }
-                })
-                .collect();
+            // Row by row, so that no cell's column and row are divided out of its index.
+            let mut state = Vec::with_capacity(n);
+            for j in 0..img.nz {
+                for i in 0..img.nx {
+                    let k = j * img.nx + i;
+                    state.push(
+                        if floor_row[i] == usize::MAX || j < floor_row[i] || j >= top_row[i] {
+                            State::Unknown
+                        } else if occupied[k] {
+                            State::Occupied
+                        } else if hidden[k] {
+                            State::Unknown
+                        } else {
+                            State::Empty
+                        },
+                    );
+                }
+            }
             faces[s] = Some(FaceImage {
                 state,
                 floor_row,
