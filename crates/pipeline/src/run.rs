@@ -455,34 +455,36 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
     let candidates = std::mem::take(&mut run.candidates);
     let mut outlines = Vec::with_capacity(candidates.len());
     let mut boxes = Vec::with_capacity(candidates.len());
-    // Every room's points in each frame, for where a room's neighbours begin.
+    // The rooms' points move from their stats into their index (nothing after this stage
+    // reads them there).
+    let mut room_points: Vec<face::RoomPoints> = run
+        .stats
+        .par_iter_mut()
+        .map(|s| face::RoomPoints::new(std::mem::take(&mut s.points)))
+        .collect();
+    // Every room's points in each frame, for where a room's neighbours begin: a room in this
+    // frame as it is, with its own index (`turn` leaves it so), else turned.
     let neighbours: Vec<face::Neighbours> = run
         .frames
         .iter()
         .map(|&fa| {
-            // A room in this frame as it is (`turn` leaves it so).
-            let pts: Vec<Cow<[[f64; 2]]>> = run
-                .stats
-                .iter()
-                .enumerate()
-                .map(|(k, s)| {
-                    let d = run.frames[run.room_frame[k]] - fa;
-                    if d == 0.0 {
-                        Cow::Borrowed(s.points.as_slice())
-                    } else {
-                        Cow::Owned(s.points.iter().map(|&p| turn(p, d)).collect())
-                    }
-                })
-                .collect();
-            face::Neighbours::new(&pts)
+            face::Neighbours::new(
+                room_points
+                    .iter()
+                    .enumerate()
+                    .map(|(k, r)| {
+                        let d = run.frames[run.room_frame[k]] - fa;
+                        if d == 0.0 {
+                            Cow::Borrowed(r)
+                        } else {
+                            Cow::Owned(face::RoomPoints::new(
+                                r.pts.iter().map(|&p| turn(p, d)).collect(),
+                            ))
+                        }
+                    })
+                    .collect(),
+            )
         })
-        .collect();
-    // The rooms' points move from their stats into their index (nothing after this stage
-    // reads them there).
-    let room_points: Vec<face::RoomPoints> = run
-        .stats
-        .par_iter_mut()
-        .map(|s| face::RoomPoints::new(std::mem::take(&mut s.points)))
         .collect();
     // Rooms snapped in parallel, gathered in their order.
     let run_ref: &Run = run;
@@ -601,6 +603,9 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
             (to_main(run, k, &p), alternative, is_refined)
         })
         .collect();
+    drop(neighbours);
+    // The rooms' points in cell order served the neighbour searches only.
+    room_points.iter_mut().for_each(face::RoomPoints::unpack);
     for (outline, alternative, is_refined) in rows {
         outlines.push(outline);
         boxes.push(alternative);

@@ -21,46 +21,75 @@
 
 use crate::geometry::{quantile, Grid, LineEdge, Rect};
 use crate::scene::ClassPoints;
+use std::borrow::Cow;
+use std::sync::OnceLock;
 
 /// Points of one room with an index.
 #[derive(Debug, Clone)]
 pub struct RoomPoints {
     pub pts: Vec<[f64; 2]>,
     pub grid: Grid,
+    /// The points' bounds.
+    pub bounds: Rect,
+    /// The points in the grid's cell order, made when first asked for
+    /// ([`RoomPoints::packed`]).
+    packed: OnceLock<Vec<[f64; 2]>>,
 }
 
 impl RoomPoints {
     pub fn new(pts: Vec<[f64; 2]>) -> Self {
         let grid = Grid::new(&pts, 0.5);
-        RoomPoints { pts, grid }
+        let bounds = pts.iter().fold(
+            Rect {
+                x0: f64::INFINITY,
+                y0: f64::INFINITY,
+                x1: f64::NEG_INFINITY,
+                y1: f64::NEG_INFINITY,
+            },
+            |r, p| Rect {
+                x0: r.x0.min(p[0]),
+                y0: r.y0.min(p[1]),
+                x1: r.x1.max(p[0]),
+                y1: r.y1.max(p[1]),
+            },
+        );
+        RoomPoints {
+            pts,
+            grid,
+            bounds,
+            packed: OnceLock::new(),
+        }
+    }
+
+    /// The points in the grid's cell order (`packed()[k]` is the point `grid.items()[k]`), so
+    /// that a band reads them in runs, not scattered over the room's points.
+    pub fn packed(&self) -> &[[f64; 2]] {
+        self.packed.get_or_init(|| {
+            self.grid
+                .items()
+                .iter()
+                .map(|&i| self.pts[i as usize])
+                .collect()
+        })
+    }
+
+    /// Drops the points in cell order (made again when next asked for).
+    pub fn unpack(&mut self) {
+        self.packed.take();
     }
 }
 
-/// Every room's labelled points, with their room: where the next room's floor begins.
+/// Every room's labelled points in one frame: where the next room's floor begins.
 #[derive(Debug, Clone)]
-pub struct Neighbours {
-    /// The points and their rooms in the grid's cell order (`xy[k]` is the point
-    /// `grid.items()[k]`), so that a band reads them in runs.
-    pub xy: Vec<[f64; 2]>,
-    pub room: Vec<u32>,
-    pub grid: Grid,
+pub struct Neighbours<'a> {
+    /// By room: its own points where its frame is this one (borrowed, their index built once
+    /// for both uses), else a copy turned into this frame.
+    pub rooms: Vec<Cow<'a, RoomPoints>>,
 }
 
-impl Neighbours {
-    pub fn new<R: AsRef<[[f64; 2]]>>(rooms: &[R]) -> Neighbours {
-        let xy: Vec<[f64; 2]> = rooms.iter().flat_map(|r| r.as_ref()).copied().collect();
-        let room: Vec<u32> = rooms
-            .iter()
-            .enumerate()
-            .flat_map(|(r, pts)| std::iter::repeat_n(r as u32, pts.as_ref().len()))
-            .collect();
-        let grid = Grid::new(&xy, 0.5);
-        let items = grid.items();
-        Neighbours {
-            xy: items.iter().map(|&i| xy[i as usize]).collect(),
-            room: items.iter().map(|&i| room[i as usize]).collect(),
-            grid,
-        }
+impl<'a> Neighbours<'a> {
+    pub fn new(rooms: Vec<Cow<'a, RoomPoints>>) -> Neighbours<'a> {
+        Neighbours { rooms }
     }
 
     /// How far outward from edge `e` of room `own` another room's floor begins (within
@@ -81,16 +110,36 @@ impl Neighbours {
         let b = band(e, a0, a1, -0.3, max);
         let mut near = vec![false; piece(a1) + 1];
         let mut beyond: Vec<(usize, f64)> = Vec::new();
-        self.grid.for_each_slot_in(&b, |i| {
-            let q = along_and_across(e, self.xy[i]);
-            if self.room[i] as usize == own {
-                if in_band(q, a0, a1, -0.3, 0.05) {
-                    near[piece(q.0)] = true;
-                }
-            } else if in_band(q, a0, a1, 0.0, max) {
-                beyond.push((piece(q.0), q.1));
+        // Room by room, each from its own index: nothing below depends on the order the
+        // points come in (flags, and distances whose quantiles are taken). A room whose
+        // points lie off the band is passed over (its grid would read its border cells):
+        // the band's points are tested in the edge's coordinates, which may take in a point
+        // a rounding error outside the band's box, hence the slack.
+        let off = |r: &Rect| {
+            const SLACK: f64 = 1e-6;
+            r.x0 > b.x1 + SLACK || r.x1 < b.x0 - SLACK || r.y0 > b.y1 + SLACK || r.y1 < b.y0 - SLACK
+        };
+        for (r, room) in self.rooms.iter().enumerate() {
+            if off(&room.bounds) {
+                continue;
             }
-        });
+            let xy = room.packed();
+            if r == own {
+                room.grid.for_each_slot_in(&b, |i| {
+                    let q = along_and_across(e, xy[i]);
+                    if in_band(q, a0, a1, -0.3, 0.05) {
+                        near[piece(q.0)] = true;
+                    }
+                });
+            } else {
+                room.grid.for_each_slot_in(&b, |i| {
+                    let q = along_and_across(e, xy[i]);
+                    if in_band(q, a0, a1, 0.0, max) {
+                        beyond.push((piece(q.0), q.1));
+                    }
+                });
+            }
+        }
         let reaches = near.iter().any(|&n| n);
         let mut d: Vec<f64> = beyond
             .into_iter()
