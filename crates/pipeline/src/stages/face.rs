@@ -107,32 +107,34 @@ impl<'a> Neighbours<'a> {
         // another room beyond the line is not behind this room's wall. Where the room reaches
         // the edge nowhere, every room beyond counts.
         let piece = |a: f64| (((a - a0) / 0.25) as usize).min(((a1 - a0) / 0.25) as usize);
-        let b = band(e, a0, a1, -0.3, max);
         let mut near = vec![false; piece(a1) + 1];
         let mut beyond: Vec<(usize, f64)> = Vec::new();
-        // Room by room, each from its own index: nothing below depends on the order the
-        // points come in (flags, and distances whose quantiles are taken). A room whose
-        // points lie off the band is passed over (its grid would read its border cells):
-        // the band's points are tested in the edge's coordinates, which may take in a point
-        // a rounding error outside the band's box, hence the slack.
-        let off = |r: &Rect| {
-            const SLACK: f64 = 1e-6;
-            r.x0 > b.x1 + SLACK || r.x1 < b.x0 - SLACK || r.y0 > b.y1 + SLACK || r.y1 < b.y0 - SLACK
-        };
+        // Room by room, each from its own index and only where its points count: the room's
+        // own up to 5 cm beyond the edge, the others' beyond it. Nothing below depends on
+        // the order the points come in (flags, and distances whose quantiles are taken). The
+        // points are tested in the edge's coordinates, which may take in one a rounding error
+        // outside its box: the boxes read are that much larger.
+        const SLACK: f64 = 1e-6;
+        let own_band = band(e, a0 - SLACK, a1 + SLACK, -0.3 - SLACK, 0.05 + SLACK);
+        let beyond_band = band(e, a0 - SLACK, a1 + SLACK, -SLACK, max + SLACK);
+        // A room whose points lie off the box is passed over (its grid would read its
+        // border cells).
+        let off = |r: &Rect, b: &Rect| r.x0 > b.x1 || r.x1 < b.x0 || r.y0 > b.y1 || r.y1 < b.y0;
         for (r, room) in self.rooms.iter().enumerate() {
-            if off(&room.bounds) {
+            let b = if r == own { &own_band } else { &beyond_band };
+            if off(&room.bounds, b) {
                 continue;
             }
             let xy = room.packed();
             if r == own {
-                room.grid.for_each_slot_in(&b, |i| {
+                room.grid.for_each_slot_in(b, |i| {
                     let q = along_and_across(e, xy[i]);
                     if in_band(q, a0, a1, -0.3, 0.05) {
                         near[piece(q.0)] = true;
                     }
                 });
             } else {
-                room.grid.for_each_slot_in(&b, |i| {
+                room.grid.for_each_slot_in(b, |i| {
                     let q = along_and_across(e, xy[i]);
                     if in_band(q, a0, a1, 0.0, max) {
                         beyond.push((piece(q.0), q.1));
