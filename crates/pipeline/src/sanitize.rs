@@ -221,7 +221,11 @@ fn centre(c: Points, max: f64) -> Option<[f64; 3]> {
         let k = v.len() / 2;
         *v.select_nth_unstable_by(k, f64::total_cmp).1
     };
-    Some([median(c.x), median(c.y), median(c.z)])
+    let (x, (y, z)) = rayon::join(
+        || median(c.x),
+        || rayon::join(|| median(c.y), || median(c.z)),
+    );
+    Some([x, y, z])
 }
 
 fn warn_dropped(diag: &mut Diagnostics, what: &str, n: &Counts, centre: [f64; 3], cfg: &Config) {

@@ -39,7 +39,7 @@ pub fn dominant_angle(pts: &[[f64; 2]]) -> f64 {
         .copied()
         .collect();
     let angles: Vec<f64> = (0..90).map(|k| (k as f64).to_radians()).collect();
-    let (coarse_hull, hull) = (convex_hull(&coarse), convex_hull(&sample));
+    let (coarse_hull, hull) = rayon::join(|| convex_hull(&coarse), || convex_hull(&sample));
     let mut best = best_of(&angles, |a| score(&coarse, &coarse_hull, a, 0.1));
     for (span, step, bin) in [(1.5, 0.1, 0.05), (0.15, 0.01, 0.02)] {
         let centre = best;
