@@ -162,7 +162,9 @@ impl Kinds {
     /// [`Kinds::gather`] of several (kind, most points) at once, in one parallel pass over the
     /// chunks (a chunk's points are read for all of them while they are in the cache). Each
     /// chunk writes its points straight into its place in the results: no copy, and the new
-    /// memory's first touch (slow on a virtual machine) shared by the threads.
+    /// memory's first touch (slow on a virtual machine) shared by the threads. The results are
+    /// made of `T::default()` first: for numbers and arrays of them zeroed pages that cost
+    /// nothing until written; other types are written twice.
     pub(crate) fn gather_each<T: Send + Sync + Copy + Default>(
         &self,
         wants: &[(usize, usize)],
