@@ -88,7 +88,7 @@ const _: () = assert!(CHUNK <= 1 << 16);
 
 /// A want of [`Kinds::gather_each`]: its kind, its step, and per chunk the points to skip
 /// and to keep.
-type Plan = (usize, usize, Vec<(usize, usize)>);
+type Thinning = (usize, usize, Vec<(usize, usize)>);
 
 /// Each chunk's points of each kind (offsets from the chunk's start), from one parallel pass
 /// over a cloud of `n` points: what [`Kinds::gather`] thins, and what storey detection hands
@@ -171,7 +171,7 @@ impl Kinds {
         f: impl Fn(usize) -> T + Sync,
     ) -> Vec<Vec<T>> {
         // Per want: its kind, its step, and per chunk the points to skip and to keep.
-        let plans: Vec<Plan> = wants
+        let plans: Vec<Thinning> = wants
             .iter()
             .map(|&(k, max)| {
                 let total = self.count(k);
@@ -368,7 +368,8 @@ pub(crate) fn prepare_with(
     }
     let shifted = |i: usize| [sem.x[i] - origin[0], sem.y[i] - origin[1]];
     // The five classes' points, and with no space-wise cloud the labelled floor and ceiling
-    // points (kind 5), in one pass over the cloud: (position from the origin, height, space).
+    // points (kind 5), a column at a time, each in one pass over the cloud: positions from the
+    // origin, heights (not of kind 5), spaces (only of kind 5).
     let mut wants: Vec<(usize, usize)> = (0..5).map(|k| (k, max(k))).collect();
     if own_spaces {
         wants.push((5, max(5)));
@@ -388,7 +389,8 @@ pub(crate) fn prepare_with(
     let rot = |p: [f64; 2]| [cos * p[0] + sin * p[1], -sin * p[0] + cos * p[1]];
     xy.par_iter_mut()
         .for_each(|v| v.par_iter_mut().for_each(|p| *p = rot(*p)));
-    let own_rooms = own_space.zip(own_spaces.then(|| xy.pop()).flatten());
+    // With no space-wise cloud, kind 5's positions (the last) and spaces.
+    let own_rooms = own_space.map(|space| (space, xy.pop().unwrap_or_default()));
     let mut classes: Vec<ClassPoints> = xy
         .into_par_iter()
         .zip(z)

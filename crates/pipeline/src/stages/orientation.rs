@@ -192,25 +192,21 @@ fn convex_hull(pts: &[[f64; 2]]) -> Vec<[f64; 2]> {
     let cross = |o: &[f64; 2], a: &[f64; 2], b: &[f64; 2]| {
         (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
     };
-    let mut hull: Vec<[f64; 2]> = Vec::with_capacity(64);
-    for pass in 0..2 {
-        let start = hull.len();
-        let order: Box<dyn Iterator<Item = &[f64; 2]>> = if pass == 0 {
-            Box::new(p.iter())
-        } else {
-            Box::new(p.iter().rev())
-        };
+    // The lower chain left to right, then the upper right to left; each chain's last point
+    // is the other's first, so it is dropped.
+    let chain = |order: &mut dyn Iterator<Item = &[f64; 2]>| {
+        let mut c: Vec<[f64; 2]> = Vec::with_capacity(32);
         for q in order {
-            while hull.len() >= start + 2
-                && cross(&hull[hull.len() - 2], &hull[hull.len() - 1], q) <= 0.0
-            {
-                hull.pop();
+            while c.len() >= 2 && cross(&c[c.len() - 2], &c[c.len() - 1], q) <= 0.0 {
+                c.pop();
             }
-            hull.push(*q);
+            c.push(*q);
         }
-        // Each chain's last point is the other's first.
-        hull.pop();
-    }
+        c.pop();
+        c
+    };
+    let mut hull = chain(&mut p.iter());
+    hull.extend(chain(&mut p.iter().rev()));
     hull
 }
 
