@@ -1,17 +1,32 @@
 //! Reading inputs: clouds (with a spinner and a log line), class maps and `model.json` files.
 
 use anyhow::{Context, Result};
+use spacewise_cloud::feed::RunSink;
 use spacewise_cloud::{ClassMap, PointCloud, ReadOptions};
 use spacewise_model::Model;
 use std::path::Path;
 
 /// Reads one cloud with its options, showing a spinner while it reads.
 pub fn read_cloud(path: &Path, opts: &ReadOptions, classes: &ClassMap) -> Result<PointCloud> {
+    read_cloud_fed(path, opts, classes, None)
+}
+
+/// [`read_cloud`], its points handed on to `sink` as they are read
+/// (`spacewise_cloud::feed`).
+pub fn read_cloud_fed(
+    path: &Path,
+    opts: &ReadOptions,
+    classes: &ClassMap,
+    sink: Option<&mut dyn RunSink>,
+) -> Result<PointCloud> {
     let bar = indicatif::ProgressBar::new_spinner();
     bar.set_message(format!("reading {}", path.display()));
     bar.enable_steady_tick(std::time::Duration::from_millis(200));
     let mut cloud = PointCloud::default();
-    let r = spacewise_cloud::read_path(path, opts, classes, &mut cloud);
+    let r = match sink {
+        Some(s) => spacewise_cloud::read_path_fed(path, opts, classes, &mut cloud, s),
+        None => spacewise_cloud::read_path(path, opts, classes, &mut cloud),
+    };
     bar.finish_and_clear();
     r?;
     tracing::info!("read {} points from {}", cloud.len(), path.display());

@@ -2,7 +2,7 @@
 //! and space-wise pair), run the pipeline, write `model.json`, `plan.svg`, `model.ifc`,
 //! `model.glb` and `report.html`, and report the stages.
 
-use super::input::{class_map, read_cloud, read_model};
+use super::input::{class_map, read_cloud, read_cloud_fed, read_model};
 use super::output::{self, WriteArgs};
 use super::preset::PresetArg;
 use super::print::{errln, outln};
@@ -12,6 +12,7 @@ use clap::Args;
 use spacewise_cloud::{adjacency, ReadOptions, Role};
 use spacewise_export::outputs::OutputDir;
 use spacewise_model::Model;
+use spacewise_pipeline::prescan::Prescan;
 use spacewise_pipeline::{Config, Input, PipelineError};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -299,19 +300,23 @@ pub fn reconstruct(a: &ReconstructArgs) -> Result<Reconstruction> {
         let (Some(s), Some(p)) = (&a.semantic, &a.spaces) else {
             bail!("give --cloud FILE, or --semantic FILE and --spaces FILE");
         };
-        let sem = read_cloud(s, &opts(Role::Semantic), &classes)?;
+        // The first passes over the semantic cloud are made while it is read.
+        let mut pre = Prescan::new(false);
+        let sem = read_cloud_fed(s, &opts(Role::Semantic), &classes, Some(&mut pre))?;
         let mut so = opts(Role::Spaces);
         so.columns = None;
         let spaces = read_cloud(p, &so, &classes)?;
         read_s = t0.elapsed().as_secs_f64();
-        let out = run_pipeline(a, &cfg, &sem, Some(&spaces), adj.as_ref())?;
+        let out = run_pipeline(a, &cfg, &sem, Some(&spaces), adj.as_ref(), Some(pre))?;
         (sem, Some(spaces), out)
     } else {
+        let mut pre = Prescan::new(true);
         let (mut cloud, seeds) = read_raw(
             &a.cloud,
             a.raw.stations.as_deref(),
             &opts(Role::Points),
             &classes,
+            Some(&mut pre),
         )?;
         read_s = t0.elapsed().as_secs_f64();
         let why = if a.segment {
@@ -324,7 +329,7 @@ pub fn reconstruct(a: &ReconstructArgs) -> Result<Reconstruction> {
                 if a.raw.stations.is_some() {
                     bail!("--stations: the cloud is labelled, so there is nothing to seed (add --segment to segment it anyway)");
                 }
-                let out = run_pipeline(a, &cfg, &cloud, None, adj.as_ref())?;
+                let out = run_pipeline(a, &cfg, &cloud, None, adj.as_ref(), Some(pre))?;
                 (cloud, None, out)
             }
             Some(why) => {
@@ -383,17 +388,19 @@ fn in_file(e: PipelineError, a: &ReconstructArgs, semantic_empty: bool) -> anyho
     }
 }
 
-/// Runs the pipeline on labelled clouds, with a bar over its stages for large inputs.
+/// Runs the pipeline on labelled clouds, with a bar over its stages for large inputs, and
+/// what `prescan` made of the semantic cloud as it was read.
 fn run_pipeline(
     a: &ReconstructArgs,
     cfg: &Config,
     semantic: &spacewise_cloud::PointCloud,
     spaces: Option<&spacewise_cloud::PointCloud>,
     adjacency: Option<&spacewise_cloud::Adjacency>,
+    prescan: Option<Prescan>,
 ) -> Result<spacewise_pipeline::Reconstruction> {
     let points = semantic.len() + spaces.map_or(0, |s| s.len());
     let bar = stage_bar(points, spacewise_pipeline::STAGES.len());
-    let out = spacewise_pipeline::reconstruct_building_with(
+    let out = spacewise_pipeline::reconstruct_building_prescanned(
         &Input {
             semantic: semantic.view(),
             spaces: spaces.map(spacewise_cloud::PointCloud::view),
@@ -404,6 +411,7 @@ fn run_pipeline(
             bar.set_message(stage);
             bar.inc(1);
         },
+        prescan,
     )
     .map_err(|e| in_file(e, a, semantic.is_empty()))?;
     bar.finish_and_clear();

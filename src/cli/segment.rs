@@ -6,12 +6,13 @@
 //! Also what `reconstruct` shares for raw input: [`RawArgs`] (`--stations`) and [`read_raw`]
 //! (the clouds and what seeds their rooms).
 
-use super::input::{class_map, read_cloud};
+use super::input::{class_map, read_cloud_fed};
 use super::output::{self, WriteArgs};
 use super::print::outln;
 use super::reconstruct::{config_from, ParamArgs};
 use anyhow::{bail, Result};
 use clap::Args;
+use spacewise_cloud::feed::RunSink;
 use spacewise_cloud::{ClassMap, PointCloud, ReadOptions, Role};
 use spacewise_export::outputs::OutputDir;
 use spacewise_segment::Seeds;
@@ -78,19 +79,22 @@ impl RawSeeds {
 /// Reads the clouds of `paths` (one scan per file; folders as their files) as raw points
 /// (class and space kept where a file has them), and the seeds of their rooms: `stations`
 /// (a CSV file) first, else the poses of a single E57 file's scans, else one scan per file
-/// when there are several.
+/// when there are several. The first file's points are handed on to `sink` as they are read
+/// (`spacewise_cloud::feed`).
 pub fn read_raw(
     paths: &[PathBuf],
     stations: Option<&Path>,
     opts: &ReadOptions,
     classes: &ClassMap,
+    mut sink: Option<&mut dyn RunSink>,
 ) -> Result<(PointCloud, RawSeeds)> {
     let opts = ReadOptions {
         role: Role::Points,
         ..opts.clone()
     };
-    let sources =
-        spacewise_cloud::sources::read_many_with(paths, |f| read_cloud(f, &opts, classes))?;
+    let sources = spacewise_cloud::sources::read_many_with(paths, |f| {
+        read_cloud_fed(f, &opts, classes, sink.take())
+    })?;
     let (cloud, files, scans) = (sources.cloud, sources.files, sources.scans);
     let given = match stations {
         Some(p) => {
@@ -191,7 +195,7 @@ pub fn run(a: &SegmentArgs) -> Result<()> {
     let t0 = Instant::now();
     let mut opts = ReadOptions::new(Role::Points);
     opts.max_points = Some(a.max_points);
-    let (mut cloud, seeds) = read_raw(&a.cloud, a.raw.stations.as_deref(), &opts, &classes)?;
+    let (mut cloud, seeds) = read_raw(&a.cloud, a.raw.stations.as_deref(), &opts, &classes, None)?;
     let read_s = t0.elapsed().as_secs_f64();
     let bar = stage_bar(cloud.len(), spacewise_segment::STAGES.len());
     let seg = spacewise_segment::segment_with(&mut cloud, &seeds.seeds(), &cfg.segment, &mut |s| {

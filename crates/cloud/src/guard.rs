@@ -105,14 +105,17 @@ impl Thinner {
     }
 
     /// Call after pushing kept points to `cloud` (whose points from `start` on are this
-    /// stream's): halves them when there are more than `max`.
-    pub fn trim(&mut self, cloud: &mut PointCloud, start: usize) {
-        let Some(max) = self.max else { return };
+    /// stream's): halves them when there are more than `max`. Whether it did.
+    pub fn trim(&mut self, cloud: &mut PointCloud, start: usize) -> bool {
+        let Some(max) = self.max else { return false };
+        let mut halved = false;
         while self.kept > max {
             cloud.keep_every_other(start);
             self.kept = cloud.len() - start;
             self.stride *= 2;
+            halved = true;
         }
+        halved
     }
 }
 

@@ -21,6 +21,7 @@ pub mod adjacency;
 pub mod class;
 pub mod e57;
 pub mod error;
+pub mod feed;
 pub mod guard;
 #[cfg(feature = "laz")]
 pub mod las;
@@ -96,7 +97,19 @@ pub fn read_path(
     classes: &ClassMap,
     cloud: &mut PointCloud,
 ) -> Result<(), CloudError> {
-    guard::catch(path, || read_any(path, opts, classes, cloud))
+    guard::catch(path, || read_any(path, opts, classes, cloud, None))
+}
+
+/// [`read_path`], handing each run of points on to `sink` on a thread of its own as it is
+/// read (see [`feed`]). LAS, LAZ and text files are fed; other formats never call the sink.
+pub fn read_path_fed(
+    path: &Path,
+    opts: &ReadOptions,
+    classes: &ClassMap,
+    cloud: &mut PointCloud,
+    sink: &mut dyn feed::RunSink,
+) -> Result<(), CloudError> {
+    guard::catch(path, || read_any(path, opts, classes, cloud, Some(sink)))
 }
 
 fn read_any(
@@ -104,6 +117,7 @@ fn read_any(
     opts: &ReadOptions,
     classes: &ClassMap,
     cloud: &mut PointCloud,
+    sink: Option<&mut dyn feed::RunSink>,
 ) -> Result<(), CloudError> {
     if !path.exists() {
         return Err(CloudError::Open {
@@ -134,7 +148,7 @@ fn read_any(
         }
         if &magic == b"LASF" || ext == "las" || ext == "laz" {
             #[cfg(feature = "laz")]
-            return las::read_path(path, opts, classes, cloud);
+            return las::read_path_fed(path, opts, classes, cloud, sink);
             #[cfg(not(feature = "laz"))]
             return Err(CloudError::Format {
                 path: path.to_path_buf(),
@@ -160,6 +174,6 @@ fn read_any(
         t.class_field = opts.class_field.clone();
         t.space_field = opts.space_field.clone();
         t.max_points = opts.max_points;
-        text::read_path(path, &t, classes, cloud)
+        text::read_path_fed(path, &t, classes, cloud, sink)
     }
 }

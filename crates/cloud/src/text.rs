@@ -8,6 +8,7 @@
 //! longer than [`crate::guard::MAX_LINE`] or not UTF-8 is an error naming it, and past
 //! `max_points` the points are thinned evenly as the file streams.
 
+use crate::feed::RunSink;
 use crate::guard::{self, Thinner};
 use crate::{class::Class, ClassMap, CloudError, PointCloud, Role, NO_SPACE};
 use rayon::prelude::*;
@@ -172,8 +173,19 @@ pub fn read_path(
     classes: &ClassMap,
     cloud: &mut PointCloud,
 ) -> Result<(), CloudError> {
+    read_path_fed(path, opts, classes, cloud, None)
+}
+
+/// [`read_path`], each run of points handed on to `sink` once read (see [`crate::feed`]).
+pub fn read_path_fed(
+    path: &Path,
+    opts: &TextOptions,
+    classes: &ClassMap,
+    cloud: &mut PointCloud,
+    sink: Option<&mut dyn RunSink>,
+) -> Result<(), CloudError> {
     let (r, _) = guard::open(path)?;
-    read(r, path, opts, classes, cloud)
+    read_fed(r, path, opts, classes, cloud, sink)
 }
 
 /// Reads text held in memory; `name` stands for the file in messages.
@@ -184,7 +196,19 @@ pub fn read_str(
     classes: &ClassMap,
     cloud: &mut PointCloud,
 ) -> Result<(), CloudError> {
-    read(text.as_bytes(), Path::new(name), opts, classes, cloud)
+    read_str_fed(text, name, opts, classes, cloud, None)
+}
+
+/// [`read_str`], each run of points handed on to `sink` once read (see [`crate::feed`]).
+pub fn read_str_fed(
+    text: &str,
+    name: &str,
+    opts: &TextOptions,
+    classes: &ClassMap,
+    cloud: &mut PointCloud,
+    sink: Option<&mut dyn RunSink>,
+) -> Result<(), CloudError> {
+    read_fed(text.as_bytes(), Path::new(name), opts, classes, cloud, sink)
 }
 
 enum SpaceTok {
@@ -211,11 +235,25 @@ struct Layout {
 
 /// Reads any buffered text source.
 pub fn read<R: BufRead>(
+    reader: R,
+    path: &Path,
+    opts: &TextOptions,
+    classes: &ClassMap,
+    cloud: &mut PointCloud,
+) -> Result<(), CloudError> {
+    read_fed(reader, path, opts, classes, cloud, None)
+}
+
+/// [`read`], each run of points handed on to `sink` once read: after each batch of lines,
+/// while the next is read (see [`crate::feed`]; a thinning of points already handed on
+/// invalidates it).
+pub fn read_fed<R: BufRead>(
     mut reader: R,
     path: &Path,
     opts: &TextOptions,
     classes: &ClassMap,
     cloud: &mut PointCloud,
+    sink: Option<&mut dyn RunSink>,
 ) -> Result<(), CloudError> {
     const BATCH: usize = 1 << 16;
     const BATCH_BYTES: usize = 16 << 20;
@@ -226,38 +264,53 @@ pub fn read<R: BufRead>(
     let mut buf = Vec::new();
     let mut thin = Thinner::new(opts.max_points);
     let start = cloud.len();
-    loop {
-        if !guard::read_line(&mut reader, &mut buf, path, line_no + 1)? {
-            break;
-        }
-        line_no += 1;
-        let line = guard::text(&buf);
-        if is_comment(line) {
-            continue;
-        }
-        if layout.is_none() {
-            let (l, header) = detect_layout(line, line_no, path, opts)?;
-            layout = Some(l);
-            if header {
+    crate::feed::with_feeder(sink, start, |mut feeder| {
+        // After a batch: thinned (which invalidates what was handed on), then handed on.
+        let mut after = |cloud: &mut PointCloud, thin: &mut Thinner| {
+            let halved = thin.trim(cloud, start);
+            if let Some(f) = feeder.as_deref_mut() {
+                if halved {
+                    f.invalidate();
+                }
+                f.feed(cloud);
+            }
+        };
+        loop {
+            if !guard::read_line(&mut reader, &mut buf, path, line_no + 1)? {
+                break;
+            }
+            line_no += 1;
+            let line = guard::text(&buf);
+            if is_comment(line) {
                 continue;
             }
-        }
-        let line = line.trim_end().to_string();
-        bytes += line.len();
-        batch.push((line_no, line));
-        if batch.len() == BATCH || bytes >= BATCH_BYTES {
-            if let Some(l) = &layout {
-                flush(&mut batch, l, path, classes, cloud, &mut thin)?;
+            if layout.is_none() {
+                let (l, header) = detect_layout(line, line_no, path, opts)?;
+                layout = Some(l);
+                if header {
+                    continue;
+                }
             }
-            thin.trim(cloud, start);
-            bytes = 0;
+            let line = line.trim_end().to_string();
+            bytes += line.len();
+            batch.push((line_no, line));
+            if batch.len() == BATCH || bytes >= BATCH_BYTES {
+                if let Some(l) = &layout {
+                    flush(&mut batch, l, path, classes, cloud, &mut thin)?;
+                }
+                after(cloud, &mut thin);
+                bytes = 0;
+            }
         }
-    }
-    if let Some(l) = &layout {
-        flush(&mut batch, l, path, classes, cloud, &mut thin)?;
-        thin.trim(cloud, start);
-    }
-    Ok(())
+        if let Some(l) = &layout {
+            flush(&mut batch, l, path, classes, cloud, &mut thin)?;
+            after(cloud, &mut thin);
+        }
+        if let Some(f) = feeder {
+            f.finish(cloud);
+        }
+        Ok(())
+    })
 }
 
 fn detect_layout(

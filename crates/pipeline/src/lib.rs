@@ -38,6 +38,7 @@
 
 pub mod config;
 pub mod geometry;
+pub mod prescan;
 mod run;
 pub mod sanitize;
 pub mod scene;
@@ -45,7 +46,9 @@ pub mod stages;
 pub mod storeys;
 
 pub use config::{AdjustMode, CellTest, Config, LabelClash, Preset};
-pub use storeys::{reconstruct_building, reconstruct_building_with};
+pub use storeys::{
+    reconstruct_building, reconstruct_building_prescanned, reconstruct_building_with,
+};
 
 use spacewise_cloud::{Adjacency, PointCloud, Points};
 use spacewise_model::{Label, Model};

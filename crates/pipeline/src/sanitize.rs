@@ -26,6 +26,7 @@
 //! assert!(diag.warnings[0].contains("1 point"));
 //! ```
 
+use crate::prescan::Span;
 use crate::{Config, Diagnostics, Input, PipelineError};
 use rayon::prelude::*;
 use spacewise_cloud::{Adjacency, PointCloud, Points, NO_SPACE};
@@ -74,6 +75,18 @@ impl<'a> Clean<'a> {
         cfg: &Config,
         diag: &mut Diagnostics,
     ) -> Result<Clean<'a>, PipelineError> {
+        Clean::new_spanned(input, cfg, diag, None)
+    }
+
+    /// [`Clean::new`], with the bounds of the semantic cloud's chunks of
+    /// [`crate::scene::CHUNK`] points when a [`crate::prescan::Prescan`] made them: a chunk
+    /// whose bounds pass is not read again.
+    pub(crate) fn new_spanned(
+        input: &Input<'a>,
+        cfg: &Config,
+        diag: &mut Diagnostics,
+        spans: Option<&[Span]>,
+    ) -> Result<Clean<'a>, PipelineError> {
         let s = &cfg.sanitize;
         check_columns(input.semantic, "semantic cloud")?;
         if let Some(sp) = input.spaces {
@@ -111,15 +124,26 @@ impl<'a> Clean<'a> {
                 None
             }
         };
-        let mut clean_cloud = |c: Points<'a>, what: &str| -> Cloud<'a> {
+        let mut clean_cloud = |c: Points<'a>, what: &str, spans: Option<&[Span]>| -> Cloud<'a> {
             // Chunks checked without branches first (no point at fault, as in almost every
-            // cloud: nothing to count), the points of the others classified one by one.
-            const CHUNK: usize = 1 << 14;
-            let counts: Counts = (0..c.len().div_ceil(CHUNK))
+            // cloud: nothing to count), by their bounds when they are known, the points of
+            // the others classified one by one.
+            let chunk = if spans.is_some() {
+                crate::scene::CHUNK
+            } else {
+                1 << 14
+            };
+            let counts: Counts = (0..c.len().div_ceil(chunk))
                 .into_par_iter()
                 .map(|k| {
-                    let r = k * CHUNK..((k + 1) * CHUNK).min(c.len());
-                    if all_good(&c, r.clone(), centre, s.max_coordinate, s.extent) {
+                    let r = k * chunk..((k + 1) * chunk).min(c.len());
+                    let good = match spans {
+                        Some(sp) => {
+                            sp[k].all_good(centre, s.max_coordinate, s.extent, c.labels.len())
+                        }
+                        None => all_good(&c, r.clone(), centre, s.max_coordinate, s.extent),
+                    };
+                    if good {
                         return [0; 4];
                     }
                     let mut n: Counts = [0; 4];
@@ -145,8 +169,12 @@ impl<'a> Clean<'a> {
             }
             Cloud::Owned(out)
         };
-        let semantic = clean_cloud(input.semantic, "semantic cloud");
-        let spaces = input.spaces.map(|sp| clean_cloud(sp, "space-wise cloud"));
+        let spans =
+            spans.filter(|sp| sp.len() == input.semantic.len().div_ceil(crate::scene::CHUNK));
+        let semantic = clean_cloud(input.semantic, "semantic cloud", spans);
+        let spaces = input
+            .spaces
+            .map(|sp| clean_cloud(sp, "space-wise cloud", None));
         let adjacency = input.adjacency.map(|a| clean_adjacency(a, diag));
         Ok(Clean {
             semantic,

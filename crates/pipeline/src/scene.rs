@@ -83,7 +83,7 @@ pub struct Scene {
 /// Points per chunk of the parallel passes of [`Kinds`]: at most 2^16, so that an offset in a
 /// chunk fits in 16 bits (half the memory of 32, whose first touch is slow on a virtual
 /// machine).
-const CHUNK: usize = 1 << 16;
+pub(crate) const CHUNK: usize = 1 << 16;
 const _: () = assert!(CHUNK <= 1 << 16);
 
 /// A want of [`Kinds::gather_each`]: its kind, its step, and per chunk the points to skip
@@ -100,44 +100,23 @@ pub(crate) struct Kinds {
 
 impl Kinds {
     /// The split of `0..n`: `kinds(i)` is the bit set of the kinds point `i` belongs to (bit
-    /// `k` for kind `k`, at most 8 kinds).
-    ///
-    /// Without a branch per point (a scan's classes follow no order a branch predictor could
-    /// learn): each chunk's kinds are counted, then each kind's list is filled by writing every
-    /// offset and moving on only past the kind's points.
+    /// `k` for kind `k`, at most 8 kinds), its chunks split in parallel by [`chunk_lists`].
     pub(crate) fn split(n: usize, kinds: impl Fn(usize) -> u8 + Sync) -> Kinds {
         let lists = (0..n.div_ceil(CHUNK))
             .into_par_iter()
             .map(|c| {
                 let range = c * CHUNK..((c + 1) * CHUNK).min(n);
-                let bits: Vec<u8> = range.clone().map(&kinds).collect();
-                let mut values = [0usize; 256];
-                for &b in &bits {
-                    values[b as usize] += 1;
-                }
-                let mut count = [0usize; 8];
-                for (v, &m) in values.iter().enumerate() {
-                    for (k, n) in count.iter_mut().enumerate() {
-                        *n += m * ((v >> k) & 1);
-                    }
-                }
-                std::array::from_fn(|k| {
-                    if count[k] == 0 {
-                        return Vec::new();
-                    }
-                    // One slot more than the kind's points: the last write of a point of
-                    // another kind lands there, and is cut off.
-                    let mut l = vec![0u16; count[k] + 1];
-                    let mut at = 0;
-                    for (o, &b) in bits.iter().enumerate() {
-                        l[at] = o as u16;
-                        at += usize::from((b >> k) & 1);
-                    }
-                    l.truncate(count[k]);
-                    l
-                })
+                let bits: Vec<u8> = range.map(&kinds).collect();
+                chunk_lists(&bits)
             })
             .collect();
+        Kinds { n, lists }
+    }
+
+    /// The split of `n` points from the lists of each of its chunks of [`CHUNK`] points (the
+    /// last may be shorter), as [`chunk_lists`] made them.
+    pub(crate) fn from_lists(n: usize, lists: Vec<[Vec<u16>; 8]>) -> Kinds {
+        debug_assert_eq!(lists.len(), n.div_ceil(CHUNK));
         Kinds { n, lists }
     }
 
@@ -233,6 +212,41 @@ impl Kinds {
     }
 }
 
+/// Each kind's points of one chunk of at most [`CHUNK`] points (offsets from its start), from
+/// their kinds' bit sets: one chunk of [`Kinds::split`].
+///
+/// Without a branch per point (a scan's classes follow no order a branch predictor could
+/// learn): the chunk's kinds are counted, then each kind's list is filled by writing every
+/// offset and moving on only past the kind's points.
+pub(crate) fn chunk_lists(bits: &[u8]) -> [Vec<u16>; 8] {
+    debug_assert!(bits.len() <= CHUNK);
+    let mut values = [0usize; 256];
+    for &b in bits {
+        values[b as usize] += 1;
+    }
+    let mut count = [0usize; 8];
+    for (v, &m) in values.iter().enumerate() {
+        for (k, n) in count.iter_mut().enumerate() {
+            *n += m * ((v >> k) & 1);
+        }
+    }
+    std::array::from_fn(|k| {
+        if count[k] == 0 {
+            return Vec::new();
+        }
+        // One slot more than the kind's points: the last write of a point of another kind
+        // lands there, and is cut off.
+        let mut l = vec![0u16; count[k] + 1];
+        let mut at = 0;
+        for (o, &b) in bits.iter().enumerate() {
+            l[at] = o as u16;
+            at += usize::from((b >> k) & 1);
+        }
+        l.truncate(count[k]);
+        l
+    })
+}
+
 /// The least x and y of a (sanitized, so finite) cloud that is not empty: the minima of
 /// [`spacewise_cloud::Points::bounds`], without its maxima and z (the frame's origin needs no
 /// more), folded in chunks of four lanes without a branch, which the compiler turns into
@@ -287,23 +301,24 @@ fn plan_area(sem: Points, kinds: &Kinds) -> f64 {
 /// 2, ceiling 4, clutter 8, door or window 16, and with no space-wise cloud (`own_spaces`) 32
 /// for a floor or ceiling point with a space.
 pub(crate) fn class_kinds(sem: Points, own_spaces: bool) -> Kinds {
-    let kind = |c: Class| -> u8 {
-        match c {
-            Class::Wall => 1,
-            Class::Floor => 2,
-            Class::Ceiling => 4,
-            Class::Clutter => 8,
-            Class::Door | Class::Window => 16,
-            _ => 0,
-        }
-    };
     let own = u8::from(own_spaces);
-    Kinds::split(sem.len(), |i| {
-        // Without a branch: a scan's classes and spaces follow no order to predict.
-        let b = kind(sem.class[i]);
-        let labelled = u8::from(b & 6 != 0) & u8::from(sem.space[i] != NO_SPACE) & own;
-        b | (labelled << 5)
-    })
+    Kinds::split(sem.len(), |i| class_bits(sem.class[i], sem.space[i], own))
+}
+
+/// The kinds of [`class_kinds`] of one point of class `c` and space `space`; `own` is 1 when
+/// the cloud's spaces are its own (no space-wise cloud).
+pub(crate) fn class_bits(c: Class, space: u32, own: u8) -> u8 {
+    let b = match c {
+        Class::Wall => 1,
+        Class::Floor => 2,
+        Class::Ceiling => 4,
+        Class::Clutter => 8,
+        Class::Door | Class::Window => 16,
+        _ => 0,
+    };
+    // Without a branch: a scan's classes and spaces follow no order to predict.
+    let labelled = u8::from(b & 6 != 0) & u8::from(space != NO_SPACE) & own;
+    b | (labelled << 5)
 }
 
 /// Splits the input by class and space, estimates the frame and moves everything into it.

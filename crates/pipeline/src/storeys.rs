@@ -434,17 +434,42 @@ pub fn reconstruct_building_with(
     cfg: &Config,
     progress: &mut dyn FnMut(&'static str),
 ) -> Result<Reconstruction, PipelineError> {
+    reconstruct_building_prescanned(input, cfg, progress, None)
+}
+
+/// [`reconstruct_building_with`], with the first passes over the semantic cloud made while it
+/// was read ([`crate::prescan`]); they are used only when they are of this cloud, and the
+/// model is the same either way.
+pub fn reconstruct_building_prescanned(
+    input: &Input,
+    cfg: &Config,
+    progress: &mut dyn FnMut(&'static str),
+    prescan: Option<crate::prescan::Prescan>,
+) -> Result<Reconstruction, PipelineError> {
     cfg.validate().map_err(PipelineError::Config)?;
     let t = Instant::now();
+    let own_spaces = input.spaces.is_none();
+    let (mut pre_kinds, spans) =
+        match prescan.and_then(|p| p.take(input.semantic.len(), own_spaces)) {
+            Some((k, s)) => (Some(k), Some(s)),
+            None => (None, None),
+        };
     // Sanitized once: the stages of each storey read the clean points (and one storey the
     // clean input itself), with its warnings first.
     let mut scratch = Diagnostics::default();
-    let clean = crate::sanitize::Clean::new(input, cfg, &mut scratch)?;
+    let clean = crate::sanitize::Clean::new_spanned(input, cfg, &mut scratch, spans.as_deref())?;
     let ci = clean.input();
     let mut found = Diagnostics::default();
     // `prepare`'s split of the (sanitized, so finite) cloud: its wall, floor and ceiling kinds
-    // (bits 0, 1, 2) are detection's, and a one-storey cloud hands it on to `prepare`.
-    let kinds = crate::scene::class_kinds(ci.semantic, ci.spaces.is_none());
+    // (bits 0, 1, 2) are detection's, and a one-storey cloud hands it on to `prepare`. The
+    // prescan's is that split when the sanitizer dropped nothing.
+    if ci.semantic.len() != input.semantic.len() {
+        pre_kinds = None;
+    }
+    let kinds = match pre_kinds {
+        Some(k) => k,
+        None => crate::scene::class_kinds(ci.semantic, own_spaces),
+    };
     let levels = if ci.semantic.is_empty() {
         Vec::new()
     } else {

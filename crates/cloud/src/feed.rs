@@ -1,0 +1,264 @@
+//! Handing the points a reader has read on, a run at a time, to a [`RunSink`] on a thread of
+//! its own while the reader reads on.
+//!
+//! Reading leaves a core idle: a LAZ file is decompressed in parallel, but its points are
+//! converted one after another, and a text file's lines are read one after another. Work
+//! that needs only the points' own values (a split by class, the bounds of each run) can be
+//! done in that time instead of after the read. The reader copies each run of
+//! [`RunSink::run_len`] points into one of a few buffers that go back and forth between it
+//! and the sink's thread (no new memory per run), and the sink sees the runs in order.
+//!
+//! What the sink made describes the cloud only if it saw every point once, in order, and the
+//! reader changed none afterwards: a reader that thins what it read already (a text file
+//! longer than its `max_points`) calls [`RunSink::invalidate`]. Readers of formats that do not
+//! feed a sink never call it, so a sink must check that its runs cover the whole cloud before
+//! what it made is used.
+//!
+//! ```
+//! use spacewise_cloud::feed::{Run, RunSink};
+//! use spacewise_cloud::{text, ClassMap, PointCloud, Role};
+//! #[derive(Default)]
+//! struct Count(usize, bool);
+//! impl RunSink for Count {
+//!     fn run_len(&self) -> usize { 2 }
+//!     fn run(&mut self, run: Run<'_>) { assert_eq!(run.start, self.0); self.0 += run.x.len(); }
+//!     fn invalidate(&mut self) { self.1 = true; }
+//! }
+//! let data = "x y z class\n1 2 0 1\n1 2 2.7 0\n1 0 1 2\n";
+//! let (mut cloud, mut sink) = (PointCloud::default(), Count::default());
+//! let opts = text::TextOptions::new(Role::Semantic);
+//! text::read_str_fed(data, "inline.txt", &opts, &ClassMap::thesis(), &mut cloud, Some(&mut sink)).unwrap();
+//! assert_eq!((sink.0, sink.1), (3, false));
+//! ```
+
+use crate::{Class, PointCloud};
+use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
+
+/// Consecutive points of a cloud being read: the points `start..start + x.len()`.
+#[derive(Debug, Clone, Copy)]
+pub struct Run<'a> {
+    pub start: usize,
+    pub x: &'a [f64],
+    pub y: &'a [f64],
+    pub z: &'a [f64],
+    pub class: &'a [Class],
+    /// Space indices into the labels of the cloud being read (whose table may still grow).
+    pub space: &'a [u32],
+}
+
+/// What a reader hands its points on to, a run at a time, on a thread of its own.
+pub trait RunSink: Send {
+    /// Points per run; every run but a file's last has this many.
+    fn run_len(&self) -> usize;
+    /// The next run of points.
+    fn run(&mut self, run: Run<'_>);
+    /// The runs handed on are not the cloud's points any more (the reader thinned them).
+    fn invalidate(&mut self);
+}
+
+/// Buffers going round between the reader and the sink's thread: one filling, one waiting,
+/// one being read.
+const BUFFERS: usize = 3;
+
+/// A run's copy.
+#[derive(Default)]
+struct Buf {
+    start: usize,
+    x: Vec<f64>,
+    y: Vec<f64>,
+    z: Vec<f64>,
+    class: Vec<Class>,
+    space: Vec<u32>,
+}
+
+enum Msg {
+    Run(Buf),
+    Invalid,
+}
+
+/// The reader's end: copies runs of the cloud it fills and sends them to the sink's thread.
+pub(crate) struct Feeder {
+    len: usize,
+    /// Points of the cloud sent so far (from where the reader began).
+    sent: usize,
+    made: usize,
+    stopped: bool,
+    tx: SyncSender<Msg>,
+    back: Receiver<Buf>,
+}
+
+impl Feeder {
+    /// The cloud's length from which the next run can be sent (`usize::MAX`: never).
+    pub(crate) fn next(&self) -> usize {
+        if self.stopped {
+            usize::MAX
+        } else {
+            self.sent + self.len
+        }
+    }
+
+    /// Sends every whole run `cloud` holds beyond those sent.
+    pub(crate) fn feed(&mut self, cloud: &PointCloud) {
+        while !self.stopped && cloud.len() >= self.sent + self.len {
+            self.send(cloud, self.sent + self.len);
+        }
+    }
+
+    /// Sends the rest of `cloud` (a shorter last run).
+    pub(crate) fn finish(&mut self, cloud: &PointCloud) {
+        self.feed(cloud);
+        if !self.stopped && cloud.len() > self.sent {
+            self.send(cloud, cloud.len());
+        }
+    }
+
+    /// Tells the sink its runs are not the cloud's any more, and sends no more.
+    pub(crate) fn invalidate(&mut self) {
+        if !self.stopped {
+            self.stopped = true;
+            let _ = self.tx.send(Msg::Invalid);
+        }
+    }
+
+    fn send(&mut self, cloud: &PointCloud, to: usize) {
+        let mut b = if self.made < BUFFERS {
+            self.made += 1;
+            Buf::default()
+        } else {
+            match self.back.recv() {
+                Ok(b) => b,
+                // The sink's thread is gone (it panicked): the scope reports it.
+                Err(_) => {
+                    self.stopped = true;
+                    return;
+                }
+            }
+        };
+        let r = self.sent..to;
+        b.start = self.sent;
+        let copy = |d: &mut Vec<f64>, s: &[f64]| {
+            d.clear();
+            d.extend_from_slice(&s[r.clone()]);
+        };
+        copy(&mut b.x, &cloud.x);
+        copy(&mut b.y, &cloud.y);
+        copy(&mut b.z, &cloud.z);
+        b.class.clear();
+        b.class.extend_from_slice(&cloud.class[r.clone()]);
+        b.space.clear();
+        b.space.extend_from_slice(&cloud.space[r]);
+        self.sent = to;
+        if self.tx.send(Msg::Run(b)).is_err() {
+            self.stopped = true;
+        }
+    }
+}
+
+/// Runs `read` with a [`Feeder`] whose runs go to `sink` on a thread of its own (with no
+/// sink, `read` gets `None` and runs alone). `start` is the cloud's length before the read,
+/// so that runs are numbered in the whole cloud. The sink has seen every run sent when this
+/// returns.
+pub(crate) fn with_feeder<T>(
+    sink: Option<&mut dyn RunSink>,
+    start: usize,
+    read: impl FnOnce(Option<&mut Feeder>) -> T,
+) -> T {
+    let Some(sink) = sink else {
+        return read(None);
+    };
+    let len = sink.run_len().max(1);
+    let (tx, rx) = sync_channel::<Msg>(BUFFERS);
+    let (back_tx, back) = sync_channel::<Buf>(BUFFERS);
+    std::thread::scope(|s| {
+        s.spawn(move || {
+            for m in rx {
+                match m {
+                    Msg::Run(b) => {
+                        sink.run(Run {
+                            start: b.start,
+                            x: &b.x,
+                            y: &b.y,
+                            z: &b.z,
+                            class: &b.class,
+                            space: &b.space,
+                        });
+                        let _ = back_tx.send(b);
+                    }
+                    Msg::Invalid => sink.invalidate(),
+                }
+            }
+        });
+        let mut f = Feeder {
+            len,
+            sent: start,
+            made: 0,
+            stopped: false,
+            tx,
+            back,
+        };
+        read(Some(&mut f))
+        // `f` (the sender) is dropped here: the sink's thread ends and the scope joins it.
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::NO_SPACE;
+
+    #[derive(Default)]
+    struct Seen {
+        runs: Vec<(usize, Vec<f64>)>,
+        invalid: bool,
+    }
+    impl RunSink for Seen {
+        fn run_len(&self) -> usize {
+            3
+        }
+        fn run(&mut self, run: Run<'_>) {
+            assert!(run.class.len() == run.x.len() && run.space.len() == run.x.len());
+            self.runs.push((run.start, run.x.to_vec()));
+        }
+        fn invalidate(&mut self) {
+            self.invalid = true;
+        }
+    }
+
+    #[test]
+    fn runs_come_in_order_with_a_short_last_one() {
+        let mut sink = Seen::default();
+        let mut cloud = PointCloud::default();
+        with_feeder(Some(&mut sink), 0, |f| {
+            let f = f.unwrap();
+            for i in 0..8 {
+                cloud.push([i as f64, 0.0, 0.0], Class::Wall, NO_SPACE);
+                if cloud.len() == f.next() {
+                    f.feed(&cloud);
+                }
+            }
+            f.finish(&cloud);
+        });
+        let starts: Vec<usize> = sink.runs.iter().map(|r| r.0).collect();
+        assert_eq!(starts, [0, 3, 6]);
+        let xs: Vec<f64> = sink.runs.iter().flat_map(|r| r.1.clone()).collect();
+        assert_eq!(xs, [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]);
+        assert!(!sink.invalid);
+    }
+
+    #[test]
+    fn an_invalidated_feed_sends_nothing_more() {
+        let mut sink = Seen::default();
+        let mut cloud = PointCloud::default();
+        with_feeder(Some(&mut sink), 0, |f| {
+            let f = f.unwrap();
+            for i in 0..4 {
+                cloud.push([i as f64, 0.0, 0.0], Class::Wall, NO_SPACE);
+            }
+            f.feed(&cloud);
+            f.invalidate();
+            f.finish(&cloud);
+        });
+        assert_eq!(sink.runs.len(), 1);
+        assert!(sink.invalid);
+    }
+}
