@@ -122,6 +122,22 @@ pub fn plan_of(model: &Model, cloud: Option<Points<'_>>, max_points: usize) -> S
     s
 }
 
+/// `v` to a tenth (as `{:.1}` writes it but for the rounding of ties and of values a rounding
+/// away from one), from its whole number of tenths: a point's circle is written tens of
+/// thousands of times, and formatting a float to a precision was most of the plan's cost.
+fn push_tenths(s: &mut String, v: f64) {
+    if !v.is_finite() {
+        let _ = write!(s, "{v:.1}");
+        return;
+    }
+    let q = (v * 10.0).round() as i64;
+    if q < 0 {
+        s.push('-');
+    }
+    let a = q.unsigned_abs();
+    let _ = write!(s, "{}.{}", a / 10, a % 10);
+}
+
 /// One storey's plan: the document, its width and height; points whose height `keep` refuses
 /// are not drawn.
 fn page(
@@ -201,10 +217,11 @@ fn page(
                 continue;
             }
             let (x, y) = tx([c.x[i], c.y[i]]);
-            let _ = writeln!(
-                s,
-                r##"<circle cx="{x:.1}" cy="{y:.1}" r="0.8" fill="{colour}"/>"##
-            );
+            s.push_str("<circle cx=\"");
+            push_tenths(&mut s, x);
+            s.push_str("\" cy=\"");
+            push_tenths(&mut s, y);
+            let _ = writeln!(s, r##"" r="0.8" fill="{colour}"/>"##);
         }
         s.push_str("</g>\n");
     }
@@ -327,4 +344,29 @@ fn page(
     }
     s.push_str("</svg>\n");
     (s, w * scale, h * scale)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tenths_are_written_as_with_one_decimal() {
+        for v in [
+            0.0,
+            0.04,
+            0.06,
+            1.0,
+            12.34,
+            1399.96,
+            703.26,
+            -0.26,
+            -3.0,
+            1e7 + 0.3,
+        ] {
+            let mut s = String::new();
+            push_tenths(&mut s, v);
+            assert_eq!(s, format!("{v:.1}"), "{v}");
+        }
+    }
 }

@@ -37,8 +37,22 @@ impl Points {
         let idx: Vec<usize> = if n <= max {
             (0..n).collect()
         } else {
+            // Point `k * n / max` for k in 0..max, stepped to without a division per point
+            // (in 128 bits that was most of the thinning's cost): the quotient grows by
+            // `n / max`, and by one more whenever the remainder passes `max`.
+            let (step, rem) = (n / max, n % max);
+            let (mut at, mut r) = (0usize, 0usize);
             (0..max)
-                .map(|k| (k as u128 * n as u128 / max as u128) as usize)
+                .map(|_| {
+                    let i = at;
+                    at += step;
+                    r += rem;
+                    if r >= max {
+                        r -= max;
+                        at += 1;
+                    }
+                    i
+                })
                 .collect()
         };
         Points {
@@ -88,14 +102,17 @@ pub(crate) fn pack(points: &Points) -> (PackedPoints, String) {
         hi = [0.0; 3];
     }
     let scale = [0, 1, 2].map(|k| ((hi[k] - lo[k]) / 65535.0).max(1e-4));
-    let mut bytes = Vec::with_capacity(n * 7);
-    for k in 0..3 {
-        for p in &points.xyz[..n] {
+    let mut bytes = vec![0u8; n * 7];
+    let (coords, classes) = bytes.split_at_mut(n * 6);
+    for (k, column) in coords.chunks_exact_mut(n.max(1) * 2).enumerate() {
+        for (b, p) in column.chunks_exact_mut(2).zip(&points.xyz[..n]) {
             let q = ((p[k] - lo[k]) / scale[k]).round().clamp(0.0, 65535.0) as u16;
-            bytes.extend_from_slice(&q.to_le_bytes());
+            b.copy_from_slice(&q.to_le_bytes());
         }
     }
-    bytes.extend(points.class[..n].iter().map(|c| class_index(*c)));
+    for (b, c) in classes.iter_mut().zip(&points.class[..n]) {
+        *b = class_index(*c);
+    }
     let meta = PackedPoints {
         count: n,
         total: points.total.max(n),
@@ -113,20 +130,18 @@ fn class_index(c: Class) -> u8 {
 /// Standard base64 with padding (RFC 4648), for the points embedded in the page.
 pub(crate) fn base64(bytes: &[u8]) -> String {
     const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    let mut s = String::with_capacity(bytes.len().div_ceil(3) * 4);
-    for c in bytes.chunks(3) {
+    let mut out = vec![b'='; bytes.len().div_ceil(3) * 4];
+    for (c, o) in bytes.chunks(3).zip(out.chunks_exact_mut(4)) {
         let v = (c[0] as u32) << 16
             | (*c.get(1).unwrap_or(&0) as u32) << 8
             | *c.get(2).unwrap_or(&0) as u32;
-        for k in 0..4 {
-            if k <= c.len() {
-                s.push(A[(v >> (18 - 6 * k) & 63) as usize] as char);
-            } else {
-                s.push('=');
-            }
+        // The first `c.len() + 1` characters; the rest stay padding.
+        for (k, ch) in o.iter_mut().enumerate().take(c.len() + 1) {
+            *ch = A[(v >> (18 - 6 * k) & 63) as usize];
         }
     }
-    s
+    // Only characters of the alphabet and '=': ASCII.
+    String::from_utf8(out).unwrap_or_default()
 }
 
 /// The ids of the model's elements a warning names, in the model's order (spaces, walls,
@@ -301,6 +316,23 @@ mod tests {
             out.extend_from_slice(&n.to_be_bytes()[1..c.len()]);
         }
         out
+    }
+
+    #[test]
+    fn thinning_keeps_the_points_k_n_over_max() {
+        let mut c = PointCloud::default();
+        for i in 0..1000 {
+            c.push([i as f64, 0.0, 0.0], Class::Wall, spacewise_cloud::NO_SPACE);
+        }
+        for max in [1, 3, 7, 333, 999, 1000, 5000] {
+            let got: Vec<f64> = Points::thinned(&c, max).xyz.iter().map(|p| p[0]).collect();
+            let want: Vec<f64> = if max >= 1000 {
+                (0..1000).map(|i| i as f64).collect()
+            } else {
+                (0..max).map(|k| (k * 1000 / max) as f64).collect()
+            };
+            assert_eq!(got, want, "max {max}");
+        }
     }
 
     #[test]
