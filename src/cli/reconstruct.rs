@@ -268,6 +268,8 @@ pub struct Reconstruction {
     pub segmented: Option<String>,
     /// The semantic (or combined) cloud, drawn in the plan.
     pub semantic: spacewise_cloud::PointCloud,
+    /// The report's thinned points of `semantic`, when they were taken while the pipeline ran.
+    report_points: Option<spacewise_report::Points>,
     points: usize,
     /// Seconds from before reading the inputs to the pipeline's model, before any file is
     /// written: reading, the class check, the input's sanitizing and every stage (the stages'
@@ -296,7 +298,7 @@ pub fn reconstruct(a: &ReconstructArgs) -> Result<Reconstruction> {
     let mut segmented = None;
     // The stages' times do not add up to the run's (storeys run in parallel): reading is timed.
     let read_s;
-    let (semantic, spaces, out) = if a.cloud.is_empty() {
+    let (semantic, spaces, (out, report_points)) = if a.cloud.is_empty() {
         let (Some(s), Some(p)) = (&a.semantic, &a.spaces) else {
             bail!("give --cloud FILE, or --semantic FILE and --spaces FILE");
         };
@@ -362,7 +364,7 @@ pub fn reconstruct(a: &ReconstructArgs) -> Result<Reconstruction> {
                     seeds.seeded_by,
                     seg.adjacency.pairs.len()
                 ));
-                (cloud, None, raw.reconstruction)
+                (cloud, None, (raw.reconstruction, None))
             }
         }
     };
@@ -374,6 +376,7 @@ pub fn reconstruct(a: &ReconstructArgs) -> Result<Reconstruction> {
         diagnostics: out.diagnostics,
         segmented,
         semantic,
+        report_points,
         points,
         elapsed_s,
         read_s,
@@ -389,7 +392,9 @@ fn in_file(e: PipelineError, a: &ReconstructArgs, semantic_empty: bool) -> anyho
 }
 
 /// Runs the pipeline on labelled clouds, with a bar over its stages for large inputs, and
-/// what `prescan` made of the semantic cloud as it was read.
+/// what `prescan` made of the semantic cloud as it was read. Meanwhile a thread of its own
+/// thins the semantic cloud for the report (memory-bound reads of a cold cloud that were the
+/// longest part of writing the outputs), also returned.
 fn run_pipeline(
     a: &ReconstructArgs,
     cfg: &Config,
@@ -397,10 +402,34 @@ fn run_pipeline(
     spaces: Option<&spacewise_cloud::PointCloud>,
     adjacency: Option<&spacewise_cloud::Adjacency>,
     prescan: Option<Prescan>,
-) -> Result<spacewise_pipeline::Reconstruction> {
+) -> Result<(
+    spacewise_pipeline::Reconstruction,
+    Option<spacewise_report::Points>,
+)> {
     let points = semantic.len() + spaces.map_or(0, |s| s.len());
     let bar = stage_bar(points, spacewise_pipeline::STAGES.len());
-    let out = spacewise_pipeline::reconstruct_building_prescanned(
+    let (out, thinned) = std::thread::scope(|s| {
+        let thinned = s.spawn(|| {
+            spacewise_report::Points::thinned(semantic, spacewise_report::DEFAULT_MAX_POINTS)
+        });
+        let out = reconstruct_building(a, cfg, semantic, spaces, adjacency, prescan, &bar);
+        (out, thinned.join().ok())
+    });
+    bar.finish_and_clear();
+    Ok((out?, thinned))
+}
+
+/// [`run_pipeline`]'s pipeline, its errors named after the input file they come from.
+fn reconstruct_building(
+    a: &ReconstructArgs,
+    cfg: &Config,
+    semantic: &spacewise_cloud::PointCloud,
+    spaces: Option<&spacewise_cloud::PointCloud>,
+    adjacency: Option<&spacewise_cloud::Adjacency>,
+    prescan: Option<Prescan>,
+    bar: &indicatif::ProgressBar,
+) -> Result<spacewise_pipeline::Reconstruction> {
+    spacewise_pipeline::reconstruct_building_prescanned(
         &Input {
             semantic: semantic.view(),
             spaces: spaces.map(spacewise_cloud::PointCloud::view),
@@ -413,15 +442,14 @@ fn run_pipeline(
         },
         prescan,
     )
-    .map_err(|e| in_file(e, a, semantic.is_empty()))?;
-    bar.finish_and_clear();
-    Ok(out)
+    .map_err(|e| in_file(e, a, semantic.is_empty()))
 }
 
 impl Reconstruction {
     /// Writes the model's files and `report.html` into `tx`; the model becomes the one
     /// `model.json` holds. Returns the sanitizer's repairs.
     pub fn write(&mut self, tx: &OutputDir, a: &ReconstructArgs) -> Result<Vec<String>> {
+        let points = self.report_points.take();
         let this = &*self;
         let (model, repairs) = output::model_files_and(
             tx,
@@ -430,7 +458,7 @@ impl Reconstruction {
             &a.crs,
             |model, repairs| {
                 let t = Instant::now();
-                let html = this.report_html(model, a, repairs)?;
+                let html = this.report_html(model, a, repairs, points)?;
                 tracing::info!(
                     "made {} ({} bytes) in {:.1} ms",
                     tx.final_path("report.html").display(),
@@ -445,12 +473,14 @@ impl Reconstruction {
     }
 
     /// `report.html` of `model` (the one `model.json` holds): the model over the thinned
-    /// points, the warnings, the stage timings and, with `--reference`, the accuracy.
+    /// points (`points`, thinned here when not given), the warnings, the stage timings and,
+    /// with `--reference`, the accuracy.
     fn report_html(
         &self,
         model: &Model,
         a: &ReconstructArgs,
         repairs: &[String],
+        points: Option<spacewise_report::Points>,
     ) -> Result<String> {
         let d = &self.diagnostics;
         let reference = a.reference.as_deref().map(read_model).transpose()?;
@@ -464,8 +494,9 @@ impl Reconstruction {
                 .collect::<Vec<_>>(),
         );
         let mut input = spacewise_report::ReportInput::new(&title, model);
-        input.points =
-            spacewise_report::Points::thinned(&self.semantic, spacewise_report::DEFAULT_MAX_POINTS);
+        input.points = points.unwrap_or_else(|| {
+            spacewise_report::Points::thinned(&self.semantic, spacewise_report::DEFAULT_MAX_POINTS)
+        });
         input.warnings = d.warnings.iter().chain(repairs).cloned().collect();
         input.stages = std::iter::once(spacewise_report::Stage {
             name: "read".into(),

@@ -106,7 +106,7 @@ pub(crate) fn pack(points: &Points) -> (PackedPoints, String) {
     let (coords, classes) = bytes.split_at_mut(n * 6);
     for (k, column) in coords.chunks_exact_mut(n.max(1) * 2).enumerate() {
         for (b, p) in column.chunks_exact_mut(2).zip(&points.xyz[..n]) {
-            let q = ((p[k] - lo[k]) / scale[k]).round().clamp(0.0, 65535.0) as u16;
+            let q = quantum((p[k] - lo[k]) / scale[k]);
             b.copy_from_slice(&q.to_le_bytes());
         }
     }
@@ -121,6 +121,18 @@ pub(crate) fn pack(points: &Points) -> (PackedPoints, String) {
         classes: Class::ALL.iter().map(|c| c.name()).collect(),
     };
     (meta, base64(&bytes))
+}
+
+/// `v.round().clamp(0.0, 65535.0) as u16`, without the call to `round` the target's baseline
+/// makes of it (no rounding instruction before SSE4.1): for `0 <= v < 65536` the whole part
+/// and the fraction are exact, and a fraction of one half or more rounds up.
+fn quantum(v: f64) -> u16 {
+    if (0.0..65535.0).contains(&v) {
+        let i = v as u32;
+        (i + u32::from(v - i as f64 >= 0.5)) as u16
+    } else {
+        v.round().clamp(0.0, 65535.0) as u16
+    }
 }
 
 fn class_index(c: Class) -> u8 {
@@ -316,6 +328,34 @@ mod tests {
             out.extend_from_slice(&n.to_be_bytes()[1..c.len()]);
         }
         out
+    }
+
+    #[test]
+    fn quanta_are_rounded_as_round_does() {
+        for v in [
+            0.0,
+            0.49999999999999994,
+            0.5,
+            1.5,
+            2.5,
+            3.4999,
+            65534.5,
+            65534.49,
+            65535.0,
+            70000.0,
+            -0.4,
+            -3.0,
+            1e-300,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ] {
+            assert_eq!(quantum(v), v.round().clamp(0.0, 65535.0) as u16, "{v}");
+        }
+        for k in 0..100_000 {
+            let v = k as f64 * 0.6553 + 0.000_1 * (k % 7) as f64;
+            assert_eq!(quantum(v), v.round().clamp(0.0, 65535.0) as u16, "{v}");
+        }
     }
 
     #[test]
