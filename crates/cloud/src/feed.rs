@@ -21,7 +21,7 @@
 //! struct Count(usize, bool);
 //! impl RunSink for Count {
 //!     fn run_len(&self) -> usize { 2 }
-//!     fn run(&mut self, run: Run<'_>) { assert_eq!(run.start, self.0); self.0 += run.x.len(); }
+//!     fn run(&mut self, run: Run<'_>) { assert_eq!(run.start, self.0); self.0 += run.class.len(); }
 //!     fn invalidate(&mut self) { self.1 = true; }
 //! }
 //! let data = "x y z class\n1 2 0 1\n1 2 2.7 0\n1 0 1 2\n";
@@ -34,16 +34,19 @@
 use crate::{Class, PointCloud};
 use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
 
-/// Consecutive points of a cloud being read: the points `start..start + x.len()`.
+/// Consecutive points of a cloud being read: the points `start..start + class.len()`, their
+/// classes and spaces, and the bounds of their coordinates.
 #[derive(Debug, Clone, Copy)]
 pub struct Run<'a> {
     pub start: usize,
-    pub x: &'a [f64],
-    pub y: &'a [f64],
-    pub z: &'a [f64],
     pub class: &'a [Class],
     /// Space indices into the labels of the cloud being read (whose table may still grow).
     pub space: &'a [u32],
+    /// The least and the greatest x, y and z of the points (of those that are not NaN).
+    pub lo: [f64; 3],
+    pub hi: [f64; 3],
+    /// Whether a coordinate of a point is NaN.
+    pub nan: bool,
 }
 
 /// What a reader hands its points on to, a run at a time, on a thread of its own.
@@ -64,11 +67,11 @@ const BUFFERS: usize = 3;
 #[derive(Default)]
 struct Buf {
     start: usize,
-    x: Vec<f64>,
-    y: Vec<f64>,
-    z: Vec<f64>,
     class: Vec<Class>,
     space: Vec<u32>,
+    lo: [f64; 3],
+    hi: [f64; 3],
+    nan: bool,
 }
 
 enum Msg {
@@ -136,13 +139,12 @@ impl Feeder {
         };
         let r = self.sent..to;
         b.start = self.sent;
-        let copy = |d: &mut Vec<f64>, s: &[f64]| {
-            d.clear();
-            d.extend_from_slice(&s[r.clone()]);
-        };
-        copy(&mut b.x, &cloud.x);
-        copy(&mut b.y, &cloud.y);
-        copy(&mut b.z, &cloud.z);
+        b.nan = false;
+        for (k, col) in [&cloud.x, &cloud.y, &cloud.z].into_iter().enumerate() {
+            let (lo, hi, nan) = bounds(&col[r.clone()]);
+            (b.lo[k], b.hi[k]) = (lo, hi);
+            b.nan |= nan;
+        }
         b.class.clear();
         b.class.extend_from_slice(&cloud.class[r.clone()]);
         b.space.clear();
@@ -176,11 +178,11 @@ pub(crate) fn with_feeder<T>(
                     Msg::Run(b) => {
                         sink.run(Run {
                             start: b.start,
-                            x: &b.x,
-                            y: &b.y,
-                            z: &b.z,
                             class: &b.class,
                             space: &b.space,
+                            lo: b.lo,
+                            hi: b.hi,
+                            nan: b.nan,
                         });
                         let _ = back_tx.send(b);
                     }
@@ -201,6 +203,36 @@ pub(crate) fn with_feeder<T>(
     })
 }
 
+/// The least and greatest of `v` (of its values that are not NaN), and whether one is NaN: in
+/// four lanes without a branch, which the compiler turns into vector minima and maxima.
+fn bounds(v: &[f64]) -> (f64, f64, bool) {
+    let mut lo = [f64::INFINITY; 4];
+    let mut hi = [f64::NEG_INFINITY; 4];
+    let mut nan = [false; 4];
+    let mut quads = v.chunks_exact(4);
+    for q in &mut quads {
+        for k in 0..4 {
+            lo[k] = if q[k] < lo[k] { q[k] } else { lo[k] };
+            hi[k] = if q[k] > hi[k] { q[k] } else { hi[k] };
+            nan[k] |= q[k].is_nan();
+        }
+    }
+    let rest = quads.remainder();
+    let lo = lo
+        .into_iter()
+        .chain(rest.iter().copied())
+        .fold(f64::INFINITY, |a, b| if b < a { b } else { a });
+    let hi = hi
+        .into_iter()
+        .chain(rest.iter().copied())
+        .fold(f64::NEG_INFINITY, |a, b| if b > a { b } else { a });
+    (
+        lo,
+        hi,
+        nan.iter().any(|&n| n) || rest.iter().any(|v| v.is_nan()),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -216,8 +248,13 @@ mod tests {
             3
         }
         fn run(&mut self, run: Run<'_>) {
-            assert!(run.class.len() == run.x.len() && run.space.len() == run.x.len());
-            self.runs.push((run.start, run.x.to_vec()));
+            assert_eq!(run.class.len(), run.space.len());
+            assert!(!run.nan);
+            // The test's points are (i, 0, 0): the run's x bounds are its first and last.
+            let n = run.class.len();
+            assert_eq!((run.lo[1], run.hi[2]), (0.0, 0.0));
+            self.runs
+                .push((run.start, vec![run.lo[0], run.hi[0], n as f64]));
         }
         fn invalidate(&mut self) {
             self.invalid = true;
@@ -240,9 +277,24 @@ mod tests {
         });
         let starts: Vec<usize> = sink.runs.iter().map(|r| r.0).collect();
         assert_eq!(starts, [0, 3, 6]);
-        let xs: Vec<f64> = sink.runs.iter().flat_map(|r| r.1.clone()).collect();
-        assert_eq!(xs, [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]);
+        let xs: Vec<Vec<f64>> = sink.runs.iter().map(|r| r.1.clone()).collect();
+        assert_eq!(xs, [[0.0, 2.0, 3.0], [3.0, 5.0, 3.0], [6.0, 7.0, 2.0]]);
         assert!(!sink.invalid);
+    }
+
+    #[test]
+    fn bounds_are_the_least_and_greatest_and_see_nans() {
+        let v: Vec<f64> = (0..23).map(|i| ((i * 7) % 23) as f64 - 5.0).collect();
+        assert_eq!(bounds(&v), (-5.0, 17.0, false));
+        assert_eq!(bounds(&v[..3]), (-5.0, 9.0, false));
+        let mut w = v.clone();
+        w[21] = f64::NAN;
+        assert_eq!(bounds(&w).2, true);
+        w[21] = 0.0;
+        w[5] = f64::NAN;
+        let (lo, hi, nan) = bounds(&w);
+        assert!(nan && lo == -5.0 && hi == 17.0);
+        assert_eq!(bounds(&[]), (f64::INFINITY, f64::NEG_INFINITY, false));
     }
 
     #[test]

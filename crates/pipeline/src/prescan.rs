@@ -51,25 +51,11 @@ pub(crate) struct Span {
 
 impl Span {
     fn of(run: &Run) -> Span {
-        let mut lo = [f64::INFINITY; 3];
-        let mut hi = [f64::NEG_INFINITY; 3];
-        let mut finite = true;
-        for (k, col) in [run.x, run.y, run.z].into_iter().enumerate() {
-            let (mut l, mut h, mut nan) = (lo[k], hi[k], false);
-            for &v in col {
-                l = if v < l { v } else { l };
-                h = if v > h { v } else { h };
-                nan |= v.is_nan();
-            }
-            (lo[k], hi[k]) = (l, h);
-            finite &= !nan;
-        }
-        let top_space = run.space.iter().filter(|&&s| s != NO_SPACE).max().copied();
         Span {
-            lo,
-            hi,
-            finite,
-            top_space,
+            lo: run.lo,
+            hi: run.hi,
+            finite: !run.nan,
+            top_space: run.space.iter().filter(|&&s| s != NO_SPACE).max().copied(),
         }
     }
 
@@ -135,16 +121,13 @@ impl RunSink for Prescan {
     }
 
     fn run(&mut self, run: Run<'_>) {
-        let n = run.x.len();
+        let n = run.class.len();
         // Every run but the last is a whole chunk, each follows the one before.
         if self.broken || run.start != self.covered || !self.covered.is_multiple_of(CHUNK) {
             self.broken = true;
             return;
         }
-        if n == 0
-            || n > CHUNK
-            || [run.y.len(), run.z.len(), run.class.len(), run.space.len()] != [n; 4]
-        {
+        if n == 0 || n > CHUNK || run.space.len() != n {
             self.broken = true;
             return;
         }
@@ -194,19 +177,37 @@ mod tests {
         c
     }
 
+    /// The run of the points `r` of `c`, as a reader hands it on.
+    fn run_of(c: &PointCloud, r: std::ops::Range<usize>) -> Run<'_> {
+        let cols = [&c.x[r.clone()], &c.y[r.clone()], &c.z[r.clone()]];
+        let lo = cols.map(|v| {
+            v.iter()
+                .copied()
+                .filter(|v| !v.is_nan())
+                .fold(f64::INFINITY, f64::min)
+        });
+        let hi = cols.map(|v| {
+            v.iter()
+                .copied()
+                .filter(|v| !v.is_nan())
+                .fold(f64::NEG_INFINITY, f64::max)
+        });
+        Run {
+            start: r.start,
+            class: &c.class[r.clone()],
+            space: &c.space[r.clone()],
+            lo,
+            hi,
+            nan: cols.iter().any(|v| v.iter().any(|v| v.is_nan())),
+        }
+    }
+
     fn fed(c: &PointCloud, own: bool) -> Prescan {
         let mut p = Prescan::new(own);
         let mut start = 0;
         while start < c.len() {
             let r = start..(start + CHUNK).min(c.len());
-            p.run(Run {
-                start,
-                x: &c.x[r.clone()],
-                y: &c.y[r.clone()],
-                z: &c.z[r.clone()],
-                class: &c.class[r.clone()],
-                space: &c.space[r.clone()],
-            });
+            p.run(run_of(c, r.clone()));
             start = r.end;
         }
         p
@@ -249,14 +250,7 @@ mod tests {
         assert!(!p.covers(c.len()));
         // A short run then another.
         let mut p = Prescan::new(true);
-        let run = |start: usize, n: usize| Run {
-            start,
-            x: &c.x[start..start + n],
-            y: &c.y[start..start + n],
-            z: &c.z[start..start + n],
-            class: &c.class[start..start + n],
-            space: &c.space[start..start + n],
-        };
+        let run = |start: usize, n: usize| run_of(&c, start..start + n);
         p.run(run(0, 5));
         p.run(run(5, 5));
         assert!(!p.covers(10));
