@@ -289,7 +289,7 @@ mod tests {
         assert_eq!(bounds(&v[..3]), (-5.0, 9.0, false));
         let mut w = v.clone();
         w[21] = f64::NAN;
-        assert_eq!(bounds(&w).2, true);
+        assert!(bounds(&w).2);
         w[21] = 0.0;
         w[5] = f64::NAN;
         let (lo, hi, nan) = bounds(&w);
