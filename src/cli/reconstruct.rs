@@ -412,37 +412,27 @@ fn run_pipeline(
         let thinned = s.spawn(|| {
             spacewise_report::Points::thinned(semantic, spacewise_report::DEFAULT_MAX_POINTS)
         });
-        let out = reconstruct_building(a, cfg, semantic, spaces, adjacency, prescan, &bar);
-        (out, thinned.join().ok())
+        let out = spacewise_pipeline::reconstruct_building_prescanned(
+            &Input {
+                semantic: semantic.view(),
+                spaces: spaces.map(spacewise_cloud::PointCloud::view),
+                adjacency,
+            },
+            cfg,
+            &mut |stage| {
+                bar.set_message(stage);
+                bar.inc(1);
+            },
+            prescan,
+        );
+        let thinned = thinned
+            .join()
+            .unwrap_or_else(|e| std::panic::resume_unwind(e));
+        (out, thinned)
     });
     bar.finish_and_clear();
-    Ok((out?, thinned))
-}
-
-/// [`run_pipeline`]'s pipeline, its errors named after the input file they come from.
-fn reconstruct_building(
-    a: &ReconstructArgs,
-    cfg: &Config,
-    semantic: &spacewise_cloud::PointCloud,
-    spaces: Option<&spacewise_cloud::PointCloud>,
-    adjacency: Option<&spacewise_cloud::Adjacency>,
-    prescan: Option<Prescan>,
-    bar: &indicatif::ProgressBar,
-) -> Result<spacewise_pipeline::Reconstruction> {
-    spacewise_pipeline::reconstruct_building_prescanned(
-        &Input {
-            semantic: semantic.view(),
-            spaces: spaces.map(spacewise_cloud::PointCloud::view),
-            adjacency,
-        },
-        cfg,
-        &mut |stage| {
-            bar.set_message(stage);
-            bar.inc(1);
-        },
-        prescan,
-    )
-    .map_err(|e| in_file(e, a, semantic.is_empty()))
+    let out = out.map_err(|e| in_file(e, a, semantic.is_empty()))?;
+    Ok((out, Some(thinned)))
 }
 
 impl Reconstruction {
