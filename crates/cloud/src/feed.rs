@@ -4,9 +4,11 @@
 //! Reading leaves a core idle: a LAZ file is decompressed in parallel, but its points are
 //! converted one after another, and a text file's lines are read one after another. Work
 //! that needs only the points' own values (a split by class, the bounds of each run) can be
-//! done in that time instead of after the read. The reader copies each run of
-//! [`RunSink::run_len`] points into one of a few buffers that go back and forth between it
-//! and the sink's thread (no new memory per run), and the sink sees the runs in order.
+//! done in that time instead of after the read. For each run of [`RunSink::run_len`] points
+//! the reader takes the bounds of its coordinates (one pass without a branch over columns
+//! still in the cache) and copies its classes and spaces (5 bytes a point, not the
+//! coordinates) into one of a few buffers that go back and forth between it and the sink's
+//! thread (no new memory per run); the sink sees the runs in order.
 //!
 //! What the sink made describes the cloud only if it saw every point once, in order, and the
 //! reader changed none afterwards: a reader that thins what it read already (a text file
@@ -79,7 +81,8 @@ enum Msg {
     Invalid,
 }
 
-/// The reader's end: copies runs of the cloud it fills and sends them to the sink's thread.
+/// The reader's end: takes each run's bounds, copies its classes and spaces, and sends them
+/// to the sink's thread.
 pub(crate) struct Feeder {
     len: usize,
     /// Points of the cloud sent so far (from where the reader began).
