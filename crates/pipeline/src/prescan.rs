@@ -110,8 +110,15 @@ impl Prescan {
     /// The split and the spans, when they are of the cloud `n` points long whose spaces are
     /// its own as `own_spaces` says.
     pub(crate) fn take(self, n: usize, own_spaces: bool) -> Option<(Kinds, Vec<Span>)> {
-        (self.covers(n) && self.own == u8::from(own_spaces))
-            .then(|| (Kinds::from_lists(n, self.lists), self.spans))
+        (self.covers(n) && self.own == u8::from(own_spaces)).then(|| {
+            // The least x and y: the chunks' (for a sanitizer that drops nothing, which is
+            // when the split is used, those of the clean cloud).
+            let lo = self.spans.iter().fold([f64::INFINITY; 2], |m, s| {
+                [m[0].min(s.lo[0]), m[1].min(s.lo[1])]
+            });
+            let plan_min = (n > 0).then_some(lo);
+            (Kinds::from_lists(n, self.lists, plan_min), self.spans)
+        })
     }
 }
 

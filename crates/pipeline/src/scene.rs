@@ -96,6 +96,10 @@ type Thinning = (usize, usize, Vec<(usize, usize)>);
 pub(crate) struct Kinds {
     n: usize,
     lists: Vec<[Vec<u16>; 8]>,
+    /// The least x and y of the cloud split, when what made the split knew them (a
+    /// [`crate::prescan::Prescan`] from its chunks' bounds): `prepare` then does not read the
+    /// cloud's columns again for its origin.
+    plan_min: Option<[f64; 2]>,
 }
 
 impl Kinds {
@@ -110,14 +114,23 @@ impl Kinds {
                 chunk_lists(&bits)
             })
             .collect();
-        Kinds { n, lists }
+        Kinds {
+            n,
+            lists,
+            plan_min: None,
+        }
     }
 
     /// The split of `n` points from the lists of each of its chunks of [`CHUNK`] points (the
-    /// last may be shorter), as [`chunk_lists`] made them.
-    pub(crate) fn from_lists(n: usize, lists: Vec<[Vec<u16>; 8]>) -> Kinds {
+    /// last may be shorter), as [`chunk_lists`] made them, and the least x and y of the points
+    /// (see [`plan_min`]).
+    pub(crate) fn from_lists(
+        n: usize,
+        lists: Vec<[Vec<u16>; 8]>,
+        plan_min: Option<[f64; 2]>,
+    ) -> Kinds {
         debug_assert_eq!(lists.len(), n.div_ceil(CHUNK));
-        Kinds { n, lists }
+        Kinds { n, lists, plan_min }
     }
 
     /// How many points are of kind `k`.
@@ -355,14 +368,18 @@ pub(crate) fn prepare_with(
             list.join(", ")
         ));
     }
-    let origin = plan_min(sem).map(f64::floor);
-    let pc = &cfg.prepare;
     // The classes' points (each class thinned on its own to its budget), and with no space-wise
     // cloud the labelled floor and ceiling points, from one parallel split.
     let own_spaces = input.spaces.is_none();
     let kinds = kinds
         .filter(|k| k.n == sem.len())
         .unwrap_or_else(|| class_kinds(sem, own_spaces));
+    // Whole metres below the points; a zero without its sign, whichever of the two minima came.
+    let origin = kinds
+        .plan_min
+        .unwrap_or_else(|| plan_min(sem))
+        .map(|v| v.floor() + 0.0);
+    let pc = &cfg.prepare;
     let per_m2 = [
         pc.wall_points_per_m2,
         pc.surface_points_per_m2,

@@ -173,7 +173,7 @@ fn score(pts: &[[f64; 2]], hull: &[[f64; 2]], a: f64, bin: f64) -> f64 {
         let n = ((hi - lo) * per) as usize + 2;
         let mut h = vec![0u32; n];
         for p in pts {
-            h[(((proj(p) - lo) * per) as usize).min(n - 1)] += 1;
+            h[(((proj(p) - lo) * per) as i64).clamp(0, n as i64 - 1) as usize] += 1;
         }
         total += h.iter().map(|&c| (c as f64) * (c as f64)).sum::<f64>();
     }
@@ -181,9 +181,57 @@ fn score(pts: &[[f64; 2]], hull: &[[f64; 2]], a: f64, bin: f64) -> f64 {
 }
 
 /// The vertices of the convex hull of `pts` (Andrew's monotone chain), counter-clockwise;
-/// every point when there are fewer than three.
+/// every point when there are fewer than three. Only the points [`outside_octagon`] keeps are
+/// sorted: a few hundred of a wall sample's tens of thousands.
 fn convex_hull(pts: &[[f64; 2]]) -> Vec<[f64; 2]> {
-    let mut p = pts.to_vec();
+    monotone_chain(outside_octagon(pts))
+}
+
+/// The points of `pts` that may be vertices of its convex hull (Akl and Toussaint's
+/// heuristic): all but those inside the octagon of its extreme points along x, y, x + y and
+/// x - y by more than a margin far above rounding (a millionth of the points' extent), so that
+/// the chain over the rest finds the same vertices as over all of them.
+fn outside_octagon(pts: &[[f64; 2]]) -> Vec<[f64; 2]> {
+    let Some(first) = pts.first() else {
+        return Vec::new();
+    };
+    let keys = |p: &[f64; 2]| [p[0], p[1], p[0] + p[1], p[0] - p[1]];
+    // Per direction the least and the greatest key, and their points.
+    let mut ext = [(*first, *first); 4];
+    let mut lim = keys(first).map(|k| (k, k));
+    for p in pts {
+        for (d, k) in keys(p).into_iter().enumerate() {
+            if k < lim[d].0 {
+                (lim[d].0, ext[d].0) = (k, *p);
+            }
+            if k > lim[d].1 {
+                (lim[d].1, ext[d].1) = (k, *p);
+            }
+        }
+    }
+    let octagon = monotone_chain(ext.iter().flat_map(|&(a, b)| [a, b]).collect());
+    if octagon.len() < 3 {
+        return pts.to_vec();
+    }
+    let extent = (lim[0].1 - lim[0].0) + (lim[1].1 - lim[1].0);
+    let margin = 1e-6 * extent * extent;
+    let edges: Vec<([f64; 2], [f64; 2])> = octagon
+        .iter()
+        .zip(octagon.iter().cycle().skip(1))
+        .map(|(&a, &b)| (a, [b[0] - a[0], b[1] - a[1]]))
+        .collect();
+    // Inside: to the left of every counter-clockwise edge, by the margin (the cross product is
+    // the edge's length times the distance).
+    let inside = |q: &[f64; 2]| {
+        edges
+            .iter()
+            .all(|(a, d)| d[0] * (q[1] - a[1]) - d[1] * (q[0] - a[0]) > margin)
+    };
+    pts.iter().copied().filter(|q| !inside(q)).collect()
+}
+
+/// [`convex_hull`] of all of `p`.
+fn monotone_chain(mut p: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
     p.sort_unstable_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
     p.dedup();
     if p.len() < 3 {
@@ -233,6 +281,65 @@ mod tests {
         // Collinear points: the two ends.
         let line: Vec<[f64; 2]> = (0..10).map(|i| [i as f64, 2.0 * i as f64]).collect();
         assert_eq!(convex_hull(&line), vec![[0.0, 0.0], [9.0, 18.0]]);
+    }
+
+    #[test]
+    fn the_octagons_filter_leaves_the_hull_as_it_is() {
+        // Random clouds, rotated rooms' walls (many collinear points on the hull), grids,
+        // repeated points and tiny sets: the hull of the points the filter keeps is the hull
+        // of all of them, vertex for vertex.
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut rnd = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut sets: Vec<Vec<[f64; 2]>> = Vec::new();
+        for n in [0, 1, 2, 3, 5, 40, 1000, 20_000] {
+            sets.push(
+                (0..n)
+                    .map(|_| [rnd() * 30.0 - 5.0, rnd() * 12.0 + 400.0])
+                    .collect(),
+            );
+        }
+        for deg in [0.0f64, 0.01, 15.0, 45.0, 89.99] {
+            let (s, c) = deg.to_radians().sin_cos();
+            let mut pts = Vec::new();
+            for i in 0..2000 {
+                let t = i as f64 * 0.01;
+                for p in [
+                    [t, 0.0],
+                    [t, 7.0],
+                    [0.0, t * 0.35],
+                    [20.0, t * 0.35],
+                    [9.0, t * 0.2],
+                ] {
+                    let jitter = [(rnd() - 0.5) * 0.004, (rnd() - 0.5) * 0.004];
+                    let q = [p[0] + jitter[0], p[1] + jitter[1]];
+                    pts.push([c * q[0] - s * q[1] + 1e5, s * q[0] + c * q[1] - 3e4]);
+                }
+            }
+            sets.push(pts);
+        }
+        sets.push(
+            (0..50)
+                .flat_map(|i| (0..50).map(move |j| [i as f64 * 0.1, j as f64 * 0.1]))
+                .collect(),
+        );
+        sets.push(vec![[1.0, 1.0]; 100]);
+        sets.push((0..100).map(|i| [i as f64, 3.0]).collect());
+        for (k, pts) in sets.iter().enumerate() {
+            let kept = outside_octagon(pts);
+            assert!(kept.len() <= pts.len());
+            assert_eq!(convex_hull(pts), monotone_chain(pts.clone()), "set {k}");
+        }
+        // The filter is what makes it fast: of a room's wall points it keeps none of the inner
+        // wall's (a fifth of them) and about half of the outer walls' (those their jitter put
+        // outside the octagon of the corners).
+        let room = &sets[10];
+        let kept = outside_octagon(room).len();
+        assert!(kept * 5 < room.len() * 3, "{kept} of {}", room.len());
     }
 
     #[test]
