@@ -4,11 +4,17 @@
 //! Reading leaves a core idle: a LAZ file is decompressed in parallel, but its points are
 //! converted one after another, and a text file's lines are read one after another. Work
 //! that needs only the points' own values (a split by class, the bounds of each run) can be
-//! done in that time instead of after the read. For each run of [`RunSink::run_len`] points
-//! the reader takes the bounds of its coordinates (one pass without a branch over columns
-//! still in the cache) and copies its classes and spaces (5 bytes a point, not the
-//! coordinates) into one of a few buffers that go back and forth between it and the sink's
-//! thread (no new memory per run); the sink sees the runs in order.
+//! done in that time instead of after the read. The sink sees the runs of
+//! [`RunSink::run_len`] points in order, in one of two ways:
+//!
+//! - **In place** (LAS/LAZ, whose header gives the count): the reader writes into columns
+//!   made at their final length ([`InPlace`]) and hands each whole run on where it lies; the
+//!   sink's thread takes its bounds. The reader copies nothing.
+//! - **Copied** (text, whose length is not known before the end): for each run the reader
+//!   takes the bounds of its coordinates (one pass without a branch over columns still in
+//!   the cache) and copies its classes and spaces (5 bytes a point, not the coordinates) into
+//!   one of a few buffers that go back and forth between it and the sink's thread (no new
+//!   memory per run).
 //!
 //! What the sink made describes the cloud only if it saw every point once, in order, and the
 //! reader changed none afterwards: a reader that thins what it read already (a text file
@@ -76,33 +82,41 @@ struct Buf {
     nan: bool,
 }
 
-enum Msg {
+/// Messages on their way to the sink's thread, at most this many (the copied runs are
+/// bounded by their buffers; runs read in place cost no memory).
+const QUEUE: usize = 16;
+
+enum Msg<'a> {
+    /// A copied run.
     Run(Buf),
+    /// A run the reader wrote in place ([`InPlace`]): read where it lies.
+    InPlace(Cols<'a>),
     Invalid,
 }
 
+/// The columns of consecutive points, from `start`.
+struct Cols<'a> {
+    start: usize,
+    x: &'a [f64],
+    y: &'a [f64],
+    z: &'a [f64],
+    class: &'a [Class],
+    space: &'a [u32],
+}
+
 /// The reader's end: takes each run's bounds, copies its classes and spaces, and sends them
-/// to the sink's thread.
-pub(crate) struct Feeder {
+/// to the sink's thread; or sends runs written in place as they are.
+pub(crate) struct Feeder<'a> {
     len: usize,
     /// Points of the cloud sent so far (from where the reader began).
     sent: usize,
     made: usize,
     stopped: bool,
-    tx: SyncSender<Msg>,
+    tx: SyncSender<Msg<'a>>,
     back: Receiver<Buf>,
 }
 
-impl Feeder {
-    /// The cloud's length from which the next run can be sent (`usize::MAX`: never).
-    pub(crate) fn next(&self) -> usize {
-        if self.stopped {
-            usize::MAX
-        } else {
-            self.sent + self.len
-        }
-    }
-
+impl<'a> Feeder<'a> {
     /// Sends every whole run `cloud` holds beyond those sent.
     pub(crate) fn feed(&mut self, cloud: &PointCloud) {
         while !self.stopped && cloud.len() >= self.sent + self.len {
@@ -123,6 +137,33 @@ impl Feeder {
         if !self.stopped {
             self.stopped = true;
             let _ = self.tx.send(Msg::Invalid);
+        }
+    }
+
+    /// Sends the next run as it lies in the reader's columns, not copied.
+    fn send_in_place(
+        &mut self,
+        x: &'a [f64],
+        y: &'a [f64],
+        z: &'a [f64],
+        class: &'a [Class],
+        space: &'a [u32],
+    ) {
+        if self.stopped {
+            return;
+        }
+        let start = self.sent;
+        self.sent += x.len();
+        let run = Cols {
+            start,
+            x,
+            y,
+            z,
+            class,
+            space,
+        };
+        if self.tx.send(Msg::InPlace(run)).is_err() {
+            self.stopped = true;
         }
     }
 
@@ -163,16 +204,16 @@ impl Feeder {
 /// sink, `read` gets `None` and runs alone). `start` is the cloud's length before the read,
 /// so that runs are numbered in the whole cloud. The sink has seen every run sent when this
 /// returns.
-pub(crate) fn with_feeder<T>(
+pub(crate) fn with_feeder<'a, T>(
     sink: Option<&mut dyn RunSink>,
     start: usize,
-    read: impl FnOnce(Option<&mut Feeder>) -> T,
+    read: impl FnOnce(Option<&mut Feeder<'a>>) -> T,
 ) -> T {
     let Some(sink) = sink else {
         return read(None);
     };
     let len = sink.run_len().max(1);
-    let (tx, rx) = sync_channel::<Msg>(BUFFERS);
+    let (tx, rx) = sync_channel::<Msg<'a>>(QUEUE);
     let (back_tx, back) = sync_channel::<Buf>(BUFFERS);
     std::thread::scope(|s| {
         s.spawn(move || {
@@ -189,6 +230,23 @@ pub(crate) fn with_feeder<T>(
                         });
                         let _ = back_tx.send(b);
                     }
+                    Msg::InPlace(c) => {
+                        // The bounds taken here, off the reader's thread.
+                        let (mut lo, mut hi, mut nan) = ([0.0; 3], [0.0; 3], false);
+                        for (k, col) in [c.x, c.y, c.z].into_iter().enumerate() {
+                            let b = bounds(col);
+                            (lo[k], hi[k]) = (b.0, b.1);
+                            nan |= b.2;
+                        }
+                        sink.run(Run {
+                            start: c.start,
+                            class: c.class,
+                            space: c.space,
+                            lo,
+                            hi,
+                            nan,
+                        });
+                    }
                     Msg::Invalid => sink.invalidate(),
                 }
             }
@@ -204,6 +262,94 @@ pub(crate) fn with_feeder<T>(
         read(Some(&mut f))
         // `f` (the sender) is dropped here: the sink's thread ends and the scope joins it.
     })
+}
+
+/// Columns of a known number of points that a reader writes in order, in place: each run of
+/// the feeder's length is handed to its sink as soon as it is whole, where it lies (no copy,
+/// and its bounds are taken on the sink's thread). Without a feeder the points are only
+/// written.
+pub(crate) struct InPlace<'a, 'f> {
+    /// The columns from the first point not handed on.
+    x: &'a mut [f64],
+    y: &'a mut [f64],
+    z: &'a mut [f64],
+    class: &'a mut [Class],
+    space: &'a mut [u32],
+    /// Points written at the columns' start.
+    at: usize,
+    /// Points handed on.
+    done: usize,
+    run: usize,
+    feeder: Option<&'f mut Feeder<'a>>,
+}
+
+impl<'a, 'f> InPlace<'a, 'f> {
+    /// Writes into the columns, which must be as long as each other.
+    pub(crate) fn new(
+        [x, y, z]: [&'a mut [f64]; 3],
+        class: &'a mut [Class],
+        space: &'a mut [u32],
+        feeder: Option<&'f mut Feeder<'a>>,
+    ) -> Self {
+        let n = x.len();
+        assert!(
+            [y.len(), z.len(), class.len(), space.len()] == [n; 4],
+            "columns of unequal lengths"
+        );
+        InPlace {
+            x,
+            y,
+            z,
+            class,
+            space,
+            at: 0,
+            done: 0,
+            run: feeder.as_ref().map_or(usize::MAX, |f| f.len),
+            feeder,
+        }
+    }
+
+    /// Writes the next point; `false` (and nothing written) when the columns are full.
+    #[inline]
+    pub(crate) fn put(&mut self, p: [f64; 3], c: Class, s: u32) -> bool {
+        let k = self.at;
+        if k >= self.x.len() {
+            return false;
+        }
+        (self.x[k], self.y[k], self.z[k]) = (p[0], p[1], p[2]);
+        (self.class[k], self.space[k]) = (c, s);
+        self.at = k + 1;
+        if self.at == self.run {
+            self.hand_on();
+        }
+        true
+    }
+
+    fn hand_on(&mut self) {
+        let n = self.at;
+        let (x, rest) = std::mem::take(&mut self.x).split_at_mut(n);
+        self.x = rest;
+        let (y, rest) = std::mem::take(&mut self.y).split_at_mut(n);
+        self.y = rest;
+        let (z, rest) = std::mem::take(&mut self.z).split_at_mut(n);
+        self.z = rest;
+        let (class, rest) = std::mem::take(&mut self.class).split_at_mut(n);
+        self.class = rest;
+        let (space, rest) = std::mem::take(&mut self.space).split_at_mut(n);
+        self.space = rest;
+        (self.done, self.at) = (self.done + n, 0);
+        if let Some(f) = self.feeder.as_deref_mut() {
+            f.send_in_place(x, y, z, class, space);
+        }
+    }
+
+    /// Hands on the last run, shorter; how many points were written.
+    pub(crate) fn finish(mut self) -> usize {
+        if self.at > 0 {
+            self.hand_on();
+        }
+        self.done
+    }
 }
 
 /// The least and greatest of `v` (of its values that are not NaN), and whether one is NaN: in
@@ -272,9 +418,7 @@ mod tests {
             let f = f.unwrap();
             for i in 0..8 {
                 cloud.push([i as f64, 0.0, 0.0], Class::Wall, NO_SPACE);
-                if cloud.len() == f.next() {
-                    f.feed(&cloud);
-                }
+                f.feed(&cloud);
             }
             f.finish(&cloud);
         });
@@ -283,6 +427,72 @@ mod tests {
         let xs: Vec<Vec<f64>> = sink.runs.iter().map(|r| r.1.clone()).collect();
         assert_eq!(xs, [[0.0, 2.0, 3.0], [3.0, 5.0, 3.0], [6.0, 7.0, 2.0]]);
         assert!(!sink.invalid);
+    }
+
+    #[test]
+    fn runs_written_in_place_come_as_they_lie() {
+        // Eight points written into columns of nine (one point of an earlier file first):
+        // runs of three from point 1, the last of two, the bounds taken on the sink's thread.
+        let mut sink = Seen::default();
+        let mut cloud = PointCloud::default();
+        cloud.push([-1.0, 0.0, 0.0], Class::Floor, NO_SPACE);
+        cloud.grow_zeroed(8).unwrap();
+        let PointCloud {
+            x,
+            y,
+            z,
+            class,
+            space,
+            ..
+        } = &mut cloud;
+        let n = with_feeder(Some(&mut sink), 1, |f| {
+            let mut w = InPlace::new(
+                [&mut x[1..], &mut y[1..], &mut z[1..]],
+                &mut class[1..],
+                &mut space[1..],
+                f,
+            );
+            for i in 0..8 {
+                assert!(w.put([i as f64, 0.0, 0.0], Class::Wall, 7));
+            }
+            assert!(
+                !w.put([9.0, 0.0, 0.0], Class::Wall, 7),
+                "the columns are full"
+            );
+            w.finish()
+        });
+        assert_eq!(n, 8);
+        let runs: Vec<(usize, Vec<f64>)> = sink.runs.clone();
+        assert_eq!(
+            runs,
+            [
+                (1, vec![0.0, 2.0, 3.0]),
+                (4, vec![3.0, 5.0, 3.0]),
+                (7, vec![6.0, 7.0, 2.0])
+            ]
+        );
+        assert_eq!(cloud.x, [-1.0, 0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]);
+        assert_eq!(cloud.class[0], Class::Floor);
+        assert!(cloud.class[1..].iter().all(|&c| c == Class::Wall));
+        assert_eq!(cloud.space[1..], [7; 8]);
+        // Without a feeder the points are only written.
+        let mut c = PointCloud::default();
+        c.grow_zeroed(2).unwrap();
+        let PointCloud {
+            x,
+            y,
+            z,
+            class,
+            space,
+            ..
+        } = &mut c;
+        let mut w = InPlace::new([x, y, z], class, space, None);
+        assert!(w.put([1.0, 2.0, 3.0], Class::Ceiling, NO_SPACE));
+        assert_eq!(w.finish(), 1);
+        assert_eq!(
+            (c.x[0], c.y[0], c.z[0], c.class[0]),
+            (1.0, 2.0, 3.0, Class::Ceiling)
+        );
     }
 
     #[test]

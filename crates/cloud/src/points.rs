@@ -167,10 +167,52 @@ impl PointCloud {
 
     /// The class of an integer code, noting codes the class map does not know.
     pub fn class_of_code(&mut self, classes: &crate::ClassMap, code: i64) -> Class {
-        if !classes.knows(code) {
-            self.note_unknown(&code.to_string());
+        class_noting(classes, &mut self.unknown_codes, code)
+    }
+
+    /// Lengthens every column by `n` points of zeros, to be written in place: an empty
+    /// column gets fresh zeroed memory (no pass over it: pages are zeroed as they are first
+    /// written). An error, and the cloud as it was, when the memory cannot be had.
+    pub(crate) fn grow_zeroed(
+        &mut self,
+        n: usize,
+    ) -> Result<(), std::collections::TryReserveError> {
+        /// Up to this many points an empty column is allocated zeroed at once (which cannot
+        /// report a failure); beyond, its memory is asked for first.
+        const AT_ONCE: usize = 1 << 26;
+        fn grow<T: Copy>(
+            v: &mut Vec<T>,
+            n: usize,
+            zero: T,
+        ) -> Result<(), std::collections::TryReserveError> {
+            v.try_reserve_exact(n)?;
+            v.resize(v.len() + n, zero);
+            Ok(())
         }
-        classes.class_of_code(code)
+        if self.is_empty() && n <= AT_ONCE {
+            (self.x, self.y, self.z) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+            (self.class, self.space) = (vec![Class::Other; n], vec![0; n]);
+            return Ok(());
+        }
+        let len = self.len();
+        let r = grow(&mut self.x, n, 0.0)
+            .and_then(|()| grow(&mut self.y, n, 0.0))
+            .and_then(|()| grow(&mut self.z, n, 0.0))
+            .and_then(|()| grow(&mut self.class, n, Class::Other))
+            .and_then(|()| grow(&mut self.space, n, 0));
+        if r.is_err() {
+            self.truncate(len);
+        }
+        r
+    }
+
+    /// Keeps the first `n` points.
+    pub(crate) fn truncate(&mut self, n: usize) {
+        self.x.truncate(n);
+        self.y.truncate(n);
+        self.z.truncate(n);
+        self.class.truncate(n);
+        self.space.truncate(n);
     }
 
     /// The space of a numeric label as binary formats store it: negative or not finite is no
@@ -214,6 +256,19 @@ impl PointCloud {
     pub(crate) fn note_unknown(&mut self, code: &str) {
         *self.unknown_codes.entry(code.to_string()).or_insert(0) += 1;
     }
+}
+
+/// [`PointCloud::class_of_code`] with the cloud's unknown codes borrowed on their own (for a
+/// reader writing its columns in place).
+pub(crate) fn class_noting(
+    classes: &crate::ClassMap,
+    unknown: &mut BTreeMap<String, usize>,
+    code: i64,
+) -> Class {
+    if !classes.knows(code) {
+        *unknown.entry(code.to_string()).or_insert(0) += 1;
+    }
+    classes.class_of_code(code)
 }
 
 /// A cloud's columns borrowed from wherever they live (a [`PointCloud`], or memory of a
