@@ -1,17 +1,16 @@
 //! The `spacewise` binary as a user meets it: the demo, the formats, and bad input.
 
-use std::path::{Path, PathBuf};
+mod scratch;
+use scratch::Scratch;
+use std::path::Path;
 use std::process::{Command, Output};
 
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_spacewise"))
 }
 
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("spacewise-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn tmp(name: &str) -> Scratch {
+    Scratch::new(&format!("cli-{name}"))
 }
 
 fn run(args: &[&str]) -> Output {

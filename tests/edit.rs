@@ -6,6 +6,8 @@
 //! changes its two rooms' areas by 0.3 × its length and nothing else; `spacewise edit` writes
 //! nothing on a bad operation; and IfcOpenShell accepts an edited model's IFC.
 
+mod scratch;
+use scratch::Scratch;
 mod common;
 
 use geo::{Area, BooleanOps};
@@ -16,7 +18,6 @@ use spacewise_pipeline::{reconstruct_building, Config, Input};
 use spacewise_synth::storeys::generate_storeys;
 use spacewise_synth::{Difficulty, LayoutKind, SynthOptions};
 use std::collections::BTreeSet;
-use std::path::PathBuf;
 use std::process::Command;
 use std::sync::OnceLock;
 
@@ -363,11 +364,8 @@ fn bin() -> &'static str {
     env!("CARGO_BIN_EXE_spacewise")
 }
 
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("spacewise-edit-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn scratch(name: &str) -> Scratch {
+    Scratch::new(&format!("edit-{name}"))
 }
 
 /// An interior wall of `m` that can move by `by` and the id of a wall it could be aligned to
@@ -458,7 +456,6 @@ fn the_command_applies_operations_in_order_and_writes_nothing_on_a_bad_one() {
             "{args:?} wrote"
         );
     }
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 /// The first `f(wall, at, the model split there, its second piece)` that is `Some`, over
@@ -564,7 +561,6 @@ fn ifcopenshell_accepts_edited_models() {
     }
     assert_eq!(pairs.len(), 4);
     common::check_ifc(&py, &pairs);
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 /// The walls of `m` by storey that `r` changed (thickness, line) or joined away.

@@ -6,6 +6,8 @@
 //! The tools live in `.venv` and `.tools` (`scripts/setup-checkers.sh`, which `.ci/run` calls;
 //! or `$SPACEWISE_PYTHON`). Without them the test says so, and passes only outside CI.
 
+mod scratch;
+use scratch::Scratch;
 mod common;
 
 use std::process::Command;
@@ -50,9 +52,7 @@ fn ifcopenshell_accepts_our_ifc() {
     let Some(py) = common::ifc_python("the IFC output") else {
         return;
     };
-    let d = std::env::temp_dir().join(format!("spacewise-ifc-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
+    let d = Scratch::new("ifc");
     let p = |s: &str| d.join(s).to_str().unwrap().to_string();
     run(&["demo", "--out", &p("demo")]);
     let mut pairs = vec![p("demo/model.json"), p("demo/model.ifc")];
@@ -106,9 +106,7 @@ fn ifcopenshell_accepts_our_ifc() {
 
 #[test]
 fn ifc_is_byte_identical_for_the_same_model() {
-    let d = std::env::temp_dir().join(format!("spacewise-ifc-det-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
+    let d = Scratch::new("ifc-det");
     let p = |s: &str| d.join(s).to_str().unwrap().to_string();
     run(&[
         "synth",

@@ -6,6 +6,8 @@
 //!
 //! Mounting a tmpfs needs root; without it the disk-full test says so loudly and fails in CI.
 
+mod scratch;
+use scratch::Scratch;
 use std::collections::BTreeMap;
 use std::os::unix::process::ExitStatusExt;
 use std::path::{Path, PathBuf};
@@ -40,11 +42,8 @@ fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_spacewise"))
 }
 
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("spacewise-faults-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn tmp(name: &str) -> Scratch {
+    Scratch::new(&format!("faults-{name}"))
 }
 
 fn text(b: &[u8]) -> String {
@@ -59,12 +58,15 @@ fn ok(o: Output) -> Output {
 /// Two small buildings and their reconstructions' files, by building.
 struct Sets {
     dir: PathBuf,
+    /// The folder `dir` is, removed when the sets are dropped.
+    _scratch: Option<Scratch>,
     files: BTreeMap<char, Vec<Vec<u8>>>,
 }
 
 impl Sets {
     fn new(name: &str) -> Sets {
-        let dir = tmp(name);
+        let scratch = tmp(name);
+        let dir = scratch.to_path_buf();
         let mut files = BTreeMap::new();
         for (k, seed) in [('A', "11"), ('B', "12")] {
             let b = dir.join(format!("scan{k}"));
@@ -92,7 +94,11 @@ impl Sets {
                     .collect(),
             );
         }
-        Sets { dir, files }
+        Sets {
+            dir,
+            _scratch: Some(scratch),
+            files,
+        }
     }
 
     /// The reconstruction of building `k` into `out`.
@@ -388,6 +394,7 @@ fn two_runs_into_one_folder_never_mix() {
         std::thread::spawn(move || {
             let sets = Sets {
                 dir: PathBuf::new(),
+                _scratch: None,
                 files,
             };
             let (mut looks, mut retired) = (0, 0);

@@ -11,9 +11,11 @@
 //! The tools come from `scripts/setup-checkers.sh`; without them the checks say so loudly, and
 //! fail in CI.
 
+mod scratch;
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+use scratch::Scratch;
 use spacewise_export::{glb, ifc, sanitize::sanitize, svg};
 use spacewise_model::{Label, Model, Opening, OpeningKind, Space, Wall, WallKind};
 use std::path::{Path, PathBuf};
@@ -432,8 +434,8 @@ fn write_sample(dir: &Path, generated: usize) -> Vec<String> {
     stems
 }
 
-fn sample_dir(what: &str) -> PathBuf {
-    std::env::temp_dir().join(format!("spacewise-odd-{}-{what}", std::process::id()))
+fn sample_dir(what: &str) -> Scratch {
+    Scratch::new(&format!("odd-{what}"))
 }
 
 #[test]

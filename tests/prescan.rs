@@ -2,15 +2,12 @@
 //! a building read from LAZ and from text with a prescan gives the model read without one,
 //! also when the sanitizer drops points and when the reader thins what it handed on.
 
+mod scratch;
+use scratch::Scratch;
 use spacewise_cloud::{text, ClassMap, PointCloud, ReadOptions, Role};
 use spacewise_pipeline::prescan::Prescan;
 use spacewise_pipeline::{reconstruct_building, reconstruct_building_prescanned, Config, Input};
 use spacewise_synth::{generate, SynthOptions};
-use std::path::PathBuf;
-
-fn temp(name: &str) -> PathBuf {
-    std::env::temp_dir().join(format!("spacewise-prescan-{}-{name}", std::process::id()))
-}
 
 /// The model and warnings with the prescan of `cloud`'s read, those without, and whether the
 /// prescan covered the cloud.
@@ -55,7 +52,8 @@ fn building(far_point: bool) -> PointCloud {
 fn a_laz_file_read_with_a_prescan_gives_the_same_model() {
     for far in [false, true] {
         let c = building(far);
-        let p = temp(&format!("b{far}.laz"));
+        let dir = Scratch::new(&format!("prescan-laz-{far}"));
+        let p = dir.join("b.laz");
         let f = std::fs::File::create(&p).unwrap();
         spacewise_cloud::las::write(std::io::BufWriter::new(f), &c, &ClassMap::thesis(), true)
             .unwrap();
@@ -90,7 +88,8 @@ fn a_laz_file_read_with_a_prescan_gives_the_same_model() {
 #[test]
 fn a_text_file_thinned_while_read_is_not_prescanned_and_gives_the_same_model() {
     let c = building(false);
-    let p = temp("b.txt");
+    let dir = Scratch::new("prescan-txt");
+    let p = dir.join("b.txt");
     let f = std::io::BufWriter::new(std::fs::File::create(&p).unwrap());
     text::write(f, &c, &ClassMap::thesis(), text::WriteLayout::Combined).unwrap();
     for max in [None, Some(150_000)] {

@@ -8,6 +8,8 @@
 //! calls). Without them the test fails in CI and, elsewhere, says loudly that it checked
 //! nothing. `SPACEWISE_UPDATE_DOCS=1` copies the screenshots to `docs/` for the README.
 
+mod scratch;
+use scratch::Scratch;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -73,9 +75,7 @@ fn reports_work_in_headless_chromium() {
         );
         return;
     }
-    let d = std::env::temp_dir().join(format!("spacewise-report-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
+    let d = Scratch::new("report");
     let demo = d.join("demo");
     run(&["demo", "--out", demo.to_str().unwrap()]);
     let m = check(&demo.join("report.html"), &demo.join("model.json"), &demo);

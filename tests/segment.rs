@@ -3,6 +3,8 @@
 //! walls); the binary on an E57 of several scans, a folder of one scan per file, one room, and
 //! clouds without walls or floor.
 
+mod scratch;
+use scratch::Scratch;
 use spacewise_cloud::{Class, PointCloud, NO_SPACE};
 use spacewise_eval::{
     class_scores, evaluate, evaluate_storeys, relabel_by_overlap, relabel_storeys_by_overlap,
@@ -10,7 +12,7 @@ use spacewise_eval::{
 use spacewise_pipeline::{reconstruct_raw, Config};
 use spacewise_segment::{segment, Seeds, SegmentError};
 use spacewise_synth::{generate, storeys::generate_storeys, Building, Difficulty, SynthOptions};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
 /// Per-point precision and recall of wall, floor and ceiling in the segmented `raw` cloud of
@@ -228,11 +230,8 @@ fn clouds_without_walls_or_floor_are_typed_errors() {
 
 // The binary.
 
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("spacewise-seg-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn tmp(name: &str) -> Scratch {
+    Scratch::new(&format!("seg-{name}"))
 }
 
 fn run(args: &[&str]) -> Output {
