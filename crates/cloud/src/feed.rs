@@ -431,12 +431,12 @@ mod tests {
 
     #[test]
     fn runs_written_in_place_come_as_they_lie() {
-        // Eight points written into columns of nine (one point of an earlier file first):
-        // runs of three from point 1, the last of two, the bounds taken on the sink's thread.
+        // Eight points written into columns of nine (one point written before): runs of three
+        // from point 1, the last of two, the bounds taken on the sink's thread.
         let mut sink = Seen::default();
         let mut cloud = PointCloud::default();
-        cloud.push([-1.0, 0.0, 0.0], Class::Floor, NO_SPACE);
-        cloud.grow_zeroed(8).unwrap();
+        assert!(cloud.zeroed_columns(9));
+        assert!(!cloud.zeroed_columns(9), "only a cloud without points");
         let PointCloud {
             x,
             y,
@@ -445,6 +445,7 @@ mod tests {
             space,
             ..
         } = &mut cloud;
+        (x[0], class[0]) = (-1.0, Class::Floor);
         let n = with_feeder(Some(&mut sink), 1, |f| {
             let mut w = InPlace::new(
                 [&mut x[1..], &mut y[1..], &mut z[1..]],
@@ -477,7 +478,7 @@ mod tests {
         assert_eq!(cloud.space[1..], [7; 8]);
         // Without a feeder the points are only written.
         let mut c = PointCloud::default();
-        c.grow_zeroed(2).unwrap();
+        assert!(c.zeroed_columns(2));
         let PointCloud {
             x,
             y,

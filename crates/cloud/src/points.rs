@@ -170,40 +170,18 @@ impl PointCloud {
         class_noting(classes, &mut self.unknown_codes, code)
     }
 
-    /// Lengthens every column by `n` points of zeros, to be written in place: an empty
-    /// column gets fresh zeroed memory (no pass over it: pages are zeroed as they are first
-    /// written). An error, and the cloud as it was, when the memory cannot be had.
-    pub(crate) fn grow_zeroed(
-        &mut self,
-        n: usize,
-    ) -> Result<(), std::collections::TryReserveError> {
-        /// Up to this many points an empty column is allocated zeroed at once (which cannot
-        /// report a failure); beyond, its memory is asked for first.
-        const AT_ONCE: usize = 1 << 26;
-        fn grow<T: Copy>(
-            v: &mut Vec<T>,
-            n: usize,
-            zero: T,
-        ) -> Result<(), std::collections::TryReserveError> {
-            v.try_reserve_exact(n)?;
-            v.resize(v.len() + n, zero);
-            Ok(())
+    /// Makes the columns of a cloud without points `n` points of zeros long, to be written in
+    /// place, in fresh zeroed memory: no pass over it, pages are zeroed as they are first
+    /// written, and those never written cost nothing (a header announcing more points than
+    /// its file holds). `false`, and the cloud as it was, when it has points or `n` is
+    /// beyond [`ZEROED_MAX`].
+    pub(crate) fn zeroed_columns(&mut self, n: usize) -> bool {
+        if !self.is_empty() || n > ZEROED_MAX {
+            return false;
         }
-        if self.is_empty() && n <= AT_ONCE {
-            (self.x, self.y, self.z) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-            (self.class, self.space) = (vec![Class::Other; n], vec![0; n]);
-            return Ok(());
-        }
-        let len = self.len();
-        let r = grow(&mut self.x, n, 0.0)
-            .and_then(|()| grow(&mut self.y, n, 0.0))
-            .and_then(|()| grow(&mut self.z, n, 0.0))
-            .and_then(|()| grow(&mut self.class, n, Class::Other))
-            .and_then(|()| grow(&mut self.space, n, 0));
-        if r.is_err() {
-            self.truncate(len);
-        }
-        r
+        (self.x, self.y, self.z) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        (self.class, self.space) = (vec![Class::Other; n], vec![0; n]);
+        true
     }
 
     /// Keeps the first `n` points.
@@ -257,6 +235,10 @@ impl PointCloud {
         *self.unknown_codes.entry(code.to_string()).or_insert(0) += 1;
     }
 }
+
+/// Most points [`PointCloud::zeroed_columns`] makes columns for (29 bytes a point of address
+/// space, 2 GB, of which only what is written is memory).
+pub(crate) const ZEROED_MAX: usize = 1 << 26;
 
 /// [`PointCloud::class_of_code`] with the cloud's unknown codes borrowed on their own (for a
 /// reader writing its columns in place).
