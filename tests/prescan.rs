@@ -86,6 +86,27 @@ fn a_laz_file_read_with_a_prescan_gives_the_same_model() {
 }
 
 #[test]
+fn a_laz_file_thinned_as_it_is_read_is_prescanned_and_gives_the_same_model() {
+    // Every third point kept (`max_points` known before the read, from the header's count):
+    // the columns are made at the thinned count and every run handed on in place.
+    let c = building(false);
+    let dir = Scratch::new("prescan-laz-thinned");
+    let p = dir.join("b.laz");
+    let f = std::fs::File::create(&p).unwrap();
+    spacewise_cloud::las::write(std::io::BufWriter::new(f), &c, &ClassMap::thesis(), true).unwrap();
+    let opts = ReadOptions {
+        max_points: Some(c.len() / 3),
+        ..ReadOptions::new(Role::Points)
+    };
+    let (mut read, mut pre) = (PointCloud::default(), Prescan::new(true));
+    spacewise_cloud::read_path_fed(&p, &opts, &ClassMap::thesis(), &mut read, &mut pre).unwrap();
+    assert_eq!(read.len(), c.len().div_ceil(4), "every fourth point");
+    let (fed, plain, covered) = both(&read, pre);
+    assert!(covered, "every point handed on");
+    assert!(fed == plain, "warnings {:?} and {:?}", fed.1, plain.1);
+}
+
+#[test]
 fn a_text_file_thinned_while_read_is_not_prescanned_and_gives_the_same_model() {
     let c = building(false);
     let dir = Scratch::new("prescan-txt");

@@ -63,7 +63,7 @@ pub trait RunSink: Send {
     fn run_len(&self) -> usize;
     /// The next run of points.
     fn run(&mut self, run: Run<'_>);
-    /// The runs handed on are not the cloud's points any more (the reader thinned them).
+    /// The runs handed on are not the cloud's points any more (a text reader thinned them).
     fn invalidate(&mut self);
 }
 
@@ -89,19 +89,47 @@ const QUEUE: usize = 16;
 enum Msg<'a> {
     /// A copied run.
     Run(Buf),
-    /// A run the reader wrote in place ([`InPlace`]): read where it lies.
-    InPlace(Cols<'a>),
+    /// A run the reader wrote in place ([`InPlace`]), from the given point: read where it
+    /// lies.
+    InPlace(usize, Columns<'a>),
     Invalid,
 }
 
-/// The columns of consecutive points, from `start`.
-struct Cols<'a> {
-    start: usize,
-    x: &'a [f64],
-    y: &'a [f64],
-    z: &'a [f64],
-    class: &'a [Class],
-    space: &'a [u32],
+/// The columns of consecutive points of a cloud, as far as a reader has written them.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Columns<'c> {
+    x: &'c [f64],
+    y: &'c [f64],
+    z: &'c [f64],
+    class: &'c [Class],
+    space: &'c [u32],
+}
+
+impl<'c> Columns<'c> {
+    /// The columns of `cloud`.
+    pub(crate) fn of(cloud: &'c PointCloud) -> Self {
+        Self::new([&cloud.x, &cloud.y, &cloud.z], &cloud.class, &cloud.space)
+    }
+
+    /// Columns, which must be as long as each other.
+    pub(crate) fn new([x, y, z]: [&'c [f64]; 3], class: &'c [Class], space: &'c [u32]) -> Self {
+        let n = x.len();
+        assert!(
+            [y.len(), z.len(), class.len(), space.len()] == [n; 4],
+            "columns of unequal lengths"
+        );
+        Columns {
+            x,
+            y,
+            z,
+            class,
+            space,
+        }
+    }
+
+    fn len(&self) -> usize {
+        self.x.len()
+    }
 }
 
 /// The reader's end: takes each run's bounds, copies its classes and spaces, and sends them
@@ -117,15 +145,24 @@ pub(crate) struct Feeder<'a> {
 }
 
 impl<'a> Feeder<'a> {
-    /// Sends every whole run `cloud` holds beyond those sent.
-    pub(crate) fn feed(&mut self, cloud: &PointCloud) {
+    /// The cloud's length from which [`Feeder::feed`] sends a run (`usize::MAX`: never).
+    pub(crate) fn next(&self) -> usize {
+        if self.stopped {
+            usize::MAX
+        } else {
+            self.sent + self.len
+        }
+    }
+
+    /// Sends (copies of) every whole run `cloud` holds beyond those sent.
+    pub(crate) fn feed(&mut self, cloud: Columns<'_>) {
         while !self.stopped && cloud.len() >= self.sent + self.len {
             self.send(cloud, self.sent + self.len);
         }
     }
 
     /// Sends the rest of `cloud` (a shorter last run).
-    pub(crate) fn finish(&mut self, cloud: &PointCloud) {
+    pub(crate) fn finish(&mut self, cloud: Columns<'_>) {
         self.feed(cloud);
         if !self.stopped && cloud.len() > self.sent {
             self.send(cloud, cloud.len());
@@ -154,20 +191,13 @@ impl<'a> Feeder<'a> {
         }
         let start = self.sent;
         self.sent += x.len();
-        let run = Cols {
-            start,
-            x,
-            y,
-            z,
-            class,
-            space,
-        };
-        if self.tx.send(Msg::InPlace(run)).is_err() {
+        let run = Columns::new([x, y, z], class, space);
+        if self.tx.send(Msg::InPlace(start, run)).is_err() {
             self.stopped = true;
         }
     }
 
-    fn send(&mut self, cloud: &PointCloud, to: usize) {
+    fn send(&mut self, cloud: Columns<'_>, to: usize) {
         let mut b = if self.made < BUFFERS {
             self.made += 1;
             Buf::default()
@@ -230,7 +260,7 @@ pub(crate) fn with_feeder<'a, T>(
                         });
                         let _ = back_tx.send(b);
                     }
-                    Msg::InPlace(c) => {
+                    Msg::InPlace(start, c) => {
                         // The bounds taken here, off the reader's thread.
                         let (mut lo, mut hi, mut nan) = ([0.0; 3], [0.0; 3], false);
                         for (k, col) in [c.x, c.y, c.z].into_iter().enumerate() {
@@ -239,7 +269,7 @@ pub(crate) fn with_feeder<'a, T>(
                             nan |= b.2;
                         }
                         sink.run(Run {
-                            start: c.start,
+                            start,
                             class: c.class,
                             space: c.space,
                             lo,
@@ -418,9 +448,9 @@ mod tests {
             let f = f.unwrap();
             for i in 0..8 {
                 cloud.push([i as f64, 0.0, 0.0], Class::Wall, NO_SPACE);
-                f.feed(&cloud);
+                f.feed(Columns::of(&cloud));
             }
-            f.finish(&cloud);
+            f.finish(Columns::of(&cloud));
         });
         let starts: Vec<usize> = sink.runs.iter().map(|r| r.0).collect();
         assert_eq!(starts, [0, 3, 6]);
@@ -520,9 +550,9 @@ mod tests {
             for i in 0..4 {
                 cloud.push([i as f64, 0.0, 0.0], Class::Wall, NO_SPACE);
             }
-            f.feed(&cloud);
+            f.feed(Columns::of(&cloud));
             f.invalidate();
-            f.finish(&cloud);
+            f.finish(Columns::of(&cloud));
         });
         assert_eq!(sink.runs.len(), 1);
         assert!(sink.invalid);

@@ -170,11 +170,11 @@ impl PointCloud {
         class_noting(classes, &mut self.unknown_codes, code)
     }
 
-    /// Makes the columns of a cloud without points `n` points of zeros long, to be written in
-    /// place, in fresh zeroed memory: no pass over it, pages are zeroed as they are first
-    /// written, and those never written cost nothing (a header announcing more points than
-    /// its file holds). `false`, and the cloud as it was, when it has points or `n` is
-    /// beyond [`ZEROED_MAX`].
+    /// Makes the columns of a cloud without points `n` points long, to be written in place.
+    /// The coordinates and spaces in fresh zeroed memory: no pass over it, pages are zeroed
+    /// as they are first written, and those never written cost nothing (a header announcing
+    /// more points than its file holds); the classes (a byte a point) are written once.
+    /// `false`, and the cloud as it was, when it has points or `n` is beyond [`ZEROED_MAX`].
     pub(crate) fn zeroed_columns(&mut self, n: usize) -> bool {
         if !self.is_empty() || n > ZEROED_MAX {
             return false;

@@ -272,7 +272,7 @@ pub fn read_fed<R: BufRead>(
                 if halved {
                     f.invalidate();
                 }
-                f.feed(cloud);
+                f.feed(crate::feed::Columns::of(cloud));
             }
         };
         loop {
@@ -307,7 +307,7 @@ pub fn read_fed<R: BufRead>(
             after(cloud, &mut thin);
         }
         if let Some(f) = feeder {
-            f.finish(cloud);
+            f.finish(crate::feed::Columns::of(cloud));
         }
         Ok(())
     })

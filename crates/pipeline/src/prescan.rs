@@ -231,6 +231,14 @@ mod tests {
                 assert_eq!(a, direct.gather(k, 0, |i| i), "kind {k}");
             }
             assert_eq!(spans.len(), 3);
+            // The least x and y, `prepare`'s origin, are the cloud's (from the spans).
+            let b = c.bounds().unwrap();
+            assert_eq!(kinds.plan_min(), Some([b[0][0], b[0][1]]));
+            assert_eq!(
+                direct.plan_min(),
+                None,
+                "a split of its own reads the cloud"
+            );
             let last = &spans[2];
             assert_eq!(last.lo[0], c.x[2 * CHUNK]);
             assert_eq!(last.hi[0], *c.x.last().unwrap());

@@ -133,6 +133,12 @@ impl Kinds {
         Kinds { n, lists, plan_min }
     }
 
+    /// The least x and y it was made with, if any (see [`Kinds::from_lists`]).
+    #[cfg(test)]
+    pub(crate) fn plan_min(&self) -> Option<[f64; 2]> {
+        self.plan_min
+    }
+
     /// How many points are of kind `k`.
     pub(crate) fn count(&self, k: usize) -> usize {
         self.lists.iter().map(|l| l[k].len()).sum()
