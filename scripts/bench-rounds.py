@@ -8,6 +8,7 @@ reconstruct's wall after its own read (its wall less the read time it prints).
 Usage: scripts/bench-rounds.py ROUNDS FILE BUILD...
 """
 import re
+import shutil
 import statistics as st
 import subprocess
 import sys
@@ -35,6 +36,7 @@ for k in range(n):
         r["rec"].append(wr)
         r["ratio"].append(wr / wi)
         r["after"].append(wr - read)
+shutil.rmtree(out, ignore_errors=True)
 for b in builds:
     r = {k: st.median(v) for k, v in runs[b].items()}
     print(
