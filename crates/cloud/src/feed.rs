@@ -113,11 +113,7 @@ impl<'c> Columns<'c> {
 
     /// Columns, which must be as long as each other.
     pub(crate) fn new([x, y, z]: [&'c [f64]; 3], class: &'c [Class], space: &'c [u32]) -> Self {
-        let n = x.len();
-        assert!(
-            [y.len(), z.len(), class.len(), space.len()] == [n; 4],
-            "columns of unequal lengths"
-        );
+        same_lengths([x.len(), y.len(), z.len(), class.len(), space.len()]);
         Columns {
             x,
             y,
@@ -130,6 +126,33 @@ impl<'c> Columns<'c> {
     fn len(&self) -> usize {
         self.x.len()
     }
+
+    /// The points `r` of the columns.
+    fn part(&self, r: std::ops::Range<usize>) -> Columns<'c> {
+        Columns {
+            x: &self.x[r.clone()],
+            y: &self.y[r.clone()],
+            z: &self.z[r.clone()],
+            class: &self.class[r.clone()],
+            space: &self.space[r],
+        }
+    }
+
+    /// The least and greatest x, y and z (of those that are not NaN), and whether one is NaN.
+    fn bounds(&self) -> ([f64; 3], [f64; 3], bool) {
+        let (mut lo, mut hi, mut nan) = ([0.0; 3], [0.0; 3], false);
+        for (k, col) in [self.x, self.y, self.z].into_iter().enumerate() {
+            let b = bounds(col);
+            (lo[k], hi[k]) = (b.0, b.1);
+            nan |= b.2;
+        }
+        (lo, hi, nan)
+    }
+}
+
+/// Panics unless the five columns' lengths are equal.
+fn same_lengths(n: [usize; 5]) {
+    assert!(n.iter().all(|&k| k == n[0]), "columns of unequal lengths");
 }
 
 /// The reader's end: takes each run's bounds, copies its classes and spaces, and sends them
@@ -178,20 +201,12 @@ impl<'a> Feeder<'a> {
     }
 
     /// Sends the next run as it lies in the reader's columns, not copied.
-    fn send_in_place(
-        &mut self,
-        x: &'a [f64],
-        y: &'a [f64],
-        z: &'a [f64],
-        class: &'a [Class],
-        space: &'a [u32],
-    ) {
+    fn send_in_place(&mut self, run: Columns<'a>) {
         if self.stopped {
             return;
         }
         let start = self.sent;
-        self.sent += x.len();
-        let run = Columns::new([x, y, z], class, space);
+        self.sent += run.len();
         if self.tx.send(Msg::InPlace(start, run)).is_err() {
             self.stopped = true;
         }
@@ -211,18 +226,13 @@ impl<'a> Feeder<'a> {
                 }
             }
         };
-        let r = self.sent..to;
+        let run = cloud.part(self.sent..to);
         b.start = self.sent;
-        b.nan = false;
-        for (k, col) in [&cloud.x, &cloud.y, &cloud.z].into_iter().enumerate() {
-            let (lo, hi, nan) = bounds(&col[r.clone()]);
-            (b.lo[k], b.hi[k]) = (lo, hi);
-            b.nan |= nan;
-        }
+        (b.lo, b.hi, b.nan) = run.bounds();
         b.class.clear();
-        b.class.extend_from_slice(&cloud.class[r.clone()]);
+        b.class.extend_from_slice(run.class);
         b.space.clear();
-        b.space.extend_from_slice(&cloud.space[r]);
+        b.space.extend_from_slice(run.space);
         self.sent = to;
         if self.tx.send(Msg::Run(b)).is_err() {
             self.stopped = true;
@@ -262,12 +272,7 @@ pub(crate) fn with_feeder<'a, T>(
                     }
                     Msg::InPlace(start, c) => {
                         // The bounds taken here, off the reader's thread.
-                        let (mut lo, mut hi, mut nan) = ([0.0; 3], [0.0; 3], false);
-                        for (k, col) in [c.x, c.y, c.z].into_iter().enumerate() {
-                            let b = bounds(col);
-                            (lo[k], hi[k]) = (b.0, b.1);
-                            nan |= b.2;
-                        }
+                        let (lo, hi, nan) = c.bounds();
                         sink.run(Run {
                             start,
                             class: c.class,
@@ -321,11 +326,7 @@ impl<'a, 'f> InPlace<'a, 'f> {
         space: &'a mut [u32],
         feeder: Option<&'f mut Feeder<'a>>,
     ) -> Self {
-        let n = x.len();
-        assert!(
-            [y.len(), z.len(), class.len(), space.len()] == [n; 4],
-            "columns of unequal lengths"
-        );
+        same_lengths([x.len(), y.len(), z.len(), class.len(), space.len()]);
         InPlace {
             x,
             y,
@@ -369,7 +370,7 @@ impl<'a, 'f> InPlace<'a, 'f> {
         self.space = rest;
         (self.done, self.at) = (self.done + n, 0);
         if let Some(f) = self.feeder.as_deref_mut() {
-            f.send_in_place(x, y, z, class, space);
+            f.send_in_place(Columns::new([x, y, z], class, space));
         }
     }
 
