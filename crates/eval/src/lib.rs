@@ -28,6 +28,8 @@
 //! IoU), so that [`evaluate`] then scores rooms and adjacency as for a labelled run, and
 //! [`class_scores`] compares the classes point by point with the truth.
 
+pub mod annotated;
+
 use geo::{Area, BooleanOps};
 use serde::Serialize;
 use spacewise_cloud::Class;

@@ -295,6 +295,25 @@ pub struct Slab {
     pub thickness_source: Source,
 }
 
+/// A column: a pier standing free in a room or out of a wall's face (a pilaster), from its
+/// base to its top. Rooms run past it (a column is not a wall and cuts no room's edge).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Column {
+    pub id: String,
+    /// Footprint (counter-clockwise, world).
+    pub polygon: Vec<[f64; 2]>,
+    pub base_elevation: f64,
+    pub height: f64,
+    /// The wall it stands out of (a pilaster), if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wall: Option<String>,
+    /// The space it stands in.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub space: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub storey: Option<String>,
+}
+
 /// The whole parameter model of a building: one storey or several.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Model {
@@ -320,6 +339,9 @@ pub struct Model {
     /// Floor and roof slabs.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub slabs: Vec<Slab>,
+    /// Columns and pilasters.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub columns: Vec<Column>,
 }
 
 impl Default for Model {
@@ -334,6 +356,7 @@ impl Default for Model {
             connectivity: Vec::new(),
             storeys: Vec::new(),
             slabs: Vec::new(),
+            columns: Vec::new(),
         }
     }
 }
@@ -645,6 +668,23 @@ impl Model {
                 return Err(bad(at("thickness"), &s.id, s.thickness, SIZE));
             }
         }
+        for (k, c) in self.columns.iter().enumerate() {
+            let at = |f: &str| format!("columns[{k}].{f}");
+            known(&c.storey, at("storey"), &c.id)?;
+            for (i, p) in c.polygon.iter().enumerate() {
+                for (j, v) in p.iter().enumerate() {
+                    if !coord(*v) {
+                        return Err(bad(at(&format!("polygon[{i}][{j}]")), &c.id, *v, COORD));
+                    }
+                }
+            }
+            if !coord(c.base_elevation) {
+                return Err(bad(at("base_elevation"), &c.id, c.base_elevation, COORD));
+            }
+            if !size(c.height) {
+                return Err(bad(at("height"), &c.id, c.height, SIZE));
+            }
+        }
         Ok(())
     }
 
@@ -713,6 +753,12 @@ impl Model {
                 .slabs
                 .iter()
                 .filter(|s| s.storey == name)
+                .cloned()
+                .collect(),
+            columns: self
+                .columns
+                .iter()
+                .filter(|c| on(c.storey.as_ref(), c.base_elevation))
                 .cloned()
                 .collect(),
             spaces,
