@@ -49,6 +49,10 @@ pub struct BenchmarkArgs {
     /// thicknesses, what moved (issue 12).
     #[arg(long)]
     regularise: bool,
+    /// Real scans instead: every folder of DIR holding a `cloud.ply` reconstructed, and scored
+    /// against its annotators' `reference.json` where it has one (`../shared/real`).
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["storeys", "raw", "regularise"])]
+    real: Option<PathBuf>,
     /// Parameters over the preset (`--config FILE`, `--set section.key=value`), as
     /// `reconstruct` takes them.
     #[command(flatten)]
@@ -77,6 +81,16 @@ fn owned(name: &str) -> bool {
 pub fn run(a: &BenchmarkArgs) -> Result<()> {
     if a.regularise && (a.storeys.is_some() || a.raw) {
         anyhow::bail!("--regularise adds its table to the labelled one-storey benchmark: leave out --storeys and --raw");
+    }
+    if let Some(dir) = &a.real {
+        let names = super::benchmark_real::scans(dir)?;
+        let owned = move |n: &str| n == "benchmark.md" || names.iter().any(|s| s == n);
+        let tx = output::begin(&a.out, Box::new(owned), &a.write)?;
+        let (cfg, _) = super::reconstruct::config_from(a.preset.into(), &a.params, &[])?;
+        let md = super::benchmark_real::benchmark(&tx, dir, &cfg)?;
+        tx.commit()?;
+        out!("{md}");
+        return Ok(());
     }
     let tx = output::begin(&a.out, Box::new(owned), &a.write)?;
     if let Some(n) = a.storeys {

@@ -557,6 +557,9 @@ impl Reconstruction {
         for c in &d.regularised {
             outln!("  regularised: {c}");
         }
+        for f in &d.faces {
+            outln!("  face: {f}");
+        }
         for w in d.warnings.iter().chain(repairs) {
             outln!("  warning: {w}");
         }

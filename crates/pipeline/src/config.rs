@@ -26,6 +26,7 @@ pub struct Config {
     pub cuts: Cuts,
     pub walls: Walls,
     pub openings: Openings,
+    pub columns: Columns,
     pub sanitize: Sanitize,
     /// Classes and spaces found from an unlabelled cloud (`spacewise segment`; see
     /// `spacewise_segment::Params`), before the pipeline runs.
@@ -223,6 +224,29 @@ pub enum AdjustMode {
     Snap,
 }
 
+/// Columns and pilasters (stage "columns").
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Columns {
+    /// Look for columns; the thesis preset does not.
+    pub enabled: bool,
+    /// Plan cell (m) of the standing test.
+    pub cell: f64,
+    /// Points this near a room's edge (m, inside or out) are its wall's face, not a column.
+    pub edge_margin: f64,
+    /// A standing cell holds points below this height (m) above the room's floor (desks and
+    /// cupboards in front of a real column hide its foot)...
+    pub low: f64,
+    /// ... and within this depth (m) below its ceiling, which furniture does not reach...
+    pub top: f64,
+    /// ... and in at least this share of the 0.2 m rows between.
+    pub min_fill: f64,
+    /// Longest side (m) of a column's box: a longer standing run is a wall or shelving.
+    pub max_size: f64,
+    /// Fewest standing cells of a column.
+    pub min_cells: usize,
+}
+
 /// Boundary adjustment (thesis 3.2.4).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -241,6 +265,26 @@ pub struct Adjust {
     /// room's ceiling (median of its ceiling points): walls reach the ceiling, cupboards (up
     /// to about 2.1 m) stop short of it.
     pub top_band: f64,
+    /// The main-face rule: wall points within this height (m) above the room's floor show a
+    /// wall where it is whole (below the sills of its windows).
+    pub low_band: f64,
+    /// Least share of an edge's length along which a face must hold such low points to be the
+    /// wall's main face. A plane the top chose with less (a window recess or its glass between
+    /// sill and head, a band or bulkhead near the ceiling) yields to the face within `recess`
+    /// that holds them (along at least twice its share). 0 turns the rule off.
+    pub min_low: f64,
+    /// How far (m) from the plane the top chose the main face is looked for (a window's recess
+    /// depth, a band's projection).
+    pub recess: f64,
+    /// How far (m) a face's low points may stand off the plane its top shows and still be its
+    /// (a real wall leans or bows by a few centimetres between floor and ceiling); keep it
+    /// below the depth of a window's recess.
+    pub lean: f64,
+    /// A window's recess shows its points below this height (m) above the floor (sills stand
+    /// lower): the main face is taken nearer the room than the plane the top chose only when
+    /// that plane holds points between `low_band` and this height, since a wall hidden by tall
+    /// cupboards up to their tops is no recess behind their fronts.
+    pub sill_max: f64,
 }
 
 /// Merging common walls (thesis 3.3.1).
@@ -381,6 +425,10 @@ pub struct Openings {
     /// Least share of a wall's seen face cells that hold points: a "wall" mostly seen through
     /// is a room outline gone astray, and its gaps are not looked at.
     pub min_wall_seen: f64,
+    /// Wall points up to this far (m) behind a face, within the wall's thickness, are a window
+    /// set back in its recess (its reveal, frame, mullions and glass): they count as the wall
+    /// seen for `min_wall_seen`, and leave the face open for an opening.
+    pub recess_depth: f64,
     /// Least share of an opening's cells that must be open.
     pub min_fill: f64,
     /// Least share of the cells beside an opening (sides, below a window, above unless it reaches
@@ -430,6 +478,13 @@ impl Default for Config {
                 min_support: 0.3,
                 neighbour_gap: 0.05,
                 top_band: 0.3,
+                // Sills stand 0.6-1.0 m high: a 0.5 m band sees the wall under them, over
+                // skirting and the cables along the floor.
+                low_band: 0.5,
+                min_low: 0.1,
+                recess: 0.25,
+                lean: 0.05,
+                sill_max: 1.2,
             },
             merge: Merge {
                 edge_tolerance: 0.5,
@@ -489,8 +544,23 @@ impl Default for Config {
                 min_reveal_points: 10,
                 min_through_points: 2,
                 min_wall_seen: 0.4,
+                // Real windows stand 0.05-0.15 m behind the face (S3DIS: about 0.1 m).
+                recess_depth: 0.2,
                 min_fill: 0.75,
                 min_frame: 0.5,
+            },
+            columns: Columns {
+                enabled: true,
+                cell: 0.05,
+                edge_margin: 0.08,
+                // Desks, cupboards and open door leaves in front of a real column hide its
+                // lower part (S3DIS: seen from 0.4-1.6 m up).
+                low: 1.7,
+                // 2.1 m cupboards in a 2.35 m room come within 0.25 m of its ceiling.
+                top: 0.15,
+                min_fill: 0.6,
+                max_size: 1.5,
+                min_cells: 6,
             },
             sanitize: Sanitize {
                 extent: 1000.0,
@@ -534,7 +604,7 @@ impl_default_from_config!(Prepare => prepare, Orientation => orientation,
     Directions => directions, Characteristics => characteristics,
     Placement => placement, Adjust => adjust, Merge => merge, Refine => refine, Cuts => cuts,
     Walls => walls,
-    Openings => openings, Sanitize => sanitize, Storeys => storeys);
+    Openings => openings, Columns => columns, Sanitize => sanitize, Storeys => storeys);
 
 /// Named parameter sets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -630,6 +700,10 @@ impl Config {
             openings: Openings {
                 enabled: false,
                 ..d.openings
+            },
+            columns: Columns {
+                enabled: false,
+                ..d.columns
             },
             sanitize: d.sanitize,
             segment: d.segment,
@@ -763,6 +837,11 @@ impl Config {
         within("adjust.min_support", a.min_support, 0.0, 1.0)?;
         within("adjust.neighbour_gap", a.neighbour_gap, 0.0, 1.0)?;
         within("adjust.top_band", a.top_band, 0.0, 10.0)?;
+        within("adjust.low_band", a.low_band, 0.06, 10.0)?;
+        within("adjust.min_low", a.min_low, 0.0, 1.0)?;
+        within("adjust.recess", a.recess, 0.0, 2.0)?;
+        within("adjust.lean", a.lean, 0.0, 0.5)?;
+        within("adjust.sill_max", a.sill_max, 0.0, 10.0)?;
         within("merge.edge_tolerance", m.edge_tolerance, 0.01, 5.0)?;
         within("merge.min_overlap", m.min_overlap, 0.0, 100.0)?;
         within("merge.collinear_tolerance", m.collinear_tolerance, 0.0, 1.0)?;
@@ -814,8 +893,16 @@ impl Config {
         within("openings.door_min_height", o.door_min_height, 0.0, 100.0)?;
         within("openings.door_floor_gap", o.door_floor_gap, 0.0, 10.0)?;
         within("openings.min_wall_seen", o.min_wall_seen, 0.0, 1.0)?;
+        within("openings.recess_depth", o.recess_depth, 0.0, 1.0)?;
         within("openings.min_fill", o.min_fill, 0.0, 1.0)?;
         within("openings.min_frame", o.min_frame, 0.0, 1.0)?;
+        let c = &self.columns;
+        within("columns.cell", c.cell, 0.01, 1.0)?;
+        within("columns.edge_margin", c.edge_margin, 0.0, 1.0)?;
+        within("columns.low", c.low, 0.0, 10.0)?;
+        within("columns.top", c.top, 0.0, 10.0)?;
+        within("columns.min_fill", c.min_fill, 0.0, 1.0)?;
+        within("columns.max_size", c.max_size, 0.0, 100.0)?;
         within("sanitize.extent", s.extent, 10.0, 5000.0)?;
         within("sanitize.max_coordinate", s.max_coordinate, 1e3, 1e9)?;
         let g = &self.storeys;

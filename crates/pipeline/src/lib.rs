@@ -119,6 +119,9 @@ pub struct Diagnostics {
     pub origin: [f64; 2],
     /// What `regularise` moved, one line per change (with `regularise.enabled`).
     pub regularised: Vec<String>,
+    /// Room edges put on a wall's main face rather than the plane its points near the
+    /// ceiling show (`adjust.min_low`), one line each: which face was taken and why.
+    pub faces: Vec<String>,
 }
 
 impl Diagnostics {
@@ -152,7 +155,7 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
 
 /// The stages of the default preset, in the order [`reconstruct_with`] reports them (the
 /// thesis preset swaps `adjust` and `refine`).
-pub const STAGES: [&str; 14] = [
+pub const STAGES: [&str; 15] = [
     "prepare",
     "adjacency",
     "directions",
@@ -166,6 +169,7 @@ pub const STAGES: [&str; 14] = [
     "merge",
     "params",
     "openings",
+    "columns",
     "model",
 ];
 

@@ -12,7 +12,7 @@ use crate::stages::placement::Placed;
 use crate::stages::*;
 use crate::{CharacteristicsRow, Diagnostics, Input, PipelineError};
 use rayon::prelude::*;
-use spacewise_model::{Label, Model, Opening, Space, Wall, WallKind};
+use spacewise_model::{Column, Label, Model, Opening, Space, Wall, WallKind};
 use std::borrow::Cow;
 use std::collections::BTreeSet;
 
@@ -48,6 +48,7 @@ pub(crate) struct Run<'a> {
     pub elev: Vec<Elevation>,
     pub walls: Vec<FrameWall>,
     pub openings: Vec<openings::FrameOpening>,
+    pub columns: Vec<columns::FrameColumn>,
 }
 
 /// A stage: what it is called, and what it does to a run.
@@ -80,6 +81,7 @@ pub(crate) fn stages(cfg: &Config) -> Vec<Stage> {
         ("merge", merge_stage),
         ("params", params_stage),
         ("openings", openings_stage),
+        ("columns", columns_stage),
     ]);
     v
 }
@@ -149,6 +151,7 @@ impl<'a> Run<'a> {
                 elev: Vec::new(),
                 walls: Vec::new(),
                 openings: Vec::new(),
+                columns: Vec::new(),
             },
             note,
         ))
@@ -489,7 +492,7 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
     // Rooms snapped in parallel, gathered in their order.
     let run_ref: &Run = run;
     let room_points_ref = &room_points;
-    let rows: Vec<(LinePoly, Option<LinePoly>, bool)> = candidates
+    let rows: Vec<(LinePoly, Option<LinePoly>, bool, Vec<String>)> = candidates
         .into_par_iter()
         .enumerate()
         .map(|(k, cand)| {
@@ -507,17 +510,34 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
                 &to_main(run, k, &RectPoly::from_rect(&b)).bbox(),
                 run.frames[run.room_frame[k]],
             );
+            // And its floor: a main face shows wall points low on the wall.
+            let floor = adjust::ceiling_over(
+                room,
+                &run.scene.floor,
+                &to_main(run, k, &RectPoly::from_rect(&b)).bbox(),
+                run.frames[run.room_frame[k]],
+            );
+            // The main faces taken over planes the top chose (the last snap of each edge).
+            let passed = std::sync::Mutex::new(Vec::new());
             let snap = |p: &mut RectPoly, edges: &[usize]| {
-                adjust::snap(
+                let faces = adjust::snap(
                     p,
                     edges,
                     room,
                     walls,
                     others,
                     cfg.adjust.snap_range,
-                    ceiling,
+                    (floor, ceiling),
                     cfg,
-                )
+                );
+                let mut passed = passed.lock().unwrap_or_else(|e| e.into_inner());
+                for (e, f) in faces.iter().enumerate() {
+                    if let Some((f, q)) = f.and_then(|f| Some((f.coord, f.passed_over?))) {
+                        // In front of the plane (a recess behind the face) when nearer the room.
+                        passed.push(((f * 1e3).round() as i64, (f - q) * p.edge(e).outward < 0.0, (f - q).abs()));
+                    }
+                }
+                faces
             };
             let snapped = || {
                 cand.and_then(|p| {
@@ -600,13 +620,27 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
                 }
                 None => (snapped_box, None),
             };
-            (to_main(run, k, &p), alternative, is_refined)
+            // Once per face (the box and the refined outline snap the same edges).
+            let mut passed = passed.into_inner().unwrap_or_else(|e| e.into_inner());
+            passed.sort_by_key(|p| p.0);
+            passed.dedup_by_key(|p| p.0);
+            let notes = passed
+                .into_iter()
+                .map(|(_, front, depth)| {
+                    format!(
+                        "space {label}: an edge on its wall's main face, {depth:.3} m {} the plane the wall's points near the ceiling show, which holds no wall below the sills (a window recess or a band)",
+                        if front { "in front of" } else { "behind" }
+                    )
+                })
+                .collect();
+            (to_main(run, k, &p), alternative, is_refined, notes)
         })
         .collect();
     drop(neighbours);
     // The rooms' points in cell order served the neighbour searches only.
     room_points.iter_mut().for_each(face::RoomPoints::unpack);
-    for (outline, alternative, is_refined) in rows {
+    for (outline, alternative, is_refined, notes) in rows {
+        run.diag.faces.extend(notes);
         outlines.push(outline);
         boxes.push(alternative);
         refined += is_refined as usize;
@@ -763,6 +797,23 @@ fn openings_stage(run: &mut Run) -> Result<String, PipelineError> {
     Ok(format!("{doors} doors, {windows} windows"))
 }
 
+/// Stage "columns": columns and pilasters standing in the rooms.
+fn columns_stage(run: &mut Run) -> Result<String, PipelineError> {
+    let s = &run.scene;
+    run.columns = columns::find_columns(
+        &run.outlines,
+        &run.elev,
+        &run.walls,
+        [&s.walls, &s.clutter],
+        &run.cfg.columns,
+    );
+    let against = run.columns.iter().filter(|c| c.wall.is_some()).count();
+    Ok(format!(
+        "{} columns ({against} against a wall)",
+        run.columns.len()
+    ))
+}
+
 /// Walls in the order of their ids: by direction (x first), interior before exterior, then by
 /// position.
 fn order_walls(mut walls: Vec<FrameWall>) -> Vec<FrameWall> {
@@ -850,10 +901,29 @@ impl Run<'_> {
         } else {
             self.shared.iter().copied().collect()
         };
+        let columns = self
+            .columns
+            .iter()
+            .enumerate()
+            .map(|(k, c)| {
+                let polygon =
+                    spacewise_model::geom::ccw(c.polygon.iter().map(|&v| f.to_world(v)).collect());
+                Column {
+                    id: format!("C{}", k + 1),
+                    polygon,
+                    base_elevation: c.base,
+                    height: c.height,
+                    wall: c.wall.map(|w| format!("W{}", w + 1)),
+                    space: Some(sid(c.room)),
+                    storey: None,
+                }
+            })
+            .collect();
         let labels = &self.scene.labels;
         let mut model = Model {
             spaces,
             walls,
+            columns,
             adjacency: pairs
                 .into_iter()
                 .map(|(a, b)| [labels[a].clone(), labels[b].clone()])

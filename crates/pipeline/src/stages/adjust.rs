@@ -50,7 +50,8 @@ pub fn midpoint(rects: &mut [Rect], neighbours: &[Vec<usize>], tolerance: f64) {
 /// sees the first's corrected neighbours), then a fine pass.
 /// Returns the faces found, by edge.
 ///
-/// `ceiling` is the room's ceiling height, when known (see [`Search::ceiling`]).
+/// `ceiling` and `floor` are the room's ceiling and floor heights, when known (see
+/// [`Search::ceiling`] and [`Search::floor`]).
 /// With `others` (every room's points, and this room's index), an edge never moves outward
 /// past where the next room's floor begins: a wall further out bounds that room, not this one
 /// (a room shaped by a wall of another direction, whose box reaches past it).
@@ -62,7 +63,7 @@ pub fn snap(
     walls: &ClassPoints,
     others: Option<(&Neighbours, usize)>,
     range: f64,
-    ceiling: Option<f64>,
+    (floor, ceiling): (Option<f64>, Option<f64>),
     cfg: &Config,
 ) -> Vec<Option<Face>> {
     let mut faces = vec![None; poly.c.len()];
@@ -81,6 +82,12 @@ pub fn snap(
                 min_support: cfg.adjust.min_support,
                 ceiling,
                 top_band: cfg.adjust.top_band,
+                floor,
+                low_band: cfg.adjust.low_band,
+                min_low: cfg.adjust.min_low,
+                recess: cfg.adjust.recess,
+                lean: cfg.adjust.lean,
+                sill_max: cfg.adjust.sill_max,
             };
             if let Some(f) = find_face(&e, room, walls, &search) {
                 poly.c[k] = f.coord;
@@ -91,8 +98,8 @@ pub fn snap(
     faces
 }
 
-/// A room's ceiling height: the median height of the ceiling points (main frame, in the box
-/// `area` of the main frame) that lie over the room's own labelled points (`room`, in its frame
+/// A room's ceiling (or floor) height: the median height of the ceiling (floor) points (main
+/// frame, in the box `area` of the main frame) that lie over the room's own labelled points (`room`, in its frame
 /// at `angle` radians from the main one), in the 0.5 m cells of the room's index. Over the
 /// room's points only: the room's box may reach over a neighbour with another ceiling (the
 /// room in a corner cut by a diagonal wall). `None` without such points.

@@ -144,13 +144,7 @@ pub fn cut_rooms(
 
 /// The edges of `poly` with no wall face behind them.
 fn free_edges(poly: &LinePoly, room: &RoomPoints, walls: &ClassPoints) -> Vec<usize> {
-    let search = Search {
-        outward: 0.15,
-        inward: 0.15,
-        min_support: 0.3,
-        ceiling: None,
-        top_band: 0.3,
-    };
+    let search = Search::top_only(0.15, None);
     poly.edges()
         .iter()
         .enumerate()

@@ -218,6 +218,10 @@ pub struct Face {
     pub residual: f64,
     /// Share of the edge's length along which wall points were found on the face.
     pub support: f64,
+    /// The plane passed over for this one (its offset across the edge's direction): the one
+    /// the wall points near the top chose, which shows no wall below the sills (a window
+    /// recess, the glass, a band or a bulkhead near the ceiling).
+    pub passed_over: Option<f64>,
 }
 
 /// The frame's box around the band `a0..a1` along the edge, `s0..s1` outward from it.
@@ -254,6 +258,41 @@ pub struct Search {
     pub ceiling: Option<f64>,
     /// See `ceiling` (`adjust.top_band`).
     pub top_band: f64,
+    /// The room's floor height, when its floor points tell it: with it, a face is the wall's
+    /// main face only where it shows wall points low on the wall (below the sills, within
+    /// `low_band` above the floor) along at least `min_low` of the edge. A plane that the top
+    /// chose but that holds no such points (a window recess, a band near the ceiling) yields
+    /// to the face within `recess` of it that does. Without it, the top decides alone.
+    pub floor: Option<f64>,
+    /// See `floor` (`adjust.low_band`, `adjust.min_low`, `adjust.recess`); `lean`
+    /// (`adjust.lean`): how far low points may stand off a face and still be its.
+    pub low_band: f64,
+    pub min_low: f64,
+    pub recess: f64,
+    pub lean: f64,
+    /// (`adjust.sill_max`) A window's recess shows its points below this height above the
+    /// floor.
+    pub sill_max: f64,
+}
+
+impl Search {
+    /// A search `reach` each way whose faces the top alone tells (the floor unknown), with
+    /// the default preset's thresholds: whether a wall face is there, not which of two.
+    pub fn top_only(reach: f64, ceiling: Option<f64>) -> Search {
+        Search {
+            outward: reach,
+            inward: reach,
+            min_support: 0.3,
+            ceiling,
+            top_band: 0.3,
+            floor: None,
+            low_band: 0.5,
+            min_low: 0.1,
+            recess: 0.25,
+            lean: 0.05,
+            sill_max: 1.2,
+        }
+    }
 }
 
 /// The face behind edge `e`, or `None` when neither wall points nor the room's points tell.
@@ -308,11 +347,26 @@ pub fn find_face(
     // holds the band's points near the top; `cross` those and the ones beyond its inner end
     // and its two ends (in the end pieces), which only tell crossing walls.
     let mut hit = vec![false; (n + inward) * pieces];
+    // The band's points low on the wall, between 5 cm above the floor (its own points and
+    // skirting strays) and `low_band`.
+    let low_range = search.floor.map(|f| f + 0.05..=f + search.low_band);
+    let mid_range = search
+        .floor
+        .map(|f| f + search.low_band..=f + search.sill_max);
+    let mut low = vec![false; (n + inward) * pieces];
+    let mut mid = vec![false; (n + inward) * pieces];
     for (&(a, s), &z) in ws.iter().zip(&zs) {
         let k = (((s - lo) / bin) as usize).min(n - 1);
         count[k] += 1.0;
+        let slot = (k + inward) * pieces + piece(a.clamp(a0, a1));
         if z >= top {
-            hit[(k + inward) * pieces + piece(a.clamp(a0, a1))] = true;
+            hit[slot] = true;
+        }
+        if low_range.as_ref().is_some_and(|r| r.contains(&z)) {
+            low[slot] = true;
+        }
+        if mid_range.as_ref().is_some_and(|r| r.contains(&z)) {
+            mid[slot] = true;
         }
     }
     let mut cross = hit.clone();
@@ -344,13 +398,28 @@ pub fn find_face(
             .count();
         covered as f64 / pieces as f64
     };
-    let peaks: Vec<(usize, f64)> = (0..n)
+    // The share of the edge along which a face holds points low on the wall, within `lean`
+    // of it (a real wall leans or bows by a few centimetres between floor and ceiling).
+    let lean = (search.lean / bin).round() as usize;
+    let share_within = |marks: &[bool], k: usize, reach: usize| -> f64 {
+        let k = k + inward;
+        let (q0, q1) = (k.saturating_sub(reach), (k + reach).min(n + inward - 1));
+        let covered = (0..pieces)
+            .filter(|&p| (q0..=q1).any(|q| marks[q * pieces + p]))
+            .count();
+        covered as f64 / pieces as f64
+    };
+    let low_support = |k: usize| share_within(&low, k, lean);
+    let maxima: Vec<usize> = (0..n)
         .filter(|&k| {
             smooth[k] > 0.0
                 && (k == 0 || smooth[k] >= smooth[k - 1])
                 && (k + 1 == n || smooth[k] > smooth[k + 1])
         })
-        .map(|k| (k, support(k)))
+        .collect();
+    let peaks: Vec<(usize, f64)> = maxima
+        .iter()
+        .map(|&k| (k, support(k)))
         .filter(|&(_, s)| s >= search.min_support)
         .collect();
     // A face stands out of its surroundings on at least one side (the room's side is empty):
@@ -375,7 +444,42 @@ pub fn find_face(
             .collect::<Vec<_>>()
     );
     let best = peaks.iter().map(|p| p.1).fold(0.0, f64::max);
-    let peak = peaks.iter().find(|p| p.1 >= best - 0.25).map(|p| p.0);
+    let mut peak = peaks.iter().find(|p| p.1 >= best - 0.25).map(|p| p.0);
+    // The main face: the chosen plane shows no wall below the sills. The face within
+    // `recess` nearer the room that does (a window's recess lies behind the main face), that
+    // reaches the top somewhere too (a cupboard's front does not), most supported low on the
+    // wall; its support low at least twice the chosen one's; and only when the chosen plane
+    // shows itself below `sill_max` (a window's recess, from its sill up): a wall that tall
+    // cupboards hide up to their tops is not a recess behind their fronts. Never further
+    // out: beyond a wall that cupboards hide low down lies its other face, seen whole from
+    // the next room (measured on generated buildings: every such step was onto it).
+    let mut passed_over = None;
+    if let (Some(k), Some(_)) = (peak, search.floor) {
+        let own = low_support(k);
+        if own < search.min_low {
+            let reach = (search.recess / bin).round() as usize;
+            let whole = maxima
+                .iter()
+                .filter(|&&j| j != k && j.abs_diff(k) <= reach && prominent(j))
+                .filter(|&&j| j < k && share_within(&mid, k, lean) >= search.min_low)
+                .map(|&j| (j, low_support(j), support(j)))
+                .filter(|&(_, l, t)| l >= search.min_low.max(2.0 * own) && t > 0.0)
+                .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)));
+            if let Some((j, l, t)) = whole {
+                tracing::debug!(
+                    "face search from {:.3}: the plane at {:.3} shows no wall below the sills \
+                     (low support {own:.2}, top {:.2}); the main face at {:.3} (low support \
+                     {l:.2}, top {t:.2})",
+                    e.c,
+                    (lo + (k as f64 + 0.5) * bin) * e.outward + e.c,
+                    support(k),
+                    (lo + (j as f64 + 0.5) * bin) * e.outward + e.c,
+                );
+                passed_over = Some(k);
+                peak = Some(j);
+            }
+        }
+    }
     if let Some(k) = peak {
         // Climb to the top of this peak (a plateau or a shoulder on its way up).
         let mut top = k;
@@ -395,6 +499,7 @@ pub fn find_face(
             points: near.len(),
             residual: var.sqrt(),
             support: support(top),
+            passed_over: passed_over.map(|j| e.c + e.outward * (lo + (j as f64 + 0.5) * bin)),
         });
     }
     // No wall face: the floor's edge.
@@ -418,6 +523,7 @@ pub fn find_face(
         points: 0,
         residual: 0.0,
         support: 0.0,
+        passed_over: None,
     })
 }
 
@@ -507,13 +613,7 @@ mod tests {
     /// That a narrow search (0.05 m each way, the last round of adjustment's) finds no wall
     /// face behind the bottom edge of `poly`.
     fn assert_no_wall_face_narrowly(poly: &RectPoly, room: &RoomPoints, walls: &ClassPoints) {
-        let search = Search {
-            outward: 0.05,
-            inward: 0.05,
-            min_support: 0.3,
-            ceiling: None,
-            top_band: 0.3,
-        };
+        let search = Search::top_only(0.05, None);
         let f = find_face(&poly.edge(0).into(), room, walls, &search);
         assert!(f.is_none_or(|f| f.points == 0), "{f:?}");
     }
@@ -562,13 +662,7 @@ mod tests {
             x1: 3.8,
             y1: 3.0,
         });
-        let search = Search {
-            outward: 1.2,
-            inward: 1.2,
-            min_support: 0.3,
-            ceiling: None,
-            top_band: 0.3,
-        };
+        let search = Search::top_only(1.2, None);
         let f = find_face(&poly.edge(1).into(), &room, &walls, &search).unwrap();
         assert!((f.coord - 4.0).abs() < 0.002, "{f:?}");
         assert!(f.points > 100 && f.residual < 0.003 && f.support > 0.9);
@@ -624,16 +718,85 @@ mod tests {
             x1: 3.9,
             y1: 3.0,
         });
-        let search = |ceiling| Search {
-            outward: 1.2,
-            inward: 1.2,
-            min_support: 0.3,
-            ceiling,
-            top_band: 0.3,
-        };
+        let search = |ceiling| Search::top_only(1.2, ceiling);
         // The cupboard's points pull the band's 98 % height down to where its top reaches the
         // band: measured from the room's ceiling, the cupboard stops short of it.
         let f = find_face(&poly.edge(1).into(), &room, &walls, &search(Some(2.46))).unwrap();
         assert!((f.coord - 4.0).abs() < 0.002, "{f:?}");
+    }
+    #[test]
+    fn the_main_face_not_the_recess_of_tall_windows() {
+        // A 4 x 3 m room, its ceiling at 3.0 m, its wall's main face at x = 4.0. Two windows
+        // (y 0.35..1.45 and 1.55..2.65, sill 0.8 m) reach the ceiling, their frames and glass set
+        // 0.1 m back: between sill and ceiling the wall's points lie at x = 4.1, densely, and
+        // along more of the top than the piers do.
+        let floor = floor_grid(400, 300);
+        let (mut wxy, mut wz) = (Vec::new(), Vec::new());
+        for j in 0..300 {
+            let y = j as f64 * 0.01 + 0.005;
+            let window = (0.35..1.45).contains(&y) || (1.55..2.65).contains(&y);
+            for h in 0..60 {
+                let z = h as f64 * 0.05;
+                if window && z >= 0.8 {
+                    for d in [0.0, 0.004, -0.004] {
+                        wxy.push([4.1 + d, y]);
+                        wz.push(z);
+                    }
+                } else {
+                    wxy.push([4.0, y]);
+                    wz.push(z);
+                }
+            }
+        }
+        let (walls, room) = (ClassPoints::new(wxy, wz), RoomPoints::new(floor));
+        let poly = RectPoly::from_rect(&Rect {
+            x0: 0.0,
+            y0: 0.0,
+            x1: 3.8,
+            y1: 3.0,
+        });
+        let search = |floor| Search {
+            floor,
+            ..Search::top_only(1.2, Some(3.0))
+        };
+        // The top alone takes the recess.
+        let f = find_face(&poly.edge(1).into(), &room, &walls, &search(None)).unwrap();
+        assert!((f.coord - 4.1).abs() < 0.005, "{f:?}");
+        // With the floor known, the plane with no wall below the sills yields to the main face.
+        let f = find_face(&poly.edge(1).into(), &room, &walls, &search(Some(0.0))).unwrap();
+        assert!((f.coord - 4.0).abs() < 0.005, "{f:?}");
+        assert!(
+            f.passed_over.is_some_and(|p| (p - 4.1).abs() < 0.01),
+            "{f:?}"
+        );
+    }
+
+    #[test]
+    fn a_leaning_wall_keeps_its_face() {
+        // A wall leaning 4 cm over its 3 m height (x = 4.04 at the floor, 4.0 at the ceiling),
+        // as the real room's south wall does: its low points stand off the plane its top
+        // shows, but they are its own, and nothing else is taken for the face.
+        let floor = floor_grid(400, 300);
+        let (mut wxy, mut wz) = (Vec::new(), Vec::new());
+        for j in 0..300 {
+            for h in 0..60 {
+                let z = h as f64 * 0.05;
+                wxy.push([4.04 - 0.04 * z / 3.0, j as f64 * 0.01]);
+                wz.push(z);
+            }
+        }
+        let (walls, room) = (ClassPoints::new(wxy, wz), RoomPoints::new(floor));
+        let poly = RectPoly::from_rect(&Rect {
+            x0: 0.0,
+            y0: 0.0,
+            x1: 3.8,
+            y1: 3.0,
+        });
+        let search = Search {
+            floor: Some(0.0),
+            ..Search::top_only(1.2, Some(3.0))
+        };
+        let f = find_face(&poly.edge(1).into(), &room, &walls, &search).unwrap();
+        assert!(f.passed_over.is_none() && f.coord < 4.02, "{f:?}");
     }
 }

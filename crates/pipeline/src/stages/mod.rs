@@ -2,6 +2,7 @@
 
 pub mod adjust;
 pub mod characteristics;
+pub mod columns;
 pub mod cuts;
 pub mod directions;
 pub mod elevation;

@@ -222,6 +222,12 @@ struct View<'a> {
     /// front of it, up to `depth`): sorted out once for every image scale.
     marks: [Vec<[f64; 2]>; 2],
     hides: [Vec<[f64; 2]>; 2],
+    /// Per side, the wall points behind its face, up to `recess_depth` into the wall (a
+    /// window's reveal, frame and glass set back in its recess).
+    recessed: [Vec<[f64; 2]>; 2],
+    /// Clutter points on a face (as `wall_pts`): a door leaf's hinge edge, standing open at
+    /// the jamb, and what hangs flat on the wall.
+    face_clutter: Vec<[f64; 3]>,
     floor_pts: Vec<[f64; 3]>,
     door_window: Vec<[f64; 3]>,
     /// Cell size for the face's typical density.
@@ -287,6 +293,8 @@ struct Images {
     faces: Vec<Option<FaceImage>>,
     occupied: Vec<bool>,
     open: Vec<bool>,
+    /// Cells holding wall points set back behind a face (`View::recessed`).
+    recessed: Vec<bool>,
     /// Per column, the lowest floor row and the highest top row over the faces.
     floor_row: Vec<usize>,
     top_row: Vec<usize>,
@@ -333,6 +341,8 @@ impl<'a> View<'a> {
             by_along: std::sync::OnceLock::new(),
             marks: [Vec::new(), Vec::new()],
             hides: [Vec::new(), Vec::new()],
+            recessed: [Vec::new(), Vec::new()],
+            face_clutter: Vec::new(),
             floor_pts: Vec::new(),
             door_window: Vec::new(),
             cell: p.cell_max,
@@ -395,6 +405,19 @@ impl<'a> View<'a> {
                 v.marks[s].push([q[0] - a0, q[2] - w.base]);
             } else if d > v.tol_out + 0.02 && d <= v.depth[s] {
                 v.hides[s].push([q[0] - a0, q[2] - w.base]);
+            } else if d < -v.tol_in && -d <= p.recess_depth.min(w.thickness - v.tol_out) {
+                v.recessed[s].push([q[0] - a0, q[2] - w.base]);
+            }
+            // An exterior wall's far side bounds no room: what is seen on it from inside is
+            // seen through the room's face (frames and glass set back in their recesses,
+            // which its measured thickness may end at), set back behind that face.
+            let far = 1 - s;
+            if !v.stretches.iter().any(|st| st.0 == s)
+                && v.stretches.iter().any(|st| st.0 == far)
+                && d <= v.tol_out
+                && w.thickness + d <= p.recess_depth
+            {
+                v.recessed[far].push([q[0] - a0, q[2] - w.base]);
             }
         }
         for q in &clutter_pts {
@@ -406,6 +429,7 @@ impl<'a> View<'a> {
             // not open there.
             if v.is_face(d) {
                 v.marks[s].push([q[0] - a0, q[2] - w.base]);
+                v.face_clutter.push(*q);
             } else {
                 v.hides[s].push([q[0] - a0, q[2] - w.base]);
             }
@@ -527,6 +551,14 @@ impl<'a> View<'a> {
                 top_row,
             });
         }
+        let mut recessed = vec![false; n];
+        for &s in &self.sides {
+            for &q in &self.recessed[s] {
+                if let Some((i, j)) = img.cell_ij(q) {
+                    recessed[j * img.nx + i] = true;
+                }
+            }
+        }
         let known: Vec<&FaceImage> = faces.iter().flatten().collect();
         let occupied: Vec<bool> = (0..n)
             .map(|k| known.iter().any(|f| f.state[k] == State::Occupied))
@@ -577,6 +609,7 @@ impl<'a> View<'a> {
             faces,
             occupied,
             open,
+            recessed,
             floor_row,
             top_row,
         }
@@ -588,12 +621,16 @@ impl<'a> View<'a> {
         let (nx, nz) = (im.img.nx, im.img.nz);
         let mut out = Vec::new();
         // A wall seen empty over most of its face is no wall there (a room's outline went
-        // astray): its gaps say nothing about doors.
-        let (o, c) = im
-            .open
-            .iter()
-            .zip(&im.occupied)
-            .fold((0, 0), |a, (&o, &c)| (a.0 + o as usize, a.1 + c as usize));
+        // astray): its gaps say nothing about doors. Points set back behind the face (large
+        // windows in their recesses) show the wall is there.
+        let (o, c) = (0..nx * nz).fold((0, 0), |a, k| {
+            let seen = im.occupied[k] || (im.open[k] && im.recessed[k]);
+            (a.0 + im.open[k] as usize, a.1 + seen as usize)
+        });
+        let o = o
+            - (0..nx * nz)
+                .filter(|&k| im.open[k] && im.recessed[k])
+                .count();
         if (c as f64) < p.min_wall_seen * (o + c) as f64 {
             tracing::debug!(
                 "the face is seen over {c} of {} cells: not looked at",
@@ -865,6 +902,12 @@ fn candidate(group: &[usize], im: &Images, p: &Params) -> Option<Cand> {
     })
 }
 
+/// A door leaf's hinge edge on the face: clutter over at least this share of the door's
+/// height...
+const LEAF_HEIGHT: f64 = 0.6;
+/// ... in a strip no wider than this (m) along the wall (a leaf's thickness and its scatter).
+const LEAF_EDGE: f64 = 0.12;
+
 /// The candidate's edges measured from the points around it, and its evidence.
 fn measure(v: &View, im: &Images, c: &Cand, p: &Params) -> Option<FrameOpening> {
     let (index, w, img, faces, el, half) = (v.index, v.w, &im.img, &im.faces, v.el, v.half);
@@ -895,6 +938,36 @@ fn measure(v: &View, im: &Images, c: &Cand, p: &Params) -> Option<FrameOpening> 
     }
     if let Some(e) = edge(right - win.min(0.4 * (right - left)), right + win, 0.03) {
         right = e;
+    }
+    // A door's leaf standing open is hinged at a jamb, and hides it from most of the room:
+    // the clutter on the face there, a narrow strip over most of the door's height, is its
+    // hinge edge, and the jamb is its outer side. Only ever wider: the leaf stands in the
+    // opening.
+    if c.door {
+        let hinge = |lo: f64, hi: f64| -> Option<(f64, f64)> {
+            let mut a: Vec<f64> = Vec::new();
+            let bins = (((zh - zl) / 0.1).ceil() as usize).max(1);
+            let mut rows = vec![false; bins];
+            for x in &v.face_clutter {
+                let z = x[2] - base;
+                if x[0] >= lo && x[0] <= hi && z >= zl && z <= zh {
+                    a.push(x[0]);
+                    rows[(((z - zl) / 0.1) as usize).min(bins - 1)] = true;
+                }
+            }
+            let tall = rows.iter().filter(|&&r| r).count() as f64 >= LEAF_HEIGHT * bins as f64;
+            if a.len() < 20 || !tall {
+                return None;
+            }
+            let (a0, a1) = (quantile(&mut a, 0.03)?, quantile(&mut a, 0.97)?);
+            (a1 - a0 <= LEAF_EDGE).then_some((a0, a1))
+        };
+        if let Some((a0, _)) = hinge(left - win, left + win) {
+            left = left.min(a0);
+        }
+        if let Some((_, a1)) = hinge(right - win, right + win) {
+            right = right.max(a1);
+        }
     }
     // Sill and lintel, likewise, over the middle of the opening's width.
     let (al, ah) = (left + win, right - win);
