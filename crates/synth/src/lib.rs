@@ -15,6 +15,7 @@
 //! ```
 
 pub mod angled;
+pub mod features;
 pub mod large;
 pub mod layout;
 pub mod pilasters;
@@ -75,6 +76,17 @@ pub struct SynthOptions {
     pub window_furniture: f64,
     /// Share of neighbouring window pairs with a pilaster between them ([`pilasters`]).
     pub pilasters: f64,
+    /// Windows to 0.15–0.2 m under the ceiling, their frames and glass set back ([`features`]).
+    pub tall_windows: bool,
+    /// Bands in the top 0.3 m of window walls, out of or behind the face ([`features`]).
+    pub bands: bool,
+    /// Door leaves standing open into a room ([`features`]).
+    pub open_doors: bool,
+    /// Pilasters 0.3–0.9 m wide and 0.1–0.5 m deep and corner columns, in the reference's
+    /// columns ([`features`]).
+    pub columns: bool,
+    /// Wall faces bowed, wavy and leaning by up to about a centimetre ([`features`]).
+    pub off_plane: bool,
     pub l_shapes: bool,
     /// Share of rooms with a lower (false) ceiling.
     pub false_ceilings: f64,
@@ -99,6 +111,11 @@ impl Default for SynthOptions {
             clutter: true,
             window_furniture: 0.15,
             pilasters: 0.0,
+            tall_windows: false,
+            bands: false,
+            open_doors: false,
+            columns: false,
+            off_plane: false,
             l_shapes: true,
             false_ceilings: 0.15,
             stations_per_room: 2,
@@ -132,6 +149,19 @@ impl std::str::FromStr for Difficulty {
 }
 
 impl SynthOptions {
+    /// These options with every feature of a real room on ([`features`]: tall windows, bands,
+    /// open doors, columns, off-plane walls).
+    pub fn with_real_features(self) -> SynthOptions {
+        SynthOptions {
+            tall_windows: true,
+            bands: true,
+            open_doors: true,
+            columns: true,
+            off_plane: true,
+            ..self
+        }
+    }
+
     /// Options for a difficulty level; the seed also picks rotation and offset for hard ones.
     pub fn for_difficulty(seed: u64, d: Difficulty) -> SynthOptions {
         let mut r = Rng::new(seed ^ 0xA5A5);
@@ -222,87 +252,193 @@ impl Building {
     }
 }
 
-/// Generates the building of `opts` (deterministic per seed and options).
-pub fn generate(opts: &SynthOptions) -> Building {
+/// A plan of either family.
+enum PlanOf {
+    Classic(Layout),
+    Angled(angled::AngledPlan),
+}
+
+/// A furnished plan ready to scan: its stations, solids, columns and off-plane faces, and the
+/// generator the scan draws from.
+struct Prepared {
+    plan: PlanOf,
+    stations: Vec<scan::Station>,
+    solids: Vec<scan::Solid>,
+    columns: Vec<features::Placed>,
+    faces: Vec<features::Face>,
+    rng: Rng,
+}
+
+impl Prepared {
+    fn plan(&self) -> &dyn scan::Plan {
+        match &self.plan {
+            PlanOf::Classic(l) => l,
+            PlanOf::Angled(a) => a,
+        }
+    }
+
+    fn heights(&self) -> Vec<f64> {
+        match &self.plan {
+            PlanOf::Classic(l) => l.rooms.iter().map(|r| r.height).collect(),
+            PlanOf::Angled(a) => a.rooms.iter().map(|r| r.height).collect(),
+        }
+    }
+
+    /// The reference model and adjacency, with the columns.
+    fn reference(&self, labels: &[Label], f: &Frame, z0: f64) -> (Model, Adjacency) {
+        let (mut m, adjacency) = match &self.plan {
+            PlanOf::Classic(l) => reference_model(l, labels, f, z0),
+            PlanOf::Angled(a) => a.reference(labels, f, z0),
+        };
+        m.columns = features::columns(&self.columns, f, z0);
+        (m, adjacency)
+    }
+}
+
+/// The plan frame as a world frame.
+const PLAN_FRAME: Frame = Frame {
+    origin: [0.0, 0.0],
+    angle: 0.0,
+};
+
+/// The holes of a plan's openings, as [`features::tall_windows`] changes them.
+fn holes<'a>(
+    it: impl Iterator<Item = (usize, f64, f64, f64, f64, bool)> + 'a,
+) -> Vec<features::Hole> {
+    it.map(|(wall, centre, width, z0, z1, door)| features::Hole {
+        wall,
+        centre,
+        width,
+        z0,
+        z1,
+        door,
+    })
+    .collect()
+}
+
+/// Generates and furnishes the plan of `opts` (deterministic per seed and options).
+fn prepare(opts: &SynthOptions) -> Prepared {
     let mut rng = Rng::new(opts.seed);
-    if opts.layout == LayoutKind::Angled {
-        let plan = angled::AngledPlan::generate(opts, &mut rng);
-        let (stations, furniture) = plan.furnish(opts, &mut rng);
-        let mut solids = plan.wall_solids();
-        let axes: Vec<pilasters::Axis> = plan
+    let (plan, axes) = if opts.layout == LayoutKind::Angled {
+        let mut plan = angled::AngledPlan::generate(opts, &mut rng);
+        let axes: Vec<features::Axis> = plan
             .walls
             .iter()
-            .map(|w| pilasters::Axis {
+            .map(|w| features::Axis {
                 p0: w.p0,
                 p1: w.p1,
                 t: w.t,
             })
             .collect();
-        let windows: Vec<(usize, f64, f64)> = plan
-            .openings
+        if opts.tall_windows {
+            let mut h = holes(
+                plan.openings
+                    .iter()
+                    .map(|o| (o.wall, o.centre, o.width, o.z0, o.z1, o.door)),
+            );
+            features::tall_windows(&plan, &axes, &mut h, &rng);
+            for (o, h) in plan.openings.iter_mut().zip(h) {
+                (o.width, o.z0, o.z1) = (h.width, h.z0, h.z1);
+            }
+        }
+        (PlanOf::Angled(plan), axes)
+    } else {
+        let mut layout = Layout::generate(opts, &mut rng);
+        let axes: Vec<features::Axis> = layout
+            .walls
             .iter()
-            .filter(|o| !o.door)
-            .map(|o| (o.wall, o.centre, o.width))
+            .map(|w| {
+                let [p0, p1] =
+                    spacewise_pipeline::geometry::axis_points(w.horizontal, w.c, w.a0, w.a1);
+                features::Axis { p0, p1, t: w.t }
+            })
             .collect();
-        solids.extend(pilasters::pilasters(
-            &plan,
-            &axes,
-            &windows,
-            opts.pilasters,
-            &rng,
-        ));
-        solids.extend(furniture);
-        let heights: Vec<f64> = plan.rooms.iter().map(|r| r.height).collect();
-        return scan_building(
-            &plan,
-            &heights,
-            &solids,
-            &stations,
-            plan.bbox(),
-            opts,
-            rng,
-            |labels, frame, z0| plan.reference(labels, frame, z0),
-        );
-    }
-    let layout = Layout::generate(opts, &mut rng);
-    let (stations, furniture) = scan::furnish(&layout, opts, &mut rng);
-    let mut solids = scan::wall_solids(&layout);
-    let axes: Vec<pilasters::Axis> = layout
-        .walls
-        .iter()
-        .map(|w| {
-            let (p0, p1) = if w.horizontal {
-                ([w.a0, w.c], [w.a1, w.c])
-            } else {
-                ([w.c, w.a0], [w.c, w.a1])
-            };
-            pilasters::Axis { p0, p1, t: w.t }
-        })
-        .collect();
-    let windows: Vec<(usize, f64, f64)> = layout
-        .openings
-        .iter()
-        .filter(|o| !o.door)
-        .map(|o| (o.wall, o.centre - layout.walls[o.wall].a0, o.width))
-        .collect();
-    solids.extend(pilasters::pilasters(
-        &layout,
-        &axes,
-        &windows,
-        opts.pilasters,
-        &rng,
-    ));
+        if opts.tall_windows {
+            let a0: Vec<f64> = layout
+                .openings
+                .iter()
+                .map(|o| layout.walls[o.wall].a0)
+                .collect();
+            let mut h = holes(
+                layout
+                    .openings
+                    .iter()
+                    .zip(&a0)
+                    .map(|(o, a0)| (o.wall, o.centre - a0, o.width, o.z0, o.z1, o.door)),
+            );
+            features::tall_windows(&layout, &axes, &mut h, &rng);
+            for ((o, h), a0) in layout.openings.iter_mut().zip(h).zip(a0) {
+                (o.centre, o.width, o.z0, o.z1) = (h.centre + a0, h.width, h.z0, h.z1);
+            }
+        }
+        (PlanOf::Classic(layout), axes)
+    };
+    // The features draw from a fork taken before the furniture, so that they do not change it.
+    let feature_rng = rng.fork(0x7a11_0000);
+    let mut p = Prepared {
+        plan,
+        stations: Vec::new(),
+        solids: Vec::new(),
+        columns: Vec::new(),
+        faces: Vec::new(),
+        rng: Rng::new(0),
+    };
+    let labels = labels_of(p.heights().len());
+    let plan_model = p.reference(&labels, &PLAN_FRAME, 0.0).0;
+    let extras = features::build(p.plan(), &plan_model, &axes, opts, &feature_rng);
+    let (stations, furniture, walls, windows) = match &p.plan {
+        PlanOf::Angled(plan) => {
+            let (stations, furniture) = plan.furnish(opts, &mut rng);
+            let windows: Vec<(usize, f64, f64)> = plan
+                .openings
+                .iter()
+                .filter(|o| !o.door)
+                .map(|o| (o.wall, o.centre, o.width))
+                .collect();
+            (stations, furniture, plan.wall_solids(), windows)
+        }
+        PlanOf::Classic(layout) => {
+            let (stations, furniture) = scan::furnish(layout, opts, &mut rng);
+            let windows: Vec<(usize, f64, f64)> = layout
+                .openings
+                .iter()
+                .filter(|o| !o.door)
+                .map(|o| (o.wall, o.centre - layout.walls[o.wall].a0, o.width))
+                .collect();
+            (stations, furniture, scan::wall_solids(layout), windows)
+        }
+    };
+    let piers = pilasters::pilasters(p.plan(), &axes, &windows, opts.pilasters, &rng);
+    let mut solids = features::cut_walls(walls, &extras.cuts);
+    solids.extend(piers.iter().map(|q| q.solid));
+    solids.extend(extras.solids);
     solids.extend(furniture);
-    let heights: Vec<f64> = layout.rooms.iter().map(|r| r.height).collect();
+    p.columns = piers;
+    p.columns.extend(extras.columns);
+    p.stations = stations;
+    p.solids = solids;
+    p.faces = extras.faces;
+    p.rng = rng;
+    p
+}
+
+/// Generates the building of `opts` (deterministic per seed and options).
+pub fn generate(opts: &SynthOptions) -> Building {
+    let p = prepare(opts);
+    let bbox = match &p.plan {
+        PlanOf::Classic(l) => l.outline,
+        PlanOf::Angled(a) => a.bbox(),
+    };
     scan_building(
-        &layout,
-        &heights,
-        &solids,
-        &stations,
-        layout.outline,
+        p.plan(),
+        &p.heights(),
+        &p.solids,
+        &p.stations,
+        &p.faces,
+        bbox,
         opts,
-        rng,
-        |labels, frame, z0| reference_model(&layout, labels, frame, z0),
+        p.rng.clone(),
+        |labels, frame, z0| p.reference(labels, frame, z0),
     )
 }
 
@@ -314,6 +450,7 @@ fn scan_building(
     room_heights: &[f64],
     solids: &[scan::Solid],
     stations: &[scan::Station],
+    faces: &[features::Face],
     bbox: spacewise_pipeline::geometry::Rect,
     opts: &SynthOptions,
     rng: Rng,
@@ -353,7 +490,7 @@ fn scan_building(
             Surface::Wall => Class::Wall,
             Surface::Floor => Class::Floor,
             Surface::Ceiling => Class::Ceiling,
-            Surface::Furniture { .. } => Class::Clutter,
+            Surface::Furniture { .. } | Surface::Glass => Class::Clutter,
         };
         let class = match h.surface {
             Surface::Wall if lr.chance(opts.mislabel) => Class::Clutter,
@@ -365,7 +502,7 @@ fn scan_building(
             {
                 Class::Wall
             }
-            Surface::Furniture { .. } => Class::Clutter,
+            Surface::Furniture { .. } | Surface::Glass => Class::Clutter,
         };
         let labelled = match opts.labels_on {
             LabelsOn::Floor => h.surface == Surface::Floor,
@@ -373,6 +510,9 @@ fn scan_building(
             LabelsOn::Both => matches!(h.surface, Surface::Floor | Surface::Ceiling),
         };
         let mut p = h.p;
+        if h.surface == Surface::Wall && !faces.is_empty() {
+            p = features::warp(faces, p);
+        }
         let space = if labelled { ids[h.room] } else { NO_SPACE };
         if labelled && lr.chance(opts.outliers * 0.5) {
             // A stray labelled point anywhere in the building.
@@ -441,14 +581,9 @@ fn labels_of(n: usize) -> Vec<Label> {
 /// assert_eq!(reference(&o), generate(&o).reference);
 /// ```
 pub fn reference(opts: &SynthOptions) -> Model {
-    let mut rng = Rng::new(opts.seed);
-    let (frame, z0) = (frame_of(opts), opts.offset[2]);
-    if opts.layout == LayoutKind::Angled {
-        let plan = angled::AngledPlan::generate(opts, &mut rng);
-        return plan.reference(&labels_of(plan.rooms.len()), &frame, z0).0;
-    }
-    let layout = Layout::generate(opts, &mut rng);
-    reference_model(&layout, &labels_of(layout.rooms.len()), &frame, z0).0
+    let p = prepare(opts);
+    let labels = labels_of(p.heights().len());
+    p.reference(&labels, &frame_of(opts), opts.offset[2]).0
 }
 
 fn push_world(cloud: &mut PointCloud, f: &Frame, z0: f64, p: [f64; 3], class: Class, space: u32) {

@@ -1,19 +1,12 @@
 //! Pilasters: narrow piers standing out of a wall's room face between two of its windows, from
 //! the floor to the ceiling, as real façades have them (a column in the wall, a pier between
 //! window bays). They are scanned as wall, but the wall's face is still the one behind them:
-//! the reference model does not change, and a reconstruction that takes a pilaster's front for
-//! the wall's face is wrong by its depth.
+//! the reference's walls and rooms do not change (it lists the piers in its columns), and a
+//! reconstruction that takes a pilaster's front for the wall's face is wrong by its depth.
 
+pub use crate::features::{Axis, Placed};
 use crate::rng::Rng;
 use crate::scan::{Plan, Solid, Surface, Turn};
-
-/// A straight wall as the pilasters see it: its axis and thickness.
-#[derive(Debug, Clone, Copy)]
-pub struct Axis {
-    pub p0: [f64; 2],
-    pub p1: [f64; 2],
-    pub t: f64,
-}
 
 /// Width of a pilaster along the wall (m), least and most.
 const WIDTH: (f64, f64) = (0.3, 0.5);
@@ -31,7 +24,7 @@ pub fn pilasters(
     windows: &[(usize, f64, f64)],
     share: f64,
     rng: &Rng,
-) -> Vec<Solid> {
+) -> Vec<Placed> {
     let mut out = Vec::new();
     if share <= 0.0 {
         return out;
@@ -82,11 +75,15 @@ pub fn pilasters(
                 continue;
             };
             let (c0, c1) = (side * w.t / 2.0, side * (w.t / 2.0 + depth));
-            out.push(Solid {
-                min: [mid - width / 2.0, c0.min(c1), 0.0],
-                max: [mid + width / 2.0, c0.max(c1), plan.room_height(room)],
-                surface: Surface::Wall,
-                turn: Some(Turn { o: w.p0, u }),
+            out.push(Placed {
+                solid: Solid {
+                    min: [mid - width / 2.0, c0.min(c1), 0.0],
+                    max: [mid + width / 2.0, c0.max(c1), plan.room_height(room)],
+                    surface: Surface::Wall,
+                    turn: Some(Turn { o: w.p0, u }),
+                },
+                wall: wi,
+                room,
             });
         }
     }

@@ -22,7 +22,13 @@ pub enum Surface {
     Furniture {
         near_wall: bool,
     },
+    /// Window glass: returns [`GLASS_RETURN`] of the rays that reach it and lets the rest
+    /// pass (annotated as clutter, as the S3DIS annotators label windows).
+    Glass,
 }
+
+/// Share of the rays reaching a pane of glass that return from it (the rest pass through).
+pub const GLASS_RETURN: f64 = 0.25;
 
 /// A solid box: axis-aligned, or in the plan frame `turn` (its x along `u` from `o`, its y
 /// along `u` turned counter-clockwise), `min` and `max` then in that frame.
@@ -69,6 +75,88 @@ impl Solid {
             surface,
             turn: None,
         }
+    }
+
+    /// The same box axis-aligned where its frame is turned by a multiple of 90° (cheaper to
+    /// cast rays against); otherwise itself.
+    pub fn aligned_if_square(self) -> Solid {
+        let whole = Turn {
+            o: [0.0, 0.0],
+            u: [1.0, 0.0],
+        };
+        match self.in_frame(&whole) {
+            Some((min, max)) if self.turn.is_some() => Solid::aligned(min, max, self.surface),
+            _ => self,
+        }
+    }
+
+    /// The box's bounds in the frame `f` (`None` where its own frame is not turned from `f` by a
+    /// multiple of 90°, so that the bounds would not be the box).
+    fn in_frame(&self, f: &Turn) -> Option<([f64; 3], [f64; 3])> {
+        let own = self.turn.unwrap_or(Turn {
+            o: [0.0, 0.0],
+            u: [1.0, 0.0],
+        });
+        let cos = own.u[0] * f.u[0] + own.u[1] * f.u[1];
+        let sin = own.u[0] * f.u[1] - own.u[1] * f.u[0];
+        if cos.abs() > 1e-9 && sin.abs() > 1e-9 {
+            return None;
+        }
+        let (mut min, mut max) = (self.min, self.max);
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for (x, y) in [
+            (self.min[0], self.min[1]),
+            (self.max[0], self.min[1]),
+            (self.min[0], self.max[1]),
+            (self.max[0], self.max[1]),
+        ] {
+            let p = [
+                own.o[0] + own.u[0] * x - own.u[1] * y,
+                own.o[1] + own.u[1] * x + own.u[0] * y,
+            ];
+            let q = f.local(p);
+            for k in 0..2 {
+                // Snap the rounding of a quarter turn (1e-16) away.
+                let v = (q[k] * 1e9).round() / 1e9;
+                lo[k] = lo[k].min(v);
+                hi[k] = hi[k].max(v);
+            }
+        }
+        min[..2].copy_from_slice(&lo);
+        max[..2].copy_from_slice(&hi);
+        Some((min, max))
+    }
+
+    /// This box less `cut` (in this box's frame; a cut turned from it by other than a multiple
+    /// of 90° cuts nothing): up to six boxes.
+    pub fn minus(&self, cut: &Solid) -> Vec<Solid> {
+        let frame = self.turn.unwrap_or(Turn {
+            o: [0.0, 0.0],
+            u: [1.0, 0.0],
+        });
+        let Some((cmin, cmax)) = cut.in_frame(&frame) else {
+            return vec![*self];
+        };
+        if (0..3).any(|k| cmin[k] >= self.max[k] || cmax[k] <= self.min[k]) {
+            return vec![*self];
+        }
+        let mut out = Vec::new();
+        let mut rest = *self;
+        for k in 0..3 {
+            if cmin[k] > rest.min[k] {
+                let mut below = rest;
+                below.max[k] = cmin[k];
+                out.push(below);
+                rest.min[k] = cmin[k];
+            }
+            if cmax[k] < rest.max[k] {
+                let mut above = rest;
+                above.min[k] = cmax[k];
+                out.push(above);
+                rest.max[k] = cmax[k];
+            }
+        }
+        out
     }
 }
 
@@ -419,6 +507,10 @@ pub fn scan_station(
         };
         for b in solids {
             if let Some((t, cos)) = ray_solid(o, d, inv, b) {
+                // Glass draws only where a ray meets it, so a plan without glass scans as before.
+                if b.surface == Surface::Glass && !rng.chance(GLASS_RETURN) {
+                    continue;
+                }
                 consider(t, b.surface, cos);
             }
         }

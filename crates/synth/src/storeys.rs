@@ -233,7 +233,12 @@ fn join(models: Vec<Model>, stack: &Stack) -> Model {
     let n = models.len();
     for (k, m) in models.into_iter().enumerate() {
         let name = spacewise_pipeline::storeys::storey_name(k);
-        let (ns, nw, no) = (out.spaces.len(), out.walls.len(), out.openings.len());
+        let (ns, nw, no, nc) = (
+            out.spaces.len(),
+            out.walls.len(),
+            out.openings.len(),
+            out.columns.len(),
+        );
         let ids = |p: &str, ids: Vec<&String>, base: usize| -> BTreeMap<String, String> {
             ids.into_iter()
                 .enumerate()
@@ -299,6 +304,13 @@ fn join(models: Vec<Model>, stack: &Stack) -> Model {
             o.spaces = o.spaces.iter().map(|s| get(&smap, s)).collect();
             o.storey = Some(name.clone());
             out.openings.push(o);
+        }
+        for (i, mut c) in m.columns.into_iter().enumerate() {
+            c.id = format!("C{}", nc + i + 1);
+            c.wall = c.wall.map(|w| get(&wmap, &w));
+            c.space = c.space.map(|s| get(&smap, &s));
+            c.storey = Some(name.clone());
+            out.columns.push(c);
         }
         out.adjacency.extend(m.adjacency);
         for mut c in m.connectivity {
