@@ -40,6 +40,11 @@ pub struct BenchmarkArgs {
     /// buildings with piers standing out of their walls' faces.
     #[arg(long, default_value_t = 0.0, value_parser = super::synth::share)]
     pilasters: f64,
+    /// The same buildings with real rooms' features (`synth --tall-windows`, `--bands`,
+    /// `--open-doors`, `--columns`, `--off-plane`, `--real-features`), and a table of the
+    /// figures issue 27 asks of them after the others.
+    #[command(flatten)]
+    features: super::synth::FeatureArgs,
     /// Whole buildings of 2 to N storeys instead (issue 11): storeys, slabs and each storey's
     /// walls scored (see `benchmark_storeys.rs`); with --raw, from their raw clouds.
     #[arg(long, value_parser = clap::value_parser!(u64).range(2..=5))]
@@ -78,6 +83,9 @@ pub fn run(a: &BenchmarkArgs) -> Result<()> {
     if a.regularise && (a.storeys.is_some() || a.raw) {
         anyhow::bail!("--regularise adds its table to the labelled one-storey benchmark: leave out --storeys and --raw");
     }
+    if a.features.any() && a.storeys.is_some() {
+        anyhow::bail!("the real rooms' features (--real-features, ...) are not in the storeys benchmark yet: leave out --storeys");
+    }
     let tx = output::begin(&a.out, Box::new(owned), &a.write)?;
     if let Some(n) = a.storeys {
         let (cfg, _) = super::reconstruct::config_from(a.preset.into(), &a.params, &[])?;
@@ -111,6 +119,7 @@ fn benchmark(tx: &OutputDir, a: &BenchmarkArgs) -> Result<String> {
     let (cfg, _) = super::reconstruct::config_from(a.preset.into(), &a.params, &[])?;
     let bar = indicatif::ProgressBar::new(count as u64);
     let mut rows = Vec::new();
+    let mut references = Vec::new();
     let mut regularised = Vec::new();
     for k in 0..count {
         let (seed, d, o) = building(k, a);
@@ -136,6 +145,7 @@ fn benchmark(tx: &OutputDir, a: &BenchmarkArgs) -> Result<String> {
         }
         output::model_json(tx, dir.join("model.json"), &rec.model)?;
         output::model_json(tx, dir.join("reference.json"), &b.reference)?;
+        references.push(b.reference.clone());
         rows.push((
             seed,
             d,
@@ -188,6 +198,17 @@ fn benchmark(tx: &OutputDir, a: &BenchmarkArgs) -> Result<String> {
     if a.regularise {
         md.push('\n');
         md.push_str(&regularise_table(&regularised));
+    }
+    if a.features.any() {
+        md.push('\n');
+        md.push_str(&format!("With {}:\n\n", a.features.names().join(", ")));
+        md.push_str(&features_table(
+            &rows
+                .iter()
+                .zip(&references)
+                .map(|(r, m)| (r.0, r.1, &r.7, m))
+                .collect::<Vec<_>>(),
+        ));
     }
     write_file(tx, "benchmark.md", |w| w.write_all(md.as_bytes()))?;
     Ok(md)
@@ -314,10 +335,96 @@ fn building(k: usize, a: &BenchmarkArgs) -> (u64, Difficulty, SynthOptions) {
     let mut o = SynthOptions::for_difficulty(seed, d);
     o.points = a.points;
     o.pilasters = a.pilasters;
+    a.features.apply(&mut o);
     if a.plans == PlansArg::Angled {
         o.layout = spacewise_synth::LayoutKind::Angled;
     }
     (seed, d, o)
+}
+
+/// The figures issue 27 asks of buildings with real rooms' features, per building and over all:
+/// wall length error (mean and the worst matched wall), exterior walls' thickness error,
+/// completeness at 10 cm, openings' precision and recall, room IoU (mean and the least room),
+/// and the reference's columns.
+fn features_table(
+    rows: &[(
+        u64,
+        Difficulty,
+        &spacewise_eval::Report,
+        &spacewise_model::Model,
+    )],
+) -> String {
+    let mut md = String::new();
+    md.push_str("| building | difficulty | walls matched | δ length mean (m) | δ length worst wall (m) | δ thickness exterior (m) | completeness 10 cm | openings P | openings R | room IoU mean | room IoU min | columns |\n");
+    md.push_str("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    let exterior = |r: &spacewise_eval::Report, m: &spacewise_model::Model| -> Vec<f64> {
+        r.walls
+            .iter()
+            .filter(|w| {
+                !w.model.is_empty()
+                    && m.walls.iter().any(|v| {
+                        v.id == w.reference && v.kind == spacewise_model::WallKind::Exterior
+                    })
+            })
+            .map(|w| w.thickness_error)
+            .collect()
+    };
+    let mean = |v: &[f64]| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
+    let opt = |v: Option<f64>| v.map_or("–".to_string(), |v| format!("{v:.3}"));
+    let worst = |r: &spacewise_eval::Report| {
+        r.walls
+            .iter()
+            .filter(|w| !w.model.is_empty())
+            .map(|w| w.length_error)
+            .fold(0.0, f64::max)
+    };
+    let least = |r: &spacewise_eval::Report| r.rooms.iter().map(|s| s.iou).fold(1.0, f64::min);
+    let share = |a: usize, b: usize| (b > 0).then(|| a as f64 / b as f64);
+    for (seed, d, r, m) in rows {
+        md.push_str(&format!(
+            "| b{seed} | {} | {}/{} | {:.3} | {:.3} | {} | {:.3} | {} | {} | {:.3} | {:.3} | {} |\n",
+            name(*d),
+            r.walls_matched,
+            r.walls_reference,
+            r.length_error,
+            worst(r),
+            opt(mean(&exterior(r, m))),
+            r.completeness_10cm,
+            opt(share(r.openings_matched, r.openings_model)),
+            opt(share(r.openings_matched, r.openings_reference)),
+            r.room_iou_mean,
+            least(r),
+            m.columns.len(),
+        ));
+    }
+    let n = rows.len().max(1) as f64;
+    let avg =
+        |f: &dyn Fn(&spacewise_eval::Report) -> f64| rows.iter().map(|r| f(r.2)).sum::<f64>() / n;
+    let ext: Vec<f64> = rows.iter().flat_map(|r| exterior(r.2, r.3)).collect();
+    let (tp, nm, nr) = rows.iter().fold((0, 0, 0), |a, r| {
+        (
+            a.0 + r.2.openings_matched,
+            a.1 + r.2.openings_model,
+            a.2 + r.2.openings_reference,
+        )
+    });
+    let (wm, wr) = rows.iter().fold((0, 0), |a, r| {
+        (a.0 + r.2.walls_matched, a.1 + r.2.walls_reference)
+    });
+    md.push_str(&format!(
+        "| **all** | | {wm}/{wr} | **{:.3}** | **{:.3}** | **{}** | **{:.3}** | **{}** | **{}** | **{:.3}** | **{:.3}** | {} |\n",
+        avg(&|r| r.length_error),
+        rows.iter().map(|r| worst(r.2)).fold(0.0, f64::max),
+        opt(mean(&ext)),
+        avg(&|r| r.completeness_10cm),
+        opt(share(tp, nm)),
+        opt(share(tp, nr)),
+        avg(&|r| r.room_iou_mean),
+        rows.iter().map(|r| least(r.2)).fold(1.0, f64::min),
+        rows.iter().map(|r| r.3.columns.len()).sum::<usize>(),
+    ));
+    md.push_str("| target (issue 27) | | | ≤ 0.02 | | ≤ 0.03 | ≥ 0.95 | ≥ 0.9 | ≥ 0.9 | | | |\n");
+    md
 }
 
 /// The labelled run of a building, and its time (s).

@@ -38,9 +38,12 @@ pub struct SynthArgs {
     #[arg(long)]
     noise: Option<f64>,
     /// Share (0..1) of neighbouring window pairs with a pilaster between them: a pier 0.3-0.5
-    /// m wide standing 0.1-0.2 m out of the wall's face, floor to ceiling (0 by default).
-    #[arg(long, value_parser = share)]
+    /// m wide standing 0.1-0.2 m out of the wall's face, floor to ceiling (0 by default; alone,
+    /// 1). For the real room's wider and deeper piers and corner columns see --columns.
+    #[arg(long, value_parser = share, num_args = 0..=1, default_missing_value = "1")]
     pilasters: Option<f64>,
+    #[command(flatten)]
+    features: FeatureArgs,
     /// Storeys, stacked with slabs between them (each storey a plan of its own, stairs as
     /// clutter); 1 is the one-storey building.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=20))]
@@ -57,6 +60,75 @@ pub struct SynthArgs {
     raw: bool,
     #[command(flatten)]
     write: WriteArgs,
+}
+
+/// What real rooms have (issue 27; `spacewise_synth::features`), each off by default.
+#[derive(Args, Clone, Copy, Default)]
+pub struct FeatureArgs {
+    /// Windows from a sill of 0.6-0.9 m to 0.15-0.2 m under the ceiling, 1.2-2.0 m wide, set in
+    /// a recess: frames and mullions (wall) and glass (clutter, passing most rays) 0.08-0.12 m
+    /// behind the wall's face.
+    #[arg(long)]
+    pub tall_windows: bool,
+    /// A band in the top 0.25-0.35 m of each window wall (never below a window's head), 0.05-0.15
+    /// m out of the face or set back into it.
+    #[arg(long)]
+    pub bands: bool,
+    /// Door leaves standing open into a room at 60-95° to the wall (clutter); the opening stays
+    /// the gap in the wall.
+    #[arg(long)]
+    pub open_doors: bool,
+    /// Pilasters 0.3-0.9 m wide and 0.1-0.5 m deep between and beside windows and columns in room
+    /// corners, floor to ceiling, scanned as wall and listed in the reference's columns.
+    #[arg(long)]
+    pub columns: bool,
+    /// Wall faces off plane: a bow up to 8 mm, a wave up to 3 mm, a lean up to 3 mm/m (the
+    /// reference face their mean plane).
+    #[arg(long)]
+    pub off_plane: bool,
+    /// All of --tall-windows, --bands, --open-doors, --columns and --off-plane.
+    #[arg(long)]
+    pub real_features: bool,
+}
+
+impl FeatureArgs {
+    /// Turns the features asked for on in `o`.
+    pub fn apply(&self, o: &mut SynthOptions) {
+        if self.real_features {
+            *o = o.clone().with_real_features();
+        }
+        o.tall_windows |= self.tall_windows;
+        o.bands |= self.bands;
+        o.open_doors |= self.open_doors;
+        o.columns |= self.columns;
+        o.off_plane |= self.off_plane;
+    }
+
+    /// Whether any feature is asked for.
+    pub fn any(&self) -> bool {
+        self.real_features
+            || self.tall_windows
+            || self.bands
+            || self.open_doors
+            || self.columns
+            || self.off_plane
+    }
+
+    /// The features asked for, as the flags name them.
+    pub fn names(&self) -> Vec<&'static str> {
+        let mut o = SynthOptions::default();
+        self.apply(&mut o);
+        [
+            (o.tall_windows, "tall windows"),
+            (o.bands, "bands"),
+            (o.open_doors, "open doors"),
+            (o.columns, "columns"),
+            (o.off_plane, "off-plane walls"),
+        ]
+        .into_iter()
+        .filter_map(|(on, n)| on.then_some(n))
+        .collect()
+    }
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -135,6 +207,7 @@ fn synth_options(a: &SynthArgs) -> Result<SynthOptions> {
     if let Some(p) = a.pilasters {
         o.pilasters = p;
     }
+    a.features.apply(&mut o);
     Ok(o)
 }
 

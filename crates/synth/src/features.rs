@@ -11,9 +11,10 @@
 //!   of it, a band in the top 0.25–0.35 m (never below a window's head) standing 0.05–0.15 m out
 //!   of the face (a bulkhead, a lintel) or set as far back into it.
 //! - **open doors** ([`SynthOptions::open_doors`]): every door up to 1.2 m wide gets its leaf,
-//!   4 cm thick, hinged at one jamb on the face of one of its rooms and standing open into that
-//!   room at 60–95° to the wall; the leaf is clutter (as annotators label doors), and the
-//!   reference's opening stays the gap in the wall.
+//!   4 cm thick, hinged at one jamb and standing open at 60–95° to the wall into one of its rooms
+//!   (a room rather than a corridor, as doors open; the entrance out of the building when it
+//!   opens on a corridor), 0.4 m clear of the scanners; the leaf is clutter (as annotators
+//!   label doors), and the reference's opening stays the gap in the wall.
 //! - **columns** ([`SynthOptions::columns`]): pilasters 0.3–0.9 m wide and 0.1–0.5 m deep in the
 //!   stretches of wall between and beside windows, and columns of that size in room corners,
 //!   floor to ceiling. They are scanned as **wall** (the real room's annotators put their columns
@@ -240,9 +241,24 @@ fn boxed(w: &Axis, a: (f64, f64), s: (f64, f64), z: (f64, f64), surface: Surface
     .aligned_if_square()
 }
 
+/// What the features keep clear of: which rooms are corridors (doors open away from them) and
+/// where the scanners stand (plan frame).
+#[derive(Debug, Clone, Default)]
+pub struct Site {
+    pub corridors: Vec<bool>,
+    pub stations: Vec<[f64; 2]>,
+}
+
 /// The plan's features for `opts`: `m` is the plan's reference model in the plan frame (floor at
 /// 0), `walls` its walls' axes in `m`'s order.
-pub fn build(plan: &dyn Plan, m: &Model, walls: &[Axis], opts: &SynthOptions, rng: &Rng) -> Extras {
+pub fn build(
+    plan: &dyn Plan,
+    m: &Model,
+    walls: &[Axis],
+    site: &Site,
+    opts: &SynthOptions,
+    rng: &Rng,
+) -> Extras {
     let mut x = Extras::default();
     let wall_of = |id: &str| m.walls.iter().position(|w| w.id == id);
     let windows: Vec<(usize, f64, f64, f64, f64)> = m
@@ -356,32 +372,51 @@ pub fn build(plan: &dyn Plan, m: &Model, walls: &[Axis], opts: &SynthOptions, rn
             if o.width > 1.2 {
                 continue;
             }
-            let sides: Vec<f64> = [1.0, -1.0]
+            // Into a room rather than a corridor (as doors open), else either way; out of the
+            // building where the entrance opens on a corridor.
+            let mut sides: Vec<(f64, bool)> = [1.0, -1.0]
                 .into_iter()
-                .filter(|s: &f64| {
-                    plan.room_at(w.at(o.offset, s * (w.t / 2.0 + 0.3)))
-                        .is_some()
+                .map(|s: f64| {
+                    let room = plan.room_at(w.at(o.offset, s * (w.t / 2.0 + 0.3)));
+                    (s, room.is_some_and(|r| !site.corridors[r]))
                 })
                 .collect();
-            let Some(&side) = (if first { sides.first() } else { sides.last() }) else {
-                continue;
-            };
+            if !first {
+                sides.reverse();
+            }
+            sides.sort_by_key(|s| !s.1);
             // The hinge at one jamb on the room's face; the closed leaf runs to the other jamb.
             let (jamb, towards) = if left {
                 (o.offset - o.width / 2.0, 1.0)
             } else {
                 (o.offset + o.width / 2.0, -1.0)
             };
-            let hinge = w.at(jamb, side * (w.t / 2.0 + 0.025));
-            let (u, n) = (w.u(), [-w.u()[1] * side, w.u()[0] * side]);
-            let e = [u[0] * towards, u[1] * towards];
-            let v = [
-                e[0] * angle.cos() + n[0] * angle.sin(),
-                e[1] * angle.cos() + n[1] * angle.sin(),
-            ];
+            let len = o.width - 0.03;
+            let leaf = sides.into_iter().find_map(|(side, _)| {
+                let hinge = w.at(jamb, side * (w.t / 2.0 + 0.025));
+                let (u, n) = (w.u(), [-w.u()[1] * side, w.u()[0] * side]);
+                let e = [u[0] * towards, u[1] * towards];
+                let v = [
+                    e[0] * angle.cos() + n[0] * angle.sin(),
+                    e[1] * angle.cos() + n[1] * angle.sin(),
+                ];
+                // Clear of the scanners (0.4 m from the leaf).
+                let leaf = Axis {
+                    p0: hinge,
+                    p1: [hinge[0] + v[0] * len, hinge[1] + v[1] * len],
+                    t: 0.0,
+                };
+                let clear = site.stations.iter().all(|q| {
+                    let (a, s) = leaf.local(*q);
+                    let off = if a < 0.0 { -a } else { (a - len).max(0.0) };
+                    off.hypot(s) > 0.4
+                });
+                clear.then_some((hinge, v))
+            });
+            let Some((hinge, v)) = leaf else { continue };
             x.solids.push(Solid {
                 min: [0.0, -0.02, 0.01],
-                max: [o.width - 0.03, 0.02, o.sill + o.height - 0.01],
+                max: [len, 0.02, o.sill + o.height - 0.01],
                 surface: Surface::Furniture { near_wall: false },
                 turn: Some(Turn { o: hinge, u: v }),
             });

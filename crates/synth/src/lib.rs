@@ -373,7 +373,7 @@ fn prepare(opts: &SynthOptions) -> Prepared {
         }
         (PlanOf::Classic(layout), axes)
     };
-    // The features draw from a fork taken before the furniture, so that they do not change it.
+    // The features draw from a fork of their own, so that they do not change the furniture.
     let feature_rng = rng.fork(0x7a11_0000);
     let mut p = Prepared {
         plan,
@@ -383,9 +383,6 @@ fn prepare(opts: &SynthOptions) -> Prepared {
         faces: Vec::new(),
         rng: Rng::new(0),
     };
-    let labels = labels_of(p.heights().len());
-    let plan_model = p.reference(&labels, &PLAN_FRAME, 0.0).0;
-    let extras = features::build(p.plan(), &plan_model, &axes, opts, &feature_rng);
     let (stations, furniture, walls, windows) = match &p.plan {
         PlanOf::Angled(plan) => {
             let (stations, furniture) = plan.furnish(opts, &mut rng);
@@ -408,6 +405,16 @@ fn prepare(opts: &SynthOptions) -> Prepared {
             (stations, furniture, scan::wall_solids(layout), windows)
         }
     };
+    let site = features::Site {
+        corridors: match &p.plan {
+            PlanOf::Classic(l) => l.rooms.iter().map(|r| r.corridor).collect(),
+            PlanOf::Angled(a) => a.rooms.iter().map(|r| r.corridor).collect(),
+        },
+        stations: stations.iter().map(|s| [s.p[0], s.p[1]]).collect(),
+    };
+    let labels = labels_of(p.heights().len());
+    let plan_model = p.reference(&labels, &PLAN_FRAME, 0.0).0;
+    let extras = features::build(p.plan(), &plan_model, &axes, &site, opts, &feature_rng);
     let piers = pilasters::pilasters(p.plan(), &axes, &windows, opts.pilasters, &rng);
     let mut solids = features::cut_walls(walls, &extras.cuts);
     solids.extend(piers.iter().map(|q| q.solid));
