@@ -33,10 +33,12 @@ pub struct Synthetic {
 /// "hard"). `points` is about the number of points, `rotation` the plan's angle (degrees),
 /// `offset` (x, y, z) a georeferenced origin, `labels_on` "floor", "ceiling" or "both".
 /// `pilasters` is the share (0 to 1) of neighbouring window pairs with a pier standing out of
-/// the wall between them (and beside them), as `--pilasters SHARE`. `raw` gives the cloud as a
+/// the wall between them (and beside them), as `--pilasters SHARE`. `features` lists real
+/// rooms' features to add (issue 27): "tall_windows", "bands", "open_doors", "columns",
+/// "off_plane", or "all" (as `--real-features`). `raw` gives the cloud as a
 /// scanner does: coordinates only. Deterministic per seed.
 #[pyfunction]
-#[pyo3(signature = (seed = 1, difficulty = "medium", *, points = None, layout = None, rooms = None, rotation = None, offset = None, labels_on = None, noise = None, pilasters = None, storeys = 1, raw = false))]
+#[pyo3(signature = (seed = 1, difficulty = "medium", *, points = None, layout = None, rooms = None, rotation = None, offset = None, labels_on = None, noise = None, pilasters = None, features = None, storeys = 1, raw = false))]
 #[allow(clippy::too_many_arguments)]
 pub fn synth(
     py: Python<'_>,
@@ -50,6 +52,7 @@ pub fn synth(
     labels_on: Option<&str>,
     noise: Option<f64>,
     pilasters: Option<f64>,
+    features: Option<Vec<String>>,
     storeys: usize,
     raw: bool,
 ) -> PyResult<Synthetic> {
@@ -106,6 +109,21 @@ pub fn synth(
             )));
         }
         o.pilasters = p;
+    }
+    for f in features.iter().flatten() {
+        match f.as_str() {
+            "tall_windows" => o.tall_windows = true,
+            "bands" => o.bands = true,
+            "open_doors" => o.open_doors = true,
+            "columns" => o.columns = true,
+            "off_plane" => o.off_plane = true,
+            "all" => o = o.with_real_features(),
+            _ => {
+                return Err(errors::input(format!(
+                    "features: unknown {f:?}: use tall_windows, bands, open_doors, columns, off_plane or all"
+                )))
+            }
+        }
     }
     if !(1..=20).contains(&storeys) {
         return Err(errors::input(format!("storeys {storeys}: use 1 to 20")));

@@ -334,11 +334,13 @@ def synth(
     labels_on: Optional[Literal["floor", "ceiling", "both"]] = None,
     noise: Optional[float] = None,
     pilasters: Optional[float] = None,
+    features: Optional[Sequence[Literal["tall_windows", "bands", "open_doors", "columns", "off_plane", "all"]]] = None,
     storeys: int = 1,
     raw: bool = False,
 ) -> Synthetic:
     """A simulated scan of a generated building (spacewise synth); pilasters is the share
-    (0 to 1) of neighbouring window pairs with a pier between them (--pilasters SHARE)."""
+    (0 to 1) of neighbouring window pairs with a pier between them (--pilasters SHARE);
+    features the real rooms' features to add (--tall-windows, ..., "all" as --real-features)."""
 
 def evaluate(reference: Model, model: Model, *, raw: bool = False) -> dict[str, Any]:
     """Scores model against reference (spacewise eval --json) as a dict."""
