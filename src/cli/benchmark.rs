@@ -41,8 +41,8 @@ pub struct BenchmarkArgs {
     #[arg(long, default_value_t = 0.0, value_parser = super::synth::share)]
     pilasters: f64,
     /// The same buildings with real rooms' features (`synth --tall-windows`, `--bands`,
-    /// `--open-doors`, `--columns`, `--off-plane`, `--real-features`), and a table of the
-    /// figures issue 27 asks of them after the others.
+    /// `--open-doors`, `--columns`, `--off-plane`, `--real-features`), and (one storey, labelled)
+    /// a table of the figures issue 27 asks of them after the others.
     #[command(flatten)]
     features: super::synth::FeatureArgs,
     /// Whole buildings of 2 to N storeys instead (issue 11): storeys, slabs and each storey's
@@ -83,9 +83,6 @@ pub fn run(a: &BenchmarkArgs) -> Result<()> {
     if a.regularise && (a.storeys.is_some() || a.raw) {
         anyhow::bail!("--regularise adds its table to the labelled one-storey benchmark: leave out --storeys and --raw");
     }
-    if a.features.any() && a.storeys.is_some() {
-        anyhow::bail!("the real rooms' features (--real-features, ...) are not in the storeys benchmark yet: leave out --storeys");
-    }
     let tx = output::begin(&a.out, Box::new(owned), &a.write)?;
     if let Some(n) = a.storeys {
         let (cfg, _) = super::reconstruct::config_from(a.preset.into(), &a.params, &[])?;
@@ -95,6 +92,7 @@ pub fn run(a: &BenchmarkArgs) -> Result<()> {
             a.points,
             &cfg,
             a.pilasters,
+            &a.features,
             n as usize,
             a.raw,
         )?;

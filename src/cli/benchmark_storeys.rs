@@ -18,13 +18,15 @@ use std::time::Instant;
 /// `raw`, each building is reconstructed from its raw cloud (segmented first, without
 /// stations: `reconstruct_raw`), its rooms matched to the reference's storey by storey by
 /// overlap, and the rooms found are counted. The buildings are those of `seeds`. `cfg` is the preset with `--config` and `--set`
-/// over it; `pilasters` as `synth --pilasters`.
+/// over it; `pilasters` as `synth --pilasters`, `features` as `synth --real-features` and the like.
+#[allow(clippy::too_many_arguments)]
 pub fn benchmark(
     tx: &OutputDir,
     seeds: std::ops::Range<u64>,
     points: usize,
     cfg: &Config,
     pilasters: f64,
+    features: &super::synth::FeatureArgs,
     storeys: usize,
     raw: bool,
 ) -> Result<String> {
@@ -42,6 +44,7 @@ pub fn benchmark(
         let mut o = SynthOptions::for_difficulty(seed, d);
         o.points = points;
         o.pilasters = pilasters;
+        features.apply(&mut o);
         let (b, _) = spacewise_synth::storeys::generate_storeys(&o, n);
         let what = || format!("building {seed} ({}, {n} storeys)", name(d));
         let t = Instant::now();
