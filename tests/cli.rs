@@ -468,3 +468,37 @@ fn errors_are_one_line_name_the_input_and_show_causes_under_v() {
     );
     assert!(!out.exists(), "nothing written");
 }
+
+#[test]
+fn synth_real_features_give_tall_windows_and_columns_in_the_reference() {
+    // `--real-features` (issue 27): tall windows in the reference with their true sill and head,
+    // the pilasters and corner columns listed with their wall and room; the same seed without
+    // them keeps its plan's walls and rooms.
+    let d = tmp("real-features");
+    let (a, b) = (d.join("with"), d.join("without"));
+    synth(&a, "4", &["--real-features", "--formats", "ply"]);
+    synth(&b, "4", &["--formats", "ply"]);
+    let read = |p: &Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(p.join("reference.json")).unwrap()).unwrap()
+    };
+    let (with, without) = (read(&a), read(&b));
+    assert_eq!(with["walls"], without["walls"]);
+    assert_eq!(with["spaces"], without["spaces"]);
+    let columns = with["columns"].as_array().expect("columns");
+    assert!(columns.len() >= 4, "{} columns", columns.len());
+    assert!(columns
+        .iter()
+        .all(|c| c["wall"].is_string() && c["space"].is_string()));
+    assert!(without.get("columns").is_none());
+    let heads: Vec<f64> = with["openings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|o| o["type"] == "window")
+        .map(|o| o["sill"].as_f64().unwrap() + o["height"].as_f64().unwrap())
+        .collect();
+    assert!(
+        !heads.is_empty() && heads.iter().all(|h| *h > 2.3),
+        "{heads:?}"
+    );
+}
