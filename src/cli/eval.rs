@@ -1,7 +1,8 @@
 //! `spacewise eval`: score a `model.json` against a reference `model.json` (Table 4.3 figures),
-//! and with `--report FILE` write an HTML report of the one against the other.
+//! and with `--report FILE` write an HTML report of the one against the other. Either may be
+//! an IFC file (`.ifc`): its model as `spacewise import` reads it (`spacewise_ifc`).
 
-use super::input::{read_cloud, read_model};
+use super::input::{read_cloud, read_model_or_ifc};
 use super::output::{self, WriteArgs};
 use super::print::{out, outln};
 use super::reconstruct::title_of;
@@ -13,8 +14,10 @@ use std::path::{Path, PathBuf};
 /// The arguments of `spacewise eval`.
 #[derive(Args)]
 pub struct EvalArgs {
+    /// The reference: a model.json, or a design's IFC (read as `spacewise import` reads it).
     #[arg(long)]
     reference: PathBuf,
+    /// The model to score: a model.json (or an IFC).
     #[arg(long)]
     model: PathBuf,
     /// The model comes from a raw scan: its rooms' labels are arbitrary, so rooms are matched
@@ -40,7 +43,10 @@ pub struct EvalArgs {
 
 /// Runs `spacewise eval`.
 pub fn run(a: &EvalArgs) -> Result<()> {
-    let (reference, mut model) = (read_model(&a.reference)?, read_model(&a.model)?);
+    let (reference, mut model) = (
+        read_model_or_ifc(&a.reference)?,
+        read_model_or_ifc(&a.model)?,
+    );
     if a.raw {
         model = spacewise_eval::relabel_storeys_by_overlap(&reference, &model);
     }

@@ -11,6 +11,7 @@ mod demo;
 mod edit;
 mod eval;
 mod export;
+mod import;
 mod info;
 mod input;
 mod logging;
@@ -50,12 +51,15 @@ enum Command {
     Segment(Box<segment::SegmentArgs>),
     /// Simulate a laser scan of a generated building, with its reference model.
     Synth(Box<synth::SynthArgs>),
-    /// Score a model.json against a reference model.json.
+    /// Score a model.json against a reference model.json (or a design's IFC).
     Eval(eval::EvalArgs),
     /// Generate buildings from easy to hard, reconstruct and score each: a Table 4.3.
     Benchmark(benchmark::BenchmarkArgs),
     /// Write a model.json again as IFC (and glTF), without the cloud.
     Export(export::ExportArgs),
+    /// Read a design's IFC (IFC2x3, IFC4) as a model.json: storeys, spaces, walls, doors,
+    /// windows, slabs and columns, and what could not be said, counted.
+    Import(import::ImportArgs),
     /// Edit walls of a model.json (move, thickness, height, remove, split, align, regularise):
     /// the rooms, openings and junctions follow; every file written again.
     Edit(Box<edit::EditArgs>),
@@ -81,6 +85,7 @@ pub fn run() -> i32 {
         Command::Eval(a) => eval::run(a),
         Command::Benchmark(a) => benchmark::run(a),
         Command::Export(a) => export::run(a),
+        Command::Import(a) => import::run(a, verbose),
         Command::Edit(a) => match matches.subcommand_matches("edit") {
             Some(m) => edit::run(a, m),
             None => Err(anyhow::anyhow!("edit: no arguments")),

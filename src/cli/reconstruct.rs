@@ -2,7 +2,7 @@
 //! and space-wise pair), run the pipeline, write `model.json`, `plan.svg`, `model.ifc`,
 //! `model.glb` and `report.html`, and report the stages.
 
-use super::input::{class_map, read_cloud, read_cloud_fed, read_model};
+use super::input::{class_map, read_cloud, read_cloud_fed, read_model_or_ifc};
 use super::output::{self, WriteArgs};
 use super::preset::PresetArg;
 use super::print::{errln, outln};
@@ -83,7 +83,8 @@ pub struct ReconstructArgs {
     /// E57: make each scan (scanner position) a space.
     #[arg(long)]
     pub space_from_scan: bool,
-    /// A reference model.json: report.html then shows the accuracy and each wall's misfit.
+    /// A reference model.json (or a design's IFC): report.html then shows the accuracy and
+    /// each wall's misfit.
     #[arg(long, value_name = "FILE")]
     pub reference: Option<PathBuf>,
     /// Regularise the model: wall types, square corners, one wall across rooms, within the
@@ -473,7 +474,7 @@ impl Reconstruction {
         points: Option<spacewise_report::Points>,
     ) -> Result<String> {
         let d = &self.diagnostics;
-        let reference = a.reference.as_deref().map(read_model).transpose()?;
+        let reference = a.reference.as_deref().map(read_model_or_ifc).transpose()?;
         let scores = reference
             .as_ref()
             .map(|r| spacewise_eval::evaluate(r, model, &Default::default()));
