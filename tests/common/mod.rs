@@ -42,3 +42,31 @@ pub fn check_ifc(py: &Path, pairs: &[impl AsRef<OsStr>]) {
         "{out}"
     );
 }
+
+/// The real IFC models of `../shared/ifc` (beside the repository): every `.ifc` there, sorted.
+/// A missing folder fails the test, unless `SPACEWISE_NO_SHARED=1` says it is missing on
+/// purpose (then the test says so and has nothing to check).
+#[allow(dead_code)]
+pub fn shared_ifc() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/ifc");
+    let Ok(entries) = std::fs::read_dir(&dir) else {
+        assert!(
+            std::env::var("SPACEWISE_NO_SHARED").is_ok_and(|v| v == "1"),
+            "{} is missing: the real IFC models are read from there (SPACEWISE_NO_SHARED=1 to run without them)",
+            dir.display()
+        );
+        eprintln!("SPACEWISE_NO_SHARED=1: {} not read", dir.display());
+        return Vec::new();
+    };
+    let mut files: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x.eq_ignore_ascii_case("ifc")))
+        .collect();
+    files.sort();
+    assert!(
+        !files.is_empty() || std::env::var("SPACEWISE_NO_SHARED").is_ok_and(|v| v == "1"),
+        "{} holds no .ifc file",
+        dir.display()
+    );
+    files
+}
