@@ -10,7 +10,8 @@ A wall's parameters as spacewise-ifc derives them: its plan direction is the lon
 smallest rectangle around its vertices in plan (rotating calipers over the convex hull), the
 axis is the centre line of that rectangle, its thickness the short side, its height the extent
 in z and its base the lowest z. "straight" says whether every vertex lies on one of the two long
-faces (within 5 mm): otherwise it is not a straight box and the test skips it, counted.
+faces (within 5 mm); a wall that is not a straight box is still its smallest rectangle, and the
+test compares it too (and counts it).
 """
 import json
 import math
