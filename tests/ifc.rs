@@ -366,3 +366,40 @@ fn import_and_eval_the_shared_models() {
     );
     assert!(!d.join("bad.json").exists());
 }
+
+/// Broken files (a shared model cut short, records garbled) read to a model or an error,
+/// never a panic.
+#[test]
+fn broken_files_do_not_panic() {
+    let Some(path) = common::shared_ifc()
+        .into_iter()
+        .find(|p| name(p) == "ifcopenhouse.ifc")
+    else {
+        return;
+    };
+    let bytes = std::fs::read(&path).unwrap();
+    let mut cases: Vec<Vec<u8>> = (1..16)
+        .map(|k| bytes[..bytes.len() * k / 16].to_vec())
+        .collect();
+    for k in 1..16 {
+        let mut b = bytes.clone();
+        let at = b.len() * k / 16;
+        for (i, c) in b[at..].iter_mut().take(400).enumerate() {
+            if i % 7 == 0 {
+                *c = b"#(),.'$*1eE-"[(i / 7 + k) % 12];
+            }
+        }
+        cases.push(b);
+    }
+    let (mut read, mut refused) = (0, 0);
+    for b in &cases {
+        match spacewise_ifc::read(b) {
+            Ok(r) => {
+                r.model.validate().unwrap();
+                read += 1;
+            }
+            Err(_) => refused += 1,
+        }
+    }
+    println!("{read} broken files read, {refused} refused");
+}

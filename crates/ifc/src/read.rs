@@ -221,10 +221,10 @@ impl Reader<'_> {
                 continue;
             };
             if text(&v, 0).as_deref() == Some("IsExternal") {
-                return match v.get(2).and_then(|a| a.as_enum()) {
-                    Some(t) => Some(t.eq_ignore_ascii_case("T")),
-                    None => None,
-                };
+                return v
+                    .get(2)
+                    .and_then(|a| a.as_enum())
+                    .map(|t| t.eq_ignore_ascii_case("T"));
             }
         }
         None
@@ -755,16 +755,15 @@ pub fn read(content: &[u8]) -> Result<Read, IfcError> {
     }
 
     // slabs and columns
-    for i in 0..elements.len() {
-        let (entity, ty, gid) = (
-            elements[i].entity,
-            elements[i].ifc_type.clone(),
-            elements[i].id.clone(),
-        );
+    for el in &elements {
+        let (entity, ty, gid) = (el.entity, el.ifc_type.clone(), el.id.clone());
         let class = ElementClass::of_type(&ty);
+        if !matches!(class, Some(ElementClass::Slab | ElementClass::Column)) {
+            continue;
+        }
         let b = Body {
-            v: elements[i].vertices.clone(),
-            t: elements[i].triangles.clone(),
+            v: el.vertices.clone(),
+            t: el.triangles.clone(),
         };
         let [z0, z1] = b.z_range();
         if class == Some(ElementClass::Slab) {
@@ -827,7 +826,7 @@ pub fn read(content: &[u8]) -> Result<Read, IfcError> {
                 base_elevation: z0,
                 height: z1 - z0,
                 wall: None,
-                space: elements[i].space.clone(),
+                space: el.space.clone(),
                 storey: storey_at(&model, &rd, entity, z0),
             });
         }
