@@ -40,7 +40,9 @@ use std::path::{Path, PathBuf};
 /// Why a file could not be read at all.
 #[derive(Debug, thiserror::Error)]
 pub enum IfcError {
-    #[error("cannot read {path}: {source}")]
+    /// The file could not be read (`path` is kept for callers; the message leaves it and the
+    /// cause to the chain, which names both).
+    #[error("cannot read the file")]
     Io {
         path: PathBuf,
         source: std::io::Error,
