@@ -221,6 +221,32 @@ fn export_then_import_gives_the_model_back() {
         "--out",
         dir
     ]));
+    round_trip(&d, &dir);
+}
+
+/// As [`export_then_import_gives_the_model_back`], walls in any direction (a wing at 30-45°,
+/// diagonal walls) turned a further 17°.
+#[test]
+fn export_then_import_angled_walls() {
+    let d = Scratch::new("ifc-roundtrip-angled");
+    let dir = d.join("b");
+    ok(&spacewise(args![
+        "synth",
+        "--seed",
+        "8",
+        "--layout",
+        "angled",
+        "--rotation",
+        "17",
+        "--formats",
+        "txt",
+        "--out",
+        dir
+    ]));
+    round_trip(&d, &dir);
+}
+
+fn round_trip(d: &Path, dir: &Path) {
     let reference = dir.join("reference.json");
     let ifc = d.join("b.ifc");
     ok(&spacewise(args![
@@ -231,7 +257,8 @@ fn export_then_import_gives_the_model_back() {
     println!("{out}");
     assert!(out.contains("in the model (of those in the file)"), "{out}");
     let (a, b) = (model(&reference), model(&imported));
-    assert_eq!(a.storeys.len(), b.storeys.len());
+    // a model of one storey may name none; its IFC has one
+    assert_eq!(a.storeys.len().max(1), b.storeys.len());
     for (x, y) in a.storeys.iter().zip(&b.storeys) {
         assert!((x.elevation - y.elevation).abs() < 1e-3, "{x:?} {y:?}");
     }
