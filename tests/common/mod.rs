@@ -70,3 +70,22 @@ pub fn shared_ifc() -> Vec<PathBuf> {
     );
     files
 }
+
+/// A folder of `../shared/real` (real scans, beside the repository), or `None` when
+/// `SPACEWISE_NO_SHARED=1` says it is missing on purpose; else a missing folder fails.
+#[allow(dead_code)]
+pub fn shared_real(name: &str) -> Option<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/real")
+        .join(name);
+    if dir.is_dir() {
+        return Some(dir);
+    }
+    assert!(
+        std::env::var("SPACEWISE_NO_SHARED").is_ok_and(|v| v == "1"),
+        "{} is missing: the real scans are read from there (SPACEWISE_NO_SHARED=1 to run without them)",
+        dir.display()
+    );
+    eprintln!("SPACEWISE_NO_SHARED=1: {} not read", dir.display());
+    None
+}

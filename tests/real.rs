@@ -1,0 +1,74 @@
+//! The labelled real room of `../shared/real/s3dis_room` (S3DIS, scanned with a Matterport
+//! camera) reconstructed and scored against its annotators' `reference.json`, the figures of
+//! issue 27 (`benchmark --real` prints them): every room edge within 0.02 m of its wall's
+//! main face (the west wall's windows stand 0.1 m behind it from sill to ceiling), the height
+//! within 0.02 m, the two recessed windows and the two open doors found, the four columns.
+//!
+//! The folder must be there (else the test fails; `SPACEWISE_NO_SHARED=1` to run without it).
+
+#[allow(dead_code)]
+mod common;
+
+use spacewise_cloud::{ClassMap, PointCloud, ReadOptions, Role};
+use spacewise_eval::annotated::{self, AnnotatedRoom};
+use spacewise_model::OpeningKind;
+use spacewise_pipeline::{Config, Input};
+
+#[test]
+fn the_real_room_as_its_annotators_drew_it() {
+    let Some(dir) = common::shared_real("s3dis_room") else {
+        return;
+    };
+    let mut cloud = PointCloud::default();
+    spacewise_cloud::read_path(
+        &dir.join("cloud.ply"),
+        &ReadOptions::new(Role::Points),
+        &ClassMap::default(),
+        &mut cloud,
+    )
+    .unwrap();
+    let room: AnnotatedRoom =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("reference.json")).unwrap())
+            .unwrap();
+    let rec = spacewise_pipeline::reconstruct_building(
+        &Input {
+            semantic: cloud.view(),
+            spaces: None,
+            adjacency: None,
+        },
+        &Config::default(),
+    )
+    .unwrap();
+    let s = annotated::score(&rec.model, &room);
+    assert!(s.worst_face() <= 0.02, "faces {:?}", s.walls);
+    let height = s.height.unwrap();
+    assert!(
+        (height - s.reference_height).abs() <= 0.02,
+        "height {height}"
+    );
+    assert_eq!(s.openings_found(), 4, "{:?}", s.openings);
+    // The windows and the first door within 0.08 m; the second door's annotated extent runs
+    // to its open leaf's far end and the corner column beyond its hinge (BENCHMARKS.md), and
+    // is measured to the hinge: within 0.2 m.
+    for o in &s.openings {
+        let (_, _, w, _, _) = o.found.as_ref().unwrap();
+        let tol = if o.kind == OpeningKind::Door && o.width > 1.05 {
+            0.2
+        } else {
+            0.08
+        };
+        assert!((w - o.width).abs() <= tol, "{o:?}");
+    }
+    assert_eq!(s.extra_openings, 0);
+    assert_eq!((s.columns_found, s.columns), (4, 4));
+    assert!(s.extra_columns <= 1, "{} extra columns", s.extra_columns);
+    // The diagnostics say which face was taken over the recess, and why.
+    assert!(
+        rec.diagnostics
+            .faces
+            .iter()
+            .any(|f| f.contains("main face") && f.contains("no wall below the sills")),
+        "{:?}",
+        rec.diagnostics.faces
+    );
+}
