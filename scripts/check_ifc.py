@@ -126,13 +126,33 @@ def check(model_path, ifc_path):
             props = {d.RelatingPropertyDefinition.Name for d in ent.IsDefinedBy}
             if pset not in props or not ent.IsTypedBy:
                 fail(f"{ifc_path}: {o['id']} lacks {pset} or its type")
+    # Columns: as many as model.json has, each with a body of its footprint times its height,
+    # PILASTER where it stands against a wall, typed, with its common property set.
+    cols = {c.Name: c for c in f.by_type("IfcColumn")}
+    if len(cols) != len(model.get("columns", [])):
+        fail(f"{ifc_path}: {len(cols)} IfcColumn, model.json has {len(model.get('columns', []))} columns")
+    for col in model.get("columns", []):
+        ent = cols.get(col["id"])
+        if ent is None:
+            fail(f"{ifc_path}: no IfcColumn named {col['id']}")
+        kind = "PILASTER" if col.get("wall") else "COLUMN"
+        if ent.PredefinedType != kind or not ent.IsTypedBy:
+            fail(f"{ifc_path}: {col['id']} is {ent.PredefinedType} or untyped, expected {kind}")
+        shape = ifcopenshell.geom.create_shape(settings, ent)
+        vol = ifcopenshell.util.shape.get_volume(shape.geometry)
+        expect = polygon_area(col["polygon"]) * col["height"]
+        if abs(vol - expect) > 0.01 * expect + 1e-6:
+            fail(f"{ifc_path}: column {col['id']} volume {vol:.4f}, model.json {expect:.4f}")
+        props = {d.RelatingPropertyDefinition.Name for d in ent.IsDefinedBy}
+        if "Pset_ColumnCommon" not in props:
+            fail(f"{ifc_path}: {col['id']} lacks Pset_ColumnCommon")
     boundaries = len(f.by_type("IfcRelSpaceBoundary"))
     expect_b = sum(len(w["spaces"]) for w in model["walls"])
     expect_b += sum(len(o.get("spaces", [])) for o in model.get("openings", []) if o["type"] == "door")
     if boundaries != expect_b:
         fail(f"{ifc_path}: {boundaries} space boundaries, expected {expect_b}")
     nstoreys = check_storeys(ifc_path, model, f, settings, h0)
-    print(f"ok {ifc_path}: {nstoreys} storeys, {len(f.by_type('IfcSlab'))} slabs, {len(walls)} walls, {len(spaces)} spaces, {boundaries} boundaries, "
+    print(f"ok {ifc_path}: {nstoreys} storeys, {len(f.by_type('IfcSlab'))} slabs, {len(cols)} columns, {len(walls)} walls, {len(spaces)} spaces, {boundaries} boundaries, "
           f"{len(f.by_type('IfcRelConnectsPathElements'))} joins, {len(f.by_type('IfcOpeningElement'))} openings "
           f"({len(f.by_type('IfcDoor'))} doors, {len(f.by_type('IfcWindow'))} windows), "
           f"{'map conversion' if mc else 'local coordinates'}")

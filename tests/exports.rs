@@ -101,6 +101,33 @@ fn ifcopenshell_accepts_our_ifc() {
     assert!(ifc.contains(".FLOOR.") && ifc.contains(".ROOF."));
     let ifc = std::fs::read_to_string(d.join("b22/out/model.ifc")).unwrap();
     assert!(ifc.contains("IFCMAPCONVERSION") && ifc.contains("IFCPROJECTEDCRS('EPSG:25832'"));
+    // Issue 27: columns and pilasters, as the generator's reference has them.
+    let dir = p("c24");
+    run(&[
+        "synth",
+        "--seed",
+        "24",
+        "--columns",
+        "--points",
+        "100000",
+        "--formats",
+        "ply",
+        "--out",
+        &dir,
+    ]);
+    let (json, ifc) = (
+        format!("{dir}/reference.json"),
+        format!("{dir}/reference.ifc"),
+    );
+    run(&["export", "--model", &json, "--ifc", &ifc]);
+    let text = std::fs::read_to_string(&ifc).unwrap();
+    assert!(
+        text.contains("=IFCCOLUMN(")
+            && text.contains(".PILASTER.")
+            && text.contains("=IFCCOLUMNTYPE("),
+        "the columns are not in the IFC"
+    );
+    pairs.extend([json, ifc]);
     common::check_ifc(&py, &pairs);
 }
 

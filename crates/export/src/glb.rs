@@ -265,6 +265,23 @@ pub fn write(m: &Model) -> Vec<u8> {
     if !m.slabs.is_empty() {
         materials.push(serde_json::json!({"name": "slab", "pbrMetallicRoughness": {"baseColorFactor": [0.62, 0.6, 0.56, 1.0], "metallicFactor": 0.0, "roughnessFactor": 0.9}}));
     }
+    // Columns last, their material only when there are some.
+    let column_material = materials.len();
+    for c in &m.columns {
+        let poly: Vec<[f64; 2]> = c.polygon.iter().map(|p| place.local(*p)).collect();
+        let mut mesh = Mesh::default();
+        mesh.prism(
+            &poly,
+            c.base_elevation - z0,
+            c.base_elevation - z0 + c.height,
+        );
+        if !mesh.pos.is_empty() {
+            push(&c.id, mesh, column_material);
+        }
+    }
+    if !m.columns.is_empty() {
+        materials.push(serde_json::json!({"name": "column", "pbrMetallicRoughness": {"baseColorFactor": [0.5, 0.48, 0.45, 1.0], "metallicFactor": 0.0, "roughnessFactor": 0.9}}));
+    }
     // The document's keys in the order serde_json writes a map's (sorted), the large arrays
     // as they were written. glTF allows no empty array and no empty buffer: an empty model is a
     // scene without nodes.

@@ -920,6 +920,9 @@ pub fn write(m: &Model, opts: &IfcOptions) -> String {
     for (k, ids) in slabs(&mut c, m, &place, &levels, &storey_pls, &level_of) {
         contained[k].extend(ids);
     }
+    for (k, ids) in columns(&mut c, m, &place, &levels, &storey_pls, &level_of) {
+        contained[k].extend(ids);
+    }
     for (k, ids) in contained.iter().enumerate() {
         // RelatedElements is a SET [1:?]: a storey without elements contains nothing.
         if ids.is_empty() {
@@ -1146,6 +1149,74 @@ fn slabs(
                 0.0,
             );
         }
+    }
+    out.into_iter().collect()
+}
+
+/// The columns: an `IfcColumn` per column of the model (PILASTER when it stands against a
+/// wall, else COLUMN), extruded from its footprint by its height, typed by an `IfcColumnType`
+/// of its kind, with `Pset_ColumnCommon` and `Qto_ColumnBaseQuantities`. Returns each storey's
+/// column entities.
+fn columns(
+    c: &mut Ctx,
+    m: &Model,
+    place: &Placement,
+    levels: &[(String, String, f64)],
+    storey_pls: &[usize],
+    level_of: &dyn Fn(Option<&String>, f64) -> usize,
+) -> Vec<(usize, Vec<usize>)> {
+    let mut out: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
+    let mut kinds: BTreeMap<&'static str, Vec<usize>> = BTreeMap::new();
+    for col in &m.columns {
+        let k = level_of(col.storey.as_ref(), col.base_elevation);
+        let bottom = col.base_elevation - place.origin[2] - levels[k].2;
+        let pl = c.placement(Some(storey_pls[k]), [0.0, 0.0, bottom], None);
+        let shape = c.prism(&col.polygon, place, col.height);
+        let kind = if col.wall.is_some() {
+            "PILASTER"
+        } else {
+            "COLUMN"
+        };
+        let key = format!("column/{}", col.id);
+        let id = c.product(
+            "IFCCOLUMN",
+            &key,
+            &col.id,
+            pl,
+            Some(shape),
+            vec![s(&col.id), e(kind)],
+        );
+        c.pset(
+            &key,
+            "Pset_ColumnCommon",
+            vec![
+                ("Reference", typed("IFCIDENTIFIER", s(&col.id))),
+                ("IsExternal", typed("IFCBOOLEAN", Value::Bool(false))),
+            ],
+            &[id],
+        );
+        let area = geom::area(&col.polygon).abs();
+        c.quantities(
+            &key,
+            "Qto_ColumnBaseQuantities",
+            vec![
+                ("IFCQUANTITYLENGTH", "Length", col.height),
+                ("IFCQUANTITYAREA", "CrossSectionArea", area),
+                ("IFCQUANTITYVOLUME", "GrossVolume", area * col.height),
+                ("IFCQUANTITYVOLUME", "NetVolume", area * col.height),
+            ],
+            id,
+        );
+        kinds.entry(kind).or_default().push(id);
+        out.entry(k).or_default().push(id);
+    }
+    for (kind, ids) in &kinds {
+        let name = if *kind == "PILASTER" {
+            "Pilaster"
+        } else {
+            "Column"
+        };
+        c.element_type("IFCCOLUMNTYPE", name, vec![e(kind)], ids);
     }
     out.into_iter().collect()
 }

@@ -230,6 +230,21 @@ fn page(
     for sp in &model.spaces {
         spaces.entry(sp.id.as_str()).or_default().push(sp);
     }
+    // Columns and pilasters, cut as the walls are (beneath them where they meet).
+    for c in &model.columns {
+        let _ = writeln!(
+            s,
+            r##"<polygon points="{}" fill="#303030" fill-opacity="0.85"><title>{} {} h={:.2}</title></polygon>"##,
+            points(&c.polygon),
+            esc(&c.id),
+            if c.wall.is_some() {
+                "pilaster"
+            } else {
+                "column"
+            },
+            c.height
+        );
+    }
     for wall in &model.walls {
         let own = openings.get(wall.id.as_str()).map_or(&[][..], |v| &v[..]);
         let (p, q) = (wall.axis[0], wall.axis[1]);

@@ -150,6 +150,7 @@ fn room_columns(
     );
     let mut seen = vec![false; nx * ny];
     let mut out = Vec::new();
+    let mut boxes: Vec<[f64; 4]> = Vec::new();
     for s in 0..nx * ny {
         if !standing[s] || seen[s] {
             continue;
@@ -184,12 +185,41 @@ fn room_columns(
             y0 = y0.min(k / nx);
             y1 = y1.max(k / nx);
         }
-        let mut bx = [
+        boxes.push([
             a0 + x0 as f64 * p.cell,
             a0 + (x1 + 1) as f64 * p.cell,
             c0 + y0 as f64 * p.cell,
             c0 + (y1 + 1) as f64 * p.cell,
-        ];
+        ]);
+    }
+    // One column's faces seen in pieces (a cell between them too thinly): boxes within two
+    // cells of each other are one, while it stays within `max_size`.
+    let near = |a: &[f64; 4], b: &[f64; 4]| {
+        let gap = 2.0 * p.cell + 1e-9;
+        a[0] <= b[1] + gap && b[0] <= a[1] + gap && a[2] <= b[3] + gap && b[2] <= a[3] + gap
+    };
+    let mut merged = true;
+    while merged {
+        merged = false;
+        'pairs: for i in 0..boxes.len() {
+            for j in i + 1..boxes.len() {
+                let (a, b) = (boxes[i], boxes[j]);
+                let u = [
+                    a[0].min(b[0]),
+                    a[1].max(b[1]),
+                    a[2].min(b[2]),
+                    a[3].max(b[3]),
+                ];
+                if near(&a, &b) && u[1] - u[0] <= p.max_size && u[3] - u[2] <= p.max_size {
+                    boxes[i] = u;
+                    boxes.swap_remove(j);
+                    merged = true;
+                    break 'pairs;
+                }
+            }
+        }
+    }
+    for mut bx in boxes {
         if bx[1] - bx[0] > p.max_size || bx[3] - bx[2] > p.max_size {
             tracing::debug!(
                 "room {r}: a standing run of {:.2} x {:.2} m is no column",
