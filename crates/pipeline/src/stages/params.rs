@@ -18,7 +18,7 @@
 
 use super::merge::WallFaces;
 use crate::config::{quantise, Config};
-use crate::geometry::Dir;
+use crate::geometry::{quantile, Dir};
 use crate::scene::ClassPoints;
 use rayon::prelude::*;
 use spacewise_model::{Evidence, Source, WallKind};
@@ -135,6 +135,13 @@ fn reveal_depth(walls: &ClassPoints, w: &WallFaces, max: f64) -> Option<(f64, us
     // of stray points (the deepest 30 cm, where no reveal reaches).
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
     let background = mean(&h[n - 30..]);
+    tracing::trace!("reveal depths from {start:.2} m, 1 cm bins: {h:?}");
+    // A plane across the reveals (a window's frame and glass set back in the wall, seen
+    // densely) is no measure of them: each bin counts at most three times the median filled
+    // bin.
+    let mut filled: Vec<f64> = h[..n - 30].iter().copied().filter(|&v| v > 0.0).collect();
+    let cap = quantile(&mut filled, 0.5).map_or(f64::INFINITY, |m| 3.0 * m);
+    let h: Vec<f64> = h.iter().map(|&v| v.min(cap)).collect();
     let mut acc = 0.0;
     for k in 0..n - 5 {
         acc += h[k];
@@ -142,7 +149,15 @@ fn reveal_depth(walls: &ClassPoints, w: &WallFaces, max: f64) -> Option<(f64, us
             continue;
         }
         let inside = acc / (k + 1) as f64;
-        if inside >= 3.0 * (background + 0.5) && mean(&h[k + 1..k + 6]) <= 0.25 * inside {
+        // Reveals seen on beyond a sparse stretch (the outer reveal of a window set back in
+        // the wall, seen through its glass past the frame) do not end here: some five bins of
+        // the next 25 hold what the drop's test asks of the reveals.
+        let resumes = (k + 6..(k + 26).min(n - 5)).any(|j| {
+            let m = mean(&h[j..j + 5]);
+            m > 0.25 * inside && m >= 3.0 * (background + 0.5)
+        });
+        if inside >= 3.0 * (background + 0.5) && mean(&h[k + 1..k + 6]) <= 0.25 * inside && !resumes
+        {
             return Some((start + (k + 1) as f64 * bin, acc as usize));
         }
     }
