@@ -132,6 +132,12 @@ pub fn run(a: &EditArgs, matches: &ArgMatches) -> Result<()> {
     for r in &repairs {
         outln!("  warning: {r}");
     }
-    outln!("  wrote {}/{{{}}}", a.out.display(), FILES.join(","));
+    // `out/` as given prints once: `out/{model.json,...}`, not `out//{...}`.
+    let dir = a.out.display().to_string();
+    outln!(
+        "  wrote {}/{{{}}}",
+        dir.trim_end_matches(['/', '\\']),
+        FILES.join(",")
+    );
     Ok(())
 }

@@ -564,7 +564,13 @@ impl Reconstruction {
         for w in d.warnings.iter().chain(repairs) {
             outln!("  warning: {w}");
         }
-        outln!("  wrote {}/{{{}}}", out.display(), FILES.join(","));
+        // `out/` as given prints once: `out/{model.json,...}`, not `out//{...}`.
+        let dir = out.display().to_string();
+        outln!(
+            "  wrote {}/{{{}}}",
+            dir.trim_end_matches(['/', '\\']),
+            FILES.join(",")
+        );
         Ok(())
     }
 }
