@@ -213,7 +213,15 @@ fn page(
                 Class::Floor | Class::Ceiling => continue,
                 _ => "#a06020",
             };
-            if !(c.x[i].is_finite() && c.y[i].is_finite() && keep(c.z[i])) {
+            // The points the model was made from: within the plan's margin of its walls and
+            // rooms (the pipeline drops strays far off, and a point beyond it would be drawn
+            // at a coordinate no viewer shows, or at infinity).
+            let (px, py) = (c.x[i], c.y[i]);
+            let inside = px >= lo[0] - margin
+                && px <= hi[0] + margin
+                && py >= lo[1] - margin
+                && py <= hi[1] + margin;
+            if !(inside && keep(c.z[i])) {
                 continue;
             }
             let (x, y) = tx([c.x[i], c.y[i]]);
@@ -364,6 +372,42 @@ fn page(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_plan_draws_only_the_points_the_model_was_made_from() {
+        // A room's wall points, and strays a damaged file holds: far off, beyond f64's range
+        // once scaled, not a number.
+        let m = spacewise_model::Model {
+            spaces: vec![Space::new(
+                "S1",
+                spacewise_model::Label::parse("1"),
+                vec![[0.0, 0.0], [4.0, 0.0], [4.0, 3.0], [0.0, 3.0]],
+                0.0,
+                2.5,
+            )],
+            ..Default::default()
+        };
+        let mut c = PointCloud::default();
+        for (x, y) in [
+            (0.0, 1.0),
+            (4.0, 2.0),
+            (2.0, 3.0),
+            (1e9, 2.0),
+            (1e300, 1.0),
+            (f64::NAN, 1.0),
+            (1.0, f64::INFINITY),
+        ] {
+            c.x.push(x);
+            c.y.push(y);
+            c.z.push(1.0);
+            c.class.push(Class::Wall);
+            c.space.push(spacewise_cloud::NO_SPACE);
+        }
+        let svg = plan(&m, Some(&c), 100);
+        assert_eq!(svg.matches("<circle").count(), 3, "{svg}");
+        let lower = svg.to_lowercase();
+        assert!(!lower.contains("inf") && !lower.contains("nan"), "{svg}");
+    }
 
     #[test]
     fn tenths_are_written_as_with_one_decimal() {
