@@ -57,7 +57,7 @@ pub fn run(a: &ExportArgs) -> Result<()> {
     for (p, _) in &files {
         outln!("wrote {}", p.display());
     }
-    for r in &clean.repairs {
+    for r in spacewise_export::sanitize::summarize(&clean.repairs) {
         outln!("  warning: {r}");
     }
     Ok(())

@@ -561,7 +561,8 @@ impl Reconstruction {
         for f in &d.faces {
             outln!("  face: {f}");
         }
-        for w in d.warnings.iter().chain(repairs) {
+        let all: Vec<String> = d.warnings.iter().chain(repairs).cloned().collect();
+        for w in spacewise_export::sanitize::summarize(&all) {
             outln!("  warning: {w}");
         }
         // `out/` as given prints once: `out/{model.json,...}`, not `out//{...}`.
