@@ -583,6 +583,81 @@ fn area_about_first(poly: &[[f64; 2]]) -> f64 {
     geom::area(&local)
 }
 
+/// Warnings as a person reads them: those about one kind of element that say the same thing
+/// of each (`wall W7: dropped: a second wall with id W7`, for thousands of walls) as one line
+/// with their count and the first few ids; every other line as it is, in the order first met.
+///
+/// ```
+/// let w: Vec<String> = (1..=5)
+///     .map(|k| format!("wall W{k}: dropped: a second wall with id W{k}"))
+///     .chain(["storeys: put in order".to_string()])
+///     .collect();
+/// assert_eq!(
+///     spacewise_export::sanitize::summarize(&w),
+///     ["5 walls (W1, W2, W3, ...): dropped: a second wall with id W1, W2, ...", "storeys: put in order"]
+/// );
+/// ```
+pub fn summarize(lines: &[String]) -> Vec<String> {
+    const KINDS: [&str; 6] = ["wall", "space", "opening", "slab", "storey", "column"];
+    const SHOWN: usize = 3;
+    // (kind, what is said with the id left out) -> ids, in the order first met.
+    let mut groups: Vec<((String, String), Vec<String>)> = Vec::new();
+    let mut out: Vec<Option<String>> = Vec::new();
+    let mut at: BTreeMap<(String, String), usize> = BTreeMap::new();
+    for line in lines {
+        let parsed = KINDS.iter().find_map(|k| {
+            let rest = line.strip_prefix(k)?.strip_prefix(' ')?;
+            let (id, said) = rest.split_once(": ")?;
+            (!id.is_empty() && !id.contains(' ')).then(|| (k.to_string(), id, said))
+        });
+        let Some((kind, id, said)) = parsed else {
+            out.push(Some(line.clone()));
+            continue;
+        };
+        let key = (kind, said.replace(id, "\u{0}"));
+        match at.get(&key) {
+            Some(&g) => groups[g].1.push(id.to_string()),
+            None => {
+                at.insert(key.clone(), groups.len());
+                groups.push((key, vec![id.to_string()]));
+                out.push(None);
+            }
+        }
+    }
+    let mut g = groups.into_iter();
+    out.into_iter()
+        .map(|line| {
+            line.unwrap_or_else(|| {
+                let ((kind, said), ids) = g.next().expect("a group per placeholder");
+                if ids.len() == 1 {
+                    return format!("{kind} {}: {}", ids[0], said.replace('\u{0}', &ids[0]));
+                }
+                // Each id once (a model whose walls repeat one id repeats it in every line).
+                let mut uniq: Vec<&str> = Vec::new();
+                for id in &ids {
+                    if !uniq.contains(&id.as_str()) {
+                        uniq.push(id);
+                    }
+                }
+                let mut shown: Vec<&str> = uniq.iter().take(SHOWN).copied().collect();
+                if uniq.len() > SHOWN {
+                    shown.push("...");
+                }
+                let named = match uniq.as_slice() {
+                    [one] => one.to_string(),
+                    many => format!("{}, ...", many[..2].join(", ")),
+                };
+                format!(
+                    "{} {kind}s ({}): {}",
+                    ids.len(),
+                    shown.join(", "),
+                    said.replace('\u{0}', &named)
+                )
+            })
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -773,79 +848,4 @@ mod tests {
         ];
         assert!(!crosses_itself(&l));
     }
-}
-
-/// Warnings as a person reads them: those about one kind of element that say the same thing
-/// of each (`wall W7: dropped: a second wall with id W7`, for thousands of walls) as one line
-/// with their count and the first few ids; every other line as it is, in the order first met.
-///
-/// ```
-/// let w: Vec<String> = (1..=5)
-///     .map(|k| format!("wall W{k}: dropped: a second wall with id W{k}"))
-///     .chain(["storeys: put in order".to_string()])
-///     .collect();
-/// assert_eq!(
-///     spacewise_export::sanitize::summarize(&w),
-///     ["5 walls (W1, W2, W3, ...): dropped: a second wall with id W1, W2, ...", "storeys: put in order"]
-/// );
-/// ```
-pub fn summarize(lines: &[String]) -> Vec<String> {
-    const KINDS: [&str; 6] = ["wall", "space", "opening", "slab", "storey", "column"];
-    const SHOWN: usize = 3;
-    // (kind, what is said with the id left out) -> ids, in the order first met.
-    let mut groups: Vec<((String, String), Vec<String>)> = Vec::new();
-    let mut out: Vec<Option<String>> = Vec::new();
-    let mut at: BTreeMap<(String, String), usize> = BTreeMap::new();
-    for line in lines {
-        let parsed = KINDS.iter().find_map(|k| {
-            let rest = line.strip_prefix(k)?.strip_prefix(' ')?;
-            let (id, said) = rest.split_once(": ")?;
-            (!id.is_empty() && !id.contains(' ')).then(|| (k.to_string(), id, said))
-        });
-        let Some((kind, id, said)) = parsed else {
-            out.push(Some(line.clone()));
-            continue;
-        };
-        let key = (kind, said.replace(id, "\u{0}"));
-        match at.get(&key) {
-            Some(&g) => groups[g].1.push(id.to_string()),
-            None => {
-                at.insert(key.clone(), groups.len());
-                groups.push((key, vec![id.to_string()]));
-                out.push(None);
-            }
-        }
-    }
-    let mut g = groups.into_iter();
-    out.into_iter()
-        .map(|line| {
-            line.unwrap_or_else(|| {
-                let ((kind, said), ids) = g.next().expect("a group per placeholder");
-                if ids.len() == 1 {
-                    return format!("{kind} {}: {}", ids[0], said.replace('\u{0}', &ids[0]));
-                }
-                // Each id once (a model whose walls repeat one id repeats it in every line).
-                let mut uniq: Vec<&str> = Vec::new();
-                for id in &ids {
-                    if !uniq.contains(&id.as_str()) {
-                        uniq.push(id);
-                    }
-                }
-                let mut shown: Vec<&str> = uniq.iter().take(SHOWN).copied().collect();
-                if uniq.len() > SHOWN {
-                    shown.push("...");
-                }
-                let named = match uniq.as_slice() {
-                    [one] => one.to_string(),
-                    many => format!("{}, ...", many[..2].join(", ")),
-                };
-                format!(
-                    "{} {kind}s ({}): {}",
-                    ids.len(),
-                    shown.join(", "),
-                    said.replace('\u{0}', &named)
-                )
-            })
-        })
-        .collect()
 }
