@@ -85,7 +85,8 @@ pub fn benchmark(tx: &OutputDir, dir: &Path, cfg: &Config) -> Result<String> {
         };
         let secs = t.elapsed().as_secs_f64();
         let outcome = match made {
-            Err(e) => Outcome::Failed(format!("{e:#}")),
+            // (Its Display names its causes already: `{:#}` would repeat them.)
+            Err(e) => Outcome::Failed(e.to_string()),
             Ok(rec) => {
                 output::model_json(tx, Path::new(name).join("model.json"), &rec.model)?;
                 match &room {
