@@ -89,10 +89,11 @@ pub fn run(a: &BenchmarkArgs) -> Result<()> {
     }
     if let Some(dir) = &a.real {
         let names = super::benchmark_real::scans(dir)?;
-        let owned = move |n: &str| n == "benchmark.md" || names.iter().any(|s| s == n);
+        let own = names.clone();
+        let owned = move |n: &str| n == "benchmark.md" || own.iter().any(|s| s == n);
         let tx = output::begin(&a.out, Box::new(owned), &a.write)?;
         let (cfg, _) = super::reconstruct::config_from(a.preset.into(), &a.params, &[])?;
-        let md = super::benchmark_real::benchmark(&tx, dir, &cfg)?;
+        let md = super::benchmark_real::benchmark(&tx, dir, &names, &cfg)?;
         tx.commit()?;
         out!("{md}");
         return Ok(());

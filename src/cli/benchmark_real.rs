@@ -40,13 +40,12 @@ enum Outcome {
     Failed(String),
 }
 
-/// Runs the benchmark over `dir`, writing each scan's `model.json` and `benchmark.md` into
+/// Runs the benchmark over the scan folders `names` of `dir` ([`scans`]), writing each scan's `model.json` and `benchmark.md` into
 /// `tx`; returns the tables.
-pub fn benchmark(tx: &OutputDir, dir: &Path, cfg: &Config) -> Result<String> {
-    let names = scans(dir)?;
+pub fn benchmark(tx: &OutputDir, dir: &Path, names: &[String], cfg: &Config) -> Result<String> {
     let classes = class_map(None)?;
     let mut rows = Vec::new();
-    for name in &names {
+    for name in names {
         let folder = dir.join(name);
         let reference = folder.join("reference.json");
         let room: Option<AnnotatedRoom> = if reference.is_file() {

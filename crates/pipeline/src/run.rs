@@ -504,14 +504,14 @@ fn adjust_snap(run: &mut Run) -> Result<String, PipelineError> {
             let b = run.rects[k];
             // The room's ceiling: a face's support is counted near it (a tall cupboard's
             // front along a wall stops short of it).
-            let ceiling = adjust::ceiling_over(
+            let ceiling = adjust::height_over(
                 room,
                 &run.scene.ceiling,
                 &to_main(run, k, &RectPoly::from_rect(&b)).bbox(),
                 run.frames[run.room_frame[k]],
             );
             // And its floor: a main face shows wall points low on the wall.
-            let floor = adjust::ceiling_over(
+            let floor = adjust::height_over(
                 room,
                 &run.scene.floor,
                 &to_main(run, k, &RectPoly::from_rect(&b)).bbox(),

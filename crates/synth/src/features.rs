@@ -230,6 +230,14 @@ fn stretches(m: &Model, w: &Axis, side: f64) -> Vec<(f64, f64, usize)> {
     out
 }
 
+/// The walls holding `windows` (their first field), each once, in order.
+fn walls_with(windows: &[(usize, f64, f64, f64, f64)]) -> Vec<usize> {
+    let mut v: Vec<usize> = windows.iter().map(|w| w.0).collect();
+    v.sort_unstable();
+    v.dedup();
+    v
+}
+
 /// A box in wall `w`'s frame: along `a0..a1`, across `s0..s1` (either order), up `z0..z1`.
 fn boxed(w: &Axis, a: (f64, f64), s: (f64, f64), z: (f64, f64), surface: Surface) -> Solid {
     Solid {
@@ -315,10 +323,7 @@ pub fn build(
     }
     if opts.bands {
         let mut rng = rng.fork(0x7a11_0003);
-        let mut walls_with: Vec<usize> = windows.iter().map(|w| w.0).collect();
-        walls_with.sort_unstable();
-        walls_with.dedup();
-        for wi in walls_with {
+        for wi in walls_with(&windows) {
             let w = &walls[wi];
             for side in [1.0, -1.0] {
                 for (s0, s1, room) in stretches(m, w, side) {
@@ -533,10 +538,7 @@ fn columns_of(
     }
     // Pilasters: in the middle of each stretch of a window wall between two windows or a window
     // and the stretch's end, where one room lies all along it.
-    let mut walls_with: Vec<usize> = windows.iter().map(|w| w.0).collect();
-    walls_with.sort_unstable();
-    walls_with.dedup();
-    for wi in walls_with {
+    for wi in walls_with(windows) {
         let w = &walls[wi];
         for side in [1.0, -1.0] {
             for (s0, s1, room) in stretches(m, w, side) {

@@ -103,7 +103,7 @@ pub fn snap(
 /// at `angle` radians from the main one), in the 0.5 m cells of the room's index. Over the
 /// room's points only: the room's box may reach over a neighbour with another ceiling (the
 /// room in a corner cut by a diagonal wall). `None` without such points.
-pub fn ceiling_over(
+pub fn height_over(
     room: &RoomPoints,
     ceiling: &ClassPoints,
     area: &Rect,
@@ -219,13 +219,13 @@ mod tests {
             x1: 4.0,
             y1: 2.0,
         };
-        assert_eq!(ceiling_over(&room, &ceiling, &area, 0.0), Some(2.5));
+        assert_eq!(height_over(&room, &ceiling, &area, 0.0), Some(2.5));
         // The same room in a frame at 90° to the main one (its points turned by -90°): the
         // ceiling points are turned into it.
         let turned = RoomPoints::new(room.pts.iter().map(|p| [p[1], -p[0]]).collect());
         let quarter = std::f64::consts::FRAC_PI_2;
-        assert_eq!(ceiling_over(&turned, &ceiling, &area, quarter), Some(2.5));
+        assert_eq!(height_over(&turned, &ceiling, &area, quarter), Some(2.5));
         let empty = RoomPoints::new(vec![[10.0, 10.0]]);
-        assert_eq!(ceiling_over(&empty, &ceiling, &area, 0.0), None);
+        assert_eq!(height_over(&empty, &ceiling, &area, 0.0), None);
     }
 }

@@ -623,14 +623,11 @@ impl<'a> View<'a> {
         // A wall seen empty over most of its face is no wall there (a room's outline went
         // astray): its gaps say nothing about doors. Points set back behind the face (large
         // windows in their recesses) show the wall is there.
-        let (o, c) = (0..nx * nz).fold((0, 0), |a, k| {
-            let seen = im.occupied[k] || (im.open[k] && im.recessed[k]);
-            (a.0 + im.open[k] as usize, a.1 + seen as usize)
+        let (o, c) = (0..nx * nz).fold((0, 0), |(o, c), k| {
+            let set_back = im.open[k] && im.recessed[k];
+            let open = im.open[k] && !set_back;
+            (o + open as usize, c + (im.occupied[k] || set_back) as usize)
         });
-        let o = o
-            - (0..nx * nz)
-                .filter(|&k| im.open[k] && im.recessed[k])
-                .count();
         if (c as f64) < p.min_wall_seen * (o + c) as f64 {
             tracing::debug!(
                 "the face is seen over {c} of {} cells: not looked at",
