@@ -54,7 +54,10 @@ def test_gil_is_released_while_reconstructing(scan):
     done = threading.Event()
 
     def work():
-        spacewise.reconstruct(xyz, classes, spaces)
+        # Several runs, so that the work outlasts the loop's ticks on a fast machine too (one
+        # run took 0.024 s, 18 ticks, on a quiet CI machine).
+        for _ in range(5):
+            spacewise.reconstruct(xyz, classes, spaces)
         done.set()
 
     t = threading.Thread(target=work)
