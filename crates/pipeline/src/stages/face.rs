@@ -450,10 +450,34 @@ pub fn find_face(
     // reaches the top somewhere too (a cupboard's front does not), most supported low on the
     // wall; its support low at least twice the chosen one's; and only when the chosen plane
     // shows itself below `sill_max` (a window's recess, from its sill up): a wall that tall
-    // cupboards hide up to their tops is not a recess behind their fronts. Never further
-    // out: beyond a wall that cupboards hide low down lies its other face, seen whole from
-    // the next room (measured on generated buildings: every such step was onto it).
+    // cupboards hide up to their tops is not a recess behind their fronts. Further out only
+    // behind a band (below): beyond a wall that cupboards hide low down lies its other face,
+    // seen whole from the next room (measured on generated buildings: without the floor's
+    // test every such step was onto it).
     let mut passed_over = None;
+    // The share of the edge along which wall points lie between bins `k` and `j` (`k < j`),
+    // 15 mm clear of both, within 0.1 m of the height where the points of bin `k` end below
+    // (their 5 % quantile): a band's soffit.
+    let soffit = |k: usize, j: usize| -> f64 {
+        let at = |k: usize| lo + (k as f64 + 0.5) * bin;
+        let (near, far) = (at(k), at(j));
+        let mut zk: Vec<f64> = ws
+            .iter()
+            .zip(&zs)
+            .filter(|(q, _)| (q.1 - near).abs() <= 0.015)
+            .map(|(_, &z)| z)
+            .collect();
+        let Some(bottom) = quantile(&mut zk, 0.05) else {
+            return 0.0;
+        };
+        let mut hit = vec![0u32; pieces];
+        for (q, &z) in ws.iter().zip(&zs) {
+            if q.1 > near + 0.015 && q.1 < far - 0.015 && (z - bottom).abs() <= 0.1 {
+                hit[piece(q.0.clamp(a0, a1))] += 1;
+            }
+        }
+        hit.iter().filter(|&&c| c >= 2).count() as f64 / pieces as f64
+    };
     if let (Some(k), Some(_)) = (peak, search.floor) {
         let own = low_support(k);
         if own < search.min_low {
@@ -465,6 +489,28 @@ pub fn find_face(
                 .map(|&j| (j, low_support(j), support(j)))
                 .filter(|&(_, l, t)| l >= search.min_low.max(2.0 * own) && t > 0.0)
                 .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)));
+            // A band or bulkhead standing out of the face near the ceiling: the chosen plane
+            // shows itself only near the top, and behind it, within `recess`, the main face
+            // shows the wall low and between the sills and heads. Only where the band's
+            // underside (its soffit, seen from below) joins the two along most of the edge:
+            // behind a wall's face lies the solid wall, which holds no points at the height
+            // where the face's points end, and then the plane beyond is its other face, seen
+            // from the next room.
+            let whole = whole.or_else(|| {
+                if share_within(&mid, k, lean) >= search.min_low {
+                    return None;
+                }
+                maxima
+                    .iter()
+                    .filter(|&&j| j > k && j - k <= reach && prominent(j))
+                    .filter(|&&j| share_within(&mid, j, lean) >= search.min_low)
+                    .map(|&j| (j, low_support(j), support(j)))
+                    .filter(|&(j, l, _)| {
+                        l >= search.min_low.max(2.0 * own)
+                            && soffit(k, j) >= search.min_low.max(0.5)
+                    })
+                    .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)))
+            });
             if let Some((j, l, t)) = whole {
                 tracing::debug!(
                     "face search from {:.3}: the plane at {:.3} shows no wall below the sills \
@@ -771,6 +817,74 @@ mod tests {
         );
     }
 
+    /// The 3.8 x 3 m box of a room whose ceiling is at 3.0 m and floor at 0, and a search
+    /// that knows both.
+    fn room_4x3() -> (RectPoly, Search) {
+        let poly = RectPoly::from_rect(&Rect {
+            x0: 0.0,
+            y0: 0.0,
+            x1: 3.8,
+            y1: 3.0,
+        });
+        let search = Search {
+            floor: Some(0.0),
+            ..Search::top_only(1.2, Some(3.0))
+        };
+        (poly, search)
+    }
+
+    #[test]
+    fn the_main_face_not_a_band_under_the_ceiling() {
+        // A 4 x 3 m room, its ceiling at 3.0 m, its wall's main face at x = 4.0; in the top
+        // 0.3 m a band stands 0.12 m out of it (its front at x = 3.88), and the band's
+        // underside at z = 2.7 is seen from below. The top alone takes the band's front.
+        let floor = floor_grid(388, 300);
+        let wall = |soffit: bool, other: bool| {
+            let (mut wxy, mut wz) = (Vec::new(), Vec::new());
+            for j in 0..300 {
+                let y = j as f64 * 0.01 + 0.005;
+                for h in 0..60 {
+                    let z = h as f64 * 0.05;
+                    wxy.push([if z >= 2.7 { 3.88 } else { 4.0 }, y]);
+                    wz.push(z);
+                    if other {
+                        // The wall's other face, 0.12 m behind, seen whole from the next room.
+                        wxy.push([4.12, y]);
+                        wz.push(z);
+                    }
+                }
+                if soffit {
+                    for d in 1..12 {
+                        wxy.push([3.88 + d as f64 * 0.01, y]);
+                        wz.push(2.7);
+                    }
+                }
+            }
+            ClassPoints::new(wxy, wz)
+        };
+        let room = RoomPoints::new(floor);
+        let (poly, search) = room_4x3();
+        let edge = poly.edge(1).into();
+        let f = find_face(&edge, &room, &wall(true, false), &search).unwrap();
+        assert!((f.coord - 4.0).abs() < 0.005, "{f:?}");
+        assert!(
+            f.passed_over.is_some_and(|p| (p - 3.88).abs() < 0.01),
+            "{f:?}"
+        );
+        // No soffit: what lies behind a face seen only near the top is not taken (a cupboard
+        // hides the wall below; the plane behind is the wall's other face).
+        let mut low = wall(false, true);
+        // The "face" at 4.0 hidden below 2.7 (as if by cupboards): only the other face and the
+        // top remain.
+        let keep: Vec<usize> = (0..low.xy.len()).filter(|&i| low.xy[i][0] != 4.0).collect();
+        low = ClassPoints::new(
+            keep.iter().map(|&i| low.xy[i]).collect(),
+            keep.iter().map(|&i| low.z[i]).collect(),
+        );
+        let f = find_face(&edge, &room, &low, &search).unwrap();
+        assert!((f.coord - 3.88).abs() < 0.005, "{f:?}");
+    }
+
     #[test]
     fn a_leaning_wall_keeps_its_face() {
         // A wall leaning 4 cm over its 3 m height (x = 4.04 at the floor, 4.0 at the ceiling),
@@ -786,16 +900,7 @@ mod tests {
             }
         }
         let (walls, room) = (ClassPoints::new(wxy, wz), RoomPoints::new(floor));
-        let poly = RectPoly::from_rect(&Rect {
-            x0: 0.0,
-            y0: 0.0,
-            x1: 3.8,
-            y1: 3.0,
-        });
-        let search = Search {
-            floor: Some(0.0),
-            ..Search::top_only(1.2, Some(3.0))
-        };
+        let (poly, search) = room_4x3();
         let f = find_face(&poly.edge(1).into(), &room, &walls, &search).unwrap();
         assert!(f.passed_over.is_none() && f.coord < 4.02, "{f:?}");
     }
