@@ -59,6 +59,12 @@ fn the_real_room_as_its_annotators_drew_it() {
         };
         assert!((w - o.width).abs() <= tol, "{o:?}");
     }
+    // Both windows' sills within 0.05 m, the first one's face hidden below the glass by desks
+    // and screens down to it.
+    for o in s.openings.iter().filter(|o| o.kind == OpeningKind::Window) {
+        let (_, _, _, sill, _) = o.found.as_ref().unwrap();
+        assert!((sill - o.sill).abs() <= 0.05, "{o:?}");
+    }
     assert_eq!(s.extra_openings, 0);
     assert_eq!((s.columns_found, s.columns), (4, 4));
     assert!(s.extra_columns <= 1, "{} extra columns", s.extra_columns);

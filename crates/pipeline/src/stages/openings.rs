@@ -225,6 +225,9 @@ struct View<'a> {
     /// Per side, the wall points behind its face, up to `recess_depth` into the wall (a
     /// window's reveal, frame and glass set back in its recess).
     recessed: [Vec<[f64; 2]>; 2],
+    /// Per side, as `recessed`, the clutter points behind its face (frames and glass that
+    /// annotators class clutter, set back in a window's recess).
+    set_back: [Vec<[f64; 2]>; 2],
     /// Clutter points on a face (as `wall_pts`): a door leaf's hinge edge, standing open at
     /// the jamb, and what hangs flat on the wall.
     face_clutter: Vec<[f64; 3]>,
@@ -342,6 +345,7 @@ impl<'a> View<'a> {
             marks: [Vec::new(), Vec::new()],
             hides: [Vec::new(), Vec::new()],
             recessed: [Vec::new(), Vec::new()],
+            set_back: [Vec::new(), Vec::new()],
             face_clutter: Vec::new(),
             floor_pts: Vec::new(),
             door_window: Vec::new(),
@@ -405,23 +409,16 @@ impl<'a> View<'a> {
                 v.marks[s].push([q[0] - a0, q[2] - w.base]);
             } else if d > v.tol_out + 0.02 && d <= v.depth[s] {
                 v.hides[s].push([q[0] - a0, q[2] - w.base]);
-            } else if d < -v.tol_in && -d <= p.recess_depth.min(w.thickness - v.tol_out) {
-                v.recessed[s].push([q[0] - a0, q[2] - w.base]);
             }
-            // An exterior wall's far side bounds no room: what is seen on it from inside is
-            // seen through the room's face (frames and glass set back in their recesses,
-            // which its measured thickness may end at), set back behind that face.
-            let far = 1 - s;
-            if !v.stretches.iter().any(|st| st.0 == s)
-                && v.stretches.iter().any(|st| st.0 == far)
-                && d <= v.tol_out
-                && w.thickness + d <= p.recess_depth
-            {
-                v.recessed[far].push([q[0] - a0, q[2] - w.base]);
+            if let Some(r) = v.set_back_on(s, d, w, p) {
+                v.recessed[r].push([q[0] - a0, q[2] - w.base]);
             }
         }
         for q in &clutter_pts {
             let (s, d) = v.side_of(q[1]);
+            if let Some(r) = v.set_back_on(s, d, w, p) {
+                v.set_back[r].push([q[0] - a0, q[2] - w.base]);
+            }
             if d <= -v.tol_in || d > v.depth[s] {
                 continue;
             }
@@ -435,6 +432,23 @@ impl<'a> View<'a> {
             }
         }
         Some(v)
+    }
+
+    /// The side whose face a point `d` from side `s`'s face (outward positive) lies set back
+    /// behind, within `recess_depth`: inside the wall behind that face, or, on an exterior
+    /// wall, on its far side, which bounds no room (what is seen there from inside is seen
+    /// through the room's face: frames and glass set back in their recesses, which its
+    /// measured thickness may end at).
+    fn set_back_on(&self, s: usize, d: f64, w: &FrameWall, p: &Params) -> Option<usize> {
+        if d < -self.tol_in && -d <= p.recess_depth.min(w.thickness - self.tol_out) {
+            return Some(s);
+        }
+        let far = 1 - s;
+        (!self.stretches.iter().any(|st| st.0 == s)
+            && self.stretches.iter().any(|st| st.0 == far)
+            && d <= self.tol_out
+            && w.thickness + d <= p.recess_depth)
+            .then_some(far)
     }
 
     /// The wall points with `lo <= along <= hi` (in no particular order).
@@ -905,6 +919,64 @@ const LEAF_HEIGHT: f64 = 0.6;
 /// ... in a strip no wider than this (m) along the wall (a leaf's thickness and its scatter).
 const LEAF_EDGE: f64 = 0.12;
 
+/// How far below a window's measured bottom its sill may hide (m).
+const SILL_HIDDEN: f64 = 0.5;
+/// Rows of the hidden sill's search (m).
+const SILL_ROW: f64 = 0.04;
+
+/// A window's sill hidden from the room: desks and screens standing before the wall hide its
+/// face below the glass, so the bottom measured from the face is their top. Below `bottom`,
+/// over the middle of its width (`al..ah`, along the wall), the points set back behind a face
+/// (the frames and glass in their recess, and the sill's top surface), wherever the room sees
+/// them, run on down in rows of [`SILL_ROW`] while the face itself shows nothing there and
+/// something stands in front of it: the sill is where that run ends (the lower quartile of its
+/// last 8 cm), at most [`SILL_HIDDEN`] below.
+fn hidden_sill(v: &View, (al, ah): (f64, f64), bottom: f64) -> Option<f64> {
+    if ah - al < 0.2 {
+        return None;
+    }
+    let (l, h) = (al - v.a0, ah - v.a0);
+    let within = |q: &[f64; 2], z0: f64, z1: f64| q[0] >= l && q[0] <= h && q[1] >= z0 && q[1] < z1;
+    let rows = (SILL_HIDDEN / SILL_ROW).round() as usize;
+    let row = |z: f64| ((bottom - z) / SILL_ROW) as usize;
+    let mut best: Option<f64> = None;
+    for &s in &v.sides {
+        let back: Vec<f64> = v.recessed[s]
+            .iter()
+            .chain(&v.set_back[s])
+            .filter(|q| within(q, bottom - SILL_HIDDEN, bottom))
+            .map(|q| q[1])
+            .collect();
+        let mut filled = vec![false; rows + 1];
+        for &z in &back {
+            filled[row(z).min(rows)] = true;
+        }
+        let run = filled.iter().take_while(|&&f| f).count();
+        if run < 3 {
+            continue;
+        }
+        let end = bottom - run as f64 * SILL_ROW;
+        let mut last: Vec<f64> = back.iter().copied().filter(|&z| z < end + 0.08).collect();
+        let Some(sill) = quantile(&mut last, 0.25) else {
+            continue;
+        };
+        if bottom - sill < 0.1 {
+            continue;
+        }
+        let (z0, z1) = (sill + 0.05, bottom - 0.05);
+        let face = v.marks[s].iter().filter(|q| within(q, z0, z1)).count();
+        let hidden = v.hides[s].iter().filter(|q| within(q, z0, z1)).count();
+        tracing::trace!(
+            "hidden sill at {sill:.2} below {bottom:.2}: {} set back, face {face}, hidden {hidden}",
+            back.len()
+        );
+        if face * 20 <= back.len() && hidden >= 5 {
+            best = Some(best.map_or(sill, |b: f64| b.min(sill)));
+        }
+    }
+    best
+}
+
 /// The candidate's edges measured from the points around it, and its evidence.
 fn measure(v: &View, im: &Images, c: &Cand, p: &Params) -> Option<FrameOpening> {
     let (index, w, img, faces, el, half) = (v.index, v.w, &im.img, &im.faces, v.el, v.half);
@@ -1000,6 +1072,15 @@ fn measure(v: &View, im: &Images, c: &Cand, p: &Params) -> Option<FrameOpening> 
         bottom = floor;
     } else if let Some(s) = level(bottom - win, bottom + win.min(0.3 * (top - bottom)), 0.97) {
         bottom = s;
+    }
+    if !door {
+        if let Some(s) = hidden_sill(v, (al, ah), bottom) {
+            tracing::debug!(
+                "opening at {:.2}: its sill at {s:.2}, under a face hidden from {bottom:.2} down",
+                centre - w.a0
+            );
+            bottom = s;
+        }
     }
     let ceiling = rooms
         .iter()
