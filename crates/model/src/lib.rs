@@ -268,6 +268,14 @@ pub struct Storey {
     pub height: f64,
 }
 
+impl Storey {
+    /// The name of storey `index` (`"Level 0"`, ...), as the reconstruction and the scan
+    /// simulator's references both name their storeys.
+    pub fn name_of(index: usize) -> String {
+        format!("Level {index}")
+    }
+}
+
 /// What a slab is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]

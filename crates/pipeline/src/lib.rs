@@ -37,7 +37,8 @@
 //! ```
 
 pub mod config;
-pub mod geometry;
+/// The plane geometry, shared with the scan simulator: the `spacewise-geometry` crate.
+pub use spacewise_geometry as geometry;
 pub mod prescan;
 mod run;
 pub mod sanitize;

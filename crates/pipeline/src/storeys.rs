@@ -61,9 +61,9 @@ const MAX_PLAN_POINTS: usize = 250_000;
 /// Most histogram bins; a taller cloud is searched in coarser bins.
 const MAX_BINS: usize = 200_000;
 
-/// The name of storey `index`.
+/// The name of storey `index` ([`Storey::name_of`]).
 pub fn storey_name(index: usize) -> String {
-    format!("Level {index}")
+    Storey::name_of(index)
 }
 
 /// The class of point `i` as a bit of [`Kinds::split`]'s sets: floor 1, ceiling 2,

@@ -12,9 +12,9 @@ use crate::rng::Rng;
 use crate::scan::{Plan, Solid, Station, Surface, Turn};
 use crate::SynthOptions;
 use spacewise_cloud::Adjacency;
+use spacewise_geometry::Rect;
 use spacewise_model::geom::{self, Frame};
 use spacewise_model::{Label, Model, Opening, OpeningKind, Space, Wall, WallKind};
-use spacewise_pipeline::geometry::Rect;
 
 /// A straight wall: its axis from `p0` to `p1`.
 #[derive(Debug, Clone, PartialEq)]
@@ -65,6 +65,9 @@ pub struct ARoom {
 /// An angled storey in its own frame (floor at z = 0).
 #[derive(Debug, Clone)]
 pub struct AngledPlan {
+    /// The building's outline on the exterior walls' axes, counter-clockwise: the main block
+    /// and the wing as one polygon.
+    pub outline: Vec<[f64; 2]>,
     pub walls: Vec<AWall>,
     pub rooms: Vec<ARoom>,
     pub openings: Vec<AOpening>,
@@ -188,17 +191,25 @@ impl AngledPlan {
         let u = [alpha.cos(), alpha.sin()];
         let (a, b) = ([w, 0.0], [w, d]);
         let far = dot(u, a).max(dot(u, b)) + wing_len;
-        let wing = geom::ccw(vec![
+        let a_far = [
+            a[0] + u[0] * (far - dot(u, a)),
+            a[1] + u[1] * (far - dot(u, a)),
+        ];
+        let b_far = [
+            b[0] + u[0] * (far - dot(u, b)),
+            b[1] + u[1] * (far - dot(u, b)),
+        ];
+        let wing = geom::ccw(vec![a, a_far, b_far, b]);
+        // The two pieces as one outline: the block's vertices with the wing's far end between
+        // the ends of the edge they share.
+        let outline = geom::ccw(vec![
+            [0.0, 0.0],
             a,
-            [
-                a[0] + u[0] * (far - dot(u, a)),
-                a[1] + u[1] * (far - dot(u, a)),
-            ],
-            [
-                b[0] + u[0] * (far - dot(u, b)),
-                b[1] + u[1] * (far - dot(u, b)),
-            ],
+            a_far,
+            b_far,
             b,
+            [chamfer, d],
+            [0.0, d - chamfer],
         ]);
         // Exterior walls: the outline, but for the edge the two pieces share.
         let mut walls = Vec::new();
@@ -287,6 +298,7 @@ impl AngledPlan {
             })
             .collect();
         let mut plan = AngledPlan {
+            outline,
             walls: bld.walls,
             rooms,
             openings: Vec::new(),
@@ -341,24 +353,40 @@ impl AngledPlan {
 
     /// A leaf minus half the wall on each of its edges.
     fn free_polygon(&self, r: usize) -> Vec<[f64; 2]> {
-        let leaf = &self.rooms[r].leaf;
-        let k = leaf.len();
-        // Each edge's line moved inward by half its wall's thickness: a point and a direction.
+        self.moved_in(&self.rooms[r].leaf, 1.0)
+    }
+
+    /// The building's footprint: the outline of the wall axes moved out by half the exterior
+    /// walls' thickness (their outer faces), corners mitred.
+    pub fn footprint(&self) -> Vec<[f64; 2]> {
+        self.moved_in(&self.outline, -1.0)
+    }
+
+    /// The thickness of the thickest wall whose axis runs along the edge `p`–`q` (0 if none).
+    fn edge_thickness(&self, p: [f64; 2], q: [f64; 2]) -> f64 {
+        self.walls
+            .iter()
+            .filter(|w| {
+                let (ap, cp) = w.local(p);
+                let (aq, cq) = w.local(q);
+                cp.abs() < 1e-6
+                    && cq.abs() < 1e-6
+                    && ap.max(aq).min(w.len()) - ap.min(aq).max(0.0) > 1e-6
+            })
+            .map(|w| w.t)
+            .fold(0.0, f64::max)
+    }
+
+    /// A counter-clockwise polygon on wall axes with each edge's line moved inward
+    /// (`side` 1) or outward (`side` -1) by half its wall's thickness, corners where the
+    /// moved lines meet.
+    fn moved_in(&self, poly: &[[f64; 2]], side: f64) -> Vec<[f64; 2]> {
+        let k = poly.len();
+        // Each edge's line moved by half its wall's thickness: a point and a direction.
         let lines: Vec<([f64; 2], [f64; 2])> = (0..k)
             .map(|i| {
-                let (p, q) = (leaf[i], leaf[(i + 1) % k]);
-                let t = self
-                    .walls
-                    .iter()
-                    .filter(|w| {
-                        let (ap, cp) = w.local(p);
-                        let (aq, cq) = w.local(q);
-                        cp.abs() < 1e-6
-                            && cq.abs() < 1e-6
-                            && ap.max(aq).min(w.len()) - ap.min(aq).max(0.0) > 1e-6
-                    })
-                    .map(|w| w.t)
-                    .fold(0.0, f64::max);
+                let (p, q) = (poly[i], poly[(i + 1) % k]);
+                let t = side * self.edge_thickness(p, q);
                 let l = geom::dist(p, q).max(1e-12);
                 let e = [(q[0] - p[0]) / l, (q[1] - p[1]) / l];
                 let inward = [-e[1], e[0]];

@@ -8,7 +8,7 @@
 
 use crate::rng::Rng;
 use crate::{LayoutKind, SynthOptions};
-use spacewise_pipeline::geometry::{largest_component, outline_cells, Rect, RectPoly};
+use spacewise_geometry::{largest_component, outline_cells, Rect, RectPoly};
 
 /// A wall on a partition line.
 #[derive(Debug, Clone, PartialEq)]
@@ -419,6 +419,25 @@ impl Layout {
     }
 
     /// A wall's footprint box (with its end extensions).
+    /// The building's footprint, counter-clockwise from its lowest corner: the outline out to
+    /// the exterior walls' outer faces (the bounds of their boxes, which reach over the
+    /// corners).
+    pub fn footprint(&self) -> Vec<[f64; 2]> {
+        let r = self
+            .walls
+            .iter()
+            .filter(|w| w.exterior)
+            .map(|w| self.wall_box(w))
+            .reduce(|a, b| Rect {
+                x0: a.x0.min(b.x0),
+                y0: a.y0.min(b.y0),
+                x1: a.x1.max(b.x1),
+                y1: a.y1.max(b.y1),
+            })
+            .unwrap_or(self.outline);
+        vec![[r.x0, r.y0], [r.x1, r.y0], [r.x1, r.y1], [r.x0, r.y1]]
+    }
+
     pub fn wall_box(&self, w: &LWall) -> Rect {
         let (e0, e1) = self.end_extension(w);
         if w.horizontal {

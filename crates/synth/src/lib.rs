@@ -348,8 +348,7 @@ fn prepare(opts: &SynthOptions) -> Prepared {
             .walls
             .iter()
             .map(|w| {
-                let [p0, p1] =
-                    spacewise_pipeline::geometry::axis_points(w.horizontal, w.c, w.a0, w.a1);
+                let [p0, p1] = spacewise_geometry::axis_points(w.horizontal, w.c, w.a0, w.a1);
                 features::Axis { p0, p1, t: w.t }
             })
             .collect();
@@ -431,12 +430,25 @@ fn prepare(opts: &SynthOptions) -> Prepared {
 
 /// Generates the building of `opts` (deterministic per seed and options).
 pub fn generate(opts: &SynthOptions) -> Building {
+    generate_with_footprint(opts).0
+}
+
+/// [`generate`]'s building and its footprint in world coordinates (counter-clockwise, out to
+/// the exterior walls' outer faces), from the plan itself: what [`storeys`] lays the
+/// reference's slabs on.
+pub(crate) fn generate_with_footprint(opts: &SynthOptions) -> (Building, Vec<[f64; 2]>) {
     let p = prepare(opts);
+    let frame = frame_of(opts);
+    let footprint = match &p.plan {
+        PlanOf::Classic(l) => l.footprint(),
+        PlanOf::Angled(a) => a.footprint(),
+    };
+    let footprint = footprint.into_iter().map(|q| frame.to_world(q)).collect();
     let bbox = match &p.plan {
         PlanOf::Classic(l) => l.outline,
         PlanOf::Angled(a) => a.bbox(),
     };
-    scan_building(
+    let b = scan_building(
         p.plan(),
         &p.heights(),
         &p.solids,
@@ -446,7 +458,8 @@ pub fn generate(opts: &SynthOptions) -> Building {
         opts,
         p.rng.clone(),
         |labels, frame, z0| p.reference(labels, frame, z0),
-    )
+    );
+    (b, footprint)
 }
 
 /// Scans a furnished plan from its stations and labels the points; `reference` gives the
@@ -458,7 +471,7 @@ fn scan_building(
     solids: &[scan::Solid],
     stations: &[scan::Station],
     faces: &[features::Face],
-    bbox: spacewise_pipeline::geometry::Rect,
+    bbox: spacewise_geometry::Rect,
     opts: &SynthOptions,
     rng: Rng,
     reference: impl FnOnce(&[Label], &Frame, f64) -> (Model, Adjacency),
@@ -616,7 +629,7 @@ pub fn reference_model(l: &Layout, labels: &[Label], f: &Frame, z0: f64) -> (Mod
         .iter()
         .enumerate()
         .map(|(k, w)| {
-            let [p0, p1] = spacewise_pipeline::geometry::axis_points(w.horizontal, w.c, w.a0, w.a1);
+            let [p0, p1] = spacewise_geometry::axis_points(w.horizontal, w.c, w.a0, w.a1);
             Wall {
                 id: format!("W{}", k + 1),
                 axis: [f.to_world(p0), f.to_world(p1)],

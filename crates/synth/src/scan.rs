@@ -10,7 +10,7 @@
 use crate::layout::Layout;
 use crate::rng::Rng;
 use crate::SynthOptions;
-use spacewise_pipeline::geometry::Rect;
+use spacewise_geometry::Rect;
 
 /// What a ray hit.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -7,11 +7,13 @@
 //! above the ceiling of the storey below. Its space labels are `100 k + 1`, `100 k + 2`, ...
 //! (the lowest storey keeps 1, 2, ...). A staircase rises from each storey to the next, as
 //! clutter points on its treads and risers. The reference model holds the storeys, every
-//! element naming its storey, and the slabs (floor slabs from the storeys' outlines with the
-//! slab thicknesses, measured above the lowest; a roof slab over the top storey).
+//! element naming its storey, and the slabs (floor slabs on each storey's footprint as its
+//! plan has it, out to the exterior walls' outer faces, with the slab thicknesses, measured
+//! above the lowest; a roof slab over the top storey). Nothing of the reconstruction is used:
+//! a reference is not computed by the code it checks.
 
 use crate::rng::Rng;
-use crate::{generate, Building, SynthOptions};
+use crate::{generate_with_footprint, Building, SynthOptions};
 use spacewise_cloud::{Adjacency, Class, PointCloud, NO_SPACE};
 use spacewise_model::geom::Frame;
 use spacewise_model::{Label, Model, Slab, SlabKind, Source, Storey};
@@ -44,7 +46,7 @@ pub fn generate_storeys(opts: &SynthOptions, storeys: usize) -> (Building, Stack
         let mut o = opts.clone();
         o.seed = opts.seed + 1000 * k as u64;
         o.offset[2] = z;
-        let b = generate(&o);
+        let (b, footprint) = generate_with_footprint(&o);
         let h = b
             .reference
             .spaces
@@ -52,7 +54,7 @@ pub fn generate_storeys(opts: &SynthOptions, storeys: usize) -> (Building, Stack
             .map(|s| s.height)
             .fold(0.0, f64::max);
         stack.storeys.push((z, h));
-        parts.push((b, o));
+        parts.push((b, o, footprint));
         if k + 1 < n {
             let t = (rng.range(0.20, 0.40) * 100.0).round() / 100.0;
             stack.slabs.push(t);
@@ -67,15 +69,20 @@ pub fn generate_storeys(opts: &SynthOptions, storeys: usize) -> (Building, Stack
 
 /// The storeys' buildings as one: labels renumbered per storey, stairs added, the reference
 /// joined with its storeys and slabs.
-fn stacked(parts: Vec<(Building, SynthOptions)>, stack: &Stack, rng: &mut Rng) -> Building {
+fn stacked(
+    parts: Vec<(Building, SynthOptions, Vec<[f64; 2]>)>,
+    stack: &Stack,
+    rng: &mut Rng,
+) -> Building {
     let mut cloud = PointCloud::default();
     let mut seen_from = Vec::new();
     let (mut stations, mut station_of, mut surface) = (Vec::new(), Vec::new(), Vec::new());
     let mut models = Vec::new();
+    let mut footprints = Vec::new();
     let mut adjacency = Adjacency::default();
     let mut rooms = 0u32;
     let n = parts.len();
-    for (k, (b, o)) in parts.into_iter().enumerate() {
+    for (k, (b, o, footprint)) in parts.into_iter().enumerate() {
         let relabel = |l: &Label| match l {
             Label::Int(v) if k > 0 => Label::Int(100 * k as i64 + v),
             other => other.clone(),
@@ -136,10 +143,11 @@ fn stacked(parts: Vec<(Building, SynthOptions)>, stack: &Stack, rng: &mut Rng) -
         }
         rooms += reference.spaces.len() as u32;
         models.push(reference);
+        footprints.push(footprint);
     }
     Building {
         cloud,
-        reference: join(models, stack),
+        reference: join(models, &footprints, stack),
         adjacency,
         seen_from,
         stations,
@@ -226,13 +234,13 @@ fn stairs(
     k as u32
 }
 
-/// The storeys' reference models as one: ids numbered on, storeys and slabs added.
-fn join(models: Vec<Model>, stack: &Stack) -> Model {
+/// The storeys' reference models as one: ids numbered on, storeys and slabs (on each storey's
+/// `footprints`) added.
+fn join(models: Vec<Model>, footprints: &[Vec<[f64; 2]>], stack: &Stack) -> Model {
     let mut out = Model::default();
-    let cfg = spacewise_pipeline::Config::default().storeys;
     let n = models.len();
     for (k, m) in models.into_iter().enumerate() {
-        let name = spacewise_pipeline::storeys::storey_name(k);
+        let name = Storey::name_of(k);
         let (ns, nw, no, nc) = (
             out.spaces.len(),
             out.walls.len(),
@@ -258,12 +266,12 @@ fn join(models: Vec<Model>, stack: &Stack) -> Model {
             elevation: z,
             height: h,
         });
-        let outline = spacewise_pipeline::storeys::outline(&m, &cfg);
+        let outline = std::slice::from_ref(&footprints[k]);
         let (t, src) = match k.checked_sub(1) {
             Some(b) => (stack.slabs[b], Source::Measured),
             None => (ASSUMED_SLAB, Source::Assumed),
         };
-        for poly in &outline {
+        for poly in outline {
             out.slabs.push(Slab {
                 id: String::new(),
                 kind: SlabKind::Floor,
@@ -275,7 +283,7 @@ fn join(models: Vec<Model>, stack: &Stack) -> Model {
             });
         }
         if k + 1 == n {
-            for poly in &outline {
+            for poly in outline {
                 out.slabs.push(Slab {
                     id: String::new(),
                     kind: SlabKind::Roof,
@@ -328,6 +336,75 @@ fn join(models: Vec<Model>, stack: &Stack) -> Model {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::{generate, LayoutKind};
+    use spacewise_model::geom;
+
+    /// The distance from `p` to the nearest edge of `poly`.
+    fn to_boundary(poly: &[[f64; 2]], p: [f64; 2]) -> f64 {
+        (0..poly.len())
+            .map(|i| {
+                let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+                let (d, e) = ([b[0] - a[0], b[1] - a[1]], [p[0] - a[0], p[1] - a[1]]);
+                let t = ((e[0] * d[0] + e[1] * d[1]) / (d[0] * d[0] + d[1] * d[1])).clamp(0.0, 1.0);
+                geom::dist(p, [a[0] + d[0] * t, a[1] + d[1] * t])
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    #[test]
+    fn slabs_lie_on_the_plans_footprint() {
+        for layout in [LayoutKind::Auto, LayoutKind::Angled] {
+            let o = SynthOptions {
+                seed: 6,
+                layout,
+                points: 20_000,
+                rotation_deg: 25.0,
+                offset: [500.0, -300.0, 10.0],
+                ..SynthOptions::default()
+            };
+            let (b, _) = generate_storeys(&o, 2);
+            let m = &b.reference;
+            for k in 0..2 {
+                let name = Storey::name_of(k);
+                let floors: Vec<&Slab> = m
+                    .slabs
+                    .iter()
+                    .filter(|s| s.storey == name && s.kind == SlabKind::Floor)
+                    .collect();
+                assert_eq!(floors.len(), 1, "{layout:?} {name}");
+                let slab = &floors[0].polygon;
+                assert!(geom::area(slab) > 0.0, "counter-clockwise");
+                let on = |s: &Option<String>| s.as_deref() == Some(name.as_str());
+                for s in m.spaces.iter().filter(|s| on(&s.storey)) {
+                    assert!(s.polygon.iter().all(|&p| geom::contains(slab, p)));
+                }
+                // Each exterior wall's outer face on the slab's edge, its inner face inside.
+                for w in m.walls.iter().filter(|w| on(&w.storey)) {
+                    if w.kind != spacewise_model::WallKind::Exterior {
+                        continue;
+                    }
+                    let (p, q) = (w.axis[0], w.axis[1]);
+                    let len = geom::dist(p, q);
+                    let n = [-(q[1] - p[1]) / len, (q[0] - p[0]) / len];
+                    let mid = [(p[0] + q[0]) / 2.0, (p[1] + q[1]) / 2.0];
+                    let face = |side: f64| {
+                        let e = side * w.thickness / 2.0;
+                        [mid[0] + n[0] * e, mid[1] + n[1] * e]
+                    };
+                    let (a, c) = (face(1.0), face(-1.0));
+                    let (da, dc) = (to_boundary(slab, a), to_boundary(slab, c));
+                    let (outer, inner) = if da < dc { (a, c) } else { (c, a) };
+                    assert!(
+                        to_boundary(slab, outer) < 1e-6,
+                        "{layout:?} {}: {}",
+                        w.id,
+                        to_boundary(slab, outer)
+                    );
+                    assert!(geom::contains(slab, inner), "{layout:?} {}", w.id);
+                }
+            }
+        }
+    }
 
     #[test]
     fn storeys_stack_with_their_slabs() {

@@ -5,6 +5,10 @@
 //! of the storey) are rectilinear there: [`Rect`] and [`RectPoly`] are their fast, axis-aligned
 //! types. Walls in any direction are lines of a [`Dir`], and rooms in general are [`LinePoly`]s,
 //! polygons whose edges are lines, so that moving a wall is still changing one number.
+//!
+//! A crate of its own so that the reconstruction (`spacewise-pipeline`, which re-exports it
+//! as `spacewise_pipeline::geometry`) and the scan simulator (`spacewise-synth`) share it
+//! without the simulator depending on the code its buildings test.
 
 mod dir;
 mod grid;

@@ -188,7 +188,7 @@ const COUNT_MAX_BITS: usize = 1 << 24;
 /// counting a storey's plan.
 ///
 /// ```
-/// use spacewise_pipeline::geometry::count_cells;
+/// use spacewise_geometry::count_cells;
 /// let cells = [[0, 0], [1, 0], [0, 0], [-5, 3]];
 /// assert_eq!(count_cells(cells.iter().copied()), 3);
 /// // Cells far apart are counted in a hash set.

@@ -12,7 +12,7 @@ use std::collections::BTreeMap;
 /// (`x = c[k]`) otherwise; vertex `k` is where edge `k-1` meets edge `k`.
 ///
 /// ```
-/// use spacewise_pipeline::geometry::{Rect, RectPoly};
+/// use spacewise_geometry::{Rect, RectPoly};
 /// let p = RectPoly::from_rect(&Rect { x0: 0.0, y0: 0.0, x1: 4.0, y1: 3.0 });
 /// assert_eq!(p.vertices(), vec![[0.0, 0.0], [4.0, 0.0], [4.0, 3.0], [0.0, 3.0]]);
 /// assert_eq!(p.area(), 12.0);

@@ -52,7 +52,7 @@ impl LineEdge {
 /// A simple counter-clockwise polygon as the lines of its edges.
 ///
 /// ```
-/// use spacewise_pipeline::geometry::{Dir, LinePoly, Rect, RectPoly};
+/// use spacewise_geometry::{Dir, LinePoly, Rect, RectPoly};
 /// let box_ = RectPoly::from_rect(&Rect { x0: 0.0, y0: 0.0, x1: 4.0, y1: 3.0 });
 /// let p = LinePoly::from_rectpoly(&box_, 0.0);
 /// assert_eq!(p.vertices(), box_.vertices());

@@ -13,7 +13,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 /// the other coordinate).
 ///
 /// ```
-/// use spacewise_pipeline::geometry::Dir;
+/// use spacewise_geometry::Dir;
 /// let d = Dir::new(30f64.to_radians());
 /// let p = d.point(2.0, 0.5);
 /// assert!((d.along(p) - 2.0).abs() < 1e-12 && (d.across(p) - 0.5).abs() < 1e-12);
