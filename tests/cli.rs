@@ -41,6 +41,14 @@ fn demo_writes_every_output() {
     let d = tmp("demo");
     let o = run(&["demo", "--out", d.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
+    // The demo's building is reconstructed exactly (every room IoU 1.000): nothing to warn
+    // of. Rooms whose slid boxes fell back to their own extents, which hold their points, are
+    // the reliability check working, not a doubt.
+    let all = format!("{}{}", String::from_utf8_lossy(&o.stdout), stderr(&o));
+    assert!(
+        !all.contains("warning") && !all.contains("reliability below"),
+        "{all}"
+    );
     for f in [
         "model.json",
         "plan.svg",

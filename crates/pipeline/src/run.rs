@@ -372,27 +372,40 @@ fn primary_stage(run: &mut Run) -> Result<String, PipelineError> {
 }
 
 /// Stage "placement" (thesis 3.2.2, 3.2.3).
+///
+/// A room whose slid box holds fewer than `placement.reliability` of its labelled points falls
+/// back to its own extents (thesis 3.2.3); that is the check doing its work, not a doubt, and
+/// the stage's line says which rooms it took. A warning is given only for rooms whose box,
+/// slid or their own, still holds fewer than that share: their points do not say where they
+/// are.
 fn placement_stage(run: &mut Run) -> Result<String, PipelineError> {
     let cfg = run.cfg;
     run.placed = placement::place_rooms(&run.stats, &run.primaries, &cfg.placement);
-    let fallbacks: Vec<String> = run
-        .placed
-        .iter()
-        .enumerate()
-        .filter(|(_, p)| p.fallback)
-        .map(|(k, _)| run.scene.labels[k].to_string())
+    let label = |k: usize| run.scene.labels[k].to_string();
+    let own: Vec<String> = (0..run.placed.len())
+        .filter(|&k| run.placed[k].fallback)
+        .map(label)
         .collect();
-    if !fallbacks.is_empty() {
+    let doubtful: Vec<String> = (0..run.placed.len())
+        .filter(|&k| run.placed[k].reliability < cfg.placement.reliability)
+        .map(|k| format!("{} ({:.1} %)", label(k), run.placed[k].reliability * 100.0))
+        .collect();
+    if !doubtful.is_empty() {
         run.diag.warn(format!(
-            "reliability below {:.0} %: spaces {} fell back to their own extents",
+            "reliability below {:.0} %: spaces {} have fewer of their labelled points inside their boxes",
             cfg.placement.reliability * 100.0,
-            fallbacks.join(", ")
+            doubtful.join(", ")
         ));
     }
     run.rects = run.placed.iter().map(|p| p.rect).collect();
     let min_rel = run.placed.iter().map(|p| p.reliability).fold(1.0, f64::min);
+    let own = if own.is_empty() {
+        String::new()
+    } else {
+        format!(" ({} at their own extents)", own.join(", "))
+    };
     Ok(format!(
-        "{} rooms placed, lowest reliability {:.3}",
+        "{} rooms placed{own}, lowest reliability {:.3}",
         run.placed.len(),
         min_rel
     ))
