@@ -378,8 +378,7 @@ mod tests {
             &["room_a".into(), "room_b".into()],
         )
         .unwrap();
-        let p = std::env::temp_dir().join(format!("spacewise-e57-{}.e57", std::process::id()));
-        std::fs::write(&p, &bytes).unwrap();
+        let p = crate::scratch::Scratch::file("e57", "t.e57", &bytes);
         let mut back = PointCloud::default();
         read_path(
             &p,
@@ -442,8 +441,7 @@ mod tests {
         let mut bytes = Vec::new();
         let names = ["scan_1".to_string(), "scan_2".to_string()];
         write_scans(&mut bytes, &c, None, &[0, 0, 1], &names, Some(&stations)).unwrap();
-        let p = std::env::temp_dir().join(format!("spacewise-e57-raw-{}.e57", std::process::id()));
-        std::fs::write(&p, &bytes).unwrap();
+        let p = crate::scratch::Scratch::file("e57-raw", "t.e57", &bytes);
         assert_eq!(
             poses(&p).unwrap(),
             vec![Some(stations[0]), Some(stations[1])]

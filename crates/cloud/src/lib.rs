@@ -29,6 +29,9 @@ pub mod pcd;
 pub mod ply;
 pub mod points;
 pub mod s3dis;
+#[cfg(test)]
+#[path = "../../../tests/scratch/mod.rs"]
+pub(crate) mod scratch;
 pub mod sources;
 pub mod stations;
 pub mod text;

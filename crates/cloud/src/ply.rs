@@ -507,10 +507,8 @@ mod tests {
     use crate::Class;
     use spacewise_model::Label;
 
-    fn tmp(name: &str, bytes: &[u8]) -> std::path::PathBuf {
-        let p = std::env::temp_dir().join(format!("spacewise-ply-{}-{name}", std::process::id()));
-        std::fs::write(&p, bytes).unwrap();
-        p
+    fn tmp(name: &str, bytes: &[u8]) -> crate::scratch::Scratch {
+        crate::scratch::Scratch::file(&format!("ply-{name}"), name, bytes)
     }
 
     #[test]

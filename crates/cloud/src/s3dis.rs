@@ -148,9 +148,8 @@ fn read_file(
 mod tests {
     use super::*;
 
-    fn area(name: &str, rooms: &[(&str, Vec<(&str, &str)>)]) -> PathBuf {
-        let d = std::env::temp_dir().join(format!("spacewise-s3dis-{}-{name}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&d);
+    fn area(name: &str, rooms: &[(&str, Vec<(&str, &str)>)]) -> crate::scratch::Scratch {
+        let d = crate::scratch::Scratch::new(&format!("s3dis-{name}"));
         for (room, files) in rooms {
             let a = d.join(room).join("Annotations");
             std::fs::create_dir_all(&a).unwrap();

@@ -141,12 +141,8 @@ mod tests {
     use super::*;
     use crate::Role;
 
-    fn dir(name: &str) -> PathBuf {
-        let d =
-            std::env::temp_dir().join(format!("spacewise-sources-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&d);
-        std::fs::create_dir_all(&d).unwrap();
-        d
+    fn dir(name: &str) -> crate::scratch::Scratch {
+        crate::scratch::Scratch::new(&format!("sources-{name}"))
     }
 
     #[test]

@@ -8,5 +8,8 @@ pub mod glb;
 pub mod ifc;
 pub mod outputs;
 pub mod sanitize;
+#[cfg(test)]
+#[path = "../../../tests/scratch/mod.rs"]
+pub(crate) mod scratch;
 pub mod step;
 pub mod svg;
