@@ -2,7 +2,9 @@
 //! playwright-core through `scripts/check_report.js`) opens the demo's report and the report of
 //! `eval --report` from `file://`, and checks that no console error is printed, that the walls
 //! and rooms tables have one row per element, that clicking a wall on the plan shows its
-//! thickness, that the 3D view starts, and that neither view is blank.
+//! thickness, that the 3D view starts, that neither view is blank, and, at 1600×1000,
+//! 1200×1100 and 800×1400, that every wall's points are drawn within 2 px of the wall (the
+//! canvas of points and the SVG of walls in one transform).
 //!
 //! The browser and playwright-core come from `scripts/setup-checkers.sh` (which `.ci/run`
 //! calls). Without them the test fails in CI and, elsewhere, says loudly that it checked

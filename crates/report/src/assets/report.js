@@ -337,18 +337,26 @@
     world.setAttribute('transform', matrix);
     under.setAttribute('transform', matrix);
     // Points, written straight into the pixels (a few milliseconds for 200 000 points); each
-    // hit on a pixel makes it more opaque.
+    // hit on a pixel makes it more opaque. One transform for both layers: the points go
+    // through the walls' own screen matrix (the SVG's, as the browser lays it out), then into
+    // the canvas's pixels by the canvas's own box, so that no difference between the two
+    // elements' sizes, scaling or rounding can move the points off the plan.
+    const M = world.getScreenCTM(), cr = canvas.getBoundingClientRect();
     const img = ctx.createImageData(W, H), d = img.data;
     const cols = P.names.map((name) => {
       const c = CLASS_COLOURS[name] || '#777';
       return layers.classes[name] ? [parseInt(c.slice(1, 3), 16), parseInt(c.slice(3, 5), 16), parseInt(c.slice(5, 7), 16)] : null;
     });
     const size = view.s * dpr > 120 ? 2 : 1;
-    const sx = view.s * dpr, ox = (view.w / 2 - view.cx * view.s) * dpr, oy = (view.h / 2 + view.cy * view.s) * dpr;
-    for (let i = 0; i < P.n; i++) {
+    const kx = cr.width > 0 ? W / cr.width : 0, ky = cr.height > 0 ? H / cr.height : 0;
+    // Canvas pixels of local (x, y): [xa x + xc y + xe, yb x + yd y + yf].
+    const xa = M ? M.a * kx : 0, xc = M ? M.c * kx : 0, xe = M ? (M.e - cr.left) * kx : 0;
+    const yb = M ? M.b * ky : 0, yd = M ? M.d * ky : 0, yf = M ? (M.f - cr.top) * ky : 0;
+    for (let i = 0; M && kx && ky && i < P.n; i++) {
       const c = cols[P.cls[i]];
       if (!c) continue;
-      const px = (P.x[i] * sx + ox) | 0, py = (oy - P.y[i] * sx) | 0;
+      const x = P.x[i], y = P.y[i];
+      const px = Math.floor(xa * x + xc * y + xe), py = Math.floor(yb * x + yd * y + yf);
       if (px < 0 || py < 0 || px >= W - 1 || py >= H - 1) continue;
       for (let dy = 0; dy < size; dy++) for (let dx = 0; dx < size; dx++) {
         const k = ((py + dy) * W + px + dx) * 4;
