@@ -109,19 +109,7 @@ impl LinePoly {
     }
 
     pub fn bbox(&self) -> Rect {
-        let mut r = Rect {
-            x0: f64::INFINITY,
-            y0: f64::INFINITY,
-            x1: f64::NEG_INFINITY,
-            y1: f64::NEG_INFINITY,
-        };
-        for p in self.vertices() {
-            r.x0 = r.x0.min(p[0]);
-            r.y0 = r.y0.min(p[1]);
-            r.x1 = r.x1.max(p[0]);
-            r.y1 = r.y1.max(p[1]);
-        }
-        r
+        Rect::around(self.vertices())
     }
 
     pub fn contains(&self, p: [f64; 2]) -> bool {

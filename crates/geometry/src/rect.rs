@@ -27,6 +27,23 @@ impl Rect {
             y1: y0 + h,
         }
     }
+    /// The smallest box around `points` (inverted, from +inf to -inf, around none).
+    pub fn around(points: impl IntoIterator<Item = [f64; 2]>) -> Rect {
+        let mut r = Rect {
+            x0: f64::INFINITY,
+            y0: f64::INFINITY,
+            x1: f64::NEG_INFINITY,
+            y1: f64::NEG_INFINITY,
+        };
+        for p in points {
+            r.x0 = r.x0.min(p[0]);
+            r.y0 = r.y0.min(p[1]);
+            r.x1 = r.x1.max(p[0]);
+            r.y1 = r.y1.max(p[1]);
+        }
+        r
+    }
+
     /// Area shared with another box.
     pub fn overlap(&self, o: &Rect) -> f64 {
         let w = self.x1.min(o.x1) - self.x0.max(o.x0);

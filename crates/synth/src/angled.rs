@@ -772,19 +772,7 @@ impl AngledPlan {
 
     /// The plan's bounding box.
     pub fn bbox(&self) -> Rect {
-        let mut r = Rect {
-            x0: f64::INFINITY,
-            y0: f64::INFINITY,
-            x1: f64::NEG_INFINITY,
-            y1: f64::NEG_INFINITY,
-        };
-        for p in self.rooms.iter().flat_map(|r| r.leaf.iter()) {
-            r.x0 = r.x0.min(p[0]);
-            r.y0 = r.y0.min(p[1]);
-            r.x1 = r.x1.max(p[0]);
-            r.y1 = r.y1.max(p[1]);
-        }
-        r
+        Rect::around(self.rooms.iter().flat_map(|r| r.leaf.iter().copied()))
     }
 
     /// The reference model and adjacency.
