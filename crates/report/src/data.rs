@@ -158,7 +158,8 @@ pub(crate) fn base64(bytes: &[u8]) -> String {
 
 /// The ids of the model's elements a warning names, in the model's order (spaces, walls,
 /// openings): ids as written (`W3`, `S2`, `O1`), and spaces by their input label after
-/// "space", "spaces", "room", "rooms" or a colon (`spaces 1, 4 fell back`, `space Room 2:`).
+/// "space", "spaces", "room", "rooms" or a colon (`spaces 1 (91.0 %), 4 (88.2 %) have`,
+/// `space Room 2:`).
 ///
 /// ```
 /// use spacewise_model::{Label, Model, Space};
@@ -166,7 +167,7 @@ pub(crate) fn base64(bytes: &[u8]) -> String {
 /// for (id, l) in [("S1", 1), ("S2", 4), ("S3", 14)] {
 ///     m.spaces.push(Space::new(id, Label::Int(l), vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]], 0.0, 2.5));
 /// }
-/// let w = "reliability below 95 %: spaces 1, 4 fell back to their own extents";
+/// let w = "reliability below 95 %: spaces 1 (91.0 %), 4 (88.2 %) have fewer of their labelled points inside their boxes";
 /// assert_eq!(spacewise_report::mentions(w, &m), ["S1", "S2"]);
 /// assert_eq!(spacewise_report::mentions("S3 and W9 overlap", &m), ["S3"]);
 /// ```
