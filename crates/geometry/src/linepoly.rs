@@ -52,7 +52,7 @@ impl LineEdge {
 /// A simple counter-clockwise polygon as the lines of its edges.
 ///
 /// ```
-/// use spacewise_pipeline::geometry::{Dir, LinePoly, Rect, RectPoly};
+/// use spacewise_geometry::{Dir, LinePoly, Rect, RectPoly};
 /// let box_ = RectPoly::from_rect(&Rect { x0: 0.0, y0: 0.0, x1: 4.0, y1: 3.0 });
 /// let p = LinePoly::from_rectpoly(&box_, 0.0);
 /// assert_eq!(p.vertices(), box_.vertices());
@@ -109,19 +109,7 @@ impl LinePoly {
     }
 
     pub fn bbox(&self) -> Rect {
-        let mut r = Rect {
-            x0: f64::INFINITY,
-            y0: f64::INFINITY,
-            x1: f64::NEG_INFINITY,
-            y1: f64::NEG_INFINITY,
-        };
-        for p in self.vertices() {
-            r.x0 = r.x0.min(p[0]);
-            r.y0 = r.y0.min(p[1]);
-            r.x1 = r.x1.max(p[0]);
-            r.y1 = r.y1.max(p[1]);
-        }
-        r
+        Rect::around(self.vertices())
     }
 
     pub fn contains(&self, p: [f64; 2]) -> bool {

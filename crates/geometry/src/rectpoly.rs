@@ -12,7 +12,7 @@ use std::collections::BTreeMap;
 /// (`x = c[k]`) otherwise; vertex `k` is where edge `k-1` meets edge `k`.
 ///
 /// ```
-/// use spacewise_pipeline::geometry::{Rect, RectPoly};
+/// use spacewise_geometry::{Rect, RectPoly};
 /// let p = RectPoly::from_rect(&Rect { x0: 0.0, y0: 0.0, x1: 4.0, y1: 3.0 });
 /// assert_eq!(p.vertices(), vec![[0.0, 0.0], [4.0, 0.0], [4.0, 3.0], [0.0, 3.0]]);
 /// assert_eq!(p.area(), 12.0);
@@ -67,20 +67,7 @@ impl RectPoly {
     }
 
     pub fn bbox(&self) -> Rect {
-        let v = self.vertices();
-        let mut r = Rect {
-            x0: f64::INFINITY,
-            y0: f64::INFINITY,
-            x1: f64::NEG_INFINITY,
-            y1: f64::NEG_INFINITY,
-        };
-        for p in v {
-            r.x0 = r.x0.min(p[0]);
-            r.y0 = r.y0.min(p[1]);
-            r.x1 = r.x1.max(p[0]);
-            r.y1 = r.y1.max(p[1]);
-        }
-        r
+        Rect::around(self.vertices())
     }
 
     pub fn edge(&self, k: usize) -> Edge {
