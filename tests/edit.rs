@@ -9,6 +9,7 @@
 mod scratch;
 use scratch::Scratch;
 mod common;
+mod unchecked;
 
 use geo::{Area, BooleanOps};
 use proptest::prelude::*;

@@ -9,6 +9,7 @@
 mod scratch;
 use scratch::Scratch;
 mod common;
+mod unchecked;
 
 use std::process::Command;
 

@@ -7,6 +7,7 @@
 //! Mounting a tmpfs needs root; without it the disk-full test says so loudly and fails in CI.
 
 mod scratch;
+mod unchecked;
 use scratch::Scratch;
 use std::collections::BTreeMap;
 use std::os::unix::process::ExitStatusExt;
@@ -226,12 +227,9 @@ impl Drop for Tmpfs {
 
 /// Says loudly why a fault could not be set up; in CI that is a failure.
 fn loud(why: &str) {
-    eprintln!(
-        "\n!!!!!!!! disk-full test NOT RUN: {why} (it needs root to mount a tmpfs) !!!!!!!!\n"
-    );
-    assert!(
-        std::env::var("CI").is_err(),
-        "CI must run the disk-full test: {why}"
+    unchecked::unchecked(
+        "the disk-full test",
+        &format!("{why} (it needs root to mount a tmpfs)"),
     );
 }
 
@@ -473,10 +471,9 @@ fn what_is_not_a_writable_regular_file_is_refused() {
             &m.file_type()
         ));
     } else {
-        eprintln!("\n!!!!!!!! mknod failed (not root?): the device refusal NOT tested !!!!!!!!\n");
-        assert!(
-            std::env::var("CI").is_err(),
-            "CI must test the device refusal"
+        unchecked::unchecked(
+            "the refusal of a device as output",
+            "mknod failed (not root?)",
         );
     }
     let fifo = d.join("fifo.ifc");

@@ -16,6 +16,7 @@
 #[allow(dead_code)]
 mod common;
 mod scratch;
+mod unchecked;
 use scratch::Scratch;
 
 use spacewise_model::{Model, OpeningKind};

@@ -12,6 +12,7 @@
 //! fail in CI.
 
 mod scratch;
+mod unchecked;
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
@@ -396,11 +397,10 @@ fn checker(what: &str) -> Option<PathBuf> {
     if p.exists() {
         return Some(p);
     }
-    assert!(
-        std::env::var("CI").is_err(),
-        "CI must provide {what}: run scripts/setup-checkers.sh"
+    unchecked::unchecked(
+        &format!("odd models with {what}"),
+        "the checker is not installed (run scripts/setup-checkers.sh)",
     );
-    eprintln!("\n!!!!!!!! {what} checker not installed: odd models NOT validated; run scripts/setup-checkers.sh !!!!!!!!\n");
     None
 }
 

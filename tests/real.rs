@@ -8,6 +8,7 @@
 
 #[allow(dead_code)]
 mod common;
+mod unchecked;
 
 use spacewise_cloud::{ClassMap, PointCloud, ReadOptions, Role};
 use spacewise_eval::annotated::{self, AnnotatedRoom};

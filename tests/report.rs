@@ -11,6 +11,7 @@
 //! nothing. `SPACEWISE_UPDATE_DOCS=1` copies the screenshots to `docs/` for the README.
 
 mod scratch;
+mod unchecked;
 use scratch::Scratch;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -68,12 +69,9 @@ fn check(report: &Path, model: &Path, out: &Path) -> serde_json::Value {
 #[test]
 fn reports_work_in_headless_chromium() {
     if let Err(missing) = browser() {
-        assert!(
-            std::env::var("CI").is_err(),
-            "CI must provide Chromium and playwright-core ({missing}): run scripts/setup-checkers.sh"
-        );
-        eprintln!(
-            "\n!!! report.html NOT CHECKED in a browser: {missing}.\n!!! Run `bash scripts/setup-checkers.sh` (Debian's chromium, playwright-core in .tools/).\n"
+        unchecked::unchecked(
+            "report.html in a browser",
+            &format!("{missing} (run scripts/setup-checkers.sh: Debian's chromium, playwright-core in .tools/)"),
         );
         return;
     }

@@ -16,11 +16,10 @@ pub fn ifc_python(what: &str) -> Option<PathBuf> {
         }
     };
     if found.is_none() {
-        assert!(
-            std::env::var("CI").is_err(),
-            "CI must provide IfcOpenShell: run scripts/setup-checkers.sh"
+        crate::unchecked::unchecked(
+            what,
+            "IfcOpenShell not installed (run scripts/setup-checkers.sh)",
         );
-        eprintln!("IfcOpenShell not installed: run scripts/setup-checkers.sh to check {what}");
     }
     found
 }
