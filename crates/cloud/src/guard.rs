@@ -94,6 +94,17 @@ impl Thinner {
         }
     }
 
+    /// Whether it keeps each of the next `n` points (as `n` calls of [`Thinner::keep`] would
+    /// say), and if so counts them; `false` (nothing counted) when it keeps only some.
+    pub fn keep_run(&mut self, n: usize) -> bool {
+        if self.stride != 1 {
+            return false;
+        }
+        self.seen += n;
+        self.kept += n;
+        true
+    }
+
     /// Whether to keep the next point of the stream.
     pub fn keep(&mut self) -> bool {
         let k = self.seen.is_multiple_of(self.stride);

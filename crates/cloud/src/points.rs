@@ -232,7 +232,12 @@ impl PointCloud {
     }
 
     pub(crate) fn note_unknown(&mut self, code: &str) {
-        *self.unknown_codes.entry(code.to_string()).or_insert(0) += 1;
+        match self.unknown_codes.get_mut(code) {
+            Some(n) => *n += 1,
+            None => {
+                self.unknown_codes.insert(code.to_string(), 1);
+            }
+        }
     }
 }
 

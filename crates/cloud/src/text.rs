@@ -13,8 +13,10 @@ use crate::guard::{self, Thinner};
 use crate::{class::Class, ClassMap, CloudError, PointCloud, Role, NO_SPACE};
 use rayon::prelude::*;
 use spacewise_model::Label;
-use std::io::BufRead;
+use std::io::{BufRead, Read};
 use std::path::Path;
+
+mod chunk;
 
 /// One column of a text layout.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -24,7 +26,13 @@ pub enum Column {
     Z,
     Class,
     Space,
-    /// Any other column (colour, intensity, ...), ignored.
+    /// A scanner's intensity (PTS, XYZ), read past.
+    Intensity,
+    /// Colour (PTS, XYZ), read past.
+    Red,
+    Green,
+    Blue,
+    /// Any other column, ignored.
     Skip,
 }
 
@@ -37,6 +45,10 @@ impl Column {
             Column::Z => "z",
             Column::Class => "class",
             Column::Space => "space",
+            Column::Intensity => "intensity",
+            Column::Red => "r",
+            Column::Green => "g",
+            Column::Blue => "b",
             Column::Skip => "(skipped)",
         }
     }
@@ -131,6 +143,10 @@ fn column_of_name(name: &str, class_field: Option<&str>, space_field: Option<&st
         "x" => Column::X,
         "y" => Column::Y,
         "z" => Column::Z,
+        "intensity" => Column::Intensity,
+        "r" | "red" => Column::Red,
+        "g" | "green" => Column::Green,
+        "b" | "blue" => Column::Blue,
         _ if class_field.is_none() && CLASS_NAMES.contains(&n.as_str()) => Column::Class,
         _ if space_field.is_none() && SPACE_NAMES.contains(&n.as_str()) => Column::Space,
         _ => Column::Skip,
@@ -211,26 +227,73 @@ pub fn read_str_fed(
     read_fed(text.as_bytes(), Path::new(name), opts, classes, cloud, sink)
 }
 
-enum SpaceTok {
-    None,
-    Int(i64),
-    Text(String),
+/// What a file's extension says its columns are when it has no header.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    /// `.txt`, `.csv`, `.asc`, ...: `x y z class` and the like, by the role.
+    Labelled,
+    /// Leica PTS (`.pts`): lines of a lone integer are point counts; `x y z`, `x y z
+    /// intensity`, `x y z r g b` or `x y z intensity r g b`.
+    Pts,
+    /// `.xyz`: the same columns as PTS, without the counts.
+    Xyz,
 }
 
-struct Row {
-    p: [f64; 3],
-    class: Class,
-    unknown_code: bool,
-    space: SpaceTok,
+impl Kind {
+    fn of(path: &Path) -> Kind {
+        match crate::sources::extension(path).as_str() {
+            "pts" => Kind::Pts,
+            "xyz" => Kind::Xyz,
+            _ => Kind::Labelled,
+        }
+    }
 }
 
+/// How a file's lines are read: its columns, their delimiter, and where that was decided.
 struct Layout {
     cols: Vec<Column>,
     delim: Delim,
     ix: [usize; 3],
     class: Option<usize>,
     space: Option<usize>,
+    /// Columns a line needs (up to the last one read).
     width: usize,
+    /// Which of x, y, z, class and space each of the first `width` columns is.
+    slots: Vec<u8>,
+    /// A layout guessed from the first line's columns: every line must have as many.
+    exact: Option<usize>,
+    /// Where the columns were taken from ("taken from line 2", ...).
+    source: String,
+    /// Lines of a lone integer are point counts (PTS).
+    counts: bool,
+    /// Class codes `0..chunk::CODES`: their class, and whether the map knows them.
+    codes: Vec<(Class, bool)>,
+}
+
+impl Layout {
+    /// The message for a line of `n` columns that does not fit.
+    fn count_error(&self, n: usize) -> String {
+        let names = |k: usize| -> String {
+            self.cols[..k.min(self.cols.len())]
+                .iter()
+                .map(|c| c.name())
+                .collect::<Vec<_>>()
+                .join(" ")
+        };
+        match self.exact {
+            Some(e) if n >= self.width => format!(
+                "expected {e} columns ({}, {}), found {n}",
+                names(e),
+                self.source
+            ),
+            _ => format!(
+                "expected at least {} columns ({}, {}), found {n}",
+                self.width,
+                names(self.width),
+                self.source
+            ),
+        }
+    }
 }
 
 /// Reads any buffered text source.
@@ -244,9 +307,18 @@ pub fn read<R: BufRead>(
     read_fed(reader, path, opts, classes, cloud, None)
 }
 
-/// [`read`], each run of points handed on to `sink` once read: after each batch of lines,
-/// while the next is read (see [`crate::feed`]; a thinning of points already handed on
+/// Bytes read at a time: a block's whole lines are cut into chunks parsed in parallel.
+const BLOCK: usize = 16 << 20;
+/// Bytes of a chunk (about; cut at a line's end). Runs are thinned and handed on after each.
+const CHUNK: usize = 1 << 20;
+
+/// [`read`], each run of points handed on to `sink` once read: after each chunk of lines,
+/// while the next are read (see [`crate::feed`]; a thinning of points already handed on
 /// invalidates it).
+///
+/// The source is read in blocks of 16 MiB; a block's whole lines are cut into chunks of about
+/// 1 MiB, parsed in parallel into columns (no allocation per line), then appended in order.
+/// An error is the first bad line's in the file's order, whatever the chunks' timing.
 pub fn read_fed<R: BufRead>(
     mut reader: R,
     path: &Path,
@@ -255,56 +327,46 @@ pub fn read_fed<R: BufRead>(
     cloud: &mut PointCloud,
     sink: Option<&mut dyn RunSink>,
 ) -> Result<(), CloudError> {
-    const BATCH: usize = 1 << 16;
-    const BATCH_BYTES: usize = 16 << 20;
-    let mut layout: Option<Layout> = None;
-    let mut batch: Vec<(usize, String)> = Vec::with_capacity(BATCH);
-    let mut bytes = 0;
+    let kind = Kind::of(path);
+    let mut r = Reader {
+        path,
+        opts,
+        classes,
+        kind,
+        layout: None,
+        thin: Thinner::new(opts.max_points),
+        start: cloud.len(),
+        cache: None,
+        pool: Vec::new(),
+    };
+    let mut buf: Vec<u8> = Vec::new();
+    // Lines before `buf[0]`.
     let mut line_no = 0usize;
-    let mut buf = Vec::new();
-    let mut thin = Thinner::new(opts.max_points);
-    let start = cloud.len();
-    crate::feed::with_feeder(sink, start, |mut feeder| {
-        // After a batch: thinned (which invalidates what was handed on), then handed on.
-        let mut after = |cloud: &mut PointCloud, thin: &mut Thinner| {
-            let halved = thin.trim(cloud, start);
-            if let Some(f) = feeder.as_deref_mut() {
-                if halved {
-                    f.invalidate();
-                }
-                f.feed(crate::feed::Columns::of(cloud));
-            }
-        };
+    crate::feed::with_feeder(sink, r.start, |mut feeder| {
         loop {
-            if !guard::read_line(&mut reader, &mut buf, path, line_no + 1)? {
+            let want = BLOCK.saturating_sub(buf.len());
+            buf.reserve(want);
+            let got = std::io::Read::by_ref(&mut reader)
+                .take(want as u64)
+                .read_to_end(&mut buf)
+                .map_err(|e| CloudError::Io {
+                    path: path.to_path_buf(),
+                    source: e,
+                })?;
+            let eof = got < want;
+            let end = if eof {
+                buf.len()
+            } else {
+                memchr::memrchr(b'\n', &buf).map_or(0, |i| i + 1)
+            };
+            line_no += r.block(&buf[..end], line_no, cloud, feeder.as_deref_mut())?;
+            buf.drain(..end);
+            if eof {
                 break;
             }
-            line_no += 1;
-            let line = guard::text(&buf);
-            if is_comment(line) {
-                continue;
+            if buf.len() > guard::MAX_LINE {
+                return Err(r.parse_err(line_no + 1, chunk::check_line(&buf, false).unwrap_err()));
             }
-            if layout.is_none() {
-                let (l, header) = detect_layout(line, line_no, path, opts)?;
-                layout = Some(l);
-                if header {
-                    continue;
-                }
-            }
-            let line = line.trim_end().to_string();
-            bytes += line.len();
-            batch.push((line_no, line));
-            if batch.len() == BATCH || bytes >= BATCH_BYTES {
-                if let Some(l) = &layout {
-                    flush(&mut batch, l, path, classes, cloud, &mut thin)?;
-                }
-                after(cloud, &mut thin);
-                bytes = 0;
-            }
-        }
-        if let Some(l) = &layout {
-            flush(&mut batch, l, path, classes, cloud, &mut thin)?;
-            after(cloud, &mut thin);
         }
         if let Some(f) = feeder {
             f.finish(crate::feed::Columns::of(cloud));
@@ -313,11 +375,195 @@ pub fn read_fed<R: BufRead>(
     })
 }
 
+/// The text reader's state between blocks.
+struct Reader<'o> {
+    path: &'o Path,
+    opts: &'o TextOptions,
+    classes: &'o ClassMap,
+    kind: Kind,
+    layout: Option<Layout>,
+    thin: Thinner,
+    /// The cloud's length before the read.
+    start: usize,
+    /// The last space label interned, and its index.
+    cache: Option<(Label, u32)>,
+    /// The chunks' columns, used again block after block.
+    pool: Vec<chunk::Chunk>,
+}
+
+impl Reader<'_> {
+    fn parse_err(&self, line: usize, message: String) -> CloudError {
+        CloudError::Parse {
+            path: self.path.to_path_buf(),
+            line,
+            message,
+        }
+    }
+
+    /// Reads whole lines (the last one's `\n` may be missing at the file's end), the first of
+    /// which is line `base + 1`; returns how many there were.
+    fn block(
+        &mut self,
+        text: &[u8],
+        base: usize,
+        cloud: &mut PointCloud,
+        mut feeder: Option<&mut crate::feed::Feeder<'_>>,
+    ) -> Result<usize, CloudError> {
+        let mut pos = 0;
+        let mut line_no = base;
+        // The layout from the first line that is not a comment (nor a PTS count).
+        while self.layout.is_none() && pos < text.len() {
+            let (end, next, nl) = chunk::line_at(text, pos);
+            let line = chunk::check_line(&text[pos..end], nl)
+                .map_err(|m| self.parse_err(line_no + 1, m))?;
+            if is_comment(line) || (self.kind == Kind::Pts && chunk::is_count(line)) {
+                pos = next;
+                line_no += 1;
+                continue;
+            }
+            let (l, header) = detect_layout(
+                line,
+                line_no + 1,
+                self.path,
+                self.opts,
+                self.kind,
+                self.classes,
+            )?;
+            self.layout = Some(l);
+            if header {
+                pos = next;
+                line_no += 1;
+            }
+        }
+        let Some(l) = &self.layout else {
+            return Ok(line_no - base);
+        };
+        let rest = &text[pos..];
+        let mut cuts = vec![0];
+        while let Some(&at) = cuts.last() {
+            if at + CHUNK >= rest.len() {
+                break;
+            }
+            let (_, next, _) = chunk::line_at(rest, at + CHUNK);
+            cuts.push(next);
+        }
+        cuts.push(rest.len());
+        cuts.dedup();
+        let classes = self.classes;
+        let mut pool = std::mem::take(&mut self.pool);
+        pool.resize_with(pool.len().max(cuts.len() - 1), Default::default);
+        pool.par_iter_mut()
+            .zip(cuts.par_windows(2))
+            .for_each(|(c, w)| chunk::parse(&rest[w[0]..w[1]], l, classes, c));
+        for (c, w) in pool.iter().zip(cuts.windows(2)) {
+            if let Some((k, m)) = &c.err {
+                let e = self.parse_err(line_no + k, m.clone());
+                self.pool = pool;
+                return Err(e);
+            }
+            line_no += c.lines;
+            self.append(c, &rest[w[0]..w[1]], cloud);
+            // Thinned (which invalidates what was handed on), then handed on.
+            let halved = self.thin.trim(cloud, self.start);
+            if let Some(f) = feeder.as_deref_mut() {
+                if halved {
+                    f.invalidate();
+                }
+                f.feed(crate::feed::Columns::of(cloud));
+            }
+        }
+        self.pool = pool;
+        Ok(line_no - base)
+    }
+
+    /// Appends a chunk's points that the thinner keeps.
+    fn append(&mut self, c: &chunk::Chunk, text: &[u8], cloud: &mut PointCloud) {
+        let n = c.x.len();
+        let mut unknown = c.unknown.iter().peekable();
+        if self.thin.keep_run(n) {
+            cloud.x.extend_from_slice(&c.x);
+            cloud.y.extend_from_slice(&c.y);
+            cloud.z.extend_from_slice(&c.z);
+            cloud.class.extend_from_slice(&c.class);
+            if c.space.is_empty() {
+                cloud.space.resize(cloud.space.len() + n, NO_SPACE);
+            } else {
+                cloud.space.reserve(n);
+                for t in &c.space {
+                    let s = self.space(*t, text, cloud);
+                    cloud.space.push(s);
+                }
+            }
+            for (_, tok) in unknown {
+                cloud.note_unknown(tok.get(text));
+            }
+            return;
+        }
+        for i in 0..n {
+            let keep = self.thin.keep();
+            let noted = unknown.next_if(|u| u.0 == i);
+            if !keep {
+                continue;
+            }
+            if let Some((_, tok)) = noted {
+                cloud.note_unknown(tok.get(text));
+            }
+            let s = match c.space.get(i) {
+                Some(t) => self.space(*t, text, cloud),
+                None => NO_SPACE,
+            };
+            cloud.push([c.x[i], c.y[i], c.z[i]], c.class[i], s);
+        }
+    }
+
+    /// A space token's index in the cloud's labels.
+    fn space(&mut self, t: chunk::SpaceTok, text: &[u8], cloud: &mut PointCloud) -> u32 {
+        let label = match t {
+            chunk::SpaceTok::None => return NO_SPACE,
+            chunk::SpaceTok::Int(v) => {
+                if let Some((Label::Int(c), i)) = &self.cache {
+                    if *c == v {
+                        return *i;
+                    }
+                }
+                Label::Int(v)
+            }
+            chunk::SpaceTok::Text(s) => {
+                let s = s.get(text);
+                if let Some((Label::Text(c), i)) = &self.cache {
+                    if c == s {
+                        return *i;
+                    }
+                }
+                Label::Text(s.to_string())
+            }
+        };
+        let i = cloud.labels.intern(label.clone());
+        self.cache = Some((label, i));
+        i
+    }
+}
+
+/// The columns a headerless raw scan's line of `n` columns holds (PTS and XYZ), named.
+fn scan_columns(n: usize) -> Vec<Column> {
+    use Column::*;
+    let mut cols = vec![X, Y, Z];
+    match n {
+        4 => cols.push(Intensity),
+        6 => cols.extend([Red, Green, Blue]),
+        7 => cols.extend([Intensity, Red, Green, Blue]),
+        _ => cols.resize(n.max(3), Skip),
+    }
+    cols
+}
+
 fn detect_layout(
     line: &str,
     line_no: usize,
     path: &Path,
     opts: &TextOptions,
+    kind: Kind,
+    classes: &ClassMap,
 ) -> Result<(Layout, bool), CloudError> {
     let delim = if line.contains(',') {
         Delim::Comma
@@ -335,9 +581,13 @@ fn detect_layout(
         path: path.to_path_buf(),
         message,
     };
+    let mut exact = None;
+    let source;
     let cols: Vec<Column> = if let Some(c) = &opts.columns {
+        source = "as given".to_string();
         c.clone()
     } else if is_header {
+        source = format!("named by the header on line {line_no}");
         // Tab-separated headers may hold names with spaces ("Segmentation Index").
         let names: Vec<&str> = if delim == Delim::Whitespace && line.contains('\t') {
             line.split('\t')
@@ -386,30 +636,60 @@ fn detect_layout(
         cols
     } else {
         let n = first.len();
+        exact = Some(n);
+        source = format!("taken from line {line_no}");
         use Column::*;
-        match (opts.role, n) {
-            (Role::Points, 3) => vec![X, Y, Z],
-            (Role::Points, 4) => vec![X, Y, Z, Class],
-            (_, 0..=3) => {
+        let mut cols = if kind != Kind::Labelled {
+            let ext = if kind == Kind::Pts { "pts" } else { "xyz" };
+            if n < 3 {
                 return Err(CloudError::Parse {
                     path: path.to_path_buf(),
                     line: line_no,
-                    message: format!("expected x y z and a label, found {n} columns"),
-                })
+                    message: format!("expected x y z (a .{ext} line is x y z, x y z intensity, x y z r g b or x y z intensity r g b), found {n} columns"),
+                });
             }
-            // x y z class space as written; more columns without a header are attributes
-            // (colour, intensity) of a raw scan.
-            (Role::Points, 5) => vec![X, Y, Z, Class, Space],
-            (Role::Points, _) => vec![X, Y, Z],
-            (Role::Semantic, _) => vec![X, Y, Z, Class],
-            (Role::Spaces, _) => vec![X, Y, Z, Space],
-            (Role::Combined, 4) => {
-                return Err(fmt_err(
-                    "4 columns but a combined cloud needs x y z class space: pass --columns x,y,z,class,space (or another layout), or use --semantic and --spaces".into(),
-                ))
+            let cols = scan_columns(n);
+            if opts.role != Role::Points {
+                let what = if opts.role == Role::Spaces {
+                    "space"
+                } else {
+                    "class"
+                };
+                let names: Vec<&str> = cols.iter().map(|c| c.name()).collect();
+                return Err(fmt_err(format!(
+                    "a .{ext} file without a header holds a raw scan: its {n} columns were taken to be {} (from line {line_no}), with no {what}; read it as a scan to be segmented (--cloud), or name its columns with --columns",
+                    names.join(" ")
+                )));
             }
-            (Role::Combined, _) => vec![X, Y, Z, Class, Space],
-        }
+            cols
+        } else {
+            match (opts.role, n) {
+                (Role::Points, 3) => vec![X, Y, Z],
+                (Role::Points, 4) => vec![X, Y, Z, Class],
+                (_, 0..=3) => {
+                    return Err(CloudError::Parse {
+                        path: path.to_path_buf(),
+                        line: line_no,
+                        message: format!("expected x y z and a label, found {n} columns"),
+                    })
+                }
+                // x y z class space as written; more columns without a header are attributes
+                // (colour, intensity) of a raw scan.
+                (Role::Points, 5) => vec![X, Y, Z, Class, Space],
+                (Role::Points, _) => vec![X, Y, Z],
+                (Role::Semantic, _) => vec![X, Y, Z, Class],
+                (Role::Spaces, _) => vec![X, Y, Z, Space],
+                (Role::Combined, 4) => {
+                    return Err(fmt_err(
+                        "4 columns but a combined cloud needs x y z class space: pass --columns x,y,z,class,space (or another layout), or use --semantic and --spaces".into(),
+                    ))
+                }
+                (Role::Combined, _) => vec![X, Y, Z, Class, Space],
+            }
+        };
+        // Every column named, those not read too.
+        cols.resize(n, Skip);
+        cols
     };
     let pos = |c: Column| cols.iter().position(|k| *k == c);
     let ix = [
@@ -426,126 +706,21 @@ fn detect_layout(
         return Err(fmt_err("the column layout has no space column".into()));
     }
     let width = ix.iter().copied().chain(class).chain(space).max().unwrap() + 1;
-    Ok((
-        Layout {
-            cols,
-            delim,
-            ix,
-            class,
-            space,
-            width,
-        },
-        is_header,
-    ))
-}
-
-fn parse_row(
-    line: &str,
-    line_no: usize,
-    l: &Layout,
-    path: &Path,
-    classes: &ClassMap,
-) -> Result<Row, CloudError> {
-    let err = |message: String| CloudError::Parse {
-        path: path.to_path_buf(),
-        line: line_no,
-        message,
-    };
-    let toks = split(line, l.delim);
-    if toks.len() < l.width {
-        let names: Vec<&str> = l.cols[..l.width.min(l.cols.len())]
-            .iter()
-            .map(|c| c.name())
-            .collect();
-        return Err(err(format!(
-            "expected at least {} columns ({}), found {}",
-            l.width,
-            names.join(" "),
-            toks.len()
-        )));
-    }
-    let mut p = [0.0; 3];
-    for (k, name) in ["x", "y", "z"].iter().enumerate() {
-        let t = toks[l.ix[k]];
-        let v: f64 = t
-            .parse()
-            .map_err(|_| err(format!("{name} coordinate {t:?} is not a number")))?;
-        if !v.is_finite() {
-            return Err(err(format!("{name} coordinate {t:?} is not finite")));
-        }
-        p[k] = v;
-    }
-    let (class, unknown_code) = match l.class {
-        None => (Class::Other, false),
-        Some(i) => {
-            let t = toks[i];
-            let c = classes.class_of_token(t).ok_or_else(|| {
-                err(format!(
-                    "class {t:?} is neither an integer code nor a class name"
-                ))
-            })?;
-            let unknown = c == Class::Other
-                && t.parse::<f64>()
-                    .map(|v| !classes.knows(v as i64))
-                    .unwrap_or(false);
-            (c, unknown)
-        }
-    };
-    let space = match l.space {
-        None => SpaceTok::None,
-        Some(i) => {
-            let t = toks[i].trim();
-            if t.is_empty() || t.eq_ignore_ascii_case("nan") || t.eq_ignore_ascii_case("none") {
-                SpaceTok::None
-            } else {
-                match Label::parse(t) {
-                    Label::Int(v) if v < 0 => SpaceTok::None,
-                    Label::Int(v) => SpaceTok::Int(v),
-                    Label::Text(s) => SpaceTok::Text(s),
-                }
-            }
-        }
-    };
-    Ok(Row {
-        p,
+    let mut l = Layout {
+        cols,
+        delim,
+        ix,
         class,
-        unknown_code,
         space,
-    })
-}
-
-fn flush(
-    batch: &mut Vec<(usize, String)>,
-    l: &Layout,
-    path: &Path,
-    classes: &ClassMap,
-    cloud: &mut PointCloud,
-    thin: &mut Thinner,
-) -> Result<(), CloudError> {
-    let path = path.to_path_buf();
-    let rows: Vec<Result<Row, CloudError>> = batch
-        .par_iter()
-        .map(|(n, line)| parse_row(line, *n, l, &path, classes))
-        .collect();
-    cloud.x.reserve(rows.len());
-    for (row, (_, line)) in rows.into_iter().zip(batch.iter()) {
-        let row = row?;
-        if !thin.keep() {
-            continue;
-        }
-        if row.unknown_code {
-            let tok = split(line, l.delim)[l.class.unwrap()].to_string();
-            cloud.note_unknown(&tok);
-        }
-        let space = match row.space {
-            SpaceTok::None => NO_SPACE,
-            SpaceTok::Int(v) => cloud.labels.intern(Label::Int(v)),
-            SpaceTok::Text(s) => cloud.labels.intern(Label::Text(s)),
-        };
-        cloud.push(row.p, row.class, space);
-    }
-    batch.clear();
-    Ok(())
+        width,
+        slots: Vec::new(),
+        exact,
+        source,
+        counts: kind == Kind::Pts,
+        codes: chunk::code_table(classes),
+    };
+    l.slots = chunk::slots(&l);
+    Ok((l, is_header))
 }
 
 #[cfg(test)]
@@ -553,15 +728,7 @@ mod tests {
     use super::*;
 
     fn read(text: &str, role: Role) -> Result<PointCloud, CloudError> {
-        let mut c = PointCloud::default();
-        read_str(
-            text,
-            "t.txt",
-            &TextOptions::new(role),
-            &ClassMap::thesis(),
-            &mut c,
-        )?;
-        Ok(c)
+        read_as(text, "t.txt", role)
     }
 
     #[test]
@@ -694,6 +861,173 @@ mod tests {
         assert!((500..=1000).contains(&c.len()), "{}", c.len());
         let k = c.x[1] - c.x[0];
         assert!(k >= 10.0 && c.x.windows(2).all(|w| w[1] - w[0] == k));
+    }
+
+    fn read_as(text: &str, name: &str, role: Role) -> Result<PointCloud, CloudError> {
+        let mut c = PointCloud::default();
+        read_str(
+            text,
+            name,
+            &TextOptions::new(role),
+            &ClassMap::thesis(),
+            &mut c,
+        )?;
+        Ok(c)
+    }
+
+    /// Issue 31: a Leica PTS export, its count line first, was refused.
+    #[test]
+    fn pts_files_are_raw_scans_with_their_counts_skipped() {
+        let t = "3\n12.5 3.25 1.5 -1024 200 180 160\n12.75 3.25 1.5 -998 201 181 161\n13 3.5 2 -1001 10 20 30\n";
+        let c = read_as(t, "scan.pts", Role::Points).unwrap();
+        assert_eq!(c.len(), 3);
+        assert_eq!((c.x[0], c.y[0], c.z[0]), (12.5, 3.25, 1.5));
+        assert_eq!(c.class, vec![Class::Other; 3], "the intensity is no class");
+        assert_eq!(c.space, vec![NO_SPACE; 3]);
+        assert!(c.unknown_codes.is_empty());
+        // Several scans in one file, each after its count; x y z intensity; x y z; x y z r g b.
+        let t = "2\n0 0 0 -5\n1 0 0 7\n1\n2 0 0 9\n";
+        let c = read_as(t, "two.pts", Role::Points).unwrap();
+        assert_eq!(c.x, vec![0.0, 1.0, 2.0]);
+        assert_eq!(c.class, vec![Class::Other; 3]);
+        let c = read_as("2\n0 0 0\n1 1 1\n", "xyz.pts", Role::Points).unwrap();
+        assert_eq!(c.len(), 2);
+        let c = read_as("1\n0 0 0 255 128 0\n", "rgb.pts", Role::Points).unwrap();
+        assert_eq!((c.len(), c.class[0]), (1, Class::Other));
+        // A line of other columns than the first point's says what they were taken to be.
+        let e = read_as("2\n0 0 0 -5 1 2 3\n1 0 0 -5\n", "bad.pts", Role::Points).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "bad.pts:3: expected 7 columns (x y z intensity r g b, taken from line 2), found 4"
+        );
+        // A labelled role cannot take a raw scan.
+        let e = read_as("2\n0 0 0 -5 1 2 3\n", "scan.pts", Role::Semantic).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "scan.pts: a .pts file without a header holds a raw scan: its 7 columns were taken to be x y z intensity r g b (from line 2), with no class; read it as a scan to be segmented (--cloud), or name its columns with --columns"
+        );
+        let e = read_as("5\n0 0\n", "short.pts", Role::Points).unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("short.pts:2: expected x y z (a .pts line is"),
+            "{e}"
+        );
+    }
+
+    /// Issue 31: XYZ files with intensity and colour had the intensity read as a class.
+    #[test]
+    fn xyz_files_with_intensity_and_colour_are_raw_scans() {
+        for (t, n) in [
+            ("0 0 0 3\n1 0 0 3\n", 2),
+            ("0 0 0 255 0 0\n1 0 0 255 0 0\n", 2),
+            ("0,0,0,0.5,255,0,0\n1,0,0,0.25,255,0,0\n", 2),
+        ] {
+            let c = read_as(t, "scan.xyz", Role::Points).unwrap();
+            assert_eq!(c.len(), n);
+            assert_eq!(c.class, vec![Class::Other; n], "{t:?}");
+            assert!(c.unknown_codes.is_empty());
+        }
+        let e = read_as("0 0 0 3\n1 0 0\n", "scan.xyz", Role::Points).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "scan.xyz:2: expected 4 columns (x y z intensity, taken from line 1), found 3"
+        );
+        // The same lines in a .txt are labelled, as S3DIS-like exports are.
+        let c = read_as("0 0 0 3\n1 0 0 3\n", "scan.txt", Role::Points).unwrap();
+        assert_eq!(c.class, vec![Class::Wall; 2]);
+        // A header names the columns whatever the extension.
+        let c = read_as("x y z class\n0 0 0 3\n", "labelled.xyz", Role::Semantic).unwrap();
+        assert_eq!(c.class, vec![Class::Wall]);
+    }
+
+    /// The error names what the columns were taken from: the first line, a header, or the
+    /// caller's layout.
+    #[test]
+    fn column_errors_say_where_the_columns_came_from() {
+        let e = read("# scan\n1 2 3 3\n0 0 0 3\n1 2 3 4 5 6 7\n", Role::Semantic).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "t.txt:4: expected 4 columns (x y z class, taken from line 2), found 7"
+        );
+        let e = read("x y z class\n1 2 3 3\n1 2\n", Role::Semantic).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "t.txt:3: expected at least 4 columns (x y z class, named by the header on line 1), found 2"
+        );
+        // With a header, more columns than it names are read past, as always.
+        let c = read("x y z class\n1 2 3 3 9\n", Role::Semantic).unwrap();
+        assert_eq!(c.len(), 1);
+    }
+
+    /// Lines with other Unicode spaces split and trim as `str` does; comments, blank lines and
+    /// CRLF anywhere.
+    #[test]
+    fn unicode_spaces_comments_and_crlf() {
+        let t = "x y z class\r\n\r\n  # a comment\r\n1\u{a0}2 3 3\u{2003}\r\n// another\n% and\n\t\n4 5 6 1\n7 8 9 0";
+        let c = read(t, Role::Semantic).unwrap();
+        assert_eq!(c.x, vec![1.0, 4.0, 7.0]);
+        assert_eq!(c.class, vec![Class::Wall, Class::Floor, Class::Ceiling]);
+        let t = "1;2;3;3\n4 ; 5;6 ;\u{a0}1\n";
+        let c = read(t, Role::Semantic).unwrap();
+        assert_eq!(c.class, vec![Class::Wall, Class::Floor]);
+    }
+
+    /// Many blocks and chunks: every point in order, the first error by line order, the same
+    /// cloud with a sink and with thinning as points come.
+    #[test]
+    fn large_files_read_in_order_with_the_first_error_by_line() {
+        let n = 1_500_000;
+        let mut t = String::from("x y z class space\n");
+        for i in 0..n {
+            use std::fmt::Write as _;
+            let _ = write!(
+                t,
+                "{}.25 {} {:.3} {} {}",
+                i,
+                i % 7,
+                i as f64 / 3.0,
+                i % 4,
+                i / 100_000
+            );
+            t.push_str(if i % 3 == 0 { "\r\n" } else { "\n" });
+            if i % 250_000 == 0 {
+                t.push_str("# a comment\n\n");
+            }
+        }
+        assert!(t.len() > 2 * BLOCK, "{}", t.len());
+        let c = read(&t, Role::Combined).unwrap();
+        assert_eq!(c.len(), n);
+        assert!(c.x.iter().enumerate().all(|(i, x)| *x == i as f64 + 0.25));
+        assert!(c
+            .class
+            .iter()
+            .enumerate()
+            .all(|(i, k)| *k == ClassMap::thesis().class_of_code((i % 4) as i64)));
+        assert_eq!(c.labels.len(), 15);
+        assert_eq!(c.labels.get(c.space[n - 1]), &Label::Int(14));
+        // Errors late in the file, the earlier one in a later chunk's text reported first.
+        let lines: Vec<&str> = t.split_inclusive('\n').collect();
+        let mut bad = lines.clone();
+        bad[1_200_000] = "1 2 oops 3 1\n";
+        bad[1_300_000] = "1 2\n";
+        let e = read(&bad.concat(), Role::Combined).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "t.txt:1200001: z coordinate \"oops\" is not a number"
+        );
+        // Thinned as it streams: every k-th point, as before.
+        let mut o = TextOptions::new(Role::Combined);
+        o.max_points = Some(100_000);
+        let mut thin = PointCloud::default();
+        read_str(&t, "t.txt", &o, &ClassMap::thesis(), &mut thin).unwrap();
+        let k = (thin.x[1] - thin.x[0]) as usize;
+        assert!(k.is_power_of_two() && thin.len() == n.div_ceil(k) && thin.len() <= 100_000);
+        assert!(thin.x.iter().enumerate().all(|(i, x)| *x == c.x[i * k]));
+        assert!(thin
+            .space
+            .iter()
+            .enumerate()
+            .all(|(i, s)| thin.labels.get(*s) == c.labels.get(c.space[i * k])));
     }
 
     #[test]
