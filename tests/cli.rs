@@ -502,3 +502,69 @@ fn synth_real_features_give_tall_windows_and_columns_in_the_reference() {
         "{heads:?}"
     );
 }
+
+/// Issue 31: a Leica PTS export (its point count first, then `x y z intensity r g b`) was
+/// refused, and the same lines in an XYZ file had their intensity read as a class. Both are
+/// raw scans now: `info` counts them, `reconstruct` segments them as an unlabelled PLY.
+#[test]
+fn pts_and_coloured_xyz_scans_are_segmented_and_reconstructed() {
+    let d = tmp("pts");
+    synth(&d, "3", &["--raw", "--formats", "txt"]);
+    let text = std::fs::read_to_string(d.join("cloud.txt")).unwrap();
+    let points: Vec<&str> = text.lines().skip(1).collect();
+    // As scanner software writes them: intensity, colour, CRLF; one scan per count line.
+    let half = points.len() / 2;
+    let mut pts = String::new();
+    for (k, part) in [&points[..half], &points[half..]].iter().enumerate() {
+        pts.push_str(&format!("{}\r\n", part.len()));
+        for (i, p) in part.iter().enumerate() {
+            pts.push_str(&format!(
+                "{p} {} {} {} {}\r\n",
+                -2047 + (i % 4000) as i32,
+                90 + k,
+                120,
+                140
+            ));
+        }
+    }
+    let xyz: String = points
+        .iter()
+        .map(|p| format!("{p} 0.25 200 180 160\n"))
+        .collect();
+    for (name, body) in [("scan.pts", pts), ("scan.xyz", xyz)] {
+        let f = write(&d, name, &body);
+        let o = run(&["info", &f]);
+        let out = String::from_utf8_lossy(&o.stdout);
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
+        assert!(
+            out.contains(&format!("{} points read", points.len())),
+            "{name}: {out}"
+        );
+        assert!(out.contains("spaces: 0"), "{name}: {out}");
+        let out_dir = d.join(format!("out-{name}"));
+        let o = run(&[
+            "reconstruct",
+            "--cloud",
+            &f,
+            "--out",
+            out_dir.to_str().unwrap(),
+        ]);
+        let (so, se) = (String::from_utf8_lossy(&o.stdout), stderr(&o));
+        assert!(o.status.success(), "{name}: {se}");
+        assert!(so.contains("segmented the cloud"), "{name}: {so}");
+        let m: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out_dir.join("model.json")).unwrap())
+                .unwrap();
+        assert!(m["walls"].as_array().unwrap().len() >= 4, "{name}");
+    }
+    // A line that does not fit says what the columns were taken to be.
+    let bad = write(&d, "bad.pts", "2\n0 0 0 -5 1 2 3\n1 0 0 -5\n");
+    let o = run(&["info", &bad]);
+    assert!(
+        stderr(&o).contains(
+            "bad.pts:3: expected 7 columns (x y z intensity r g b, taken from line 2), found 4"
+        ),
+        "{}",
+        stderr(&o)
+    );
+}

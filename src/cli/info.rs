@@ -25,11 +25,16 @@ pub fn run(a: &InfoArgs) -> Result<()> {
     let file = &a.file;
     let classes = class_map(a.classes.as_deref())?;
     let t = Instant::now();
-    // Read as a semantic cloud, taking a space field when there is one.
+    // Read as a semantic cloud, taking a space field when there is one; raw ASCII scans
+    // (`.pts`, `.xyz`) as coordinates, with what labels a header names.
+    let raw = matches!(
+        spacewise_cloud::sources::extension(file).as_str(),
+        "pts" | "xyz"
+    );
     let opts = ReadOptions {
         max_points: Some(25_000_000),
         space_from_scan: false,
-        role: Role::Semantic,
+        role: if raw { Role::Points } else { Role::Semantic },
         columns: None,
         class_field: a.class_field.clone(),
         space_field: a.space_field.clone(),

@@ -4,9 +4,14 @@
 //! column such as `class`/`label`/`classification`/`segmentation index`, a space column such as
 //! `space`/`room`/`space_id`). Without one, the role decides: `x y z class` for a semantic cloud,
 //! `x y z space` for a space-wise cloud and `x y z class space` for a combined one. Lines starting
-//! with `#`, `//` or `%` are comments. Lines are parsed in parallel, a batch at a time; a line
-//! longer than [`crate::guard::MAX_LINE`] or not UTF-8 is an error naming it, and past
-//! `max_points` the points are thinned evenly as the file streams.
+//! with `#`, `//` or `%` are comments. Without a header, a `.pts` or `.xyz` file is a raw scan
+//! (no labels) whose columns follow from their count (`x y z`, `x y z intensity`, `x y z r g b`,
+//! `x y z intensity r g b`), and in a `.pts` a line of a lone integer is a point count.
+//!
+//! The file is read in blocks, cut at line ends into chunks that are parsed in parallel into
+//! columns (no allocation per line; [`read_fed`]); a line longer than [`crate::guard::MAX_LINE`]
+//! or not UTF-8 is an error naming it, the first bad line in the file's order is the one
+//! reported, and past `max_points` the points are thinned evenly as the file streams.
 
 use crate::feed::RunSink;
 use crate::guard::{self, Thinner};
