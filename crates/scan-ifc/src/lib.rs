@@ -25,6 +25,7 @@ pub use stations::{default_stations, stations_at};
 use rayon::prelude::*;
 use spacewise_cloud::{Class, PointCloud, NO_SPACE};
 use spacewise_ifc::{Element, ElementClass, Read};
+use spacewise_model::{Label, Model};
 
 /// Why a scan could not be made.
 #[derive(Debug, thiserror::Error)]
@@ -170,8 +171,9 @@ pub struct Station {
 /// A simulated scan.
 #[derive(Debug, Clone)]
 pub struct Scan {
-    /// The points in world coordinates: class from the element hit, space (the spaces'
-    /// labels, as the reference names them) on the points [`ScanOptions::labels_on`] names.
+    /// The points in world coordinates: class from the element hit, space (the model's spaces
+    /// numbered 1, 2, ... in their order, as [`numbered`] labels them) on the points
+    /// [`ScanOptions::labels_on`] names.
     pub cloud: PointCloud,
     pub stations: Vec<Station>,
     /// Per point, the station (index into `stations`) that saw it.
@@ -278,15 +280,54 @@ pub fn bounds(elements: &[Element]) -> Option<([f64; 3], [f64; 3])> {
     (lo[0] <= hi[0]).then_some((lo, hi))
 }
 
+/// The model with its spaces labelled 1, 2, ... in their order, as a scan labels its points
+/// (the formats that carry a space per point store integers, and an IFC's space names are
+/// text), its adjacency with them: the reference a scan is scored against. Each space keeps
+/// its `GlobalId` as its id; [`space_names`] pairs the numbers with the names.
+pub fn numbered(model: &Model) -> Model {
+    let mut m = model.clone();
+    let number = |l: &Label| {
+        model
+            .spaces
+            .iter()
+            .position(|s| s.source_label == *l)
+            .map(|k| Label::Int(k as i64 + 1))
+    };
+    m.adjacency = model
+        .adjacency
+        .iter()
+        .filter_map(|[a, b]| {
+            let mut p = [number(a)?, number(b)?];
+            p.sort();
+            Some(p)
+        })
+        .collect();
+    for (k, s) in m.spaces.iter_mut().enumerate() {
+        s.source_label = Label::Int(k as i64 + 1);
+    }
+    m
+}
+
+/// Each space's number (as [`numbered`] and [`scan`] label it), id and name (its label in the
+/// IFC).
+pub fn space_names(model: &Model) -> Vec<(i64, String, String)> {
+    model
+        .spaces
+        .iter()
+        .enumerate()
+        .map(|(k, s)| (k as i64 + 1, s.id.clone(), s.source_label.to_string()))
+        .collect()
+}
+
 /// The adjacency of the model's spaces (pairs of labels) over their labels, as the
 /// pipeline takes it; the spaces of a model without any pair are all on their own.
-pub fn adjacency(model: &spacewise_model::Model) -> spacewise_cloud::Adjacency {
-    let labels: Vec<spacewise_model::Label> = model
+pub fn adjacency(model: &Model) -> spacewise_cloud::Adjacency {
+    let labels: Vec<Label> = model
         .spaces
         .iter()
         .map(|s| s.source_label.clone())
         .collect();
-    let at = |l: &spacewise_model::Label| labels.iter().position(|x| x == l);
+    let at = |l: &Label| labels.iter().position(|x| x == l);
     let pairs = model
         .adjacency
         .iter()
@@ -352,11 +393,8 @@ pub fn scan(
         })
         .collect();
     let mut cloud = PointCloud::default();
-    let ids: Vec<u32> = read
-        .model
-        .spaces
-        .iter()
-        .map(|s| cloud.labels.intern(s.source_label.clone()))
+    let ids: Vec<u32> = (0..read.model.spaces.len())
+        .map(|k| cloud.labels.intern(Label::Int(k as i64 + 1)))
         .collect();
     let step = o.step_deg.to_radians();
     let lowest = o.lowest_deg.to_radians();
@@ -470,7 +508,7 @@ fn cast(
 mod tests {
     use super::ray::tests::cuboid;
     use super::*;
-    use spacewise_model::{Label, Model, Space};
+    use spacewise_model::Space;
 
     fn element(id: &str, class: ElementClass, (v, t): (Vec<[f64; 3]>, Vec<[u32; 3]>)) -> Element {
         Element {
@@ -633,7 +671,7 @@ mod tests {
         assert!(of(Class::Floor) > 1000 && of(Class::Ceiling) > 1000 && of(Class::Wall) > 5000);
         assert!(of(Class::Door) > 100 && of(Class::Window) > 100);
         // floor points labelled with the space, the rest not
-        let label = s.cloud.labels.find(&Label::Int(7)).unwrap();
+        let label = s.cloud.labels.find(&Label::Int(1)).unwrap();
         for i in 0..s.cloud.len() {
             let floor = s.cloud.class[i] == Class::Floor;
             assert_eq!(s.cloud.space[i] == label, floor, "point {i}");
@@ -726,5 +764,22 @@ mod tests {
             scan(&empty, &st, &opts(), &|| {}),
             Err(ScanError::NoElements)
         ));
+        // the reference numbered as the scan labels its points, the names kept beside
+        let mut m = r.model.clone();
+        m.spaces.push(m.spaces[0].clone());
+        m.spaces[1].source_label = Label::Text("Hall".into());
+        m.adjacency = vec![[Label::Int(7), Label::Text("Hall".into())]];
+        let n = numbered(&m);
+        let labels: Vec<&Label> = n.spaces.iter().map(|s| &s.source_label).collect();
+        assert_eq!(labels, [&Label::Int(1), &Label::Int(2)]);
+        assert_eq!(n.adjacency, vec![[Label::Int(1), Label::Int(2)]]);
+        assert_eq!(
+            space_names(&m)[1],
+            (2, "space".to_string(), "Hall".to_string())
+        );
+        assert_eq!(
+            adjacency(&n).pairs.into_iter().collect::<Vec<_>>(),
+            [(0, 1)]
+        );
     }
 }
