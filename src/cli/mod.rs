@@ -24,6 +24,7 @@ mod report;
 mod segment;
 mod signals;
 mod synth;
+mod synth_ifc;
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 

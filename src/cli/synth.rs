@@ -58,6 +58,14 @@ pub struct SynthArgs {
     /// `truth.ply` (every point's true class and space, for `eval --truth`).
     #[arg(long)]
     raw: bool,
+    /// Scan a design's IFC model instead of generating a building (its own triangles, from
+    /// stations in its spaces): the labelled cloud (cloud.ply; --formats txt, ply, las, laz,
+    /// pcd), the raw one (raw.ply; txt, ply, las, laz, e57) with stations.csv, and the
+    /// reference read from the same IFC.
+    #[arg(long, value_name = "IFC", conflicts_with_all = ["points", "layout", "rooms", "rotation", "offset", "pilasters", "storeys", "raw", "tall_windows", "bands", "open_doors", "columns", "off_plane", "real_features"])]
+    from_ifc: Option<PathBuf>,
+    #[command(flatten)]
+    ifc_scan: super::synth_ifc::IfcScanArgs,
     #[command(flatten)]
     write: WriteArgs,
 }
@@ -235,7 +243,7 @@ const FORMATS: [&str; 7] = ["txt", "ply", "las", "laz", "pcd", "e57", "s3dis"];
 const RAW_FORMATS: [&str; 5] = ["txt", "ply", "las", "laz", "e57"];
 
 /// An error for the first of `formats` not among `known`.
-fn check_formats(formats: &[String], known: &[&str], note: &str) -> Result<()> {
+pub fn check_formats(formats: &[String], known: &[&str], note: &str) -> Result<()> {
     match formats.iter().find(|f| !known.contains(&f.as_str())) {
         Some(f) => bail!(
             "--formats: unknown format \"{f}\" ({note}{})",
@@ -253,23 +261,42 @@ pub fn write_raw_building(
     b: &spacewise_synth::Building,
     formats: &[String],
 ) -> Result<Vec<String>> {
+    write_raw_points(tx, out, "cloud", b, formats)?;
+    let mut truth = b.cloud.clone();
+    truth.class.clone_from(&b.surface);
+    write_file(tx, out.join("truth.ply"), |w| {
+        spacewise_cloud::ply::write(w, &truth, &ClassMap::thesis())
+    })?;
+    write_reference(tx, out, b)
+}
+
+/// Writes the coordinates of `b`'s points as `{stem}.txt`, `.ply`, `.las`, `.laz` and `.e57`
+/// (one scan per station posed at it), those of `formats`, and `stations.csv`.
+pub fn write_raw_points(
+    tx: &OutputDir,
+    out: &Path,
+    stem: &str,
+    b: &spacewise_synth::Building,
+    formats: &[String],
+) -> Result<()> {
     check_formats(formats, &RAW_FORMATS, "with --raw: ")?;
     let raw = b.raw_cloud();
     let classes = ClassMap::thesis();
     let want = |f: &str| formats.iter().any(|x| x == f);
+    let file = |ext: &str| out.join(format!("{stem}.{ext}"));
     if want("txt") {
-        write_file(tx, out.join("cloud.txt"), |w| {
+        write_file(tx, file("txt"), |w| {
             spacewise_cloud::text::write(w, &raw, &classes, WriteLayout::Points)
         })?;
     }
     if want("ply") {
-        write_file(tx, out.join("cloud.ply"), |w| {
+        write_file(tx, file("ply"), |w| {
             spacewise_cloud::ply::write_points(w, &raw)
         })?;
     }
     for (f, compress) in [("las", false), ("laz", true)] {
         if want(f) {
-            write_file(tx, out.join(format!("cloud.{f}")), |w| {
+            write_file(tx, file(f), |w| {
                 spacewise_cloud::las::write(w, &raw, &classes, compress)
             })?;
         }
@@ -278,7 +305,7 @@ pub fn write_raw_building(
         let names: Vec<String> = (1..=b.stations.len())
             .map(|k| format!("scan_{k}"))
             .collect();
-        write_file(tx, out.join("cloud.e57"), |w| {
+        write_file(tx, file("e57"), |w| {
             spacewise_cloud::e57::write_scans(
                 w,
                 &raw,
@@ -291,13 +318,7 @@ pub fn write_raw_building(
     }
     write_file(tx, out.join("stations.csv"), |w| {
         spacewise_cloud::stations::write_csv(w, &b.stations)
-    })?;
-    let mut truth = b.cloud.clone();
-    truth.class.clone_from(&b.surface);
-    write_file(tx, out.join("truth.ply"), |w| {
-        spacewise_cloud::ply::write(w, &truth, &classes)
-    })?;
-    write_reference(tx, out, b)
+    })
 }
 
 /// Writes a generated building into the folder `out` of the transaction `tx` (a path relative
@@ -310,7 +331,20 @@ pub fn write_building(
     formats: &[String],
 ) -> Result<Vec<String>> {
     check_formats(formats, &FORMATS, "")?;
-    let classes = ClassMap::thesis();
+    write_labelled(tx, out, b, formats, &ClassMap::thesis())?;
+    write_reference(tx, out, b)
+}
+
+/// Writes the labelled cloud of `b` in `formats` (checked by the caller), its classes coded
+/// by `classes`.
+pub fn write_labelled(
+    tx: &OutputDir,
+    out: &Path,
+    b: &spacewise_synth::Building,
+    formats: &[String],
+    classes: &ClassMap,
+) -> Result<()> {
+    let classes = classes.clone();
     let want = |f: &str| formats.iter().any(|x| x == f);
     if want("txt") {
         for (name, layout) in [
@@ -355,12 +389,12 @@ pub fn write_building(
     if want("s3dis") {
         write_s3dis(tx, &out.join("s3dis").join("Area_1"), b)?;
     }
-    write_reference(tx, out, b)
+    Ok(())
 }
 
 /// The adjacency, `reference.json` and `reference.svg` of `b`; returns the sanitizer's repairs
 /// of the reference.
-fn write_reference(
+pub fn write_reference(
     tx: &OutputDir,
     out: &Path,
     b: &spacewise_synth::Building,
@@ -414,6 +448,15 @@ fn write_s3dis(tx: &OutputDir, area: &Path, b: &spacewise_synth::Building) -> Re
 
 /// Runs `spacewise synth`.
 pub fn run(a: &SynthArgs) -> Result<()> {
+    if let Some(ifc) = &a.from_ifc {
+        let labels_on = a.labels_on.map(|l| match l {
+            LabelsArg::Floor => spacewise_scan_ifc::LabelsOn::Floor,
+            LabelsArg::Ceiling => spacewise_scan_ifc::LabelsOn::Ceiling,
+            LabelsArg::Both => spacewise_scan_ifc::LabelsOn::Both,
+        });
+        let o = super::synth_ifc::scan_options(&a.ifc_scan, a.seed, a.noise, labels_on);
+        return super::synth_ifc::run(ifc, &a.ifc_scan, &o, &a.out, a.formats.as_deref(), &a.write);
+    }
     let t = Instant::now();
     let (b, _) = spacewise_synth::storeys::generate_storeys(&synth_options(a)?, a.storeys as usize);
     let gen = t.elapsed().as_secs_f64();
