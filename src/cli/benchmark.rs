@@ -58,6 +58,15 @@ pub struct BenchmarkArgs {
     /// against its annotators' `reference.json` where it has one (`../shared/real`).
     #[arg(long, value_name = "DIR", conflicts_with_all = ["storeys", "raw", "regularise"])]
     real: Option<PathBuf>,
+    /// Architects' IFC models instead (`../shared/ifc`): every `.ifc` file of DIR scanned by
+    /// simulation from its own triangles (as `synth --from-ifc`), reconstructed labelled and
+    /// raw, and scored storey by storey against the reference read from the same IFC; plans
+    /// in a folder per model.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["storeys", "raw", "regularise", "real"])]
+    ifc: Option<PathBuf>,
+    /// With --ifc: the scan's angular step (degrees; `synth --from-ifc --step`).
+    #[arg(long, value_name = "DEGREES", requires = "ifc")]
+    step: Option<f64>,
     /// Parameters over the preset (`--config FILE`, `--set section.key=value`), as
     /// `reconstruct` takes them.
     #[command(flatten)]
@@ -94,6 +103,25 @@ pub fn run(a: &BenchmarkArgs) -> Result<()> {
         let tx = output::begin(&a.out, Box::new(owned), &a.write)?;
         let (cfg, _) = super::reconstruct::config_from(a.preset.into(), &a.params, &[])?;
         let md = super::benchmark_real::benchmark(&tx, dir, &names, &cfg)?;
+        tx.commit()?;
+        out!("{md}");
+        return Ok(());
+    }
+    if let Some(dir) = &a.ifc {
+        let files = super::benchmark_ifc::models(dir)?;
+        let own: Vec<String> = files
+            .iter()
+            .map(|f| super::benchmark_ifc::folder(f))
+            .collect();
+        let owned = move |n: &str| n == "benchmark.md" || own.iter().any(|s| s == n);
+        let mut o = spacewise_scan_ifc::ScanOptions::default();
+        if let Some(s) = a.step {
+            o.step_deg = s;
+        }
+        o.validate()?;
+        let (cfg, _) = super::reconstruct::config_from(a.preset.into(), &a.params, &[])?;
+        let tx = output::begin(&a.out, Box::new(owned), &a.write)?;
+        let md = super::benchmark_ifc::benchmark(&tx, &files, &cfg, &o)?;
         tx.commit()?;
         out!("{md}");
         return Ok(());

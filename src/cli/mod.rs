@@ -5,6 +5,7 @@
 //! panics) and [`preset`].
 
 mod benchmark;
+mod benchmark_ifc;
 mod benchmark_real;
 mod benchmark_storeys;
 mod config;
