@@ -127,8 +127,8 @@ fn height_in(space_height: f64, o: &ScanOptions) -> f64 {
 }
 
 /// The default stations of a model: in every space ([`footprint_stations`], at
-/// `o.station_height` over its floor); a storey without spaces (a model without any) gets one
-/// at the centre of its walls' extent, labelling no space. Also what was odd, one line each.
+/// `o.station_height` over its floor); a model without spaces gets one per storey at the
+/// centre of its walls' extent, labelling no space. Also what was odd, one line each.
 pub fn default_stations(model: &Model, o: &ScanOptions) -> (Vec<Station>, Vec<String>) {
     let mut out = Vec::new();
     let mut notes = Vec::new();
@@ -146,18 +146,17 @@ pub fn default_stations(model: &Model, o: &ScanOptions) -> (Vec<Station>, Vec<St
             space: Some(k),
         }));
     }
-    // storeys without a space (or a model without storeys or spaces): a station at the
-    // centre of their walls
-    let storeys: Vec<Option<String>> = if model.storeys.is_empty() {
+    // a model without spaces: a station at the centre of each storey's walls (a storey
+    // without spaces in a model with some is not scanned: no space, no station)
+    let storeys: Vec<Option<String>> = if !model.spaces.is_empty() {
+        Vec::new()
+    } else if model.storeys.is_empty() {
         vec![None]
     } else {
         model.storeys.iter().map(|s| Some(s.name.clone())).collect()
     };
     let mut bare = Vec::new();
     for st in storeys {
-        if model.spaces.iter().any(|s| st.is_none() || s.storey == st) {
-            continue;
-        }
         let walls: Vec<_> = model
             .walls
             .iter()
@@ -190,7 +189,7 @@ pub fn default_stations(model: &Model, o: &ScanOptions) -> (Vec<Station>, Vec<St
     }
     if !bare.is_empty() {
         notes.push(format!(
-            "no IfcSpace on {}: a station at the centre of its walls, its points labelling no space",
+            "the model has no IfcSpace: a station at the centre of the walls of {}, its points labelling no space",
             bare.join(", ")
         ));
     }
