@@ -273,4 +273,43 @@ mod tests {
         assert_eq!(footprint_stations(&hall, 40.0), s, "deterministic");
         assert!(footprint_stations(&[], 40.0).is_empty());
     }
+
+    #[test]
+    fn a_model_without_spaces_is_scanned_from_its_storeys_walls() {
+        let wall = |a: [f64; 2], b: [f64; 2], storey: &str, base: f64| spacewise_model::Wall {
+            id: format!("{a:?}"),
+            axis: [a, b],
+            thickness: 0.2,
+            height: 2.5,
+            base_elevation: base,
+            kind: spacewise_model::WallKind::Exterior,
+            spaces: Vec::new(),
+            evidence: None,
+            storey: Some(storey.into()),
+        };
+        let mut m = Model::default();
+        for (k, (name, z)) in [("Ground", 0.0), ("Upper", 3.0), ("Empty", 6.0)]
+            .into_iter()
+            .enumerate()
+        {
+            m.storeys.push(spacewise_model::Storey {
+                index: k,
+                name: name.into(),
+                elevation: z,
+                height: 2.5,
+            });
+        }
+        m.walls.push(wall([0.0, 0.0], [8.0, 0.0], "Ground", 0.0));
+        m.walls.push(wall([0.0, 0.0], [0.0, 4.0], "Ground", 0.0));
+        m.walls.push(wall([0.0, 0.0], [2.0, 2.0], "Upper", 3.0));
+        let (st, notes) = default_stations(&m, &ScanOptions::default());
+        let at: Vec<[f64; 3]> = st.iter().map(|s| s.p).collect();
+        assert_eq!(at, [[4.0, 2.0, 1.5], [1.0, 1.0, 4.5]], "{notes:?}");
+        assert!(st.iter().all(|s| s.space.is_none()));
+        assert_eq!(notes.len(), 1, "{notes:?}");
+        assert!(notes[0].contains("Ground, Upper"), "{notes:?}");
+        assert!(default_stations(&Model::default(), &ScanOptions::default())
+            .0
+            .is_empty());
+    }
 }
