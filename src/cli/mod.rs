@@ -5,6 +5,7 @@
 //! panics) and [`preset`].
 
 mod benchmark;
+mod benchmark_ifc;
 mod benchmark_real;
 mod benchmark_storeys;
 mod config;
@@ -24,6 +25,7 @@ mod report;
 mod segment;
 mod signals;
 mod synth;
+mod synth_ifc;
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
