@@ -4,10 +4,15 @@
 //! main face (the west wall's windows stand 0.1 m behind it from sill to ceiling), the height
 //! within 0.02 m, the two recessed windows and the two open doors found, the four columns.
 //!
+//! The raw real storey of `../shared/real/floor_a`, as the scanner software exported it (6 %
+//! strays, some 300 m away), is reconstructed rather than refused (issue 28).
+//!
 //! The folder must be there (else the test fails; `SPACEWISE_NO_SHARED=1` to run without it).
 
 #[allow(dead_code)]
 mod common;
+#[allow(dead_code)]
+mod scratch;
 mod unchecked;
 
 use spacewise_cloud::{ClassMap, PointCloud, ReadOptions, Role};
@@ -78,4 +83,30 @@ fn the_real_room_as_its_annotators_drew_it() {
         "{:?}",
         rec.diagnostics.faces
     );
+}
+
+#[test]
+fn the_raw_real_storey_with_its_strays_is_reconstructed() {
+    let Some(dir) = common::shared_real("floor_a") else {
+        return;
+    };
+    let out = scratch::Scratch::new("floor_a");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_spacewise"))
+        .args(["reconstruct", "--cloud"])
+        .arg(dir.join("cloud.ply"))
+        .arg("--out")
+        .arg(&*out)
+        .output()
+        .unwrap();
+    let err = format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("dropped as clearly not the building"), "{err}");
+    let m: spacewise_model::Model =
+        serde_json::from_str(&std::fs::read_to_string(out.join("model.json")).unwrap()).unwrap();
+    assert!(m.spaces.len() >= 10, "{} rooms", m.spaces.len());
+    assert_eq!(m.storeys.len(), 1, "one storey");
 }

@@ -71,6 +71,7 @@ pub mod levels;
 pub mod params;
 pub mod rooms;
 pub mod storeys;
+pub mod strays;
 pub mod walls;
 
 pub use params::Params;
@@ -304,6 +305,71 @@ pub fn segment_with(
             });
         }
     }
+    if let Some(keep) = strays::keep(&cloud.x, &cloud.y, &cloud.z, p) {
+        return segment_kept(cloud, &keep, seeds, p, progress);
+    }
+    segment_storeys(cloud, seeds, p, progress)
+}
+
+/// [`segment_with`] of the points `keep` says are the building's; the strays are left
+/// [`Class::Other`] in no space, and counted in a warning.
+fn segment_kept(
+    cloud: &mut PointCloud,
+    keep: &[bool],
+    seeds: &Seeds,
+    p: &Params,
+    progress: &mut dyn FnMut(&'static str),
+) -> Result<Segmentation, SegmentError> {
+    let kept: Vec<usize> = (0..cloud.len()).filter(|&i| keep[i]).collect();
+    if kept.is_empty() {
+        return Err(SegmentError::NotFinite);
+    }
+    let mut sub = PointCloud::default();
+    for &i in &kept {
+        sub.push(
+            [cloud.x[i], cloud.y[i], cloud.z[i]],
+            Class::Other,
+            spacewise_cloud::NO_SPACE,
+        );
+    }
+    let scans: Vec<u32>;
+    let seeds = match seeds {
+        Seeds::Scans(s) => {
+            scans = kept.iter().map(|&i| s[i]).collect();
+            Seeds::Scans(&scans)
+        }
+        Seeds::Stations(s) => Seeds::Stations(s),
+        Seeds::None => Seeds::None,
+    };
+    let mut out = segment_storeys(&mut sub, &seeds, p, progress)?;
+    cloud.class.fill(Class::Other);
+    cloud.space.fill(spacewise_cloud::NO_SPACE);
+    for (j, &i) in kept.iter().enumerate() {
+        cloud.class[i] = sub.class[j];
+        cloud.space[i] = sub.space[j];
+    }
+    cloud.labels = std::mem::take(&mut sub.labels);
+    let strays = cloud.len() - kept.len();
+    *out.classes.entry(Class::Other).or_insert(0) += strays;
+    out.warnings.insert(
+        0,
+        format!(
+            "{strays} points ({:.1} %) dropped as clearly not the building: far from it in plan \
+             or above or below its heights (segment.stray_cell, stray_share, stray_gap)",
+            100.0 * strays as f64 / cloud.len() as f64
+        ),
+    );
+    Ok(out)
+}
+
+/// [`segment_with`] of a cloud without strays: storey by storey.
+fn segment_storeys(
+    cloud: &mut PointCloud,
+    seeds: &Seeds,
+    p: &Params,
+    progress: &mut dyn FnMut(&'static str),
+) -> Result<Segmentation, SegmentError> {
+    let n = cloud.len();
     // The storeys: where the sampled heights leave a slab's gap.
     let t = Instant::now();
     let mut z: Vec<f64> = (0..n)

@@ -112,7 +112,19 @@ pub struct Params {
     /// The plan maps hold at most this many cells; a larger storey is mapped with coarser
     /// cells (with a warning).
     pub max_plan_cells: usize,
+    /// Strays, clearly not the building, are dropped (with a counted warning) before anything
+    /// else: points in plan groups of `stray_cell` (m) cells that hold less than `stray_share`
+    /// of the cloud (not the largest group), and points above or below the building's heights
+    /// by a gap of more than `stray_gap` (m) that no point fills (see `strays`). 0 turns it off.
+    pub stray_cell: f64,
+    /// See `stray_cell`.
+    pub stray_share: f64,
+    /// See `stray_cell`.
+    pub stray_gap: f64,
 }
+
+/// The least `stray_gap` (m): the height test's bin.
+const BIN_MIN: f64 = 0.1;
 
 impl Default for Params {
     fn default() -> Self {
@@ -147,6 +159,9 @@ impl Default for Params {
             storey_gap: 0.1,
             storey_gap_share: 0.05,
             max_plan_cells: 8_000_000,
+            stray_cell: 1.0,
+            stray_share: 0.005,
+            stray_gap: 1.0,
         }
     }
 }
@@ -211,6 +226,9 @@ impl Params {
         within("max_height_span", self.max_height_span, 1.0, 1000.0)?;
         within("storey_gap", self.storey_gap, 0.0, 10.0)?;
         within("storey_gap_share", self.storey_gap_share, 0.0, 1.0)?;
+        within("stray_cell", self.stray_cell, 0.0, 100.0)?;
+        within("stray_share", self.stray_share, 0.0, 0.5)?;
+        within("stray_gap", self.stray_gap, BIN_MIN, 100.0)?;
         if !(10_000..=100_000_000).contains(&self.max_plan_cells) {
             return Err(format!(
                 "segment.max_plan_cells must be from 10000 to 1e8, not {}",
