@@ -10,6 +10,7 @@
 #[allow(dead_code)]
 mod common;
 mod scratch;
+mod unchecked;
 use scratch::Scratch;
 
 use spacewise_cloud::{Class, NO_SPACE};
