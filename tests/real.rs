@@ -109,4 +109,18 @@ fn the_raw_real_storey_with_its_strays_is_reconstructed() {
         serde_json::from_str(&std::fs::read_to_string(out.join("model.json")).unwrap()).unwrap();
     assert!(m.spaces.len() >= 10, "{} rooms", m.spaces.len());
     assert_eq!(m.storeys.len(), 1, "one storey");
+    // `spacewise check` says where the model is doubtful, without a reference.
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_spacewise"))
+        .args(["check", "--json", "--model"])
+        .arg(out.join("model.json"))
+        .arg("--cloud")
+        .arg(dir.join("cloud.ply"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let d: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(d["floor_points"].as_u64().unwrap() > 10_000, "{d}");
+    let outside = d["floor_outside"].as_f64().unwrap();
+    assert!((0.0..1.0).contains(&outside), "{d}");
+    assert_eq!(d["spaces"].as_u64().unwrap() as usize, m.spaces.len());
 }

@@ -8,6 +8,7 @@ mod benchmark;
 mod benchmark_ifc;
 mod benchmark_real;
 mod benchmark_storeys;
+mod check;
 mod config;
 mod demo;
 mod edit;
@@ -70,6 +71,9 @@ enum Command {
     Info(info::InfoArgs),
     /// Print the configuration (every threshold, as TOML) of a preset.
     Config(config::ConfigArgs),
+    /// Where a model is doubtful, without a reference: floor outside every room, rooms that
+    /// overlap, slivers, exterior walls.
+    Check(check::CheckArgs),
 }
 
 /// Runs the command line; returns the exit code.
@@ -95,6 +99,7 @@ pub fn run() -> i32 {
         },
         Command::Info(a) => info::run(a),
         Command::Config(a) => config::run(a),
+        Command::Check(a) => check::run(a),
     };
     report::exit_code(r, verbose)
 }

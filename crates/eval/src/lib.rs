@@ -29,6 +29,7 @@
 //! [`class_scores`] compares the classes point by point with the truth.
 
 pub mod annotated;
+pub mod check;
 
 use geo::{Area, BooleanOps};
 use serde::Serialize;
