@@ -173,16 +173,16 @@ fn benchmark(tx: &OutputDir, a: &BenchmarkArgs) -> Result<String> {
     }
     bar.finish_and_clear();
     let mut md = String::new();
-    md.push_str("| building | difficulty | points | rooms | rotation | georef | δ length (m) | δ thickness (m) | δ height (m) | walls matched | completeness 10 cm | correctness 10 cm | room IoU | time (s) |\n");
-    md.push_str("|---|---|---:|---:|---:|:-:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    md.push_str("| building | difficulty | points | rooms | rotation | georef | δ length (m) | δ length worst wall (m) | δ thickness (m) | δ height (m) | walls matched | completeness 10 cm | correctness 10 cm | room IoU | room IoU min | time (s) |\n");
+    md.push_str("|---|---|---:|---:|---:|:-:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     let n = rows.len().max(1) as f64;
     let mut avg = [0.0; 7];
     for (seed, d, pts, rooms, rot, geo, secs, r) in &rows {
         md.push_str(&format!(
-            "| b{seed} | {} | {pts} | {rooms} | {rot:.1}° | {} | {:.3} | {:.3} | {:.3} | {}/{} | {:.3} | {:.3} | {:.3} | {secs:.3} |\n",
+            "| b{seed} | {} | {pts} | {rooms} | {rot:.1}° | {} | {:.3} | {:.3} | {:.3} | {:.3} | {}/{} | {:.3} | {:.3} | {:.3} | {:.3} | {secs:.3} |\n",
             name(*d),
             if *geo { "yes" } else { "no" },
-            r.length_error, r.thickness_error, r.height_error, r.walls_matched, r.walls_reference, r.completeness_10cm, r.correctness_10cm, r.room_iou_mean
+            r.length_error, worst_wall(r), r.thickness_error, r.height_error, r.walls_matched, r.walls_reference, r.completeness_10cm, r.correctness_10cm, r.room_iou_mean, least_room(r)
         ));
         for (k, v) in [
             r.length_error,
@@ -199,11 +199,15 @@ fn benchmark(tx: &OutputDir, a: &BenchmarkArgs) -> Result<String> {
             avg[k] += v / n;
         }
     }
+    let worst = rows.iter().map(|r| worst_wall(&r.7)).fold(0.0, f64::max);
+    let least = rows.iter().map(|r| least_room(&r.7)).fold(1.0, f64::min);
     md.push_str(&format!(
-        "| **average** | | | | | | **{:.3}** | **{:.3}** | **{:.3}** | | **{:.3}** | **{:.3}** | **{:.3}** | **{:.3}** |\n",
+        "| **average** (worst: of all) | | | | | | **{:.3}** | **{worst:.3}** | **{:.3}** | **{:.3}** | | **{:.3}** | **{:.3}** | **{:.3}** | **{least:.3}** | **{:.3}** |\n",
         avg[0], avg[1], avg[2], avg[3], avg[4], avg[5], avg[6]
     ));
-    md.push_str("| thesis Table 4.3 average | | | | | | 0.13 | 0.08 | 0.07 | | | | | 10–22 |\n");
+    md.push_str(
+        "| thesis Table 4.3 average | | | | | | 0.13 | | 0.08 | 0.07 | | | | | | 10–22 |\n",
+    );
     md.push('\n');
     md.push_str(&openings_table(
         &rows.iter().map(|r| (r.0, r.1, &r.7)).collect::<Vec<_>>(),
@@ -384,14 +388,7 @@ fn features_table(
     };
     let mean = |v: &[f64]| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
     let opt = |v: Option<f64>| v.map_or("–".to_string(), |v| format!("{v:.3}"));
-    let worst = |r: &spacewise_eval::Report| {
-        r.walls
-            .iter()
-            .filter(|w| !w.model.is_empty())
-            .map(|w| w.length_error)
-            .fold(0.0, f64::max)
-    };
-    let least = |r: &spacewise_eval::Report| r.rooms.iter().map(|s| s.iou).fold(1.0, f64::min);
+    let (worst, least) = (worst_wall, least_room);
     let share = |a: usize, b: usize| (b > 0).then(|| a as f64 / b as f64);
     for (seed, d, r, m) in rows {
         md.push_str(&format!(
@@ -531,8 +528,10 @@ fn raw_benchmark(tx: &OutputDir, a: &BenchmarkArgs) -> Result<String> {
 /// The table of raw runs: per-point classes (precision / recall), rooms, walls, time.
 fn raw_table(rows: &[RawRow]) -> String {
     let mut md = String::new();
-    md.push_str("| building | difficulty | points | rooms | rooms found (IoU ≥ 0.5) | room IoU | wall P / R | floor P / R | ceiling P / R | δ length (m) | δ thickness (m) | completeness 10 cm | time raw (s) | time labelled (s) | raw / labelled |\n");
-    md.push_str("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    md.push_str("| building | difficulty | points | rooms | rooms found (IoU ≥ 0.5) | room IoU | room IoU min | wall P / R | floor P / R | ceiling P / R | δ length (m) | δ length worst wall (m) | δ thickness (m) | completeness 10 cm | time raw (s) | time labelled (s) | raw / labelled |\n");
+    md.push_str(
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+    );
     let pr = |c: &spacewise_eval::ClassReport, k: spacewise_cloud::Class| {
         c.of(k).map_or("–".into(), |s| {
             format!("{:.3} / {:.3}", s.precision, s.recall)
@@ -542,17 +541,19 @@ fn raw_table(rows: &[RawRow]) -> String {
     for r in rows {
         let e = &r.report;
         md.push_str(&format!(
-            "| b{} | {} | {} | {} | {} | {:.3} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.2} |\n",
+            "| b{} | {} | {} | {} | {} | {:.3} | {:.3} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.2} |\n",
             r.seed,
             name(r.difficulty),
             r.points,
             r.rooms,
             e.rooms_found(0.5),
             e.room_iou_mean,
+            least_room(e),
             pr(&r.classes, Class::Wall),
             pr(&r.classes, Class::Floor),
             pr(&r.classes, Class::Ceiling),
             e.length_error,
+            worst_wall(e),
             e.thickness_error,
             e.completeness_10cm,
             r.seconds,
@@ -574,21 +575,37 @@ fn raw_table(rows: &[RawRow]) -> String {
     let found: usize = rows.iter().map(|r| r.report.rooms_found(0.5)).sum();
     let rooms: usize = rows.iter().map(|r| r.rooms).sum();
     md.push_str(&format!(
-        "| **all** | | | {rooms} | **{found} ({:.1} %)** | **{:.3}** | {} | {} | {} | **{:.3}** | **{:.3}** | **{:.3}** | **{:.3}** | **{:.3}** | **{:.2}** |\n",
+        "| **all** | | | {rooms} | **{found} ({:.1} %)** | **{:.3}** | **{:.3}** | {} | {} | {} | **{:.3}** | **{:.3}** | **{:.3}** | **{:.3}** | **{:.3}** | **{:.3}** | **{:.2}** |\n",
         100.0 * found as f64 / rooms.max(1) as f64,
         mean(&|r| r.report.room_iou_mean),
+        rows.iter().map(|r| least_room(&r.report)).fold(1.0, f64::min),
         pooled(Class::Wall),
         pooled(Class::Floor),
         pooled(Class::Ceiling),
         mean(&|r| r.report.length_error),
+        rows.iter().map(|r| worst_wall(&r.report)).fold(0.0, f64::max),
         mean(&|r| r.report.thickness_error),
         mean(&|r| r.report.completeness_10cm),
         mean(&|r| r.seconds),
         mean(&|r| r.labelled_seconds),
         rows.iter().map(|r| r.seconds).sum::<f64>() / rows.iter().map(|r| r.labelled_seconds).sum::<f64>().max(1e-9)
     ));
-    md.push_str("| target (issue 10) | | | | ≥ 95 % | ≥ 0.93 | ≥ 0.95 | ≥ 0.95 | ≥ 0.95 | ≤ 0.05 | ≤ 0.03 | ≥ 0.93 | | | ≤ 2.5 |\n");
+    md.push_str("| target (issue 10) | | | | ≥ 95 % | ≥ 0.93 | | ≥ 0.95 | ≥ 0.95 | ≥ 0.95 | ≤ 0.05 | | ≤ 0.03 | ≥ 0.93 | | | ≤ 2.5 |\n");
     md
+}
+
+/// The worst matched wall's length error (m): the table's column beside the mean.
+pub fn worst_wall(r: &spacewise_eval::Report) -> f64 {
+    r.walls
+        .iter()
+        .filter(|w| !w.model.is_empty())
+        .map(|w| w.length_error)
+        .fold(0.0, f64::max)
+}
+
+/// The least room IoU of a report (1 without rooms): the table's column beside the mean.
+pub fn least_room(r: &spacewise_eval::Report) -> f64 {
+    r.rooms.iter().map(|s| s.iou).fold(1.0, f64::min)
 }
 
 /// A difficulty as the table names it.

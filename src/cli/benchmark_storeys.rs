@@ -171,23 +171,25 @@ pub fn benchmark(
         col(|r| r.room_iou_mean),
     ));
     md.push('\n');
-    md.push_str("| building | storey | δ elevation (m) | δ height (m) | δ length (m) | δ thickness (m) | δ height of walls (m) | walls matched | completeness 10 cm | room IoU | openings P / R |\n");
-    md.push_str("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    md.push_str("| building | storey | δ elevation (m) | δ height (m) | δ length (m) | δ length worst wall (m) | δ thickness (m) | δ height of walls (m) | walls matched | completeness 10 cm | room IoU | room IoU min | openings P / R |\n");
+    md.push_str("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     let opt = |v: Option<f64>| v.map_or("–".to_string(), |v| format!("{v:.3}"));
     for (seed, s) in &all_storeys {
         let r = &s.report;
         md.push_str(&format!(
-            "| b{seed} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {}/{} | {:.3} | {:.3} | {} / {} |\n",
+            "| b{seed} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {}/{} | {:.3} | {:.3} | {:.3} | {} / {} |\n",
             s.name,
             opt(s.elevation_error),
             opt(s.height_error),
             r.length_error,
+            super::benchmark::worst_wall(r),
             r.thickness_error,
             r.height_error,
             r.walls_matched,
             r.walls_reference,
             r.completeness_10cm,
             r.room_iou_mean,
+            super::benchmark::least_room(r),
             opt(r.opening_precision),
             opt(r.opening_recall),
         ));
