@@ -1,6 +1,7 @@
 //! A short fuzz campaign in the test suite: the real binary on mutants of every format, each
 //! run under 10 s and 4 GiB; no panic, abort, hang or non-finite output (issue 14). The long
-//! campaign is run by hand (`spacewise-fuzz campaign`) and recorded in BENCHMARKS.md.
+//! campaign is run by hand (`spacewise-fuzz campaign`; the command is in BENCHMARKS.md, "Not
+//! regenerated here").
 
 use spacewise_fuzz::campaign::{self, Campaign};
 use std::path::PathBuf;

@@ -80,8 +80,8 @@ fn reports_work_in_headless_chromium() {
     run(&["demo", "--out", demo.to_str().unwrap()]);
     let m = check(&demo.join("report.html"), &demo.join("model.json"), &demo);
     // The demo's report holds 200 000 points, like any large storey's: it must open quickly.
-    // (Measured figures, on an idle machine, are in BENCHMARKS.md; this bound leaves room for
-    // the other tests running beside this one.)
+    // (BENCHMARKS.md, "Not regenerated here", names the command that measures it; this bound
+    // leaves room for the other tests running beside this one.)
     let ready = m["readyMs"].as_f64().unwrap();
     assert!(
         ready < 4000.0,

@@ -9,7 +9,7 @@
 //!
 //! `spacewise-fuzz targets --iterations N` runs the in-process targets; `spacewise-fuzz
 //! campaign --bin target/release/spacewise --mutants N --dir out/fuzz` runs a campaign and
-//! prints its table (BENCHMARKS.md records the long one). A short campaign runs in the test
+//! prints its table (BENCHMARKS.md names the long one's command). A short campaign runs in the test
 //! suite (`tests/fuzz.rs` of the binary's crate).
 //!
 //! ```
