@@ -136,7 +136,7 @@ if [ "$quick" = 1 ]; then
     echo "benchmarks.sh: --quick: reading speed kept from BENCHMARKS.md" >&2
     if grep -q '^<!-- bench-read -->' BENCHMARKS.md 2>/dev/null; then
         say "(Kept by \`--quick\` from an earlier run of this script; its date is its own.)" ""
-        awk '/^<!-- bench-read -->/{f=1; next} /^<!-- \/bench-read -->/{f=0} f' BENCHMARKS.md >>"$doc"
+        awk '/^<!-- bench-read -->/{f=1} f; /^<!-- \/bench-read -->/{f=0}' BENCHMARKS.md >>"$doc"
         say ""
     else
         say "Not run (\`--quick\`), and no earlier table to keep." ""
