@@ -68,8 +68,12 @@ cat "$out/real.md" >>"$doc"
 say "" \
     "Door O4's annotated extent runs past its open leaf's hinge to the corner column's face, where" \
     "the leaf hides the face from the room, while door O3's, on the same wall and beside a column" \
-    "too, starts at its hinge strip: no one rule matches both, and the figures stand as measured." \
-    "\`floor_a\` is refused as the scanner exported it (issue 28)." ""
+    "too, starts at its hinge strip: no one rule matches both, and the figures stand as measured." ""
+"$bin" reconstruct --cloud ../shared/real/floor_a/cloud.ply --out "$out/floor_a" >/dev/null 2>&1
+say "\`floor_a\` has no reference: where its model is doubtful (issue 28), $(now). Command: \`spacewise reconstruct --cloud ../shared/real/floor_a/cloud.ply --out out/floor_a && spacewise check --model out/floor_a/model.json --cloud ../shared/real/floor_a/cloud.ply\`" '```'
+"$bin" check --model "$out/floor_a/model.json" --cloud ../shared/real/floor_a/cloud.ply \
+    | sed "s#$out/floor_a/##" >>"$doc"
+say '```' ""
 
 say "## 2. Real architects' models (\`../shared/ifc\`, issue 29)" ""
 if "$bin" benchmark --help | grep -q -- '--ifc'; then
@@ -166,14 +170,12 @@ a recess with frames, mullions and glass (`--tall-windows`), bands at the top of
 (`--bands`), door leaves standing open (`--open-doors`), pilasters and corner columns
 (`--columns`, `--pilasters`), wall faces off plane by a bow, a wave or a lean (`--off-plane`).
 
-Not yet (known gaps between these tables and real scans):
-- curtain boxes, and radiators under windows;
-- free-standing columns in the middle of a room;
-- walls a fraction of a degree off the storey's directions;
-- mixed-pixel and multipath returns at edges, and intensity;
-- registration errors between stations (a wall seen twice a few millimetres apart);
-- real floors that sag or slope (the generated ones are flat, so storey elevations and slab
-  thicknesses come out exact).
+Not yet (known gaps between these tables and real scans): curtain boxes and radiators under
+windows; free-standing columns in mid-room; walls a fraction of a degree off the storey's
+directions; mixed-pixel and multipath returns at edges, and intensity; registration errors
+between stations (a wall seen twice a few millimetres apart); floors that sag or slope (the
+generated ones are flat, so storey elevations and slab thicknesses come out exact). Real
+architects' layouts are scanned by `synth --from-ifc` (section 2).
 
 ## Not regenerated here
 

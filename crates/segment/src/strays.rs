@@ -6,9 +6,9 @@
 //! In plan, the points fall into cells of `stray_cell` metres; non-empty cells group
 //! 8-connected, and a group holding less than `stray_share` of the points (and not the largest)
 //! lies apart from the building. Of the rest, heights fall into 0.1 m bins; runs of non-empty
-//! bins joined across gaps up to `stray_gap` high are the candidates, and the run holding the
-//! most points is the building: a storey's points are continuous from its floor to its
-//! ceiling, stray returns above or below it are not.
+//! bins joined across gaps up to `stray_gap` high are the candidates, and a run holding less
+//! than `stray_share` of the points (and not the largest) is strays: a storey's points are
+//! continuous from its floor to its ceiling or many, stray returns above or below it are few.
 
 use crate::params::Params;
 use std::collections::{HashMap, VecDeque};
@@ -100,11 +100,21 @@ pub fn keep(x: &[f64], y: &[f64], z: &[f64], p: &Params) -> Option<Vec<bool>> {
             }
             empty = 0;
         }
-        if let Some(&(b0, b1, _)) = runs.iter().max_by_key(|r| (r.2, std::cmp::Reverse(r.0))) {
-            for i in 0..n {
-                if keep[i] && !(b0..=b1).contains(&bin(z[i])) {
-                    keep[i] = false;
-                }
+        // A run is the building's when it is the largest or holds `stray_share` of the points:
+        // a cloud of a floor and a ceiling and little between them (a sparse scan, or no
+        // walls) keeps both.
+        let largest = (0..runs.len()).max_by_key(|&r| (runs[r].2, std::cmp::Reverse(r)));
+        let kept_runs: Vec<(usize, usize)> = (0..runs.len())
+            .filter(|&r| Some(r) == largest || runs[r].2 >= min)
+            .map(|r| (runs[r].0, runs[r].1))
+            .collect();
+        for i in 0..n {
+            if keep[i]
+                && !kept_runs
+                    .iter()
+                    .any(|&(b0, b1)| (b0..=b1).contains(&bin(z[i])))
+            {
+                keep[i] = false;
             }
         }
     }
@@ -135,6 +145,14 @@ mod tests {
         let keep = keep(&x, &y, &z, &Params::default()).unwrap();
         assert_eq!(keep.iter().filter(|&&k| !k).count(), 40);
         assert!(keep[..10_000].iter().all(|&k| k));
+        // A floor and a ceiling with nothing between them keep both.
+        let (mut x2, mut y2, mut z2) = (Vec::new(), Vec::new(), Vec::new());
+        for i in 0..2000 {
+            x2.push((i % 50) as f64 * 0.1);
+            y2.push((i / 50) as f64 * 0.1);
+            z2.push(if i % 2 == 0 { 0.0 } else { 2.6 });
+        }
+        assert!(super::keep(&x2, &y2, &z2, &Params::default()).is_none());
         // A cloud of the building alone keeps everything.
         assert!(
             super::keep(&x[..10_000], &y[..10_000], &z[..10_000], &Params::default()).is_none()
