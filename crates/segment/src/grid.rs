@@ -79,16 +79,7 @@ impl Raster {
 
     /// The 4-neighbours of cell `k`.
     pub fn neighbours4(&self, k: usize) -> impl Iterator<Item = usize> {
-        let (nx, ny) = (self.nx, self.ny);
-        let (i, j) = (k % nx, k / nx);
-        [
-            (i > 0).then(|| k - 1),
-            (i + 1 < nx).then(|| k + 1),
-            (j > 0).then(|| k - nx),
-            (j + 1 < ny).then(|| k + nx),
-        ]
-        .into_iter()
-        .flatten()
+        spacewise_geometry::neighbours4(k, self.nx, self.ny)
     }
 
     /// The 8-neighbours of cell `k`.
@@ -103,6 +94,32 @@ impl Raster {
                 (a >= 0 && b >= 0 && a < nx && b < ny).then_some((b * nx + a) as usize)
             })
     }
+}
+
+/// The cells of the 8-connected groups of `mask` whose bounding box's diagonal is at least
+/// `min_length` (m): walls, not the pieces of furniture or noise a map also holds.
+pub fn long_components(r: &Raster, mask: &[bool], min_length: f64) -> Vec<bool> {
+    let (label, n) = components(r, mask, true);
+    let mut bbox = vec![[usize::MAX, usize::MAX, 0, 0]; n];
+    for (k, &l) in label.iter().enumerate() {
+        if l == NONE {
+            continue;
+        }
+        let (i, j) = (k % r.nx, k / r.nx);
+        let b = &mut bbox[l as usize];
+        *b = [b[0].min(i), b[1].min(j), b[2].max(i), b[3].max(j)];
+    }
+    let long: Vec<bool> = bbox
+        .iter()
+        .map(|b| {
+            let (w, h) = ((b[2] - b[0] + 1) as f64, (b[3] - b[1] + 1) as f64);
+            w.hypot(h) * r.cell >= min_length
+        })
+        .collect();
+    label
+        .iter()
+        .map(|&l| l != NONE && long[l as usize])
+        .collect()
 }
 
 /// One row or column of the transform: `d[q] = min_p (q - p)² + f[p]` over the `p` where `f`

@@ -102,7 +102,7 @@ pub enum SegmentError {
     Empty,
     #[error("the cloud's coordinates are not finite numbers")]
     NotFinite,
-    #[error("the cloud spans {span:.1} m in height, more than one storey (segment.max_height_span = {max} m): crop it to one storey")]
+    #[error("the cloud spans {span:.1} m in height, more than one storey (segment.max_height_span = {max} m): crop it to one storey, or, if its up axis is y, turn it (`--up y`)")]
     TooTall { span: f64, max: f64 },
     #[error("no floor found: no horizontal surface stands out in the heights of the points (is this an indoor scan of a storey?)")]
     NoFloor,

@@ -25,7 +25,7 @@
 //! however tall their faces are; a column is measured against the lowest ceiling seen right
 //! above it, so the face of a wall below a false ceiling is as tall as the room it bounds.
 
-use crate::grid::{close, components, Raster};
+use crate::grid::{close, long_components, Raster};
 use crate::levels::Levels;
 use crate::Params;
 
@@ -130,25 +130,9 @@ pub fn find(
         }
     }
     // Short pieces are clutter.
-    let (label, n) = components(r, &wall, true);
-    let mut bbox = vec![[usize::MAX, usize::MAX, 0, 0]; n];
-    for (k, &l) in label.iter().enumerate() {
-        if l == crate::grid::NONE {
-            continue;
-        }
-        let (i, j) = (k % r.nx, k / r.nx);
-        let b = &mut bbox[l as usize];
-        *b = [b[0].min(i), b[1].min(j), b[2].max(i), b[3].max(j)];
-    }
-    let long: Vec<bool> = bbox
-        .iter()
-        .map(|b| {
-            let (w, h) = ((b[2] - b[0] + 1) as f64, (b[3] - b[1] + 1) as f64);
-            w.hypot(h) * r.cell >= p.min_wall_length
-        })
-        .collect();
+    let long = long_components(r, &wall, p.min_wall_length);
     for (k, w) in wall.iter_mut().enumerate() {
-        if *w && (!long[label[k] as usize] || !held[k]) {
+        if *w && (!long[k] || !held[k]) {
             *w = false;
         }
     }
