@@ -121,6 +121,13 @@ fn the_raw_real_storey_with_its_strays_is_reconstructed() {
     let d: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert!(d["floor_points"].as_u64().unwrap() > 10_000, "{d}");
     let outside = d["floor_outside"].as_f64().unwrap();
-    assert!((0.0..1.0).contains(&outside), "{d}");
+    // Issue 28 asks for at most 0.03 (its hall and corridors are not rooms yet: 0.213 when
+    // the overlaps stage came); this keeps what is reached.
+    assert!((0.0..0.25).contains(&outside), "{d}");
+    // Rooms do not overlap (the overlaps stage; issue 28 asks at most 0.5 % of their area).
+    assert!(d["overlap_share"].as_f64().unwrap() <= 0.005, "{d}");
+    assert!(d["bare_walls"].as_u64().is_some(), "{d}");
     assert_eq!(d["spaces"].as_u64().unwrap() as usize, m.spaces.len());
+    // `reconstruct` says the same under its stages.
+    assert!(err.contains("check: floor in no room"), "{err}");
 }

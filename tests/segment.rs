@@ -86,6 +86,35 @@ fn a_raw_building_with_stations() {
     check_raw(&b, &Seeds::Scans(&b.station_of), 0.95, 0.05, 0.03);
 }
 
+#[test]
+fn a_raw_building_tilted_by_two_degrees_is_levelled_by_its_floor() {
+    // A mobile-mapping map comes tilted by 1-2.5°: over this 20 m storey 2° spans 0.7 m of
+    // heights, and the floor falls apart into "levels" (before levelling: "floor levels ...
+    // the storeys overlap and cannot be separated").
+    use spacewise_pipeline::level;
+    let b = generate(&SynthOptions::for_difficulty(105, Difficulty::Medium));
+    let mut raw = b.raw_cloud();
+    let a = 2f64.to_radians();
+    let tilt = level::Levelled {
+        tilt_deg: 2.0,
+        normal: [a.sin() * 0.6, a.sin() * 0.8, a.cos()],
+        centre: [10.0, 5.0, 0.0],
+        inliers: 1.0,
+    };
+    level::apply(&mut raw, &tilt);
+    let cfg = Config::default();
+    let l = level::level(&mut raw, &cfg.level).expect("the tilt is found");
+    assert!((l.tilt_deg - 2.0).abs() < 0.05, "{l:?}");
+    let out = reconstruct_raw(&mut raw, &Seeds::None, &cfg, &mut |_| {}).expect("segments");
+    assert_eq!(out.reconstruction.model.storeys.len(), 1);
+    let model = relabel_by_overlap(&b.reference, &out.reconstruction.model);
+    let r = evaluate(&b.reference, &model, &Default::default());
+    let t = r.table();
+    assert_eq!(r.rooms_found(0.5), b.reference.spaces.len(), "{t}");
+    assert!(r.room_iou_mean >= 0.93, "{t}");
+    assert!(r.length_error <= 0.05, "{t}");
+}
+
 /// Segments and reconstructs the raw cloud of a building of `storeys` storeys, checking that
 /// the slabs cut it into its storeys and each storey's rooms and walls against the issue's
 /// targets (rooms found ≥ 95 %, room IoU ≥ 0.93, wall length error ≤ 0.05 m).
@@ -253,6 +282,48 @@ fn ok(args: &[&str]) -> String {
 
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()
+}
+
+#[test]
+fn a_y_up_file_is_turned_with_up_y() {
+    // The same raw storey written z-up and y-up (file (x, y, z) = (x, z, -y)): with `--up y`
+    // the second gives the first's model.
+    let d = tmp("up");
+    let b = generate(&SynthOptions::for_difficulty(102, Difficulty::Easy));
+    let raw = b.raw_cloud();
+    let mut zup = String::from("x y z\n");
+    let mut yup = String::from("x y z\n");
+    for i in 0..raw.len() {
+        let (x, y, z) = (raw.x[i], raw.y[i], raw.z[i]);
+        zup += &format!("{x:.4} {y:.4} {z:.4}\n");
+        yup += &format!("{x:.4} {z:.4} {:.4}\n", -y);
+    }
+    std::fs::write(d.join("z.txt"), zup).unwrap();
+    std::fs::write(d.join("y.txt"), yup).unwrap();
+    let spaces = |out: &str| {
+        let m: spacewise_model::Model =
+            serde_json::from_str(&std::fs::read_to_string(d.join(out).join("model.json")).unwrap())
+                .unwrap();
+        (m.spaces.len(), m.walls.len())
+    };
+    ok(&[
+        "reconstruct",
+        "--cloud",
+        s(&d.join("z.txt")),
+        "--out",
+        s(&d.join("oz")),
+    ]);
+    ok(&[
+        "reconstruct",
+        "--cloud",
+        s(&d.join("y.txt")),
+        "--up",
+        "y",
+        "--out",
+        s(&d.join("oy")),
+    ]);
+    assert_eq!(spaces("oz"), spaces("oy"));
+    assert_eq!(spaces("oz").0, b.reference.spaces.len());
 }
 
 #[test]

@@ -271,6 +271,9 @@ pub struct Reconstruction {
     pub semantic: spacewise_cloud::PointCloud,
     /// The report's thinned points of `semantic`, when they were taken while the pipeline ran.
     report_points: Option<spacewise_report::Points>,
+    /// What `spacewise check` finds doubtful in the model against its cloud (a raw cloud's
+    /// floor found by the check itself, not by the segmentation's classes).
+    pub doubts: spacewise_eval::check::Doubts,
     points: usize,
     /// Seconds from before reading the inputs to the pipeline's model, before any file is
     /// written: reading, the class check, the input's sanitizing and every stage (the stages'
@@ -278,6 +281,10 @@ pub struct Reconstruction {
     elapsed_s: f64,
     read_s: f64,
 }
+
+/// At most about this many points of the cloud are checked (`spacewise check` on the model):
+/// shares and supports, not counts, so a sample tells them.
+const CHECK_POINTS: usize = 300_000;
 
 /// Reads the inputs of `a` and runs the pipeline on them.
 pub fn reconstruct(a: &ReconstructArgs) -> Result<Reconstruction> {
@@ -297,6 +304,7 @@ pub fn reconstruct(a: &ReconstructArgs) -> Result<Reconstruction> {
         None => None,
     };
     let mut segmented = None;
+    let mut notes: Vec<String> = Vec::new();
     // The stages' times do not add up to the run's (storeys run in parallel): reading is timed.
     let read_s;
     let (semantic, spaces, (out, report_points)) = if a.cloud.is_empty() {
@@ -305,16 +313,34 @@ pub fn reconstruct(a: &ReconstructArgs) -> Result<Reconstruction> {
         };
         // The first passes over the semantic cloud are made while it is read.
         let mut pre = Prescan::new(false);
-        let sem = read_cloud_fed(s, &opts(Role::Semantic), &classes, Some(&mut pre))?;
+        let mut sem = read_cloud_fed(s, &opts(Role::Semantic), &classes, Some(&mut pre))?;
         let mut so = opts(Role::Spaces);
         so.columns = None;
-        let spaces = read_cloud(p, &so, &classes)?;
+        let mut spaces = read_cloud(p, &so, &classes)?;
         read_s = t0.elapsed().as_secs_f64();
-        let out = run_pipeline(a, &cfg, &sem, Some(&spaces), adj.as_ref(), Some(pre))?;
+        // The spaces' cloud turns with the semantic one (whose floor levels them).
+        let mut pre = Some(pre);
+        if a.raw.up == super::segment::UpArg::Y {
+            spacewise_pipeline::level::y_up_cloud(&mut sem);
+            spacewise_pipeline::level::y_up_cloud(&mut spaces);
+            pre = None;
+        }
+        if let Some(l) =
+            spacewise_pipeline::level::tilt(&sem, &cfg.level).filter(|_| cfg.level.enabled)
+        {
+            spacewise_pipeline::level::apply(&mut sem, &l);
+            spacewise_pipeline::level::apply(&mut spaces, &l);
+            notes.push(format!(
+                "the cloud was tilted {:.2}° (its floor's plane): levelled about ({:.2}, {:.2}, {:.2}); the model is in the levelled frame",
+                l.tilt_deg, l.centre[0], l.centre[1], l.centre[2]
+            ));
+            pre = None;
+        }
+        let out = run_pipeline(a, &cfg, &sem, Some(&spaces), adj.as_ref(), pre)?;
         (sem, Some(spaces), out)
     } else {
         let mut pre = Prescan::new(true);
-        let (mut cloud, seeds) = read_raw(
+        let (mut cloud, mut seeds) = read_raw(
             &a.cloud,
             a.raw.stations.as_deref(),
             &opts(Role::Points),
@@ -322,6 +348,15 @@ pub fn reconstruct(a: &ReconstructArgs) -> Result<Reconstruction> {
             Some(&mut pre),
         )?;
         read_s = t0.elapsed().as_secs_f64();
+        // What was prescanned while reading no longer holds for turned coordinates.
+        let turned = super::segment::orient(
+            &mut cloud,
+            seeds.stations.as_mut(),
+            a.raw.up,
+            &cfg.level,
+            &mut notes,
+        );
+        let pre = (!turned).then_some(pre);
         let why = if a.segment {
             Some("--segment")
         } else {
@@ -332,7 +367,7 @@ pub fn reconstruct(a: &ReconstructArgs) -> Result<Reconstruction> {
                 if a.raw.stations.is_some() {
                     bail!("--stations: the cloud is labelled, so there is nothing to seed (add --segment to segment it anyway)");
                 }
-                let out = run_pipeline(a, &cfg, &cloud, None, adj.as_ref(), Some(pre))?;
+                let out = run_pipeline(a, &cfg, &cloud, None, adj.as_ref(), pre)?;
                 (cloud, None, out)
             }
             Some(why) => {
@@ -372,9 +407,15 @@ pub fn reconstruct(a: &ReconstructArgs) -> Result<Reconstruction> {
     // The model is made; writing it is not counted.
     let elapsed_s = t0.elapsed().as_secs_f64();
     let points = semantic.len() + spaces.as_ref().map_or(0, |s| s.len());
+    let doubts = super::check::doubts(&out.model, &semantic, segmented.is_some(), CHECK_POINTS);
+    let mut diagnostics = out.diagnostics;
+    for n in notes.into_iter().rev() {
+        diagnostics.warnings.insert(0, n);
+    }
     Ok(Reconstruction {
+        doubts,
         model: out.model,
-        diagnostics: out.diagnostics,
+        diagnostics,
         segmented,
         semantic,
         report_points,
@@ -503,6 +544,7 @@ impl Reconstruction {
         if let (Some(model), Some(scores)) = (&reference, &scores) {
             input.reference = Some(spacewise_report::Reference { model, scores });
         }
+        input.doubts = Some(&self.doubts);
         Ok(spacewise_report::html(&input))
     }
 
@@ -560,6 +602,12 @@ impl Reconstruction {
         }
         for f in &d.faces {
             outln!("  face: {f}");
+        }
+        for o in &d.overlaps {
+            outln!("  overlap: {o}");
+        }
+        for l in super::check::lines(&self.doubts) {
+            outln!("  check: {l}");
         }
         let all: Vec<String> = d.warnings.iter().chain(repairs).cloned().collect();
         for w in spacewise_export::sanitize::summarize(&all) {

@@ -27,6 +27,57 @@ pub struct RawArgs {
     /// clouds (or a folder) are given, else none.
     #[arg(long, value_name = "FILE")]
     pub stations: Option<PathBuf>,
+    /// The cloud's up axis: z, or y (as many mesh and mobile-mapping tools write): a y-up
+    /// cloud (and its stations) is turned a quarter about x as it is read.
+    #[arg(long, value_enum, default_value_t = UpArg::Z)]
+    pub up: UpArg,
+}
+
+/// The up axis of a cloud file.
+#[derive(Clone, Copy, PartialEq, Eq, Debug, Default, clap::ValueEnum)]
+pub enum UpArg {
+    #[default]
+    Z,
+    Y,
+}
+
+/// `cloud` (and its `stations`) turned into spacewise's frame: y up to z up (`up`), then
+/// levelled by its floor (`level.*`, see `spacewise_pipeline::level`); a note for each change
+/// (for the warnings). Returns whether the coordinates changed.
+pub fn orient(
+    cloud: &mut PointCloud,
+    stations: Option<&mut Vec<[f64; 3]>>,
+    up: UpArg,
+    level: &spacewise_pipeline::config::Level,
+    notes: &mut Vec<String>,
+) -> bool {
+    use spacewise_pipeline::level;
+    let mut stations = stations.map(|s| &mut s[..]);
+    let mut changed = false;
+    if up == UpArg::Y {
+        level::y_up_cloud(cloud);
+        for p in stations.iter_mut().flat_map(|s| s.iter_mut()) {
+            *p = level::y_up(*p);
+        }
+        changed = true;
+    }
+    if let Some(l) = level::level(cloud, level) {
+        for p in stations.iter_mut().flat_map(|s| s.iter_mut()) {
+            *p = l.turn(*p);
+        }
+        notes.push(format!(
+            "the cloud was tilted {:.2}° (its floor's plane, {:.0} % of the plan on it): levelled about ({:.2}, {:.2}, {:.2}); the model is in the levelled frame (level.min_tilt = {}°, level.max_tilt = {}°)",
+            l.tilt_deg,
+            100.0 * l.inliers,
+            l.centre[0],
+            l.centre[1],
+            l.centre[2],
+            level.min_tilt,
+            level.max_tilt
+        ));
+        changed = true;
+    }
+    changed
 }
 
 /// The arguments of `spacewise segment`.
@@ -195,7 +246,16 @@ pub fn run(a: &SegmentArgs) -> Result<()> {
     let t0 = Instant::now();
     let mut opts = ReadOptions::new(Role::Points);
     opts.max_points = Some(a.max_points);
-    let (mut cloud, seeds) = read_raw(&a.cloud, a.raw.stations.as_deref(), &opts, &classes, None)?;
+    let (mut cloud, mut seeds) =
+        read_raw(&a.cloud, a.raw.stations.as_deref(), &opts, &classes, None)?;
+    let mut notes = Vec::new();
+    orient(
+        &mut cloud,
+        seeds.stations.as_mut(),
+        a.raw.up,
+        &cfg.level,
+        &mut notes,
+    );
     let read_s = t0.elapsed().as_secs_f64();
     let bar = stage_bar(cloud.len(), spacewise_segment::STAGES.len());
     let seg = spacewise_segment::segment_with(&mut cloud, &seeds.seeds(), &cfg.segment, &mut |s| {
@@ -236,7 +296,7 @@ pub fn run(a: &SegmentArgs) -> Result<()> {
         write_s * 1e3,
         a.out.display()
     );
-    for w in &seg.warnings {
+    for w in notes.iter().chain(&seg.warnings) {
         outln!("  warning: {w}");
     }
     outln!("  wrote {}", a.out.display());

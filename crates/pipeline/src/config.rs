@@ -15,6 +15,8 @@ use spacewise_model::within;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Config {
+    /// A tilted cloud levelled by its floor, before anything looks at its heights.
+    pub level: Level,
     pub prepare: Prepare,
     pub orientation: Orientation,
     pub directions: Directions,
@@ -24,6 +26,7 @@ pub struct Config {
     pub merge: Merge,
     pub refine: Refine,
     pub cuts: Cuts,
+    pub overlaps: Overlaps,
     pub walls: Walls,
     pub openings: Openings,
     pub columns: Columns,
@@ -380,6 +383,58 @@ pub struct Cuts {
     pub extend: f64,
 }
 
+/// Levelling a tilted cloud by its floor (see `level.rs`): a mobile-mapping map or a tripod
+/// not levelled.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Level {
+    /// Level tilted clouds; the thesis preset takes z as it comes.
+    pub enabled: bool,
+    /// Plan cell (m) in which the floor's height is taken...
+    pub cell: f64,
+    /// ... as this quantile of its points' heights (the lowest surface seen there) ...
+    pub low_quantile: f64,
+    /// ... in cells of at least this many points.
+    pub min_cell_points: usize,
+    /// Cells within this height (m) of a plane are on it.
+    pub tolerance: f64,
+    /// Planes tried (through three cells each, in a fixed order).
+    pub tries: usize,
+    /// Least share of the cells on the floor's plane.
+    pub min_inliers: f64,
+    /// Tilts (degrees) below this are left: a floor's own unevenness.
+    pub min_tilt: f64,
+    /// Tilts (degrees) above this are no tilt but a ramp or a slope, and are left.
+    pub max_tilt: f64,
+    /// At most about this many points are looked at (every k-th).
+    pub max_points: usize,
+}
+
+/// No room overlaps another (see `stages/overlaps.rs`): where two outlines intersect, the room
+/// whose own points fill the intersection less gives it up.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Overlaps {
+    /// Take overlaps out; the thesis preset keeps its boxes as placed.
+    pub enabled: bool,
+    /// Overlaps smaller than this (m²) are left as rounding: a corner of one box over its
+    /// neighbour's, within the wall between them (`spacewise check` still lists those from
+    /// 0.05 m²).
+    pub min_area: f64,
+    /// A straight cut along the other room's edge is taken over the exact difference when it
+    /// loses at most this much more area (m²): a room is cut back to a wall, not notched by a
+    /// neighbour's corner.
+    pub clip_loss: f64,
+    /// An edge the room was cut back or notched along lies on its neighbour's face; it is
+    /// pulled back into the room to where the room's own points begin: their `pull_quantile`
+    /// distance from it...
+    pub pull_quantile: f64,
+    /// ... within this distance (m) of it ...
+    pub pull_max: f64,
+    /// ... when at least this many of them lie there.
+    pub pull_min_points: usize,
+}
+
 /// Finding doors and windows in the wall points (see `stages/openings.rs`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -439,6 +494,19 @@ pub struct Openings {
 impl Default for Config {
     fn default() -> Self {
         Config {
+            level: Level {
+                enabled: true,
+                cell: 0.5,
+                low_quantile: 0.05,
+                min_cell_points: 10,
+                tolerance: 0.03,
+                tries: 300,
+                min_inliers: 0.3,
+                // floor_a's floor, level, fits 0.14° (steps of 0.1 m between its rooms).
+                min_tilt: 0.3,
+                max_tilt: 5.0,
+                max_points: 500_000,
+            },
             prepare: Prepare {
                 max_wall_points: 600_000,
                 max_surface_points: 300_000,
@@ -513,6 +581,16 @@ impl Default for Config {
                 min_area: 0.3,
                 max_cuts: 3,
                 extend: 1.5,
+            },
+            overlaps: Overlaps {
+                enabled: true,
+                // The wing's joint of angled plans: boxes overlapping by 0.05-0.12 m² at a
+                // corner, where cutting one leaves a wall of no thickness and loses its door.
+                min_area: 0.25,
+                clip_loss: 1.0,
+                pull_quantile: 0.02,
+                pull_max: 0.6,
+                pull_min_points: 20,
             },
             walls: Walls {
                 thickness_from_faces: true,
@@ -603,7 +681,7 @@ macro_rules! impl_default_from_config {
 impl_default_from_config!(Prepare => prepare, Orientation => orientation,
     Directions => directions, Characteristics => characteristics,
     Placement => placement, Adjust => adjust, Merge => merge, Refine => refine, Cuts => cuts,
-    Walls => walls,
+    Overlaps => overlaps, Level => level, Walls => walls,
     Openings => openings, Columns => columns, Sanitize => sanitize, Storeys => storeys);
 
 /// Named parameter sets.
@@ -685,6 +763,14 @@ impl Config {
             cuts: Cuts {
                 enabled: false,
                 ..d.cuts
+            },
+            overlaps: Overlaps {
+                enabled: false,
+                ..d.overlaps
+            },
+            level: Level {
+                enabled: false,
+                ..d.level
             },
             walls: Walls {
                 thickness_from_faces: false,
@@ -878,6 +964,22 @@ impl Config {
         within("cuts.min_area", k.min_area, 0.0, 1e4)?;
         within("cuts.max_cuts", k.max_cuts as f64, 0.0, 100.0)?;
         within("cuts.extend", k.extend, 0.0, 10.0)?;
+        let l = &self.level;
+        within("level.cell", l.cell, 0.05, 10.0)?;
+        within("level.low_quantile", l.low_quantile, 0.0, 1.0)?;
+        within("level.tolerance", l.tolerance, 0.001, 1.0)?;
+        within("level.min_inliers", l.min_inliers, 0.0, 1.0)?;
+        within("level.min_tilt", l.min_tilt, 0.0, 45.0)?;
+        within("level.max_tilt", l.max_tilt, l.min_tilt, 45.0)?;
+        within("overlaps.min_area", self.overlaps.min_area, 1e-6, 1e4)?;
+        within("overlaps.clip_loss", self.overlaps.clip_loss, 0.0, 1e4)?;
+        within(
+            "overlaps.pull_quantile",
+            self.overlaps.pull_quantile,
+            0.0,
+            1.0,
+        )?;
+        within("overlaps.pull_max", self.overlaps.pull_max, 0.0, 10.0)?;
         let o = &self.openings;
         within("openings.points_per_cell", o.points_per_cell, 0.5, 1000.0)?;
         within("openings.cell_min", o.cell_min, 0.01, 1.0)?;

@@ -37,6 +37,7 @@
 //! ```
 
 pub mod config;
+pub mod level;
 /// The plane geometry, shared with the scan simulator: the `spacewise-geometry` crate.
 pub use spacewise_geometry as geometry;
 pub mod prescan;
@@ -123,6 +124,9 @@ pub struct Diagnostics {
     /// Room edges put on a wall's main face rather than the plane its points near the
     /// ceiling show (`adjust.min_low`), one line each: which face was taken and why.
     pub faces: Vec<String>,
+    /// Overlaps between rooms taken out (`overlaps.enabled`), one line each: who gave up how
+    /// much to whom.
+    pub overlaps: Vec<String>,
 }
 
 impl Diagnostics {
@@ -156,7 +160,7 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
 
 /// The stages of the default preset, in the order [`reconstruct_with`] reports them (the
 /// thesis preset swaps `adjust` and `refine`).
-pub const STAGES: [&str; 15] = [
+pub const STAGES: [&str; 16] = [
     "prepare",
     "adjacency",
     "directions",
@@ -167,6 +171,7 @@ pub const STAGES: [&str; 15] = [
     "adjust",
     "elevation",
     "cuts",
+    "overlaps",
     "merge",
     "params",
     "openings",

@@ -78,6 +78,7 @@ pub(crate) fn stages(cfg: &Config) -> Vec<Stage> {
     v.extend([
         ("elevation", elevation_stage as fn(&mut Run) -> _),
         ("cuts", cuts_stage),
+        ("overlaps", overlaps_stage),
         ("merge", merge_stage),
         ("params", params_stage),
         ("openings", openings_stage),
@@ -735,7 +736,45 @@ fn cuts_stage(run: &mut Run) -> Result<String, PipelineError> {
         &run.cfg.cuts,
     );
     run.outlines = outlines;
+    // Kept for "overlaps", in the main frame now.
+    run.room_points = rooms;
     Ok(format!("{n} cuts"))
+}
+
+/// Stage "overlaps": no room overlaps another (`stages/overlaps.rs`).
+fn overlaps_stage(run: &mut Run) -> Result<String, PipelineError> {
+    let rooms = std::mem::take(&mut run.room_points);
+    if !run.cfg.overlaps.enabled {
+        return Ok("off".into());
+    }
+    let pts: Vec<&[[f64; 2]]> = rooms.iter().map(|r| &r.pts[..]).collect();
+    let r = overlaps::resolve(&mut run.outlines, &pts, &run.cfg.overlaps);
+    let labels = &run.scene.labels;
+    for c in &r.changes {
+        run.diag.overlaps.push(format!(
+            "space {} gave up {:.2} m² to space {} ({})",
+            labels[c.loser],
+            c.area,
+            labels[c.winner],
+            if c.straight {
+                "cut back along its edge"
+            } else {
+                "notched round it"
+            }
+        ));
+    }
+    for &(a, b, area) in &r.left {
+        run.diag.warn(format!(
+            "spaces {} and {} overlap by {area:.2} m² and neither can give it up without losing its shape (overlaps.min_area)",
+            labels[a], labels[b]
+        ));
+    }
+    let taken: f64 = r.changes.iter().map(|c| c.area).sum();
+    Ok(format!(
+        "{} overlaps taken out ({taken:.2} m²), {} left",
+        r.changes.len(),
+        r.left.len()
+    ))
 }
 
 /// Stage "merge" (thesis 3.3.1).

@@ -618,6 +618,12 @@ pub fn reconstruct_building_prescanned(
                     }
                 }
                 diag.characteristics.extend(d.characteristics);
+                for f in d.faces {
+                    diag.faces.push(format!("{name}: {f}"));
+                }
+                for o in d.overlaps {
+                    diag.overlaps.push(format!("{name}: {o}"));
+                }
                 if models.is_empty() {
                     diag.angle_deg = d.angle_deg;
                     diag.origin = d.origin;

@@ -66,6 +66,9 @@ pub struct ReportInput<'a> {
     /// Stage timings, in order.
     pub stages: Vec<Stage>,
     pub reference: Option<Reference<'a>>,
+    /// What `spacewise check` finds doubtful without a reference: the floor in no room is
+    /// drawn, the walls the scan barely shows are marked.
+    pub doubts: Option<&'a spacewise_eval::check::Doubts>,
 }
 
 impl<'a> ReportInput<'a> {
@@ -84,6 +87,7 @@ impl<'a> ReportInput<'a> {
             warnings: Vec::new(),
             stages: Vec::new(),
             reference: None,
+            doubts: None,
         }
     }
 }

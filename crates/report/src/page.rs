@@ -33,6 +33,7 @@ struct Meta<'a> {
     /// Serialised in the struct's field order, which the page keeps.
     accuracy: Option<&'a spacewise_eval::Report>,
     misfit: Option<std::collections::BTreeMap<String, crate::Misfit>>,
+    doubts: Option<&'a spacewise_eval::check::Doubts>,
 }
 
 #[derive(Serialize)]
@@ -83,6 +84,7 @@ pub(crate) fn render(input: &ReportInput) -> String {
             .collect(),
         accuracy: input.reference.map(|r| r.scores),
         misfit: input.reference.map(|r| misfits(r.scores)),
+        doubts: input.doubts,
     };
     let timings: Vec<Timing> = input
         .stages

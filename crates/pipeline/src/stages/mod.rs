@@ -10,6 +10,7 @@ pub mod face;
 pub mod merge;
 pub mod openings;
 pub mod orientation;
+pub mod overlaps;
 pub mod params;
 pub mod placement;
 pub mod primary;

@@ -192,8 +192,8 @@
   const plan = $('plan'), canvas = $('plan-points'), svg = $('plan-svg');
   const under = sv('g'), world = sv('g', { id: 'world' });
   const gRooms = sv('g'), gOther = sv('g'), gRef = sv('g'), gWalls = sv('g'), gOpen = sv('g');
-  const gLabels = sv('g', { id: 'labels' });
-  under.append(gRooms, gOther);
+  const gLabels = sv('g', { id: 'labels' }), gDoubt = sv('g', { id: 'uncovered' });
+  under.append(gRooms, gOther, gDoubt);
   const gHi = sv('g');
   world.append(gWalls, gOpen, gRef, gHi);
   $('plan-under').append(under);
@@ -223,11 +223,21 @@
     const low = typeof s.reliability === 'number' && s.reliability < 0.95;
     gRooms.append(tag(sv('polygon', { points: ptsAttr(s.polygon), fill: ROOM_FILLS[k % ROOM_FILLS.length], class: 'room' + (low ? ' unreliable' : '') }), s.id));
   });
+  // What the check without a reference doubts: the floor the scan saw in no room (cells), and
+  // the walls it barely shows.
+  const doubts = meta.doubts || null;
+  if (doubts) {
+    const g = doubts.uncovered_cell || 0.25;
+    (doubts.uncovered || []).forEach((c) => {
+      gDoubt.append(sv('polygon', { points: ptsAttr([[c[0] - g / 2, c[1] - g / 2], [c[0] + g / 2, c[1] - g / 2], [c[0] + g / 2, c[1] + g / 2], [c[0] - g / 2, c[1] + g / 2]]), class: 'uncovered' }));
+    });
+  }
+  const weakWalls = new Set(((doubts && doubts.weak_walls) || []).map((w) => w.wall));
   const wallNodes = [];
   (model.walls || []).forEach((w) => {
     const ev = w.evidence || {};
     const assumed = ev.thickness_source === 'assumed' || ev.height_source === 'assumed';
-    const node = tag(sv('polygon', { points: ptsAttr(wallCorners(w)), class: 'wall ' + (w.kind || '') + (assumed ? ' assumed' : '') }), w.id);
+    const node = tag(sv('polygon', { points: ptsAttr(wallCorners(w)), class: 'wall ' + (w.kind || '') + (assumed ? ' assumed' : '') + (weakWalls.has(w.id) ? ' weak' : '') }), w.id);
     wallNodes.push([w.id, node]);
     gWalls.append(node);
   });
@@ -835,6 +845,11 @@
       rows.push(h('div', { class: 'row' }, h('span', { style: 'color:#c77700;font-weight:700', text: '- - -' }), 'wall: thickness or height assumed'));
     }
     if ((model.spaces || []).some((s) => s.reliability < 0.95)) rows.push(h('div', { class: 'row' }, h('span', { style: 'color:#c62f2f;font-weight:700', text: '- - -' }), 'room: reliability below 95 %'));
+    if (doubts && (doubts.uncovered || []).length) {
+      const share = typeof doubts.floor_outside === 'number' ? ' (' + (100 * doubts.floor_outside).toFixed(1) + ' % of the floor points)' : '';
+      rows.push(h('div', { class: 'row' }, h('span', { class: 'swatch', style: 'display:inline-block;width:10px;height:10px;background:#c62f2f;opacity:0.45' }), 'floor the scan saw in no room' + share));
+    }
+    if (weakWalls.size) rows.push(h('div', { class: 'row' }, h('span', { style: 'color:#c62f2f;font-weight:700', text: '- - -' }), 'wall: points over less than half its length'));
     if ((model.openings || []).length) rows.push(h('div', { class: 'row' }, h('span', { class: 'swatch', style: 'display:inline-block;width:10px;height:10px;background:#e0912b' }), 'door ', h('span', { class: 'swatch', style: 'display:inline-block;width:10px;height:10px;background:#2f93d6' }), 'window'));
     box.replaceChildren(...rows);
   }
