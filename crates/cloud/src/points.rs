@@ -258,6 +258,59 @@ pub(crate) fn class_noting(
     classes.class_of_code(code)
 }
 
+/// [`class_noting`] for a reader of many points: the classes of the byte codes (0 to 255)
+/// looked up once each and their unknown ones counted in a table, noted in `unknown` when
+/// dropped (the same counts, whatever happens on the way).
+pub(crate) struct CodeClasses<'a> {
+    classes: &'a crate::ClassMap,
+    unknown: &'a mut BTreeMap<String, usize>,
+    bytes: [Class; 256],
+    known: [bool; 256],
+    counts: [usize; 256],
+}
+
+impl<'a> CodeClasses<'a> {
+    pub(crate) fn new(
+        classes: &'a crate::ClassMap,
+        unknown: &'a mut BTreeMap<String, usize>,
+    ) -> CodeClasses<'a> {
+        CodeClasses {
+            classes,
+            unknown,
+            bytes: std::array::from_fn(|b| classes.class_of_code(b as i64)),
+            known: std::array::from_fn(|b| classes.knows(b as i64)),
+            counts: [0; 256],
+        }
+    }
+
+    /// The class of byte code `b`.
+    #[inline]
+    pub(crate) fn of_byte(&mut self, b: u8) -> Class {
+        let b = b as usize;
+        self.counts[b] += usize::from(!self.known[b]);
+        self.bytes[b]
+    }
+
+    /// The class of `code`.
+    #[inline]
+    pub(crate) fn of(&mut self, code: i64) -> Class {
+        match u8::try_from(code) {
+            Ok(b) => self.of_byte(b),
+            Err(_) => class_noting(self.classes, self.unknown, code),
+        }
+    }
+}
+
+impl Drop for CodeClasses<'_> {
+    fn drop(&mut self) {
+        for (b, &n) in self.counts.iter().enumerate() {
+            if n > 0 {
+                *self.unknown.entry(b.to_string()).or_insert(0) += n;
+            }
+        }
+    }
+}
+
 /// A cloud's columns borrowed from wherever they live (a [`PointCloud`], or memory of a
 /// caller's, such as numpy arrays), with the field names of [`PointCloud`], so that code
 /// indexing `cloud.x[i]` reads either. Copying a `Points` copies no point.
