@@ -237,22 +237,25 @@ fn check_columns(c: Points, what: &str) -> Result<(), PipelineError> {
 fn centre(c: Points, max: f64) -> Option<[f64; 3]> {
     let stride = c.len() / 65_536 + 1;
     let ok = |v: f64| v.is_finite() && v.abs() <= max;
-    let idx: Vec<usize> = (0..c.len())
-        .step_by(stride)
-        .filter(|&i| ok(c.x[i]) && ok(c.y[i]) && ok(c.z[i]))
+    // The sample's coordinates read once, in parallel (scattered reads, one cache line each).
+    let sample: Vec<[f64; 3]> = (0..c.len().div_ceil(stride))
+        .into_par_iter()
+        .with_min_len(1 << 12)
+        .filter_map(|k| {
+            let i = k * stride;
+            let p = [c.x[i], c.y[i], c.z[i]];
+            p.iter().all(|&v| ok(v)).then_some(p)
+        })
         .collect();
-    if idx.is_empty() {
+    if sample.is_empty() {
         return None;
     }
-    let median = |col: &[f64]| {
-        let mut v: Vec<f64> = idx.iter().map(|&i| col[i]).collect();
+    let median = |axis: usize| {
+        let mut v: Vec<f64> = sample.iter().map(|p| p[axis]).collect();
         let k = v.len() / 2;
         *v.select_nth_unstable_by(k, f64::total_cmp).1
     };
-    let (x, (y, z)) = rayon::join(
-        || median(c.x),
-        || rayon::join(|| median(c.y), || median(c.z)),
-    );
+    let (x, (y, z)) = rayon::join(|| median(0), || rayon::join(|| median(1), || median(2)));
     Some([x, y, z])
 }
 

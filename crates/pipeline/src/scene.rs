@@ -100,6 +100,9 @@ pub(crate) struct Kinds {
     /// [`crate::prescan::Prescan`] from its chunks' bounds): `prepare` then does not read the
     /// cloud's columns again for its origin.
     plan_min: Option<[f64; 2]>,
+    /// The plan area of [`plan_area`], when storey detection counted it in its own pass over
+    /// the same split (a one-storey cloud hands it on with the split).
+    plan_area: Option<f64>,
 }
 
 impl Kinds {
@@ -118,6 +121,7 @@ impl Kinds {
             n,
             lists,
             plan_min: None,
+            plan_area: None,
         }
     }
 
@@ -130,7 +134,19 @@ impl Kinds {
         plan_min: Option<[f64; 2]>,
     ) -> Kinds {
         debug_assert_eq!(lists.len(), n.div_ceil(CHUNK));
-        Kinds { n, lists, plan_min }
+        Kinds {
+            n,
+            lists,
+            plan_min,
+            plan_area: None,
+        }
+    }
+
+    /// The split with the [`plan_area`] of the cloud it splits, counted from the cells of
+    /// [`AREA_WANTS`] (as [`area_cell`] makes them) gathered elsewhere.
+    pub(crate) fn with_plan_area(mut self, cells: &[Vec<[i64; 2]>]) -> Kinds {
+        self.plan_area = Some(area_of(cells));
+        self
     }
 
     /// The least x and y it was made with, if any (see [`Kinds::from_lists`]).
@@ -168,6 +184,21 @@ impl Kinds {
         wants: &[(usize, usize)],
         f: impl Fn(usize) -> T + Sync,
     ) -> Vec<Vec<T>> {
+        self.gather_pairs(wants, |_, i| (f(i), ())).0
+    }
+
+    /// [`Kinds::gather_each`] of two values per point, `f(want, point)`, into two results per
+    /// want: what two passes over the same points would gather, read in one (a point's
+    /// columns fetched together, its chunk's lists walked once).
+    pub(crate) fn gather_pairs<A, B>(
+        &self,
+        wants: &[(usize, usize)],
+        f: impl Fn(usize, usize) -> (A, B) + Sync,
+    ) -> (Vec<Vec<A>>, Vec<Vec<B>>)
+    where
+        A: Send + Sync + Copy + Default,
+        B: Send + Sync + Copy + Default,
+    {
         // Per want: its kind, its step, and per chunk the points to skip and to keep.
         let plans: Vec<Thinning> = wants
             .iter()
@@ -200,34 +231,40 @@ impl Kinds {
                 (k, step, per)
             })
             .collect();
-        let mut out: Vec<Vec<T>> = plans
+        let sizes: Vec<usize> = plans
             .iter()
-            .map(|(_, _, per)| vec![T::default(); per.iter().map(|p| p.1).sum()])
+            .map(|(_, _, per)| per.iter().map(|p| p.1).sum())
             .collect();
+        let mut out_a: Vec<Vec<A>> = sizes.iter().map(|&n| vec![A::default(); n]).collect();
+        let mut out_b: Vec<Vec<B>> = sizes.iter().map(|&n| vec![B::default(); n]).collect();
         // Each chunk's place in each result.
-        let mut places: Vec<Vec<&mut [T]>> = (0..self.lists.len())
+        type Place<'p, A, B> = Vec<(&'p mut [A], &'p mut [B])>;
+        let mut places: Vec<Place<A, B>> = (0..self.lists.len())
             .map(|_| Vec::with_capacity(wants.len()))
             .collect();
-        for (o, (_, _, per)) in out.iter_mut().zip(&plans) {
-            let mut rest: &mut [T] = o;
+        for ((a, b), (_, _, per)) in out_a.iter_mut().zip(out_b.iter_mut()).zip(&plans) {
+            let (mut rest_a, mut rest_b): (&mut [A], &mut [B]) = (a, b);
             for (place, &(_, n)) in places.iter_mut().zip(per) {
-                let (head, tail) = std::mem::take(&mut rest).split_at_mut(n);
-                place.push(head);
-                rest = tail;
+                let (head_a, tail_a) = std::mem::take(&mut rest_a).split_at_mut(n);
+                let (head_b, tail_b) = std::mem::take(&mut rest_b).split_at_mut(n);
+                place.push((head_a, head_b));
+                (rest_a, rest_b) = (tail_a, tail_b);
             }
         }
         places
             .into_par_iter()
             .enumerate()
             .for_each(|(c, mut place)| {
-                for (dst, (k, step, per)) in place.iter_mut().zip(&plans) {
+                for (w, ((dst_a, dst_b), (k, step, per))) in
+                    place.iter_mut().zip(&plans).enumerate()
+                {
                     let from = self.lists[c][*k].iter().skip(per[c].0).step_by(*step);
-                    for (d, &o) in dst.iter_mut().zip(from) {
-                        *d = f(c * CHUNK + o as usize);
+                    for ((a, b), &o) in dst_a.iter_mut().zip(dst_b.iter_mut()).zip(from) {
+                        (*a, *b) = f(w, c * CHUNK + o as usize);
                     }
                 }
             });
-        out
+        (out_a, out_b)
     }
 }
 
@@ -302,16 +339,23 @@ const AREA_POINTS: usize = 100_000;
 /// too, so that a floor seen only in part (or a stray floor point and no more) does not starve
 /// the walls of their points.
 fn plan_area(sem: Points, kinds: &Kinds) -> f64 {
-    let cell_of = |i: usize| {
-        [
-            floor_i64(sem.x[i] / AREA_CELL),
-            floor_i64(sem.y[i] / AREA_CELL),
-        ]
-    };
-    let cells = kinds.gather_each(
-        &[(0, AREA_POINTS), (1, AREA_POINTS), (2, AREA_POINTS)],
-        cell_of,
-    );
+    area_of(&kinds.gather_each(&AREA_WANTS, |i| area_cell(sem, i)))
+}
+
+/// The (kind, most points) of [`plan_area`]'s cells: the wall, floor and ceiling points.
+pub(crate) const AREA_WANTS: [(usize, usize); 3] =
+    [(0, AREA_POINTS), (1, AREA_POINTS), (2, AREA_POINTS)];
+
+/// The cell of [`AREA_CELL`] of point `i` of `sem`.
+pub(crate) fn area_cell(sem: Points, i: usize) -> [i64; 2] {
+    [
+        floor_i64(sem.x[i] / AREA_CELL),
+        floor_i64(sem.y[i] / AREA_CELL),
+    ]
+}
+
+/// The plan area (m²) of the cells of [`AREA_WANTS`].
+fn area_of(cells: &[Vec<[i64; 2]>]) -> f64 {
     let n = count_cells(cells.iter().flatten().copied());
     n as f64 * AREA_CELL * AREA_CELL
 }
@@ -394,7 +438,7 @@ pub(crate) fn prepare_with(
     let plan_area = per_m2
         .iter()
         .any(|&d| d > 0.0)
-        .then(|| plan_area(sem, &kinds));
+        .then(|| kinds.plan_area.unwrap_or_else(|| plan_area(sem, &kinds)));
     let budget = |max, per_m2| crate::config::Prepare::budget(max, per_m2, plan_area);
     let max = |k: usize| match k {
         0 | 3 | 4 => budget(pc.max_wall_points, pc.wall_points_per_m2),
@@ -406,14 +450,16 @@ pub(crate) fn prepare_with(
     }
     let shifted = |i: usize| [sem.x[i] - origin[0], sem.y[i] - origin[1]];
     // The five classes' points, and with no space-wise cloud the labelled floor and ceiling
-    // points (kind 5), a column at a time, each in one pass over the cloud: positions from the
-    // origin, heights (not of kind 5), spaces (only of kind 5).
+    // points (kind 5), in one pass over the cloud: positions from the origin and heights (not
+    // of kind 5); then the spaces (only of kind 5).
     let mut wants: Vec<(usize, usize)> = (0..5).map(|k| (k, max(k))).collect();
     if own_spaces {
         wants.push((5, max(5)));
     }
-    let mut xy = kinds.gather_each(&wants, shifted);
-    let z = kinds.gather_each(&wants[..5], |i| sem.z[i]);
+    let (mut xy, mut z) = kinds.gather_pairs(&wants, |w, i| {
+        (shifted(i), if w < 5 { sem.z[i] } else { 0.0 })
+    });
+    z.truncate(5);
     let own_space = own_spaces.then(|| kinds.gather(5, max(5), |i| sem.space[i]));
     let angle = if cfg.orientation.auto {
         crate::stages::orientation::dominant_angle(&xy[0])

@@ -81,26 +81,41 @@ fn kind_of(c: Points, i: usize) -> u8 {
 }
 
 /// The points of the floor, the ceiling and the walls (in that order), each class thinned
-/// evenly to at most [`MAX_PLAN_POINTS`]: their heights and their plan cells (of `cell`), each
-/// column from one parallel pass over the split of the cloud whose kinds `floor`, `ceiling`
-/// and `wall` are these.
+/// evenly to at most [`MAX_PLAN_POINTS`]: their heights and their plan cells (of `cell`), from
+/// one parallel pass over the split of the cloud whose kinds `floor`, `ceiling` and `wall` are
+/// these. With `area` (the split is [`crate::scene::class_kinds`]'), the same pass gathers the
+/// cells `prepare` measures the plan area by ([`crate::scene::AREA_WANTS`]), returned second
+/// (else nothing).
 fn class_points(
     c: Points,
     kinds: &Kinds,
     [floor, ceiling, wall]: [usize; 3],
     cell: f64,
-) -> [Plan; 3] {
-    let wants = [
+    area: bool,
+) -> ([Plan; 3], Vec<Vec<[i64; 2]>>) {
+    let mut wants = vec![
         (floor, MAX_PLAN_POINTS),
         (ceiling, MAX_PLAN_POINTS),
         (wall, MAX_PLAN_POINTS),
     ];
-    let z = kinds.gather_each(&wants, |i| c.z[i]);
-    let cells = kinds.gather_each(&wants, |i| {
-        [floor_i64(c.x[i] / cell), floor_i64(c.y[i] / cell)]
+    if area {
+        wants.extend(crate::scene::AREA_WANTS);
+    }
+    let (z, cells) = kinds.gather_pairs(&wants, |w, i| {
+        if w < 3 {
+            (c.z[i], [floor_i64(c.x[i] / cell), floor_i64(c.y[i] / cell)])
+        } else {
+            (0.0, crate::scene::area_cell(c, i))
+        }
     });
-    let mut each = z.into_iter().zip(cells).map(|(z, cells)| Plan { z, cells });
-    std::array::from_fn(|_| each.next().unwrap_or_default())
+    let mut cells = cells.into_iter();
+    let mut each = z.into_iter().map(|z| Plan {
+        z,
+        cells: cells.next().unwrap_or_default(),
+    });
+    let plans = std::array::from_fn(|_| each.next().unwrap_or_default());
+    drop(each);
+    (plans, cells.collect())
 }
 
 /// A class's points in [`class_points`]: each one's height and plan cell.
@@ -197,7 +212,7 @@ pub fn detect(
     diag: &mut Diagnostics,
 ) -> Result<Vec<Level>, PipelineError> {
     let kinds = Kinds::split(input.semantic.len(), |i| kind_of(input.semantic, i));
-    detect_in(input, cfg, diag, &kinds, [0, 1, 2])
+    detect_in(input, cfg, diag, &kinds, [0, 1, 2], None)
 }
 
 /// [`detect`] from a split of the semantic cloud (`kinds`, its kinds of floor, ceiling and
@@ -208,10 +223,15 @@ fn detect_in(
     diag: &mut Diagnostics,
     kinds: &Kinds,
     bits: [usize; 3],
+    area: Option<&mut Vec<Vec<[i64; 2]>>>,
 ) -> Result<Vec<Level>, PipelineError> {
     let g = &cfg.storeys;
     let sem = input.semantic;
-    let [floor, ceiling, walls] = class_points(sem, kinds, bits, g.cell);
+    let ([floor, ceiling, walls], area_cells) =
+        class_points(sem, kinds, bits, g.cell, area.is_some());
+    if let Some(a) = area {
+        *a = area_cells;
+    }
     let (fz, ceiling_z) = (&floor.z, &ceiling.z);
     let min = ((g.min_share * fz.len() as f64).ceil() as usize).max(cfg.characteristics.min_points);
     let mut levels: Vec<Level> = Vec::new();
@@ -470,12 +490,34 @@ pub fn reconstruct_building_prescanned(
         Some(k) => k,
         None => crate::scene::class_kinds(ci.semantic, own_spaces),
     };
+    // The cells `prepare` measures the plan area by, gathered in detection's pass.
+    let pc = &cfg.prepare;
+    let by_area = [
+        pc.wall_points_per_m2,
+        pc.surface_points_per_m2,
+        pc.space_points_per_m2,
+    ]
+    .iter()
+    .any(|&d| d > 0.0);
+    let mut area = Vec::new();
     let levels = if ci.semantic.is_empty() {
         Vec::new()
     } else {
-        detect_in(&ci, cfg, &mut found, &kinds, [1, 2, 0])?
+        detect_in(
+            &ci,
+            cfg,
+            &mut found,
+            &kinds,
+            [1, 2, 0],
+            by_area.then_some(&mut area),
+        )?
     };
     if levels.len() <= 1 {
+        let kinds = if by_area && !ci.semantic.is_empty() {
+            kinds.with_plan_area(&area)
+        } else {
+            kinds
+        };
         // One storey: the clean input as it is, through the pipeline unchanged.
         let found_s = t.elapsed().as_secs_f64();
         let mut r = reconstruct_clean(&ci, cfg, scratch, progress, Some(kinds))?;
