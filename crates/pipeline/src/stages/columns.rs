@@ -18,6 +18,7 @@ use super::params::{Elevation, FrameWall};
 use crate::config::Columns as Params;
 use crate::geometry::LinePoly;
 use crate::scene::ClassPoints;
+use rayon::prelude::*;
 
 /// A column in the building frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -45,12 +46,16 @@ pub fn find_columns(
     if !p.enabled {
         return Vec::new();
     }
-    let mut out = Vec::new();
-    for (r, poly) in outlines.iter().enumerate() {
-        let Some(e) = elev.get(r) else { continue };
-        out.extend(room_columns(r, poly, e, walls, clouds, p));
-    }
-    out
+    // The rooms in parallel, their columns in the rooms' order.
+    let per_room: Vec<Vec<FrameColumn>> = outlines
+        .par_iter()
+        .enumerate()
+        .map(|(r, poly)| match elev.get(r) {
+            Some(e) => room_columns(r, poly, e, walls, clouds, p),
+            None => Vec::new(),
+        })
+        .collect();
+    per_room.into_iter().flatten().collect()
 }
 
 /// The columns standing in room `r`.
