@@ -2,7 +2,8 @@
 //! its own while the reader reads on.
 //!
 //! Reading leaves a core idle: a LAZ file is decompressed in parallel, but its points are
-//! converted one after another, and a text file's lines are read one after another. Work
+//! converted one after another (beside the next batch's decompression), and a text file's
+//! lines are read one after another. Work
 //! that needs only the points' own values (a split by class, the bounds of each run) can be
 //! done in that time instead of after the read. The sink sees the runs of
 //! [`RunSink::run_len`] points in order, in one of two ways:
