@@ -129,6 +129,27 @@ fn a_shared_model_scanned_reconstructed_and_scored() {
     );
     assert!(found >= ROOMS_MIN, "{found} rooms found");
     assert!(walls >= WALLS_MIN, "{walls} walls matched");
+
+    // raw (coordinates only), segmented from its stations: the ground floor's rooms, though
+    // the pitched roof's faces stand where the walls meet the ceiling (issue 28)
+    let mut raw = s.raw_cloud();
+    let out = spacewise_pipeline::reconstruct_raw(
+        &mut raw,
+        &spacewise_segment::Seeds::Stations(&s.positions()),
+        &spacewise_pipeline::Config::default(),
+        &mut |_| {},
+    )
+    .unwrap();
+    let model = spacewise_eval::relabel_storeys_by_overlap(&reference, &out.reconstruction.model);
+    let r = spacewise_eval::evaluate_storeys(&reference, &model, &Default::default());
+    let ground = r
+        .storeys
+        .iter()
+        .find(|s| s.name == "Ground Floor")
+        .expect("the ground floor matched");
+    let found = ground.report.rooms_found(0.5);
+    println!("raw: ground floor {found} rooms found");
+    assert!(found >= RAW_GROUND_ROOMS_MIN, "raw: {found} rooms found");
 }
 
 /// Measured at a 1° step (2026-12-25): 228 275 points from 6 stations; 4 of 4 rooms found
@@ -137,6 +158,9 @@ const POINTS_MIN: usize = 150_000;
 const POINTS_MAX: usize = 320_000;
 const ROOMS_MIN: usize = 3;
 const WALLS_MIN: usize = 4;
+/// Raw, 2026-12-25: 3 of the ground floor's 3 rooms (none before a ceiling step's face was
+/// told from a lintel; the roof storey is not found raw).
+const RAW_GROUND_ROOMS_MIN: usize = 3;
 
 /// Runs the binary on `args`.
 fn spacewise(args: &[&str]) -> std::process::Output {

@@ -15,7 +15,9 @@
 //!   cover at least `wall_height_share` of the inner 30 bands, and whose highest point (within
 //!   one cell) comes within `wall_top_gap` of the ceiling;
 //! - a column that only reaches the ceiling (above a window, a door's lintel, above a cupboard
-//!   that hides the wall below), or that stands where no ceiling was seen above it (the
+//!   that hides the wall below: points in the upper half of its bands; not the face of a step
+//!   between two ceiling levels, a bulkhead or a coffer, whose points all lie above the
+//!   ceiling seen over it), or that stands where no ceiling was seen above it (the
 //!   ceiling's coverage closed over `free_closing`: the reveals of doors and windows, their
 //!   sills and lintels, inside the wall's thickness) is wall where it joins a seed,
 //!   8-connected (hysteresis, as in Canny's edge linking);
@@ -33,6 +35,8 @@ use crate::Params;
 const BANDS: u32 = 32;
 /// The bands counted for coverage: all but the lowest and highest (floor and ceiling).
 const INNER: u32 = 0x7FFF_FFFE;
+/// The upper half of the bands, where a lintel's points lie (and a wall's above a cupboard).
+const UPPER: u32 = 0xFFFF_0000;
 
 /// What [`find`] maps.
 #[derive(Debug, Clone)]
@@ -106,6 +110,12 @@ pub fn find(
     let seed: Vec<bool> = (0..r.len())
         .map(|k| reaches[k] && (bands[k] & INNER).count_ones() >= need)
         .collect();
+    // A lintel hangs under the ceiling: a column that reaches the ceiling only with points
+    // above the one seen right over it (the face of a step between two ceiling levels, of a
+    // bulkhead or a coffer) is none, though it touches a wall.
+    let lintel: Vec<bool> = (0..r.len())
+        .map(|k| reaches[k] && mask[k] & UPPER != 0)
+        .collect();
     // What stands where no ceiling was seen above (the ceiling's coverage closed over
     // `free_closing`) is inside a wall: a door's or window's reveal, its sill and lintel.
     let mut seen = vec![false; r.len()];
@@ -116,7 +126,7 @@ pub fn find(
     }
     let covered = close(r, &seen, p.free_closing / r.cell);
     let weak: Vec<bool> = (0..r.len())
-        .map(|k| reaches[k] || (held[k] && !covered[k]))
+        .map(|k| lintel[k] || (held[k] && !covered[k]))
         .collect();
     // Hysteresis: weak columns join the seeds they touch.
     let mut wall = seed.clone();
@@ -226,6 +236,55 @@ mod tests {
         assert!(w[r.index(1.5, 0.05).unwrap()], "wall above the cupboard");
         assert!(w[r.index(4.0, 3.0).unwrap()], "diagonal wall");
         assert!(!w[r.index(1.5, 0.6).unwrap()], "the cupboard's front");
+    }
+
+    #[test]
+    fn the_face_of_a_ceiling_step_is_no_wall_though_it_meets_one() {
+        let p = Params::default();
+        // Floor at 0; the ceiling at 2.4 for y < 3 and at 3.0 beyond, the step's face just
+        // short of y = 3 from 2.4 to 3.0; a wall along x = 0.05 up to the ceiling, with a door lintel
+        // (from 2.1 m up) at 2 <= y < 2.9.
+        let mut pts = Vec::new();
+        for i in 0..120 {
+            for j in 0..120 {
+                let (x, y) = (i as f64 * 0.05 + 0.025, j as f64 * 0.05 + 0.025);
+                pts.push([x, y, 0.0]);
+                pts.push([x, y, if y < 3.0 { 2.4 } else { 3.0 }]);
+            }
+        }
+        let mut rest = Vec::new();
+        for j in 0..120 {
+            let y = j as f64 * 0.05;
+            let (top, from) = (
+                if y < 3.0 { 2.4 } else { 3.0 },
+                if (2.0..2.9).contains(&y) { 2.1 } else { 0.0 },
+            );
+            for k in 0..300 {
+                let z = k as f64 * 0.01;
+                if z >= from && z <= top {
+                    rest.push([0.05, y, z]);
+                }
+            }
+        }
+        for i in 2..120 {
+            for k in 240..300 {
+                rest.push([i as f64 * 0.05, 2.99, k as f64 * 0.01]);
+            }
+        }
+        pts.extend(rest.iter().copied());
+        let l = Levels::find(&pts, [0.0, 0.0], [6.0, 6.0], [-0.5, 3.4], &p).unwrap();
+        let r = Raster::new([0.0, 0.0], [6.0, 6.0], p.wall_cell);
+        let ceiling: Vec<[f64; 2]> = pts
+            .iter()
+            .filter(|q| q[2] > 2.35 && !rest.contains(q))
+            .map(|q| [q[0], q[1]])
+            .collect();
+        let w = find(&rest, &ceiling, &r, &l, &p).wall;
+        assert!(w[r.index(0.05, 1.0).unwrap()], "the wall");
+        assert!(w[r.index(0.05, 2.5).unwrap()], "the lintel over its door");
+        for x in [1.0, 3.0, 5.0] {
+            assert!(!w[r.index(x, 2.99).unwrap()], "the step's face at x = {x}");
+        }
     }
 
     #[test]
