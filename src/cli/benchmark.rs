@@ -493,6 +493,10 @@ struct RawRow {
     rooms: usize,
     classes: spacewise_eval::ClassReport,
     report: spacewise_eval::Report,
+    /// `check`'s floor in no room (from the raw cloud, no reference) and the reference's room
+    /// area that no room covers (from the reference): the two should agree.
+    check_floor: Option<f64>,
+    bare_reference: f64,
     seconds: f64,
     labelled_seconds: f64,
 }
@@ -529,6 +533,12 @@ fn raw_benchmark(tx: &OutputDir, a: &BenchmarkArgs) -> Result<String> {
                 "raw.json"
             };
             output::model_json(tx, dir.join(file), &out.reconstruction.model)?;
+            let doubts = super::check::doubts(
+                &out.reconstruction.model,
+                &raw,
+                true,
+                super::check::CHECK_POINTS,
+            );
             rows.push(RawRow {
                 seed,
                 difficulty: d,
@@ -536,6 +546,8 @@ fn raw_benchmark(tx: &OutputDir, a: &BenchmarkArgs) -> Result<String> {
                 rooms: b.reference.spaces.len(),
                 classes: spacewise_eval::class_scores(&b.surface, &raw.class),
                 report: spacewise_eval::evaluate(&b.reference, &model, &Default::default()),
+                check_floor: doubts.floor_outside,
+                bare_reference: spacewise_eval::uncovered_share(&b.reference, &model),
                 seconds,
                 labelled_seconds,
             });
@@ -556,10 +568,16 @@ fn raw_benchmark(tx: &OutputDir, a: &BenchmarkArgs) -> Result<String> {
 /// The table of raw runs: per-point classes (precision / recall), rooms, walls, time.
 fn raw_table(rows: &[RawRow]) -> String {
     let mut md = String::new();
-    md.push_str("| building | difficulty | points | rooms | rooms found (IoU ≥ 0.5) | room IoU | room IoU min | wall P / R | floor P / R | ceiling P / R | δ length (m) | δ length worst wall (m) | δ thickness (m) | completeness 10 cm | time raw (s) | time labelled (s) | raw / labelled |\n");
+    md.push_str("| building | difficulty | points | rooms | rooms found (IoU ≥ 0.5) | room IoU | room IoU min | wall P / R | floor P / R | ceiling P / R | δ length (m) | δ length worst wall (m) | δ thickness (m) | completeness 10 cm | floor in no room: check / reference | time raw (s) | time labelled (s) | raw / labelled |\n");
     md.push_str(
-        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
     );
+    let bare = |check: Option<f64>, reference: f64| {
+        format!(
+            "{} / {reference:.3}",
+            check.map_or("–".into(), |c| format!("{c:.3}"))
+        )
+    };
     let pr = |c: &spacewise_eval::ClassReport, k: spacewise_cloud::Class| {
         c.of(k).map_or("–".into(), |s| {
             format!("{:.3} / {:.3}", s.precision, s.recall)
@@ -569,7 +587,7 @@ fn raw_table(rows: &[RawRow]) -> String {
     for r in rows {
         let e = &r.report;
         md.push_str(&format!(
-            "| b{} | {} | {} | {} | {} | {:.3} | {:.3} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.2} |\n",
+            "| b{} | {} | {} | {} | {} | {:.3} | {:.3} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {} | {:.3} | {:.3} | {:.2} |\n",
             r.seed,
             name(r.difficulty),
             r.points,
@@ -584,6 +602,7 @@ fn raw_table(rows: &[RawRow]) -> String {
             worst_wall(e),
             e.thickness_error,
             e.completeness_10cm,
+            bare(r.check_floor, r.bare_reference),
             r.seconds,
             r.labelled_seconds,
             r.seconds / r.labelled_seconds.max(1e-9)
@@ -603,7 +622,7 @@ fn raw_table(rows: &[RawRow]) -> String {
     let found: usize = rows.iter().map(|r| r.report.rooms_found(0.5)).sum();
     let rooms: usize = rows.iter().map(|r| r.rooms).sum();
     md.push_str(&format!(
-        "| **all** | | | {rooms} | **{found} ({:.1} %)** | **{:.3}** | **{:.3}** | {} | {} | {} | **{:.3}** | **{:.3}** | **{:.3}** | **{:.3}** | **{:.3}** | **{:.3}** | **{:.2}** |\n",
+        "| **all** | | | {rooms} | **{found} ({:.1} %)** | **{:.3}** | **{:.3}** | {} | {} | {} | **{:.3}** | **{:.3}** | **{:.3}** | **{:.3}** | **{}** | **{:.3}** | **{:.3}** | **{:.2}** |\n",
         100.0 * found as f64 / rooms.max(1) as f64,
         mean(&|r| r.report.room_iou_mean),
         rows.iter().map(|r| least_room(&r.report)).fold(1.0, f64::min),
@@ -614,11 +633,17 @@ fn raw_table(rows: &[RawRow]) -> String {
         rows.iter().map(|r| worst_wall(&r.report)).fold(0.0, f64::max),
         mean(&|r| r.report.thickness_error),
         mean(&|r| r.report.completeness_10cm),
+        bare(
+            rows.iter()
+                .map(|r| r.check_floor)
+                .try_fold(0.0f64, |a, c| c.map(|c| a.max(c))),
+            rows.iter().map(|r| r.bare_reference).fold(0.0, f64::max)
+        ),
         mean(&|r| r.seconds),
         mean(&|r| r.labelled_seconds),
         rows.iter().map(|r| r.seconds).sum::<f64>() / rows.iter().map(|r| r.labelled_seconds).sum::<f64>().max(1e-9)
     ));
-    md.push_str("| target (issue 10) | | | | ≥ 95 % | ≥ 0.93 | | ≥ 0.95 | ≥ 0.95 | ≥ 0.95 | ≤ 0.05 | | ≤ 0.03 | ≥ 0.93 | | | ≤ 2.5 |\n");
+    md.push_str("| target (issue 10) | | | | ≥ 95 % | ≥ 0.93 | | ≥ 0.95 | ≥ 0.95 | ≥ 0.95 | ≤ 0.05 | | ≤ 0.03 | ≥ 0.93 | ≤ 0.03 (issue 28) | | | ≤ 2.5 |\n");
     md
 }
 

@@ -26,6 +26,10 @@ pub struct CheckArgs {
     json: bool,
 }
 
+/// At most about this many points of the cloud are checked when a model is (`reconstruct`'s
+/// check lines, the benchmarks): shares and supports, not counts, so a sample tells them.
+pub const CHECK_POINTS: usize = 300_000;
+
 /// The checks of `model` against `cloud` (labelled, or `raw`: its floor found by the check
 /// itself, not by any class the segmentation gave it), on every k-th point so that at most
 /// about `max_points` are looked at (0: all).

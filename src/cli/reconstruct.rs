@@ -282,10 +282,6 @@ pub struct Reconstruction {
     read_s: f64,
 }
 
-/// At most about this many points of the cloud are checked (`spacewise check` on the model):
-/// shares and supports, not counts, so a sample tells them.
-const CHECK_POINTS: usize = 300_000;
-
 /// Reads the inputs of `a` and runs the pipeline on them.
 pub fn reconstruct(a: &ReconstructArgs) -> Result<Reconstruction> {
     let (cfg, input) = build_config(a)?;
@@ -407,7 +403,12 @@ pub fn reconstruct(a: &ReconstructArgs) -> Result<Reconstruction> {
     // The model is made; writing it is not counted.
     let elapsed_s = t0.elapsed().as_secs_f64();
     let points = semantic.len() + spaces.as_ref().map_or(0, |s| s.len());
-    let doubts = super::check::doubts(&out.model, &semantic, segmented.is_some(), CHECK_POINTS);
+    let doubts = super::check::doubts(
+        &out.model,
+        &semantic,
+        segmented.is_some(),
+        super::check::CHECK_POINTS,
+    );
     let mut diagnostics = out.diagnostics;
     for n in notes.into_iter().rev() {
         diagnostics.warnings.insert(0, n);

@@ -723,6 +723,45 @@ pub fn match_rooms(reference: &Model, model: &Model) -> Vec<(usize, usize, f64)>
     out
 }
 
+/// The share of the reference's room area that no room of `model` covers (0 when the
+/// reference has no rooms): what a lost or shrunk room leaves bare, which `check` sees, without
+/// the reference, as floor in no room. Storeys are not told apart: for one-storey models.
+///
+/// ```
+/// let room = |id: &str, x0: f64, x1: f64| {
+///     format!(r#"{{"id": "{id}", "source_label": 1, "polygon": [[{x0}, 0], [{x1}, 0], [{x1}, 4], [{x0}, 4]]}}"#)
+/// };
+/// let model = |rooms: &[String]| {
+///     spacewise_model::Model::from_json(&format!(r#"{{"spaces": [{}], "walls": []}}"#, rooms.join(", "))).unwrap()
+/// };
+/// let reference = model(&[room("S1", 0.0, 4.0), room("S2", 4.0, 8.0)]);
+/// let lost = model(&[room("S1", 0.0, 4.0)]);
+/// assert!((spacewise_eval::uncovered_share(&reference, &lost) - 0.5).abs() < 1e-9);
+/// assert!(spacewise_eval::uncovered_share(&reference, &reference).abs() < 1e-9);
+/// ```
+pub fn uncovered_share(reference: &Model, model: &Model) -> f64 {
+    let Some(o) = reference
+        .spaces
+        .iter()
+        .find_map(|s| s.polygon.first().copied())
+    else {
+        return 0.0;
+    };
+    let union = |m: &Model| {
+        m.spaces
+            .iter()
+            .filter(|s| s.polygon.len() >= 3)
+            .map(|s| geo::MultiPolygon::new(vec![polygon(&s.polygon, o)]))
+            .fold(geo::MultiPolygon::new(vec![]), |a, b| a.union(&b))
+    };
+    let truth = union(reference);
+    let total = truth.unsigned_area();
+    if total <= 0.0 {
+        return 0.0;
+    }
+    truth.difference(&union(model)).unsigned_area() / total
+}
+
 /// `model` with each room labelled as the reference room [`match_rooms`] pairs it with (and
 /// its adjacency likewise); rooms without a partner are labelled `unmatched S<k>` after their
 /// id. Scoring the result with [`evaluate`] matches rooms by overlap instead of by label.
