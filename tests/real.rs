@@ -122,9 +122,9 @@ fn the_raw_real_storey_with_its_strays_is_reconstructed() {
     assert!(d["floor_points"].as_u64().unwrap() > 10_000, "{d}");
     let outside = d["floor_outside"].as_f64().unwrap();
     // Issue 28 asks for at most 0.03 (some corridors are not rooms yet: 0.213 when the
-    // overlaps stage came, 0.102 since a ceiling step's face is no wall); this keeps what is
-    // reached.
-    assert!((0.0..0.12).contains(&outside), "{d}");
+    // overlaps stage came, 0.102 since a ceiling step's face is no wall, 0.090 since rooms
+    // take in their own floor); this keeps what is reached.
+    assert!((0.0..0.10).contains(&outside), "{d}");
     // No sliver under 2 m² (issue 28): none since the ceiling steps are no walls.
     assert_eq!(d["slivers"].as_array().map(Vec::len), Some(0), "{d}");
     // Rooms do not overlap (the overlaps stage; issue 28 asks at most 0.5 % of their area).

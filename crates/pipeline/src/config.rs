@@ -27,6 +27,7 @@ pub struct Config {
     pub refine: Refine,
     pub cuts: Cuts,
     pub overlaps: Overlaps,
+    pub fill: Fill,
     pub walls: Walls,
     pub openings: Openings,
     pub columns: Columns,
@@ -435,6 +436,32 @@ pub struct Overlaps {
     pub pull_min_points: usize,
 }
 
+/// A room takes in its own floor that its outline leaves out (see `stages/fill.rs`): where
+/// its points fill cells no outline covers, next to it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Fill {
+    /// Grow rooms over their own floor; the thesis preset keeps its boxes.
+    pub enabled: bool,
+    /// Plan cells (m) in which a room's points are counted.
+    pub cell: f64,
+    /// A cell is a room's floor when at least this many of its points lie in it (and more
+    /// than any other room's).
+    pub min_cell_points: usize,
+    /// Floor outside the outlines smaller than this (m²) is left (a corner, a door's reveal).
+    pub min_area: f64,
+    /// The room grows by the box of its points there only when that box is at most this many
+    /// times the floor they fill (an L-shaped stretch whose box would take in what the scan
+    /// did not see stays out).
+    pub max_spread: f64,
+    /// ... and when it is at least this wide (m) both ways: a window's recess, the bays
+    /// between pilasters and a door's reveal are no floor the room lacks.
+    pub min_width: f64,
+    /// ... and when the room's points there are at least this share of its points' density
+    /// inside its outline (labels leaked through a door, thinly, are not its floor).
+    pub min_density: f64,
+}
+
 /// Finding doors and windows in the wall points (see `stages/openings.rs`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -592,6 +619,18 @@ impl Default for Config {
                 pull_max: 0.6,
                 pull_min_points: 20,
             },
+            fill: Fill {
+                enabled: true,
+                // floor_a (about 200 points per m², a third of them floor and ceiling): cells of
+                // 0.4 m with one point are its floor; 0.25 m cells of 3 points left 9 % of the
+                // floor bare where 0.4 m of 1 left 7 %.
+                cell: 0.4,
+                min_cell_points: 1,
+                min_area: 1.0,
+                max_spread: 1.6,
+                min_width: 0.8,
+                min_density: 0.5,
+            },
             walls: Walls {
                 thickness_from_faces: true,
                 interior_min: 0.0,
@@ -681,7 +720,7 @@ macro_rules! impl_default_from_config {
 impl_default_from_config!(Prepare => prepare, Orientation => orientation,
     Directions => directions, Characteristics => characteristics,
     Placement => placement, Adjust => adjust, Merge => merge, Refine => refine, Cuts => cuts,
-    Overlaps => overlaps, Level => level, Walls => walls,
+    Overlaps => overlaps, Fill => fill, Level => level, Walls => walls,
     Openings => openings, Columns => columns, Sanitize => sanitize, Storeys => storeys);
 
 /// Named parameter sets.
@@ -767,6 +806,10 @@ impl Config {
             overlaps: Overlaps {
                 enabled: false,
                 ..d.overlaps
+            },
+            fill: Fill {
+                enabled: false,
+                ..d.fill
             },
             level: Level {
                 enabled: false,
@@ -980,6 +1023,11 @@ impl Config {
             1.0,
         )?;
         within("overlaps.pull_max", self.overlaps.pull_max, 0.0, 10.0)?;
+        within("fill.cell", self.fill.cell, 0.02, 5.0)?;
+        within("fill.min_area", self.fill.min_area, 0.0, 1e4)?;
+        within("fill.max_spread", self.fill.max_spread, 1.0, 100.0)?;
+        within("fill.min_width", self.fill.min_width, 0.0, 100.0)?;
+        within("fill.min_density", self.fill.min_density, 0.0, 100.0)?;
         let o = &self.openings;
         within("openings.points_per_cell", o.points_per_cell, 0.5, 1000.0)?;
         within("openings.cell_min", o.cell_min, 0.01, 1.0)?;

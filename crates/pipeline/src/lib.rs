@@ -160,7 +160,7 @@ pub fn reconstruct(input: &Input, cfg: &Config) -> Result<Reconstruction, Pipeli
 
 /// The stages of the default preset, in the order [`reconstruct_with`] reports them (the
 /// thesis preset swaps `adjust` and `refine`).
-pub const STAGES: [&str; 16] = [
+pub const STAGES: [&str; 17] = [
     "prepare",
     "adjacency",
     "directions",
@@ -172,6 +172,7 @@ pub const STAGES: [&str; 16] = [
     "elevation",
     "cuts",
     "overlaps",
+    "fill",
     "merge",
     "params",
     "openings",

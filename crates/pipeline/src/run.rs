@@ -79,6 +79,7 @@ pub(crate) fn stages(cfg: &Config) -> Vec<Stage> {
         ("elevation", elevation_stage as fn(&mut Run) -> _),
         ("cuts", cuts_stage),
         ("overlaps", overlaps_stage),
+        ("fill", fill_stage),
         ("merge", merge_stage),
         ("params", params_stage),
         ("openings", openings_stage),
@@ -743,10 +744,10 @@ fn cuts_stage(run: &mut Run) -> Result<String, PipelineError> {
 
 /// Stage "overlaps": no room overlaps another (`stages/overlaps.rs`).
 fn overlaps_stage(run: &mut Run) -> Result<String, PipelineError> {
-    let rooms = std::mem::take(&mut run.room_points);
     if !run.cfg.overlaps.enabled {
         return Ok("off".into());
     }
+    let rooms = &run.room_points;
     let pts: Vec<&[[f64; 2]]> = rooms.iter().map(|r| &r.pts[..]).collect();
     let r = overlaps::resolve(&mut run.outlines, &pts, &run.cfg.overlaps);
     let labels = &run.scene.labels;
@@ -774,6 +775,29 @@ fn overlaps_stage(run: &mut Run) -> Result<String, PipelineError> {
         "{} overlaps taken out ({taken:.2} m²), {} left",
         r.changes.len(),
         r.left.len()
+    ))
+}
+
+/// Stage "fill": rooms take in their own floor outside every outline (`stages/fill.rs`).
+fn fill_stage(run: &mut Run) -> Result<String, PipelineError> {
+    let rooms = std::mem::take(&mut run.room_points);
+    if !run.cfg.fill.enabled {
+        return Ok("off".into());
+    }
+    let pts: Vec<&[[f64; 2]]> = rooms.iter().map(|r| &r.pts[..]).collect();
+    let grown = fill::fill(&mut run.outlines, &pts, &run.cfg.fill);
+    let area: f64 = grown.iter().map(|g| g.area).sum();
+    let labels = &run.scene.labels;
+    for g in &grown {
+        tracing::debug!(
+            "space {} took in {:.2} m² of its floor outside its outline",
+            labels[g.room],
+            g.area
+        );
+    }
+    Ok(format!(
+        "{} rooms grown over their own floor ({area:.2} m²)",
+        grown.len()
     ))
 }
 

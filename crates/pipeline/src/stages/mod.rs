@@ -7,6 +7,7 @@ pub mod cuts;
 pub mod directions;
 pub mod elevation;
 pub mod face;
+pub mod fill;
 pub mod merge;
 pub mod openings;
 pub mod orientation;

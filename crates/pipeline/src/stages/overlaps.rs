@@ -59,7 +59,7 @@ fn intersection(a: &LinePoly, b: &LinePoly) -> (f64, MultiPolygon<f64>) {
 /// The outline of a simple ring whose edges lie on lines of `from` (within a micrometre; an
 /// edge on none takes its own line), counter-clockwise, simplified; `None` when it is not a
 /// simple polygon.
-fn from_ring(ring: &LineString<f64>, from: &[&LinePoly]) -> Option<LinePoly> {
+pub(crate) fn from_ring(ring: &LineString<f64>, from: &[&LinePoly]) -> Option<LinePoly> {
     let mut v: Vec<[f64; 2]> = ring.coords().map(|c| [c.x, c.y]).collect();
     if v.len() > 1 && v.first() == v.last() {
         v.pop();
