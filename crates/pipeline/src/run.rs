@@ -770,7 +770,8 @@ fn overlaps_stage(run: &mut Run) -> Result<String, PipelineError> {
             labels[a], labels[b]
         ));
     }
-    let taken: f64 = r.changes.iter().map(|c| c.area).sum();
+    // (`+ 0.0`: an empty float sum is -0.0, printed "-0.00".)
+    let taken: f64 = r.changes.iter().map(|c| c.area).sum::<f64>() + 0.0;
     Ok(format!(
         "{} overlaps taken out ({taken:.2} m²), {} left",
         r.changes.len(),
@@ -786,7 +787,7 @@ fn fill_stage(run: &mut Run) -> Result<String, PipelineError> {
     }
     let pts: Vec<&[[f64; 2]]> = rooms.iter().map(|r| &r.pts[..]).collect();
     let grown = fill::fill(&mut run.outlines, &pts, &run.cfg.fill);
-    let area: f64 = grown.iter().map(|g| g.area).sum();
+    let area: f64 = grown.iter().map(|g| g.area).sum::<f64>() + 0.0;
     let labels = &run.scene.labels;
     for g in &grown {
         tracing::debug!(
