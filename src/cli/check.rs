@@ -79,6 +79,32 @@ pub fn lines(d: &spacewise_eval::check::Doubts) -> Vec<String> {
         (Some(_), None) => "floor in no room      no floor points near the spaces' floors".into(),
         _ => "floor in no room      not checked (give --cloud)".into(),
     });
+    // Per storey when there are several; the floor seen over the plan always.
+    for st in &d.storeys {
+        let name = if d.storeys.len() > 1 {
+            format!(
+                "{}: {:.1} % of {} in no room; ",
+                if st.storey.is_empty() {
+                    "(no storey)"
+                } else {
+                    &st.storey
+                },
+                100.0 * st.floor_outside,
+                st.floor_points
+            )
+        } else {
+            String::new()
+        };
+        v.push(format!(
+            "floor seen            {name}over {:.0} % of the rooms' plan{}",
+            100.0 * st.floor_seen,
+            if d.unseen_storeys.contains(&st.storey) {
+                " (little: its rooms rest on walls and ceiling alone)"
+            } else {
+                ""
+            }
+        ));
+    }
     v.push(format!(
         "rooms overlapping     {} pairs, {:.2} m² ({:.1} % of the rooms' area){}",
         d.overlaps.len(),

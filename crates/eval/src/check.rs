@@ -21,7 +21,7 @@
 //! nor under the open sky (nothing within `roof_reach` of it in plan lies `roof_height` or
 //! more above it: the ground outside, seen through a window or a door).
 
-use geo::{Area, BooleanOps, Contains, Coord, LineString, Polygon};
+use geo::{Area, BooleanOps, BoundingRect, Contains, Coord, LineString, Polygon};
 use serde::Serialize;
 use spacewise_model::{Model, WallKind};
 use std::collections::HashMap;
@@ -58,6 +58,9 @@ pub struct Params {
     pub wall_step: f64,
     /// A wall supported over less than this share of its length is doubtful.
     pub min_support: f64,
+    /// A storey whose floor the scan shows in less than this share of its rooms' plan (in
+    /// `uncovered_cell` cells) is doubtful: its rooms are guessed from walls and ceiling.
+    pub min_floor_seen: f64,
 }
 
 impl Default for Params {
@@ -77,6 +80,7 @@ impl Default for Params {
             wall_reach: 0.05,
             wall_step: 0.1,
             min_support: 0.5,
+            min_floor_seen: 0.3,
         }
     }
 }
@@ -105,6 +109,16 @@ pub struct Support {
     pub support: f64,
 }
 
+/// The floor of one storey: its points (those nearest one of its spaces' floors), the share
+/// of them in no space, and the share of its rooms' plan where the scan shows floor.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StoreyFloor {
+    pub storey: String,
+    pub floor_points: usize,
+    pub floor_outside: f64,
+    pub floor_seen: f64,
+}
+
 /// What the scan given to [`check`] is.
 #[derive(Debug, Clone, Copy)]
 pub enum Scan<'a> {
@@ -127,6 +141,10 @@ pub struct Doubts {
     /// in no space, sorted (for a plan to draw).
     pub uncovered: Vec<[f64; 2]>,
     pub uncovered_cell: f64,
+    /// Per storey (in the model's order of its spaces' storeys), with a cloud.
+    pub storeys: Vec<StoreyFloor>,
+    /// Storeys whose floor is seen over less than `min_floor_seen` of their plan.
+    pub unseen_storeys: Vec<String>,
     pub overlaps: Vec<Overlap>,
     /// Their sum, and its share of the spaces' total area.
     pub overlap_area: f64,
@@ -350,29 +368,98 @@ pub fn check(model: &Model, scan: Option<Scan>, p: &Params) -> Doubts {
         })
         .collect();
     let mut uncovered = std::collections::BTreeSet::new();
+    // Storeys by name, in the order their spaces come.
+    let mut names: Vec<String> = Vec::new();
+    let of: Vec<usize> = (0..model.spaces.len())
+        .map(|k| {
+            let n = storey(k).unwrap_or_default();
+            names.iter().position(|m| *m == n).unwrap_or_else(|| {
+                names.push(n);
+                names.len() - 1
+            })
+        })
+        .collect();
+    let g = p.uncovered_cell;
+    let cell_of = |q: &[f64]| ((q[0] / g).floor() as i64, (q[1] / g).floor() as i64);
+    let mut per = vec![(0usize, 0usize, std::collections::BTreeSet::new()); names.len()];
     let (floor_points, floor_outside) = match floor {
         Some(pts) => {
             let mut seen = 0usize;
             let mut outside = 0usize;
             for q in pts {
-                if !levels.iter().any(|l| (q[2] - l).abs() <= p.floor_band) {
+                let Some(nearest) = (0..levels.len())
+                    .filter(|&k| (q[2] - levels[k]).abs() <= p.floor_band)
+                    .min_by(|&a, &b| {
+                        (q[2] - levels[a])
+                            .abs()
+                            .total_cmp(&(q[2] - levels[b]).abs())
+                    })
+                else {
                     continue;
-                }
+                };
                 let near: Vec<usize> = (0..levels.len())
                     .filter(|&k| (q[2] - levels[k]).abs() <= p.storey_band)
                     .collect();
                 seen += 1;
+                let st = &mut per[of[nearest]];
+                st.0 += 1;
+                st.2.insert(cell_of(q));
                 let c = Coord { x: q[0], y: q[1] };
                 if !near.iter().any(|&k| polys[k].contains(&c)) {
                     outside += 1;
-                    let g = p.uncovered_cell;
-                    uncovered.insert(((q[0] / g).floor() as i64, (q[1] / g).floor() as i64));
+                    st.1 += 1;
+                    uncovered.insert(cell_of(q));
                 }
             }
             (Some(seen), (seen > 0).then(|| outside as f64 / seen as f64))
         }
         None => (None, None),
     };
+    // Each storey's plan: the cells whose centres lie in its spaces.
+    let mut storeys = Vec::new();
+    if floor.is_some() {
+        for (n, name) in names.iter().enumerate() {
+            let mut plan = std::collections::BTreeSet::new();
+            for k in (0..polys.len()).filter(|&k| of[k] == n) {
+                let Some(b) = polys[k].bounding_rect() else {
+                    continue;
+                };
+                let (i0, j0) = cell_of(&[b.min().x, b.min().y]);
+                let (i1, j1) = cell_of(&[b.max().x, b.max().y]);
+                for i in i0..=i1 {
+                    for j in j0..=j1 {
+                        let c = Coord {
+                            x: (i as f64 + 0.5) * g,
+                            y: (j as f64 + 0.5) * g,
+                        };
+                        if polys[k].contains(&c) {
+                            plan.insert((i, j));
+                        }
+                    }
+                }
+            }
+            let (points, out, cells) = &per[n];
+            storeys.push(StoreyFloor {
+                storey: name.clone(),
+                floor_points: *points,
+                floor_outside: if *points > 0 {
+                    *out as f64 / *points as f64
+                } else {
+                    0.0
+                },
+                floor_seen: if plan.is_empty() {
+                    0.0
+                } else {
+                    plan.intersection(cells).count() as f64 / plan.len() as f64
+                },
+            });
+        }
+    }
+    let unseen_storeys = storeys
+        .iter()
+        .filter(|s| s.floor_seen < p.min_floor_seen)
+        .map(|s| s.storey.clone())
+        .collect();
     let exterior: Vec<_> = model
         .walls
         .iter()
@@ -395,7 +482,6 @@ pub fn check(model: &Model, scan: Option<Scan>, p: &Params) -> Doubts {
         }
         None => (None, None),
     };
-    let g = p.uncovered_cell;
     let uncovered = uncovered
         .into_iter()
         .map(|(i, j)| [(i as f64 + 0.5) * g, (j as f64 + 0.5) * g])
@@ -403,6 +489,8 @@ pub fn check(model: &Model, scan: Option<Scan>, p: &Params) -> Doubts {
     Doubts {
         uncovered,
         uncovered_cell: g,
+        storeys,
+        unseen_storeys,
         weak_walls,
         bare_walls,
         floor_points,
@@ -438,6 +526,43 @@ mod tests {
             reliability: 1.0,
             storey: None,
         }
+    }
+
+    #[test]
+    fn each_storey_has_its_floor_in_no_room_and_how_much_of_its_plan_shows_floor() {
+        let mut m = Model::default();
+        let mut a = space("S1", vec![[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]]);
+        a.storey = Some("Level 0".into());
+        let mut b = space("S2", vec![[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]]);
+        b.storey = Some("Level 1".into());
+        b.floor_elevation = 3.0;
+        m.spaces.extend([a, b]);
+        // Level 0: floor every 0.25 m over all of S1 and a 1 x 4 m strip beyond it; level 1:
+        // floor over 1 x 1 m of S2 only (1/16 of its plan).
+        let mut pts: Vec<[f64; 3]> = (0..20)
+            .flat_map(|i| {
+                (0..16).map(move |j| [i as f64 * 0.25 + 0.125, j as f64 * 0.25 + 0.125, 0.0])
+            })
+            .collect();
+        pts.extend((0..4).flat_map(|i| {
+            (0..4).map(move |j| [i as f64 * 0.25 + 0.125, j as f64 * 0.25 + 0.125, 3.0])
+        }));
+        let d = check(
+            &m,
+            Some(Scan::Labelled {
+                floor: &pts,
+                all: &pts,
+            }),
+            &Params::default(),
+        );
+        assert_eq!(d.storeys.len(), 2, "{d:?}");
+        let (l0, l1) = (&d.storeys[0], &d.storeys[1]);
+        assert_eq!((l0.storey.as_str(), l0.floor_points), ("Level 0", 320));
+        assert!((l0.floor_outside - 64.0 / 320.0).abs() < 1e-9, "{l0:?}");
+        assert!((l0.floor_seen - 1.0).abs() < 1e-9, "{l0:?}");
+        assert_eq!((l1.floor_points, l1.floor_outside), (16, 0.0));
+        assert!((l1.floor_seen - 1.0 / 16.0).abs() < 1e-9, "{l1:?}");
+        assert_eq!(d.unseen_storeys, vec!["Level 1".to_string()]);
     }
 
     #[test]
