@@ -257,6 +257,40 @@ fn overlapping_levels_are_an_error() {
     }
 }
 
+/// Issue 28: a loft over part of a storey (a floor 1.3 m above the storey's, as strong, over a
+/// third of its plan) is no storey of its own and no refusal: one storey, with a warning.
+#[test]
+fn a_loft_over_part_of_a_storey_is_one_storey_with_a_warning() {
+    let o = SynthOptions::for_difficulty(303, Difficulty::Easy);
+    let a = generate(&o);
+    let x0 = a.cloud.x.iter().copied().fold(f64::INFINITY, f64::min);
+    let x1 = a.cloud.x.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let mut c = a.cloud.clone();
+    for i in 0..a.cloud.len() {
+        if a.cloud.class[i] == Class::Floor && a.cloud.x[i] < x0 + (x1 - x0) / 3.0 {
+            // Three points for each, so that the loft is as strong as the floor.
+            for d in [0.0, 0.01, 0.02] {
+                c.push(
+                    [a.cloud.x[i] + d, a.cloud.y[i], a.cloud.z[i] + 1.3],
+                    Class::Floor,
+                    a.cloud.space[i],
+                );
+            }
+        }
+    }
+    let b = Building { cloud: c, ..a };
+    let out = run(&b, &Config::default()).expect("one storey, not an error");
+    assert_eq!(out.model.storeys.len(), 1, "{:?}", out.diagnostics.warnings);
+    assert!(
+        out.diagnostics
+            .warnings
+            .iter()
+            .any(|w| w.contains("taken as one storey")),
+        "{:?}",
+        out.diagnostics.warnings
+    );
+}
+
 /// A label on two storeys is prefixed with its storey's name, with a warning, or is an error
 /// when `storeys.label_clash = "error"`.
 #[test]

@@ -73,8 +73,12 @@ pub struct Storeys {
     pub min_height: f64,
     /// Of two floor levels closer than `min_height`, the weaker is dropped (with a warning)
     /// when it holds less than this share of the stronger's points (a table top, a podium);
-    /// otherwise the levels overlap and the reconstruction stops with an error. 0 to 1.
+    /// otherwise they are one storey from the lower (a split level, a gallery, a loft; with a
+    /// warning) unless they share more than `max_shared_plan` of their plan... 0 to 1.
     pub dominance: f64,
+    /// ... (the share of the larger's floor cells that the other's floor lies over), when the
+    /// storeys overlap and the reconstruction stops with an error. 0 to 1.
+    pub max_shared_plan: f64,
     /// A ceiling level needs at least this share of the storey's ceiling points. 0 to 1.
     pub ceiling_share: f64,
     /// Points within this distance (m) of a level's peak measure its height (their median);
@@ -693,6 +697,9 @@ impl Default for Config {
                 cell: 0.5,
                 min_height: 1.8,
                 dominance: 0.25,
+                // fzk-haus's attic (2.70 m) and the loft level over it (4.05 m) share under 60 % of
+                // their plan; a storey copied 1.2 m higher (tests/storeys.rs) all of it.
+                max_shared_plan: 0.8,
                 ceiling_share: 0.1,
                 band: 0.05,
                 warn_coverage: 0.5,
@@ -1062,6 +1069,7 @@ impl Config {
         within("storeys.cell", g.cell, 0.1, 5.0)?;
         within("storeys.min_height", g.min_height, 1.0, 20.0)?;
         within("storeys.dominance", g.dominance, 0.0, 1.0)?;
+        within("storeys.max_shared_plan", g.max_shared_plan, 0.0, 1.0)?;
         within("storeys.ceiling_share", g.ceiling_share, 0.0, 1.0)?;
         within("storeys.band", g.band, 0.005, 0.5)?;
         within("storeys.warn_coverage", g.warn_coverage, 0.0, 1.0)?;

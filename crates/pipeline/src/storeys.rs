@@ -286,10 +286,29 @@ fn detect_in(
             ));
             levels.remove(weak);
         } else {
-            return Err(PipelineError::Storeys(format!(
-                "floor levels at {:.2} m ({} points) and {:.2} m ({} points) are {:.2} m apart, less than storeys.min_height ({} m), and neither is a small part of the other (storeys.dominance {}): the storeys overlap and cannot be separated at one height",
-                a.floor, a.floor_points, b.floor, b.floor_points, b.floor - a.floor, g.min_height, g.dominance
-            )));
+            // Comparable floors closer than a storey's height over the same plan cannot be
+            // told apart at one height; beside each other in plan, or one over a small part of
+            // the other, they are a split level, a gallery or a loft (its floor seen from a
+            // station above it): one storey from the lower, its rooms on their own floors.
+            let (za, zb) = (a.floor, b.floor);
+            let cells = |z: f64| -> std::collections::BTreeSet<[i64; 2]> {
+                floor
+                    .cells_where(move |h| (h - z).abs() <= g.band)
+                    .collect()
+            };
+            let (ca, cb) = (cells(za), cells(zb));
+            let shared = ca.intersection(&cb).count() as f64 / ca.len().max(cb.len()).max(1) as f64;
+            if shared > g.max_shared_plan {
+                return Err(PipelineError::Storeys(format!(
+                    "floor levels at {:.2} m ({} points) and {:.2} m ({} points) are {:.2} m apart, less than storeys.min_height ({} m), neither is a small part of the other (storeys.dominance {}) and they share {:.0} % of their plan (storeys.max_shared_plan {}): the storeys overlap and cannot be separated at one height",
+                    a.floor, a.floor_points, b.floor, b.floor_points, b.floor - a.floor, g.min_height, g.dominance, 100.0 * shared, g.max_shared_plan
+                )));
+            }
+            diag.warn(format!(
+                "floor levels at {:.2} m ({} points) and {:.2} m ({} points) are {:.2} m apart, less than storeys.min_height ({} m), and neither is a small part of the other (storeys.dominance {}): taken as one storey from {:.2} m, its rooms on either floor (a split level, a gallery or a loft); split the cloud by hand if they are two storeys",
+                a.floor, a.floor_points, b.floor, b.floor_points, b.floor - a.floor, g.min_height, g.dominance, a.floor
+            ));
+            levels.remove(k);
         }
     }
     // Each storey's ceiling: the highest strong peak of the ceiling points between its floor
