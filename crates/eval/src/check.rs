@@ -18,8 +18,10 @@
 //! space's floor that has no point more than 0.1 m below it in its `cell` (it is not on top
 //! of something) and is neither the foot of a vertical surface (its `cell` holds points over at least
 //! `vertical_share` of the heights from 0.2 to 2.0 m above it: a wall, a cupboard, a column)
-//! nor under the open sky (nothing within `roof_reach` of it in plan lies `roof_height` or
-//! more above it: the ground outside, seen through a window or a door).
+//! nor under the open sky (no surface within `roof_reach` of it in plan lies `roof_height` or
+//! more above it: the ground outside, seen through a window or a door; a surface is a cell's
+//! highest point with a neighbouring cell's highest within `roof_flat`, so that the scattered
+//! tips of a tree over the ground are no roof).
 
 use geo::{Area, BooleanOps, BoundingRect, Contains, Coord, LineString, Polygon};
 use serde::Serialize;
@@ -52,6 +54,9 @@ pub struct Params {
     /// A floor point has a point at least `roof_height` (m) above it within `roof_reach` (m).
     pub roof_height: f64,
     pub roof_reach: f64,
+    /// ... the highest of a cell whose neighbour's highest lies within this height (m) of
+    /// it: a surface.
+    pub roof_flat: f64,
     /// Points within this distance (m) of a wall's faces support it...
     pub wall_reach: f64,
     /// ... measured in steps of this length (m) along it.
@@ -77,6 +82,7 @@ impl Default for Params {
             vertical_share: 0.5,
             roof_height: 1.8,
             roof_reach: 0.5,
+            roof_flat: 0.05,
             wall_reach: 0.05,
             wall_step: 0.1,
             min_support: 0.5,
@@ -223,8 +229,8 @@ impl Cells {
 fn raw_floor(pts: &[[f64; 3]], levels: &[f64], p: &Params) -> Vec<[f64; 3]> {
     let cells = Cells::new(pts, p.cell);
     let reach = (p.roof_reach / p.cell).ceil() as i64;
-    // The highest point of each cell, for the roof test.
-    let top: HashMap<(i64, i64), f64> = cells
+    // The highest point of each cell ...
+    let highest: HashMap<(i64, i64), f64> = cells
         .map
         .iter()
         .map(|(k, v)| {
@@ -234,6 +240,22 @@ fn raw_floor(pts: &[[f64; 3]], levels: &[f64], p: &Params) -> Vec<[f64; 3]> {
                 .fold(f64::MIN, f64::max);
             (*k, t)
         })
+        .collect();
+    // ... where it is a surface's, for the roof test: a neighbouring cell's highest lies
+    // within `roof_flat` of it (a ceiling, a roof; not the scattered tips of foliage).
+    let top: HashMap<(i64, i64), f64> = highest
+        .iter()
+        .filter(|&(k, &t)| {
+            (-1..=1).any(|di| {
+                (-1..=1).any(|dj| {
+                    (di, dj) != (0, 0)
+                        && highest
+                            .get(&(k.0 + di, k.1 + dj))
+                            .is_some_and(|&u| (u - t).abs() <= p.roof_flat)
+                })
+            })
+        })
+        .map(|(k, &t)| (*k, t))
         .collect();
     let bins = 18u32;
     let need = (p.vertical_share * bins as f64).ceil() as u32;
@@ -563,6 +585,32 @@ mod tests {
         assert_eq!((l1.floor_points, l1.floor_outside), (16, 0.0));
         assert!((l1.floor_seen - 1.0 / 16.0).abs() < 1e-9, "{l1:?}");
         assert_eq!(d.unseen_storeys, vec!["Level 1".to_string()]);
+    }
+
+    #[test]
+    fn foliage_is_no_roof_over_a_raw_scans_floor() {
+        let mut m = Model::default();
+        m.spaces.push(space(
+            "S1",
+            vec![[0.0, 0.0], [4.0, 0.0], [4.0, 2.0], [0.0, 2.0]],
+        ));
+        // Floor every 0.1 m over 0..4 x 0..2; a ceiling at 2.5 m over x < 1, the scattered
+        // tips of a tree (no two neighbouring cells within 0.15 m) over x > 2.5.
+        let mut pts = Vec::new();
+        for i in 0..40 {
+            for j in 0..20 {
+                let (x, y) = (i as f64 * 0.1 + 0.05, j as f64 * 0.1 + 0.05);
+                pts.push([x, y, 0.0]);
+                if x < 1.0 {
+                    pts.push([x, y, 2.5]);
+                } else if x > 2.5 {
+                    pts.push([x, y, 2.0 + ((i * 3 + j * 5) % 7) as f64 * 0.15]);
+                }
+            }
+        }
+        let d = check(&m, Some(Scan::Raw(&pts)), &Params::default());
+        // Under the ceiling and within roof_reach (0.5 m) of it: x < 1.5, 15 columns of 20.
+        assert_eq!(d.floor_points, Some(300), "{d:?}");
     }
 
     #[test]
