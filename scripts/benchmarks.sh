@@ -66,9 +66,8 @@ say "## 1. The real labelled room (S3DIS, issue 27)" ""
 run real --real ../shared/real
 cat "$out/real.md" >>"$doc"
 say "" \
-    "Door O4's annotated extent runs past its open leaf's hinge to the corner column's face, where" \
-    "the leaf hides the face from the room, while door O3's, on the same wall and beside a column" \
-    "too, starts at its hinge strip: no one rule matches both, and the figures stand as measured." ""
+    "Door O4's annotated extent runs past its open leaf's hinge to the corner column's face (hidden by the leaf)," \
+    "door O3's, on the same wall beside a column too, starts at its hinge: no one rule meets both." ""
 "$bin" reconstruct --cloud ../shared/real/floor_a/cloud.ply --out "$out/floor_a" >/dev/null 2>&1
 say "\`floor_a\` has no reference: where its model is doubtful (issue 28), $(now). Command: \`spacewise reconstruct --cloud ../shared/real/floor_a/cloud.ply --out out/floor_a && spacewise check --model out/floor_a/model.json --cloud ../shared/real/floor_a/cloud.ply\`" '```'
 "$bin" check --model "$out/floor_a/model.json" --cloud ../shared/real/floor_a/cloud.ply \
