@@ -185,17 +185,15 @@ Tables too slow or needing other tools; run each by hand:
   --first-seed 360 --count 12`, `... --raw --first-seed 200`;
 - pilasters in every window bay (issue 9): `spacewise benchmark --pilasters 1` and `... --plans
   angled --first-seed 300 --count 6 --pilasters 1`;
-- one command's wall time and peak memory on a 400 000-point building: `spacewise synth --seed 1
-  --points 400000 --out /tmp/p400`, then `/usr/bin/time -f "%e s %M KB" spacewise reconstruct
-  --cloud /tmp/p400/cloud.ply --out /tmp/p400/o`;
+- wall time and peak memory: `spacewise synth --seed 1 --points 400000 --out /tmp/p400`, then
+  `/usr/bin/time -f "%e s %M KB" spacewise reconstruct --cloud /tmp/p400/cloud.ply --out /tmp/p400/o`;
 - scale, 1 M to 100 M points, and raw scans at 100 M points: `spacewise synth --seed 40 --points
   100000000 --formats laz --out /tmp/s40` (add `--raw` for the raw scan), then `bash
   scripts/bench-scale.sh /tmp/s40/cloud.laz 3`;
 - criterion, readers and heavy stages: `cargo bench -p spacewise-bench -- --quick`;
-- `report.html` of a 3 M-point storey in headless Chromium: `spacewise synth --seed 30 --points
-  3000000 --formats laz --out /tmp/s30`, `spacewise -v reconstruct --cloud /tmp/s30/cloud.laz
-  --out /tmp/s30/out`, then `node scripts/check_report.js /tmp/s30/out/report.html
-  /tmp/s30/out/model.json /tmp/s30/out` (after `bash scripts/setup-checkers.sh`);
+- `report.html` of a 3 M-point storey in Chromium: `spacewise synth --seed 30 --points 3000000
+  --formats laz --out /tmp/s30`, `spacewise reconstruct --cloud /tmp/s30/cloud.laz --out /tmp/s30/out`,
+  `node scripts/check_report.js /tmp/s30/out/{report.html,model.json} /tmp/s30/out` (after setup-checkers.sh);
 - fuzz campaign over every input format (about 35 minutes): `target/release/spacewise-fuzz
   campaign --bin target/release/spacewise --mutants 20400 --seed 100001 --dir out/fuzz`;
 - fault tests of the output transaction: `cargo test --release --test faults -- --nocapture`;
