@@ -15,8 +15,20 @@ const FORBIDDEN: [&str; 2] = ["spacewise-pipeline", "spacewise-segment"];
 fn graph() -> BTreeMap<String, Vec<(String, bool)>> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    // The host's platform only: a build downloads only the crates its platform needs, so
+    // offline metadata of every platform (Android's, Windows') fails on a fresh machine.
+    let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
+    let v = Command::new(rustc)
+        .arg("-vV")
+        .output()
+        .expect("rustc -vV runs");
+    let host = String::from_utf8_lossy(&v.stdout)
+        .lines()
+        .find_map(|l| l.strip_prefix("host: ").map(str::to_string))
+        .expect("rustc -vV names its host");
     let o = Command::new(cargo)
         .args(["metadata", "--format-version", "1", "--offline"])
+        .args(["--filter-platform", &host])
         .current_dir(&root)
         .output()
         .expect("cargo metadata runs");
