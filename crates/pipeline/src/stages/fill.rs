@@ -10,8 +10,9 @@
 //! stay out: the room's edge is on the wall's main face). A cell claimed by several
 //! rooms goes to the one with most points in it.
 
+use super::overlaps::{polygon, ring};
 use crate::config::Fill;
-use geo::{Area, BooleanOps, Coord, LineString, MultiPolygon, Polygon};
+use geo::{Area, BooleanOps, MultiPolygon, Polygon};
 use spacewise_geometry::LinePoly;
 
 /// One room grown: `room` took in `area` m².
@@ -23,19 +24,8 @@ pub struct Grown {
 
 const NONE: u32 = u32::MAX;
 
-fn polygon(v: &[[f64; 2]]) -> Polygon<f64> {
-    Polygon::new(
-        LineString::from(
-            v.iter()
-                .map(|p| Coord { x: p[0], y: p[1] })
-                .collect::<Vec<_>>(),
-        ),
-        vec![],
-    )
-}
-
 fn rect(b: [f64; 4]) -> Polygon<f64> {
-    polygon(&[[b[0], b[1]], [b[2], b[1]], [b[2], b[3]], [b[0], b[3]]])
+    ring(&[[b[0], b[1]], [b[2], b[1]], [b[2], b[3]], [b[0], b[3]]])
 }
 
 /// Grows `outlines` over their rooms' `points` that no outline covers (see the module).
@@ -180,12 +170,14 @@ pub fn fill(outlines: &mut [LinePoly], points: &[&[[f64; 2]]], p: &Fill) -> Vec<
     for (r, cells) in components {
         let r = r as usize;
         let inside: std::collections::BTreeSet<usize> = cells.iter().copied().collect();
+        // The box of the room's points there, and how many they are.
         let mut b = [
             f64::INFINITY,
             f64::INFINITY,
             f64::NEG_INFINITY,
             f64::NEG_INFINITY,
         ];
+        let mut seen = 0usize;
         for q in points[r].iter().filter(|q| inside.contains(&index(q))) {
             b = [
                 b[0].min(q[0]),
@@ -193,20 +185,17 @@ pub fn fill(outlines: &mut [LinePoly], points: &[&[[f64; 2]]], p: &Fill) -> Vec<
                 b[2].max(q[0]),
                 b[3].max(q[1]),
             ];
+            seen += 1;
         }
         let floor = cells.len() as f64 * c * c;
         let (w, h) = (b[2] - b[0], b[3] - b[1]);
-        let seen = points[r]
-            .iter()
-            .filter(|q| inside.contains(&index(q)))
-            .count();
         if w * h > p.max_spread * floor
             || w.min(h) < p.min_width
             || (seen as f64) < p.min_density * density[r] * w * h
         {
             continue;
         }
-        let own = polygon(&outlines[r].vertices());
+        let own = polygon(&outlines[r]);
         let own_m = MultiPolygon::new(vec![own.clone()]);
         // The side facing the room reaches it (the points begin a little short of its edge):
         // of the strips 1.5 cells deep beyond the four sides, the one most inside the room.
@@ -237,7 +226,7 @@ pub fn fill(outlines: &mut [LinePoly], points: &[&[[f64; 2]]], p: &Fill) -> Vec<
         let mut shape = MultiPolygon::new(vec![rect(b)]);
         for (m, o) in outlines.iter().enumerate() {
             if m != r {
-                shape = shape.difference(&polygon(&o.vertices()));
+                shape = shape.difference(&polygon(o));
             }
         }
         let before = own.unsigned_area();
@@ -266,11 +255,7 @@ pub fn fill(outlines: &mut [LinePoly], points: &[&[[f64; 2]]], p: &Fill) -> Vec<
 #[cfg(test)]
 mod tests {
     use super::*;
-    use spacewise_geometry::{Rect, RectPoly};
-
-    fn boxed(x0: f64, y0: f64, x1: f64, y1: f64) -> LinePoly {
-        LinePoly::from_rectpoly(&RectPoly::from_rect(&Rect { x0, y0, x1, y1 }), 0.0)
-    }
+    use crate::stages::overlaps::tests::rect as boxed;
 
     fn grid(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<[f64; 2]> {
         let mut v = Vec::new();
@@ -311,12 +296,8 @@ mod tests {
             "the room is as it was"
         );
         // No overlap, and nothing more to take in.
-        let a = polygon(&outlines[0].vertices());
-        assert!(
-            a.intersection(&polygon(&outlines[1].vertices()))
-                .unsigned_area()
-                < 1e-9
-        );
+        let a = polygon(&outlines[0]);
+        assert!(a.intersection(&polygon(&outlines[1])).unsigned_area() < 1e-9);
         assert!(fill(&mut outlines, &[&corridor, &room], &Fill::default()).is_empty());
     }
 

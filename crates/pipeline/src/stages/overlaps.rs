@@ -29,16 +29,21 @@ pub struct Resolved {
     pub left: Vec<(usize, usize, f64)>,
 }
 
-fn polygon(p: &LinePoly) -> Polygon<f64> {
+/// The simple polygon of a ring of vertices (`geo`'s).
+pub(crate) fn ring(v: &[[f64; 2]]) -> Polygon<f64> {
     Polygon::new(
         LineString::from(
-            p.vertices()
-                .into_iter()
-                .map(|v| Coord { x: v[0], y: v[1] })
+            v.iter()
+                .map(|p| Coord { x: p[0], y: p[1] })
                 .collect::<Vec<_>>(),
         ),
         vec![],
     )
+}
+
+/// An outline as `geo`'s polygon.
+pub(crate) fn polygon(p: &LinePoly) -> Polygon<f64> {
+    ring(&p.vertices())
 }
 
 /// The area (m²) where `a` and `b` intersect, and the intersection.
@@ -266,11 +271,12 @@ pub fn resolve(outlines: &mut [LinePoly], points: &[&[[f64; 2]]], p: &Overlaps) 
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use spacewise_geometry::{Rect, RectPoly};
 
-    fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> LinePoly {
+    /// The box `x0..x1` × `y0..y1` as an outline.
+    pub(crate) fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> LinePoly {
         LinePoly::from_rectpoly(&RectPoly::from_rect(&Rect { x0, y0, x1, y1 }), 0.0)
     }
 
